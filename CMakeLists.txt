@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(shaker VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(SHAKER_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+option(SHAKER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(Boost REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Catch2 2 REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 false positives: -Wmaybe-uninitialized inside its own avx512fintrin.h when inlining Eigen, and
+  # -Wrestrict inside std::string concatenation at -O3 (GCC bugs 105329, 105651).
+  add_compile_options(-Wno-maybe-uninitialized -Wno-restrict)
+endif()
+if(SHAKER_NATIVE AND NOT SHAKER_SANITIZE)
+  add_compile_options(-march=native)
+endif()
+if(SHAKER_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The git revision goes into every summary.json.
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE SHAKER_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SHAKER_GIT_REVISION)
+  set(SHAKER_GIT_REVISION unknown)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(softsphere)
+add_subdirectory(eventdriven)
+add_subdirectory(apps)
+add_subdirectory(bench)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,6 @@
+add_library(shaker_commands commands.cpp)
+target_include_directories(shaker_commands PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(shaker_commands PUBLIC shaker_core shaker_softsphere shaker_eventdriven)
+add_executable(shaker shaker.cpp)
+target_link_libraries(shaker PRIVATE shaker_commands)
+set_target_properties(shaker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

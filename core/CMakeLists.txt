@@ -1,0 +1,7 @@
+add_library(shaker_core
+  atomic_file.cpp cell_grid.cpp drive.cpp initial_state.cpp observers.cpp progress.cpp run.cpp scene.cpp
+  spring_dashpot.cpp xyz_io.cpp)
+target_include_directories(shaker_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(shaker_core PUBLIC Eigen3::Eigen GSL::gsl Boost::program_options nlohmann_json::nlohmann_json)
+target_compile_definitions(shaker_core PRIVATE SHAKER_GIT_REVISION="${SHAKER_GIT_REVISION}"
+                                               SHAKER_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

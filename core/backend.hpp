@@ -1,0 +1,28 @@
+#pragma once
+// The smallest interface both dynamics backends implement. Drivers (run, sweep, compare) only see this.
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "core/state.hpp"
+
+namespace shaker {
+
+using Counters = std::map<std::string, double>;
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string name() const = 0;
+  // Advances the dynamics exactly to simulated time t >= time().
+  virtual void advance_to(double t) = 0;
+  virtual double time() const = 0;
+  // Positions and velocities synchronised at time().
+  virtual const State& state() = 0;
+  // Work done so far: "steps", "events", events by kind, remedies fired, list rebuilds...
+  virtual Counters counters() const = 0;
+  // The main work counter ("steps" or "events"), for progress lines and benchmarks.
+  virtual std::string work_unit() const = 0;
+};
+
+}  // namespace shaker

@@ -1,0 +1,72 @@
+#include "core/drive.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace shaker {
+
+Drive::Drive(const Scene& s)
+    : omega_(s.omega()),
+      g_(s.g),
+      protocol_(s.protocol),
+      A0_(s.amplitude()),
+      tau_(s.tau),
+      t_hold_(s.ramp_hold_cycles / s.nu) {
+  if (protocol_ == DriveProtocol::ramp) changes_ = {t_hold_, t_hold_ + tau_};
+  if (protocol_ == DriveProtocol::schedule) {
+    double cycles = 0;
+    for (const auto& step : s.schedule) {
+      step_start_.push_back(step_start_.empty() ? 0.0 : (cycles + 0.25) / s.nu);
+      step_amplitude_.push_back(step.gamma * s.g / (omega_ * omega_));
+      cycles += step.cycles;
+    }
+    schedule_end_ = (cycles + 0.25) / s.nu;
+    changes_.assign(step_start_.begin() + 1, step_start_.end());
+  }
+}
+
+int Drive::segment(double t) const {
+  auto it = std::upper_bound(step_start_.begin(), step_start_.end(), t);
+  return std::max(0, static_cast<int>(it - step_start_.begin()) - 1);
+}
+
+double Drive::amplitude(double t) const {
+  switch (protocol_) {
+    case DriveProtocol::constant:
+      return A0_;
+    case DriveProtocol::ramp:
+      if (t <= t_hold_) return A0_;
+      return A0_ * std::max(0.0, 1.0 - (t - t_hold_) / tau_);
+    case DriveProtocol::schedule:
+      return step_amplitude_[segment(t)];
+  }
+  return A0_;
+}
+
+double Drive::amplitude_rate(double t) const {
+  if (protocol_ == DriveProtocol::ramp && t > t_hold_ && t < t_hold_ + tau_) return -A0_ / tau_;
+  return 0.0;
+}
+
+double Drive::gamma(double t) const { return amplitude(t) * omega_ * omega_ / g_; }
+
+double Drive::plate_height(double t) const { return amplitude(t) * std::cos(omega_ * t); }
+
+double Drive::plate_velocity(double t) const {
+  double phase = omega_ * t;
+  return amplitude_rate(t) * std::cos(phase) - amplitude(t) * omega_ * std::sin(phase);
+}
+
+double Drive::plate_acceleration(double t) const {
+  double phase = omega_ * t;
+  return -2 * amplitude_rate(t) * omega_ * std::sin(phase) - amplitude(t) * omega_ * omega_ * std::cos(phase);
+}
+
+double Drive::max_plate_acceleration() const {
+  double a_max = A0_;
+  for (double a : step_amplitude_) a_max = std::max(a_max, a);
+  double rate = protocol_ == DriveProtocol::ramp ? A0_ / tau_ : 0.0;
+  return a_max * omega_ * omega_ + 2 * rate * omega_;
+}
+
+}  // namespace shaker

@@ -1,0 +1,42 @@
+#pragma once
+// Plate kinematics z_p(t) = A(t) cos(omega t) for the three protocols.
+//
+// A stepwise Gamma schedule changes A only at t = (C + 1/4)/nu (C whole cycles), where cos(omega t) = 0, so
+// the plate height stays continuous and only its velocity jumps. The linear ramp A/A0 = 1 - (t - t_hold)/tau is
+// continuous; A stays 0 once it reaches it.
+#include <vector>
+
+#include "core/scene.hpp"
+
+namespace shaker {
+
+class Drive {
+ public:
+  explicit Drive(const Scene& scene);
+
+  double omega() const { return omega_; }
+  double period() const { return 2 * 3.14159265358979323846 / omega_; }
+  double amplitude(double t) const;       // A(t), m
+  double amplitude_rate(double t) const;  // dA/dt, m/s
+  double gamma(double t) const;           // A(t) omega^2 / g
+  double plate_height(double t) const;    // m
+  double plate_velocity(double t) const;  // m/s
+  double plate_acceleration(double t) const;  // m/s^2 (the impulse at a schedule step is not included)
+  // Upper bound of |plate acceleration| over all time (for root bracketing).
+  double max_plate_acceleration() const;
+  // Times where A(t) or its slope changes (schedule steps, ramp start and end), ascending.
+  const std::vector<double>& change_times() const { return changes_; }
+  // End of the whole protocol for a schedule (sum of its steps), else 0.
+  double schedule_end() const { return schedule_end_; }
+
+ private:
+  int segment(double t) const;
+  double omega_, g_;
+  DriveProtocol protocol_;
+  double A0_, tau_, t_hold_;
+  std::vector<double> step_start_, step_amplitude_;
+  std::vector<double> changes_;
+  double schedule_end_ = 0;
+};
+
+}  // namespace shaker

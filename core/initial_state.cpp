@@ -1,0 +1,148 @@
+#include "core/initial_state.hpp"
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
+#include <cmath>
+#include <memory>
+#include <numeric>
+#include <sstream>
+
+#include "core/cell_grid.hpp"
+#include "core/drive.hpp"
+#include "core/error.hpp"
+
+namespace shaker {
+
+namespace {
+using Rng = std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)>;
+
+Rng make_rng(std::uint64_t seed) {
+  Rng rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(rng.get(), static_cast<unsigned long>(seed));
+  return rng;
+}
+
+void place_random(State& s, const Scene& scene, gsl_rng* rng) {
+  const double L = s.box, d2 = 4 * scene.R * scene.R;
+  CellGrid grid(L, 2 * scene.R);
+  int n = grid.cells_per_side();
+  std::vector<std::vector<int>> members(grid.cell_count());
+  const long long max_tries = 2000LL * scene.N + 100000;
+  long long tries = 0;
+  for (int placed = 0; placed < scene.N;) {
+    if (++tries > max_tries) {
+      std::ostringstream msg;
+      msg << "scene: random placement of N = " << scene.N << " at rho = " << scene.rho << " placed only " << placed
+          << " spheres in " << max_tries << " tries (random sequential addition jams near rho = 0.547); "
+          << "use layout = lattice or a lower rho";
+      throw InputError(msg.str());
+    }
+    double x = gsl_rng_uniform(rng) * L, y = gsl_rng_uniform(rng) * L;
+    int cx = grid.column_of(x), cy = grid.column_of(y);
+    bool free = true;
+    for (int dy = -1; dy <= 1 && free; ++dy)
+      for (int dx = -1; dx <= 1 && free; ++dx) {
+        if (n < 3 && (dx != 0 || dy != 0)) continue;
+        for (int j : members[grid.cell_at(cx + dx, cy + dy)]) {
+          double rx = minimum_image(x - s.x[j], L), ry = minimum_image(y - s.y[j], L);
+          if (rx * rx + ry * ry < d2) {
+            free = false;
+            break;
+          }
+        }
+      }
+    if (n < 3 && free)  // tiny box: brute force
+      for (int j = 0; j < placed && free; ++j) {
+        double rx = minimum_image(x - s.x[j], L), ry = minimum_image(y - s.y[j], L);
+        free = rx * rx + ry * ry >= d2;
+      }
+    if (!free) continue;
+    s.x[placed] = x, s.y[placed] = y;
+    members[grid.cell_at(cx, cy)].push_back(placed);
+    ++placed;
+  }
+}
+
+void place_lattice(State& s, const Scene& scene, gsl_rng* rng) {
+  const double L = s.box;
+  int cols = static_cast<int>(std::floor(L / (2 * scene.R)));
+  int rows = static_cast<int>(std::floor(L / (std::sqrt(3.0) * scene.R)));
+  if (rows % 2) --rows;  // even row count keeps the triangular lattice periodic
+  if (cols < 1 || rows < 2 || static_cast<long long>(cols) * rows < scene.N) {
+    std::ostringstream msg;
+    msg << "scene: a triangular lattice in L = " << L << " m holds " << static_cast<long long>(cols) * rows
+        << " spheres, fewer than N = " << scene.N << "; lower rho";
+    throw InputError(msg.str());
+  }
+  double ax = L / cols, ay = L / rows;
+  std::vector<int> sites(static_cast<size_t>(cols) * rows);
+  std::iota(sites.begin(), sites.end(), 0);
+  gsl_ran_shuffle(rng, sites.data(), sites.size(), sizeof(int));
+  for (int i = 0; i < scene.N; ++i) {
+    int r = sites[i] / cols, c = sites[i] % cols;
+    s.x[i] = wrap_periodic((c + 0.5 * (r % 2) + 0.25) * ax, L);
+    s.y[i] = wrap_periodic((r + 0.5) * ay, L);
+  }
+}
+}  // namespace
+
+State initial_state(const Scene& scene) {
+  State s;
+  s.resize(scene.N);
+  s.box = scene.box_side();
+  s.radius = scene.R;
+  s.time = 0;
+  Rng rng = make_rng(scene.seed);
+  if (scene.layout == InitialLayout::random) place_random(s, scene, rng.get());
+  else place_lattice(s, scene, rng.get());
+  double floor = scene.plate ? Drive(scene).plate_height(0) : 0.0;
+  for (int i = 0; i < scene.N; ++i) {
+    s.z[i] = floor + scene.R * 1.01;  // just clear of the plate
+    s.vx[i] = gsl_ran_gaussian_ziggurat(rng.get(), scene.initial_speed);
+    s.vy[i] = gsl_ran_gaussian_ziggurat(rng.get(), scene.initial_speed);
+    s.vz[i] = gsl_ran_gaussian_ziggurat(rng.get(), scene.initial_speed);
+  }
+  return s;
+}
+
+void validate_state(const State& s, const Scene& scene, const std::string& name) {
+  auto fail = [&](const std::string& why) { throw InputError(name + ": " + why); };
+  if (s.size() != scene.N)
+    fail("holds " + std::to_string(s.size()) + " spheres but the scene has N = " + std::to_string(scene.N));
+  if (std::abs(s.box - scene.box_side()) > 1e-9 * scene.box_side()) {
+    std::ostringstream msg;
+    msg << "box side " << s.box << " m differs from the scene's L = " << scene.box_side() << " m (N, R, rho)";
+    fail(msg.str());
+  }
+  if (s.radius != scene.R) fail("sphere radius differs from the scene's R");
+  Drive drive(scene);
+  double floor = drive.plate_height(s.time);
+  const double tolerance = 0.05 * scene.R;  // overlap a soft contact may legitimately carry
+  for (int i = 0; i < s.size(); ++i)
+    if (scene.plate && s.z[i] - scene.R < floor - tolerance) {
+      std::ostringstream msg;
+      msg << "sphere " << i << " (line " << i + 3 << ") lies below the plate: z - R = " << s.z[i] - scene.R
+          << " m, plate at " << floor << " m";
+      fail(msg.str());
+    }
+  CellGrid grid(s.box, 2 * scene.R);
+  grid.bin(s.x.data(), s.y.data(), s.size());
+  const double min_d = 2 * scene.R - tolerance;
+  std::array<int, 9> cells;
+  for (int i = 0; i < s.size(); ++i) {
+    int count = grid.neighbour_cells(grid.cell_of_particle()[i], cells);
+    for (int k = 0; k < count; ++k)
+      for (int p = grid.start(cells[k]); p < grid.start(cells[k] + 1); ++p) {
+        int j = grid.order()[p];
+        if (j <= i) continue;
+        double rx = minimum_image(s.x[j] - s.x[i], s.box), ry = minimum_image(s.y[j] - s.y[i], s.box);
+        double rz = s.z[j] - s.z[i];
+        if (rx * rx + ry * ry + rz * rz < min_d * min_d)
+          fail("spheres " + std::to_string(i) + " and " + std::to_string(j) + " (lines " + std::to_string(i + 3) +
+               ", " + std::to_string(j + 3) + ") overlap by more than 5% of R");
+      }
+  }
+}
+
+}  // namespace shaker

@@ -1,0 +1,16 @@
+#pragma once
+// Seeded initial monolayer: spheres just above the plate at its t = 0 height, isotropic Gaussian velocities.
+#include "core/scene.hpp"
+#include "core/state.hpp"
+
+namespace shaker {
+
+// layout = random: random sequential addition on the cell grid, O(N); fails with InputError (never hangs)
+// when the density cannot be reached in a bounded number of tries (RSA jams near rho = 0.547).
+// layout = lattice: N sites drawn at random from a triangular lattice with spacing >= 2R, for dense layers.
+State initial_state(const Scene& scene);
+
+// Checks a state against a scene (count, box, radius, no overlap, nothing below the plate). Throws InputError.
+void validate_state(const State& state, const Scene& scene, const std::string& name);
+
+}  // namespace shaker

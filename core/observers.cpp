@@ -1,0 +1,118 @@
+#include "core/observers.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace shaker {
+
+Estimate block_average(const std::vector<double>& series, int blocks) {
+  Estimate e;
+  const int n = static_cast<int>(series.size());
+  if (n == 0) return e;
+  double sum = 0;
+  for (double v : series) sum += v;
+  e.value = sum / n;
+  blocks = std::min(blocks, n);
+  if (blocks < 2) return e;
+  const int len = n / blocks;
+  double s1 = 0, s2 = 0;
+  for (int b = 0; b < blocks; ++b) {
+    double m = 0;
+    for (int i = b * len; i < (b + 1) * len; ++i) m += series[i];
+    m /= len;
+    s1 += m;
+    s2 += m * m;
+  }
+  double mean = s1 / blocks, var = std::max(0.0, (s2 / blocks - mean * mean) * blocks / (blocks - 1));
+  e.error = std::sqrt(var / blocks);
+  return e;
+}
+
+VelocityObserver::VelocityObserver(int expected_samples, int histogram_bins) : bins_(histogram_bins) {
+  for (auto* v : {&t_h_, &t_v_, &m2_, &m4_, &count_}) v->reserve(expected_samples);
+  vx_counts_.assign(bins_, 0);
+  vz_counts_.assign(bins_, 0);
+}
+
+void VelocityObserver::set_ranges(const State& s, double plate_velocity) {
+  // Ranges fixed at the first sample so that counts accumulate without storing velocities.
+  double vx2 = (s.vx.square().sum() + s.vy.square().sum()) / (2.0 * s.size());
+  double vz_max = std::max(s.vz.abs().maxCoeff(), std::abs(plate_velocity));
+  vx_range_ = 12 * std::sqrt(std::max(vx2, 1e-300));
+  vz_range_ = 2 * std::max(vz_max, 1e-12);
+}
+
+void VelocityObserver::sample(const State& s, double plate_velocity) {
+  if (t_h_.empty()) set_ranges(s, plate_velocity);
+  const int n = s.size();
+  double h2 = 0, h4 = 0, v2 = 0;
+  for (int i = 0; i < n; ++i) {
+    double a = s.vx[i] * s.vx[i], b = s.vy[i] * s.vy[i];
+    h2 += a + b;
+    h4 += a * a + b * b;
+    v2 += s.vz[i] * s.vz[i];
+    auto bin = [&](double v, double range, std::vector<double>& counts) {
+      int k = static_cast<int>(std::floor((v + range) / (2 * range) * bins_));
+      if (k >= 0 && k < bins_) counts[k] += 1;
+    };
+    bin(s.vx[i], vx_range_, vx_counts_);
+    bin(s.vy[i], vx_range_, vx_counts_);
+    bin(s.vz[i], vz_range_, vz_counts_);
+    z_max_ = std::max(z_max_, s.z[i]);
+  }
+  t_h_.push_back(h2 / n);
+  t_v_.push_back(2 * v2 / n);
+  m2_.push_back(h2);
+  m4_.push_back(h4);
+  count_.push_back(n);
+  vx2_sum_ += h2;
+  n_total_ += 2.0 * n;
+}
+
+Estimate VelocityObserver::horizontal_temperature(int blocks) const { return block_average(t_h_, blocks); }
+Estimate VelocityObserver::vertical_temperature(int blocks) const { return block_average(t_v_, blocks); }
+
+Estimate VelocityObserver::kurtosis(int blocks) const {
+  // kappa = <v^4>/<v^2>^2 over all horizontal components of the window; error from per-block kurtosis.
+  Estimate e;
+  const int n = samples();
+  if (n == 0) return e;
+  auto window = [&](int a, int b) {
+    double s2 = 0, s4 = 0, c = 0;
+    for (int i = a; i < b; ++i) s2 += m2_[i], s4 += m4_[i], c += 2 * count_[i];
+    return s2 > 0 ? (s4 / c) / ((s2 / c) * (s2 / c)) : 0.0;
+  };
+  e.value = window(0, n);
+  blocks = std::min(blocks, n);
+  if (blocks < 2) return e;
+  int len = n / blocks;
+  std::vector<double> per_block;
+  for (int b = 0; b < blocks; ++b) per_block.push_back(window(b * len, (b + 1) * len));
+  e.error = block_average(per_block, blocks).error;
+  return e;
+}
+
+Histogram VelocityObserver::vx_histogram() const {
+  Histogram h;
+  double v_rms = std::sqrt(vx2_sum_ / std::max(n_total_, 1.0));
+  double width = 2 * vx_range_ / bins_, total = 0;
+  for (double c : vx_counts_) total += c;
+  for (int k = 0; k < bins_; ++k) {
+    h.centres.push_back((-vx_range_ + (k + 0.5) * width) / v_rms);
+    h.density.push_back(total > 0 ? vx_counts_[k] / (total * width / v_rms) : 0.0);
+  }
+  return h;
+}
+
+Histogram VelocityObserver::vz_histogram() const {
+  Histogram h;
+  double width = 2 * vz_range_ / bins_, total = 0;
+  for (double c : vz_counts_) total += c;
+  for (int k = 0; k < bins_; ++k) {
+    h.centres.push_back(-vz_range_ + (k + 0.5) * width);
+    h.density.push_back(total > 0 ? vz_counts_[k] / (total * width) : 0.0);
+  }
+  return h;
+}
+
+}  // namespace shaker

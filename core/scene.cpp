@@ -1,0 +1,329 @@
+#include "core/scene.hpp"
+
+#include <boost/program_options.hpp>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/spring_dashpot.hpp"
+
+namespace po = boost::program_options;
+
+namespace shaker {
+
+double Scene::omega() const { return 2 * std::numbers::pi * nu; }
+double Scene::amplitude() const { return Gamma * g / (omega() * omega()); }
+double Scene::box_side() const { return std::sqrt(N * std::numbers::pi * R * R / rho); }
+
+const std::vector<std::pair<std::string, std::string>>& scene_keys() {
+  static const std::vector<std::pair<std::string, std::string>> keys = {
+      {"R", "sphere radius, m (0.595e-3)"},
+      {"m", "sphere mass, kg (1)"},
+      {"g", "gravitational acceleration, m/s^2 (9.8)"},
+      {"Y", "contact stiffness per unit mass, s^-2 (1e7)"},
+      {"gamma_n", "normal dashpot per unit mass, s^-1 (200)"},
+      {"gamma_s", "tangential viscous friction per unit mass, s^-1 (100)"},
+      {"restitution_target", "if set, choose gamma_n so the pair restitution equals this, (0,1]"},
+      {"clip_normal_force", "true: normal force never attractive; false: the paper's law as written (false)"},
+      {"tangential_velocity", "contact_point (spin included, default) or translational (paper's text)"},
+      {"plate", "true: vibrated plate at the bottom (true)"},
+      {"nu", "plate frequency, Hz (70)"},
+      {"Gamma", "dimensionless acceleration A omega^2 / g (2); give Gamma or A"},
+      {"A", "plate amplitude, m; give Gamma or A"},
+      {"protocol", "constant | ramp | schedule (constant)"},
+      {"tau", "ramp decay time of A/A0 = 1 - t/tau, s (1000)"},
+      {"ramp_hold_cycles", "cycles at A0 before the ramp starts (0)"},
+      {"schedule", "Gamma:cycles list for protocol = schedule, e.g. 6:200, 2:200, 1:200"},
+      {"N", "number of spheres (2000)"},
+      {"rho", "filling fraction N pi R^2 / L^2, (0, 0.9069) (0.463)"},
+      {"layout", "initial layout: random (sequential addition) or lattice (for dense layers) (random)"},
+      {"initial_speed", "standard deviation of initial velocity components, m/s (0.05)"},
+      {"seed", "random seed, non-negative integer (1)"},
+      {"dt", "time step, s; 0 means t_c / dt_fraction (0)"},
+      {"dt_fraction", "time step as a fraction of the pair contact duration, t_c / dt_fraction (50)"},
+      {"skin", "Verlet-list skin in units of R (0.3)"},
+      {"equilibrate_cycles", "cycles run before averaging (100)"},
+      {"average_cycles", "cycles averaged over (100)"},
+      {"samples_per_cycle", "samples per cycle, uniform in plate phase (20)"},
+      {"e", "event-driven pair normal restitution (0.95)"},
+      {"e_wall", "event-driven plate normal restitution (0.95)"},
+      {"beta", "event-driven pair tangential restitution, -1 smooth .. 1 (-1)"},
+      {"beta_wall", "event-driven plate tangential restitution (-1)"},
+      {"match", "none | soft: take the event-driven e and beta from the soft contact law (none)"},
+      {"tc_model", "event-driven TC window, s; 0 means the soft pair contact duration (0)"},
+      {"rest_speed", "event-driven: plate impact speed below which a sphere rests on the plate, m/s (1e-4)"},
+  };
+  return keys;
+}
+
+namespace {
+
+struct Setter {
+  const std::map<std::string, std::string>& raw;
+  const std::map<std::string, std::string>& origin;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& why) const {
+    auto it = origin.find(key);
+    std::string where = it != origin.end() ? it->second : std::string("scene");
+    throw InputError(where + ": " + key + " = " + raw.at(key) + ": " + why);
+  }
+
+  double number(const std::string& key, double& out) const {
+    auto it = raw.find(key);
+    if (it == raw.end()) return out;
+    const std::string& text = it->second;
+    double v = 0;
+    auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc() || ptr != text.data() + text.size()) fail(key, "not a number");
+    if (!std::isfinite(v)) fail(key, "must be finite");
+    out = v;
+    return v;
+  }
+  void positive(const std::string& key, double& out) const {
+    number(key, out);
+    if (raw.count(key) && !(out > 0)) fail(key, "must be > 0");
+  }
+  void non_negative(const std::string& key, double& out) const {
+    number(key, out);
+    if (raw.count(key) && !(out >= 0)) fail(key, "must be >= 0");
+  }
+  void range(const std::string& key, double& out, double lo, double hi) const {
+    number(key, out);
+    if (raw.count(key) && !(out >= lo && out <= hi)) {
+      std::ostringstream r;
+      r << "allowed range [" << lo << ", " << hi << "]";
+      fail(key, r.str());
+    }
+  }
+  template <class Int>
+  void integer(const std::string& key, Int& out, long long lo, long long hi) const {
+    auto it = raw.find(key);
+    if (it == raw.end()) return;
+    const std::string& text = it->second;
+    long long v = 0;
+    auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc() || ptr != text.data() + text.size()) fail(key, "not an integer");
+    if (v < lo || v > hi) {
+      std::ostringstream r;
+      r << "allowed range [" << lo << ", " << hi << "]";
+      fail(key, r.str());
+    }
+    out = static_cast<Int>(v);
+  }
+  void boolean(const std::string& key, bool& out) const {
+    auto it = raw.find(key);
+    if (it == raw.end()) return;
+    if (it->second == "true" || it->second == "1" || it->second == "yes") out = true;
+    else if (it->second == "false" || it->second == "0" || it->second == "no") out = false;
+    else fail(key, "allowed values: true, false");
+  }
+  template <class E>
+  void choice(const std::string& key, E& out, std::initializer_list<std::pair<const char*, E>> options) const {
+    auto it = raw.find(key);
+    if (it == raw.end()) return;
+    std::string allowed;
+    for (auto& [name, value] : options) {
+      if (it->second == name) {
+        out = value;
+        return;
+      }
+      allowed += (allowed.empty() ? "" : ", ") + std::string(name);
+    }
+    fail(key, "allowed values: " + allowed);
+  }
+};
+
+std::string trim(const std::string& s) {
+  auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<ScheduleStep> parse_schedule(const Setter& set, const std::string& text) {
+  std::vector<ScheduleStep> steps;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    item = trim(item);
+    auto colon = item.find(':');
+    if (colon == std::string::npos) set.fail("schedule", "each entry must be Gamma:cycles");
+    double gamma = 0, cycles = 0;
+    std::string a = trim(item.substr(0, colon)), b = trim(item.substr(colon + 1));
+    auto r1 = std::from_chars(a.data(), a.data() + a.size(), gamma);
+    auto r2 = std::from_chars(b.data(), b.data() + b.size(), cycles);
+    if (r1.ec != std::errc() || r1.ptr != a.data() + a.size() || r2.ec != std::errc() ||
+        r2.ptr != b.data() + b.size())
+      set.fail("schedule", "entry '" + item + "' is not Gamma:cycles");
+    if (!(gamma >= 0 && gamma <= 100) || !(cycles >= 1 && cycles <= 1e9) || cycles != std::floor(cycles))
+      set.fail("schedule", "entry '" + item + "': Gamma in [0, 100], cycles a whole number in [1, 1e9]");
+    steps.push_back({gamma, cycles});
+  }
+  if (steps.empty()) set.fail("schedule", "needs at least one Gamma:cycles entry");
+  return steps;
+}
+
+Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, std::string> origin) {
+  Scene s;
+  Setter set{raw, origin};
+  set.positive("R", s.R);
+  set.positive("m", s.m);
+  set.positive("g", s.g);
+  set.positive("Y", s.Y);
+  set.non_negative("gamma_n", s.gamma_n);
+  set.non_negative("gamma_s", s.gamma_s);
+  set.number("restitution_target", s.restitution_target);
+  if (raw.count("restitution_target") && !(s.restitution_target > 0 && s.restitution_target <= 1))
+    set.fail("restitution_target", "allowed range (0, 1]");
+  set.boolean("clip_normal_force", s.clip_normal_force);
+  set.choice("tangential_velocity", s.tangential_velocity,
+             {{"contact_point", TangentialVelocity::contact_point},
+              {"translational", TangentialVelocity::translational}});
+  set.boolean("plate", s.plate);
+  set.positive("nu", s.nu);
+  if (raw.count("Gamma") && raw.count("A"))
+    throw InputError(origin.at("A") + ": A = " + raw.at("A") + ": give either Gamma or A, not both");
+  set.range("Gamma", s.Gamma, 0, 100);
+  if (raw.count("A")) {
+    double A = 0;
+    set.non_negative("A", A);
+    s.Gamma = A * s.omega() * s.omega() / s.g;
+    if (s.Gamma > 100) set.fail("A", "gives Gamma > 100");
+  }
+  set.choice("protocol", s.protocol,
+             {{"constant", DriveProtocol::constant},
+              {"ramp", DriveProtocol::ramp},
+              {"schedule", DriveProtocol::schedule}});
+  set.positive("tau", s.tau);
+  set.range("ramp_hold_cycles", s.ramp_hold_cycles, 0, 1e9);
+  if (raw.count("schedule")) s.schedule = parse_schedule(set, raw.at("schedule"));
+  if (s.protocol == DriveProtocol::schedule && s.schedule.empty())
+    throw InputError("scene: protocol = schedule needs a schedule = Gamma:cycles, ... key");
+  if (s.protocol == DriveProtocol::schedule) s.Gamma = s.schedule.front().gamma;
+  set.integer("N", s.N, 1, 50'000'000);
+  set.number("rho", s.rho);
+  if (raw.count("rho") && !(s.rho > 0 && s.rho < 0.9069))
+    set.fail("rho", "allowed range (0, 0.9069), the close packing of discs");
+  set.choice("layout", s.layout, {{"random", InitialLayout::random}, {"lattice", InitialLayout::lattice}});
+  set.non_negative("initial_speed", s.initial_speed);
+  set.integer("seed", s.seed, 0, std::numeric_limits<long long>::max());
+  set.non_negative("dt", s.dt);
+  set.range("dt_fraction", s.dt_fraction, 1, 1e7);
+  set.range("skin", s.skin, 0.01, 10);
+  set.range("equilibrate_cycles", s.equilibrate_cycles, 0, 1e9);
+  set.range("average_cycles", s.average_cycles, 1, 1e9);
+  set.integer("samples_per_cycle", s.samples_per_cycle, 1, 100000);
+  set.range("e", s.e, 0, 1);
+  set.range("e_wall", s.e_wall, 0, 1);
+  set.range("beta", s.beta, -1, 1);
+  set.range("beta_wall", s.beta_wall, -1, 1);
+  set.choice("match", s.match, {{"none", EdMatch::none}, {"soft", EdMatch::soft}});
+  set.non_negative("tc_model", s.tc_model);
+  set.non_negative("rest_speed", s.rest_speed);
+
+  if (s.box_side() < 2 * s.R) {
+    std::ostringstream msg;
+    msg << "scene: box side L = " << s.box_side() << " m from N = " << s.N << " and rho = " << s.rho
+        << " is smaller than one sphere (2R = " << 2 * s.R << " m)";
+    throw InputError(msg.str());
+  }
+  try {
+    if (s.restitution_target > 0) s.gamma_n = gamma_n_for_restitution(s, s.restitution_target);
+    normal_law(s, ContactGeometry::pair).damped_freq();
+  } catch (const InputError& err) {
+    throw InputError("scene: " + std::string(err.what()));
+  }
+  double dt = time_step(s), limit = stable_time_step_limit(s);
+  if (dt > limit) {
+    std::ostringstream msg;
+    msg << (raw.count("dt") ? origin.at("dt") + ": dt = " + raw.at("dt")
+                            : std::string("scene: dt = t_c/dt_fraction = ") + std::to_string(dt))
+        << ": exceeds the velocity-Verlet stability limit 2/sqrt(14 Y) = " << limit
+        << " s for a close-packed layer on the plate; allowed range (0, " << limit << "]";
+    throw InputError(msg.str());
+  }
+  s.raw = std::move(raw);
+  s.origin = std::move(origin);
+  return s;
+}
+
+void apply_overrides(const std::vector<std::string>& overrides, std::map<std::string, std::string>& raw,
+                     std::map<std::string, std::string>& origin) {
+  std::map<std::string, bool> known;
+  for (auto& [k, h] : scene_keys()) known[k] = true;
+  for (const auto& item : overrides) {
+    auto eq = item.find('=');
+    if (eq == std::string::npos) throw InputError("--set " + item + ": expected KEY=VALUE");
+    std::string key = trim(item.substr(0, eq)), value = trim(item.substr(eq + 1));
+    if (!known.count(key)) throw InputError("--set " + item + ": unknown key '" + key + "' (see shaker keys)");
+    if (key == "A") raw.erase("Gamma");
+    if (key == "Gamma") raw.erase("A");
+    raw[key] = value;
+    origin[key] = "--set " + key;
+  }
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open scene file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str();
+  if (text.size() > (1 << 20)) throw InputError(path + ": scene file larger than 1 MiB; not a scene file");
+  if (text.find('\0') != std::string::npos) throw InputError(path + ": binary data in scene file");
+
+  // Line of each key, for messages (Boost.Program_options does not report lines).
+  std::map<std::string, std::string> origin;
+  {
+    std::istringstream lines(text);
+    std::string line;
+    int number = 0;
+    while (std::getline(lines, line)) {
+      ++number;
+      std::string t = trim(line);
+      if (t.empty() || t[0] == '#' || t[0] == ';') continue;
+      if (t[0] == '[') throw InputError(path + ":" + std::to_string(number) + ": sections are not used");
+      auto eq = t.find('=');
+      if (eq == std::string::npos)
+        throw InputError(path + ":" + std::to_string(number) + ": expected KEY = VALUE, got '" + t + "'");
+      std::string key = trim(t.substr(0, eq));
+      if (origin.count(key))
+        throw InputError(path + ":" + std::to_string(number) + ": key '" + key + "' set twice (first at " +
+                         origin[key] + ")");
+      origin[key] = path + ":" + std::to_string(number);
+    }
+  }
+
+  po::options_description desc;
+  for (auto& [key, help] : scene_keys()) desc.add_options()(key.c_str(), po::value<std::string>(), help.c_str());
+  po::variables_map vm;
+  std::istringstream stream(text);
+  try {
+    po::store(po::parse_config_file(stream, desc, false), vm);
+  } catch (const po::unknown_option& err) {
+    std::string key = err.get_option_name();
+    std::string where = origin.count(key) ? origin[key] : path;
+    throw InputError(where + ": unknown key '" + key + "' (shaker keys lists the allowed keys)");
+  } catch (const po::error& err) {
+    throw InputError(path + ": " + err.what());
+  }
+  std::map<std::string, std::string> raw;
+  for (auto& [key, value] : vm) raw[key] = trim(value.as<std::string>());
+  apply_overrides(overrides, raw, origin);
+  return build_scene(std::move(raw), std::move(origin));
+}
+
+Scene default_scene(const std::vector<std::string>& overrides) {
+  std::map<std::string, std::string> raw, origin;
+  apply_overrides(overrides, raw, origin);
+  return build_scene(std::move(raw), std::move(origin));
+}
+
+}  // namespace shaker

@@ -1,0 +1,83 @@
+#pragma once
+// The physical scene and run parameters, validated, in SI units. Keys follow the paper's symbols.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace shaker {
+
+enum class DriveProtocol { constant, ramp, schedule };
+enum class TangentialVelocity { contact_point, translational };
+enum class InitialLayout { random, lattice };
+enum class EdMatch { none, soft };
+
+struct ScheduleStep {
+  double gamma;   // dimensionless acceleration held during this step
+  double cycles;  // whole oscillation cycles
+};
+
+struct Scene {
+  // Particles (paper's values).
+  double R = 0.595e-3;  // m, radius
+  double m = 1.0;       // kg; the paper sets m = 1 "without loss of generality"
+  double g = 9.8;       // m/s^2
+  // Contact law: forces are per unit mass of one particle (the paper writes Y m_i, gamma_n m_i).
+  double Y = 1e7;        // s^-2, spring constant per unit mass
+  double gamma_n = 200;  // s^-1, normal dashpot per unit mass
+  double gamma_s = 100;  // s^-1, tangential viscous friction per unit mass
+  double restitution_target = 0;  // if > 0, gamma_n is chosen so that the pair restitution equals it
+  bool clip_normal_force = false;  // false: the paper's law as written (may turn attractive)
+  TangentialVelocity tangential_velocity = TangentialVelocity::contact_point;
+  bool plate = true;  // false: no plate (free gas tests)
+
+  // Drive.
+  double nu = 70;        // Hz
+  double Gamma = 2.0;    // A omega^2 / g at the start of the drive
+  DriveProtocol protocol = DriveProtocol::constant;
+  double tau = 1000;             // s, ramp decay time of A/A0 = 1 - t/tau
+  double ramp_hold_cycles = 0;   // cycles at A0 before the ramp starts
+  std::vector<ScheduleStep> schedule;
+
+  // Layer.
+  int N = 2000;
+  double rho = 0.463;  // filling fraction N pi R^2 / L^2
+  InitialLayout layout = InitialLayout::random;
+  double initial_speed = 0.05;  // m/s, standard deviation of each initial velocity component
+  std::uint64_t seed = 1;
+
+  // Integration and sampling.
+  double dt = 0;             // s; 0 means contact_duration_pair / dt_fraction
+  double dt_fraction = 50;   // dt = t_c / dt_fraction
+  double skin = 0.3;         // Verlet skin in units of R
+  double equilibrate_cycles = 100;
+  double average_cycles = 100;
+  int samples_per_cycle = 20;
+
+  // Event-driven collision law.
+  double e = 0.95;        // pair normal restitution
+  double e_wall = 0.95;   // plate normal restitution
+  double beta = -1;       // pair tangential restitution (-1 smooth)
+  double beta_wall = -1;  // plate tangential restitution
+  EdMatch match = EdMatch::none;
+  double tc_model = 0;        // s, TC-model window; 0 means the soft pair contact duration
+  double rest_speed = 1e-4;   // m/s, impact speed below which a particle comes to rest on the plate
+
+  // Where each key was set (file:line or --set), for messages.
+  std::map<std::string, std::string> origin;
+  std::map<std::string, std::string> raw;  // every key as given (for summary.json)
+
+  double omega() const;         // rad/s
+  double amplitude() const;     // m, A0 = Gamma g / omega^2
+  double box_side() const;      // m, L from N and rho
+  double cycle() const { return 1.0 / nu; }
+};
+
+// Reads an INI scene file (Boost.Program_options) then applies KEY=VALUE overrides. Throws InputError.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// The built-in default: the paper's monolayer, parameters as printed.
+Scene default_scene(const std::vector<std::string>& overrides = {});
+// Every key that a scene file may contain, with its help text.
+const std::vector<std::pair<std::string, std::string>>& scene_keys();
+
+}  // namespace shaker

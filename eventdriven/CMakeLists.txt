@@ -1,0 +1,2 @@
+add_library(shaker_eventdriven INTERFACE)
+target_link_libraries(shaker_eventdriven INTERFACE shaker_core)

@@ -1,0 +1,2 @@
+add_library(shaker_softsphere soft_backend.cpp)
+target_link_libraries(shaker_softsphere PUBLIC shaker_core)

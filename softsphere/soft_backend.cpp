@@ -1,0 +1,334 @@
+#include "softsphere/soft_backend.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/cell_grid.hpp"
+#include "core/error.hpp"
+#include "core/spring_dashpot.hpp"
+
+namespace shaker {
+
+namespace {
+// An overlap deeper than this fraction of R means the time step or the stiffness is wrong for the impact speeds.
+constexpr double kMaxOverlapFraction = 0.5;
+}  // namespace
+
+SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
+    : scene_(scene),
+      drive_(scene),
+      n_(initial.size()),
+      box_(initial.box),
+      R_(scene.R),
+      g_(scene.g),
+      Y_(scene.Y),
+      gamma_n_(scene.gamma_n),
+      gamma_s_(scene.gamma_s),
+      max_overlap_(kMaxOverlapFraction * scene.R) {
+  // Whole number of steps per sample interval, so samples fall exactly on the step grid.
+  double interval = 1.0 / (scene.nu * scene.samples_per_cycle);
+  double wanted = shaker::time_step(scene);
+  dt_ = interval / std::ceil(interval / wanted * (1 - 1e-12));
+  cutoff_ = 2 * R_ + scene.skin * R_;
+  half_skin2_ = 0.25 * scene.skin * R_ * scene.skin * R_;
+  if (box_ < 2 * cutoff_) {
+    std::ostringstream msg;
+    msg << "scene: box side L = " << box_ << " m is below twice the neighbour cutoff 2R + skin = " << cutoff_
+        << " m; lower rho or N is too small for a periodic box";
+    throw InputError(msg.str());
+  }
+  time_ = initial.time;
+  auto load = [&](std::vector<double>& dst, const Eigen::ArrayXd& src) { dst.assign(src.data(), src.data() + n_); };
+  load(x_, initial.x), load(y_, initial.y), load(z_, initial.z);
+  load(vx_, initial.vx), load(vy_, initial.vy), load(vz_, initial.vz);
+  load(wx_, initial.wx), load(wy_, initial.wy), load(wz_, initial.wz);
+  for (auto* a : {&ax_, &ay_, &az_, &bx_, &by_, &bz_})
+    for (auto& buffer : *a) buffer.assign(n_, 0.0);
+  sync_.resize(n_);
+  sync_.box = box_;
+  sync_.radius = R_;
+
+  const bool rotation = gamma_s_ > 0, plate = scene.plate, clip = scene.clip_normal_force;
+  const bool spin = scene.tangential_velocity == TangentialVelocity::contact_point;
+  using Self = SoftSphereBackend;
+  // 16 instances, one chosen here; the force evaluation with them is selected the same way.
+  static constexpr StepFn table[16] = {
+      &Self::step<false, false, false, false>, &Self::step<false, false, false, true>,
+      &Self::step<false, false, true, false>,  &Self::step<false, false, true, true>,
+      &Self::step<false, true, false, false>,  &Self::step<false, true, false, true>,
+      &Self::step<false, true, true, false>,   &Self::step<false, true, true, true>,
+      &Self::step<true, false, false, false>,  &Self::step<true, false, false, true>,
+      &Self::step<true, false, true, false>,   &Self::step<true, false, true, true>,
+      &Self::step<true, true, false, false>,   &Self::step<true, true, false, true>,
+      &Self::step<true, true, true, false>,    &Self::step<true, true, true, true>};
+  step_fn_ = table[rotation * 8 + plate * 4 + clip * 2 + spin];
+
+  rebuild_neighbours();
+  // a(0) from the synchronised initial velocities.
+  using ForceFn = void (Self::*)(double, double);
+  static constexpr ForceFn force_table[16] = {
+      &Self::forces<false, false, false, false>, &Self::forces<false, false, false, true>,
+      &Self::forces<false, false, true, false>,  &Self::forces<false, false, true, true>,
+      &Self::forces<false, true, false, false>,  &Self::forces<false, true, false, true>,
+      &Self::forces<false, true, true, false>,   &Self::forces<false, true, true, true>,
+      &Self::forces<true, false, false, false>,  &Self::forces<true, false, false, true>,
+      &Self::forces<true, false, true, false>,   &Self::forces<true, false, true, true>,
+      &Self::forces<true, true, false, false>,   &Self::forces<true, true, false, true>,
+      &Self::forces<true, true, true, false>,    &Self::forces<true, true, true, true>};
+  (this->*force_table[rotation * 8 + plate * 4 + clip * 2 + spin])(time_, 0.0);
+  cur_ = 1 - cur_;
+  check_watchdogs();
+}
+
+void SoftSphereBackend::rebuild_neighbours() {
+  for (int i = 0; i < n_; ++i) {
+    x_[i] = wrap_periodic(x_[i], box_);
+    y_[i] = wrap_periodic(y_[i], box_);
+  }
+  x_ref_ = x_, y_ref_ = y_, z_ref_ = z_;
+  CellGrid grid(box_, cutoff_);
+  grid.bin(x_.data(), y_.data(), n_);
+  pair_i_.clear(), pair_j_.clear(), shift_x_.clear(), shift_y_.clear();
+  const double rc2 = cutoff_ * cutoff_;
+  std::array<int, 9> cells;
+  for (int c = 0; c < grid.cell_count(); ++c) {
+    int count = grid.neighbour_cells(c, cells);
+    for (int pa = grid.start(c); pa < grid.start(c + 1); ++pa) {
+      int i = grid.order()[pa];
+      for (int k = 0; k < count; ++k)
+        for (int pb = grid.start(cells[k]); pb < grid.start(cells[k] + 1); ++pb) {
+          int j = grid.order()[pb];
+          if (j <= i) continue;
+          double rx = x_[j] - x_[i], ry = y_[j] - y_[i], rz = z_[j] - z_[i];
+          double sx = -box_ * std::round(rx / box_), sy = -box_ * std::round(ry / box_);
+          rx += sx, ry += sy;
+          if (rx * rx + ry * ry + rz * rz < rc2) {
+            pair_i_.push_back(i), pair_j_.push_back(j), shift_x_.push_back(sx), shift_y_.push_back(sy);
+          }
+        }
+    }
+  }
+  ++rebuilds_;
+}
+
+template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+void SoftSphereBackend::forces(double t, double c) {
+  // Writes a(x, v + c a_old) into buffer 1 - cur_; a_old is buffer cur_.
+  const int nxt = 1 - cur_;
+  const double* __restrict oax = ax_[cur_].data();
+  const double* __restrict oay = ay_[cur_].data();
+  const double* __restrict oaz = az_[cur_].data();
+  const double* __restrict obx = bx_[cur_].data();
+  const double* __restrict oby = by_[cur_].data();
+  const double* __restrict obz = bz_[cur_].data();
+  double* __restrict ax = ax_[nxt].data();
+  double* __restrict ay = ay_[nxt].data();
+  double* __restrict az = az_[nxt].data();
+  double* __restrict bx = bx_[nxt].data();
+  double* __restrict by = by_[nxt].data();
+  double* __restrict bz = bz_[nxt].data();
+  const double* __restrict x = x_.data();
+  const double* __restrict y = y_.data();
+  const double* __restrict z = z_.data();
+  const double* __restrict vx = vx_.data();
+  const double* __restrict vy = vy_.data();
+  const double* __restrict vz = vz_.data();
+  const double* __restrict wx = wx_.data();
+  const double* __restrict wy = wy_.data();
+  const double* __restrict wz = wz_.data();
+  const double R = R_, Y = Y_, gn = gamma_n_, gs = gamma_s_, g = g_;
+  const double spin_gain = 2.5 / R;  // R / I per unit mass: (m R) / (2/5 m R^2)
+
+  // Gravity and the plate: branch-free so the loop vectorises.
+  const double zp = kPlate ? drive_.plate_height(t) : 0.0, vzp = kPlate ? drive_.plate_velocity(t) : 0.0;
+  long long wall_contacts = 0;
+  double deepest_wall = 0;
+  for (int i = 0; i < n_; ++i) {
+    double fx = 0, fy = 0, fz = -g, tx = 0, ty = 0;
+    if constexpr (kPlate) {
+      double overlap = R - (z[i] - zp);
+      bool touching = overlap > 0;
+      double vz_pred = vz[i] + c * oaz[i];
+      double f = Y * overlap + gn * (vzp - vz_pred);
+      if constexpr (kClip) f = f > 0 ? f : 0.0;
+      fz += touching ? f : 0.0;
+      wall_contacts += touching;
+      deepest_wall = overlap > deepest_wall ? overlap : deepest_wall;
+      if constexpr (kRotation) {
+        double ux = vx[i] + c * oax[i], uy = vy[i] + c * oay[i];
+        if constexpr (kSpinSlip) {
+          ux -= R * (wy[i] + c * oby[i]);
+          uy += R * (wx[i] + c * obx[i]);
+        }
+        double ftx = touching ? -gs * ux : 0.0, fty = touching ? -gs * uy : 0.0;
+        fx += ftx, fy += fty;
+        // torque (-R z) x F_t per I
+        tx = spin_gain * fty, ty = -spin_gain * ftx;
+      }
+    }
+    ax[i] = fx, ay[i] = fy, az[i] = fz;
+    if constexpr (kRotation) bx[i] = tx, by[i] = ty, bz[i] = 0.0;
+  }
+  wall_contact_steps_ += wall_contacts;
+  if (deepest_wall > deepest_overlap_) {
+    deepest_overlap_ = deepest_wall, deepest_time_ = t, deepest_partner_ = -1;
+    for (int i = 0; i < n_; ++i)
+      if (R - (z[i] - zp) == deepest_wall) deepest_particle_ = i;
+  }
+
+  // Pair contacts from the Verlet list: few per step, so a plain scalar loop.
+  const int pairs = static_cast<int>(pair_i_.size());
+  const double contact2 = 4 * R * R;
+  for (int p = 0; p < pairs; ++p) {
+    const int i = pair_i_[p], j = pair_j_[p];
+    double rx = x[j] + shift_x_[p] - x[i], ry = y[j] + shift_y_[p] - y[i], rz = z[j] - z[i];
+    double d2 = rx * rx + ry * ry + rz * rz;
+    if (d2 >= contact2) continue;
+    ++pair_contact_steps_;
+    double d = std::sqrt(d2), inv = 1.0 / d;
+    double nx = rx * inv, ny = ry * inv, nz = rz * inv;  // from i to j
+    double overlap = 2 * R - d;
+    if (overlap > deepest_overlap_)
+      deepest_overlap_ = overlap, deepest_particle_ = i, deepest_partner_ = j, deepest_time_ = t;
+    // Relative velocity of i with respect to j (predicted at t).
+    double ux = (vx[i] + c * oax[i]) - (vx[j] + c * oax[j]);
+    double uy = (vy[i] + c * oay[i]) - (vy[j] + c * oay[j]);
+    double uz = (vz[i] + c * oaz[i]) - (vz[j] + c * oaz[j]);
+    double approach = ux * nx + uy * ny + uz * nz;
+    double fn = Y * overlap + gn * approach;  // along -n on i
+    if constexpr (kClip) fn = fn > 0 ? fn : 0.0;
+    double fx = -fn * nx, fy = -fn * ny, fz = -fn * nz;
+    if constexpr (kRotation) {
+      double sx = ux, sy = uy, sz = uz;
+      if constexpr (kSpinSlip) {
+        // + R (w_i + w_j) x n: the contact point's slip
+        double ox = wx[i] + c * obx[i] + wx[j] + c * obx[j];
+        double oy = wy[i] + c * oby[i] + wy[j] + c * oby[j];
+        double oz = wz[i] + c * obz[i] + wz[j] + c * obz[j];
+        sx += R * (oy * nz - oz * ny);
+        sy += R * (oz * nx - ox * nz);
+        sz += R * (ox * ny - oy * nx);
+      }
+      double sn = sx * nx + sy * ny + sz * nz;
+      double ftx = -gs * (sx - sn * nx), fty = -gs * (sy - sn * ny), ftz = -gs * (sz - sn * nz);
+      fx += ftx, fy += fty, fz += ftz;
+      // Both spheres get the torque (R n) x F_t(i) per I (the lever to the contact point is R, not |r_ij|).
+      double tx = spin_gain * (ny * ftz - nz * fty);
+      double ty = spin_gain * (nz * ftx - nx * ftz);
+      double tz = spin_gain * (nx * fty - ny * ftx);
+      bx[i] += tx, by[i] += ty, bz[i] += tz;
+      bx[j] += tx, by[j] += ty, bz[j] += tz;
+    }
+    ax[i] += fx, ay[i] += fy, az[i] += fz;
+    ax[j] -= fx, ay[j] -= fy, az[j] -= fz;
+  }
+}
+
+template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+void SoftSphereBackend::step(double h) {
+  const double kick = pending_kick_ + 0.5 * h;
+  const double* __restrict ax = ax_[cur_].data();
+  const double* __restrict ay = ay_[cur_].data();
+  const double* __restrict az = az_[cur_].data();
+  double* __restrict x = x_.data();
+  double* __restrict y = y_.data();
+  double* __restrict z = z_.data();
+  double* __restrict vx = vx_.data();
+  double* __restrict vy = vy_.data();
+  double* __restrict vz = vz_.data();
+  const double* __restrict xr = x_ref_.data();
+  const double* __restrict yr = y_ref_.data();
+  const double* __restrict zr = z_ref_.data();
+  double moved2 = 0;
+  for (int i = 0; i < n_; ++i) {
+    vx[i] += kick * ax[i], vy[i] += kick * ay[i], vz[i] += kick * az[i];
+    x[i] += h * vx[i], y[i] += h * vy[i], z[i] += h * vz[i];
+    double dx = x[i] - xr[i], dy = y[i] - yr[i], dz = z[i] - zr[i];
+    double d2 = dx * dx + dy * dy + dz * dz;
+    moved2 = d2 > moved2 ? d2 : moved2;
+  }
+  if constexpr (kRotation) {
+    const double* __restrict bx = bx_[cur_].data();
+    const double* __restrict by = by_[cur_].data();
+    const double* __restrict bz = bz_[cur_].data();
+    double* __restrict wx = wx_.data();
+    double* __restrict wy = wy_.data();
+    double* __restrict wz = wz_.data();
+    for (int i = 0; i < n_; ++i) wx[i] += kick * bx[i], wy[i] += kick * by[i], wz[i] += kick * bz[i];
+  }
+  time_ += h;
+  if (moved2 > half_skin2_) rebuild_neighbours();
+  forces<kRotation, kPlate, kClip, kSpinSlip>(time_, 0.5 * h);
+  cur_ = 1 - cur_;
+  pending_kick_ = 0.5 * h;
+  ++steps_;
+}
+
+void SoftSphereBackend::advance_to(double t) {
+  if (t < time_ - 1e-12 * std::max(1.0, std::abs(t)))
+    throw std::logic_error("SoftSphereBackend::advance_to: time runs backwards");
+  double span = t - time_;
+  long long whole = static_cast<long long>(std::floor(span / dt_ + 1e-6));
+  for (long long k = 0; k < whole; ++k) {
+    (this->*step_fn_)(dt_);
+    if ((k & 1023) == 1023) check_watchdogs();
+  }
+  double rest = t - time_;
+  if (rest > 1e-9 * dt_) (this->*step_fn_)(rest);
+  time_ = t;  // removes the rounding of the summed steps
+  check_watchdogs();
+}
+
+void SoftSphereBackend::check_watchdogs() {
+  if (deepest_overlap_ > max_overlap_) {
+    std::ostringstream msg;
+    msg << "soft-sphere watchdog: overlap " << deepest_overlap_ / R_ << " R of sphere " << deepest_particle_;
+    if (deepest_partner_ >= 0) msg << " with sphere " << deepest_partner_;
+    else msg << " with the plate";
+    msg << " at t = " << deepest_time_ << " s exceeds " << kMaxOverlapFraction
+        << " R: the impact is too fast for Y (raise Y) or the time step too long (lower dt)";
+    throw IntegrityError(msg.str());
+  }
+  for (int i = 0; i < n_; ++i)
+    if (!std::isfinite(x_[i] + y_[i] + z_[i] + vx_[i] + vy_[i] + vz_[i] + wx_[i] + wy_[i] + wz_[i])) {
+      std::ostringstream msg;
+      msg << "soft-sphere watchdog: sphere " << i << " has a non-finite position or velocity at t = " << time_
+          << " s; the time step is unstable for this scene (lower dt)";
+      throw IntegrityError(msg.str());
+    }
+}
+
+const State& SoftSphereBackend::state() {
+  if (sync_time_ == time_) return sync_;
+  const double c = pending_kick_;
+  const auto& ax = ax_[cur_];
+  const auto& ay = ay_[cur_];
+  const auto& az = az_[cur_];
+  for (int i = 0; i < n_; ++i) {
+    sync_.x[i] = wrap_periodic(x_[i], box_);
+    sync_.y[i] = wrap_periodic(y_[i], box_);
+    sync_.z[i] = z_[i];
+    sync_.vx[i] = vx_[i] + c * ax[i];
+    sync_.vy[i] = vy_[i] + c * ay[i];
+    sync_.vz[i] = vz_[i] + c * az[i];
+    sync_.wx[i] = wx_[i] + c * bx_[cur_][i];
+    sync_.wy[i] = wy_[i] + c * by_[cur_][i];
+    sync_.wz[i] = wz_[i] + c * bz_[cur_][i];
+  }
+  sync_.time = time_;
+  sync_time_ = time_;
+  return sync_;
+}
+
+Counters SoftSphereBackend::counters() const {
+  return {{"steps", double(steps_)},
+          {"particle_steps", double(steps_) * n_},
+          {"neighbour_rebuilds", double(rebuilds_)},
+          {"pair_contact_steps", double(pair_contact_steps_)},
+          {"wall_contact_steps", double(wall_contact_steps_)},
+          {"deepest_overlap_over_R", deepest_overlap_ / R_},
+          {"dt", dt_}};
+}
+
+}  // namespace shaker

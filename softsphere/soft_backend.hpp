@@ -1,0 +1,77 @@
+#pragma once
+// The paper's soft-sphere molecular dynamics: linear spring-dashpot normal force, viscous tangential force on
+// the contact-point slip, rotation, the plate as a moving wall with the same law (core/spring_dashpot.hpp has
+// the analytic facts of that law).
+//
+// Integrator: velocity Verlet with an explicit velocity predictor for the dashpot. Per step h:
+//   v(n+1/2) = v(n) + h/2 a(n);  x(n+1) = x(n) + h v(n+1/2)
+//   a(n+1)   = F(x(n+1), v(n+1/2) + h/2 a(n)) / m       (predicted v(n+1), second-order accurate)
+//   v(n+1)   = v(n+1/2) + h/2 a(n+1)
+// The last half kick is fused into the next step's first one, so velocities are stored at half steps and
+// synchronised only when a sample asks (state()). The step is shrunk slightly so that a whole number of steps
+// fits between samples: every sample time is hit exactly on a uniform step grid.
+//
+// Neighbours: a Verlet half-list with skin on the shared horizontal cell grid (3D distance), with the periodic
+// image shift of each pair stored at build time; rebuilt when any sphere has moved more than half the skin.
+// The physics a scene does not use (rotation when gamma_s = 0, the plate, force clipping) is chosen once at
+// construction as a template instance; the hot loops carry no per-particle branches for it.
+#include <array>
+#include <vector>
+
+#include "core/backend.hpp"
+#include "core/drive.hpp"
+#include "core/scene.hpp"
+
+namespace shaker {
+
+class SoftSphereBackend final : public Backend {
+ public:
+  SoftSphereBackend(const Scene& scene, const State& initial);
+
+  std::string name() const override { return "soft"; }
+  void advance_to(double t) override;
+  double time() const override { return time_; }
+  const State& state() override;
+  Counters counters() const override;
+  std::string work_unit() const override { return "steps"; }
+
+  double time_step() const { return dt_; }
+  long long neighbour_pairs() const { return static_cast<long long>(pair_i_.size()); }
+
+ private:
+  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+  void step(double h);
+  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+  void forces(double t, double predictor);
+  void rebuild_neighbours();
+  void check_watchdogs();
+
+  using StepFn = void (SoftSphereBackend::*)(double);
+  StepFn step_fn_ = nullptr;
+
+  Scene scene_;
+  Drive drive_;
+  int n_;
+  double box_, R_, g_, Y_, gamma_n_, gamma_s_, max_overlap_;
+  double dt_, time_ = 0, pending_kick_ = 0;
+  long long steps_ = 0;
+
+  // Structure of arrays; velocities are half-step velocities while pending_kick_ > 0.
+  std::vector<double> x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_;
+  // Accelerations (force / m) and angular accelerations, double-buffered: [cur_] holds a(n).
+  std::array<std::vector<double>, 2> ax_, ay_, az_, bx_, by_, bz_;
+  int cur_ = 0;
+  std::vector<double> x_ref_, y_ref_, z_ref_;
+  std::vector<int> pair_i_, pair_j_;
+  std::vector<double> shift_x_, shift_y_;
+  double cutoff_, half_skin2_;
+  long long rebuilds_ = 0, pair_contact_steps_ = 0, wall_contact_steps_ = 0;
+  double deepest_overlap_ = 0;
+  int deepest_particle_ = -1, deepest_partner_ = -1;
+  double deepest_time_ = 0;
+
+  State sync_;
+  double sync_time_ = -1;
+};
+
+}  // namespace shaker
