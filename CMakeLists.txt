@@ -19,6 +19,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Catch2 2 REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+# sqrt need not set errno; lets the compiler keep it inline (results are unchanged).
+add_compile_options(-fno-math-errno)
+# '#pragma omp simd' on the hot particle loops (no OpenMP runtime).
+add_compile_options(-fopenmp-simd)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 false positives: -Wmaybe-uninitialized inside its own avx512fintrin.h when inlining Eigen, and
   # -Wrestrict inside std::string concatenation at -O3 (GCC bugs 105329, 105651).

@@ -31,9 +31,8 @@ void CellGrid::bin(const double* x, const double* y, int count) {
     ++start_[c + 1];
   }
   for (int c = 0; c < cell_count(); ++c) start_[c + 1] += start_[c];
-  std::vector<int>& fill = order_;
-  std::vector<int> next(start_.begin(), start_.end() - 1);
-  for (int i = 0; i < count; ++i) fill[next[cell_of_particle_[i]]++] = i;
+  next_.assign(start_.begin(), start_.end() - 1);
+  for (int i = 0; i < count; ++i) order_[next_[cell_of_particle_[i]]++] = i;
 }
 
 }  // namespace shaker

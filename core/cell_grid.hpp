@@ -31,6 +31,12 @@ class CellGrid {
   int cell_at(int cx, int cy) const { return ((cy % n_ + n_) % n_) * n_ + (cx % n_ + n_) % n_; }
   // The distinct cells of the 3x3 block around `cell` (fewer than 9 when the grid is under 3 cells wide).
   int neighbour_cells(int cell, std::array<int, 9>& out) const;
+  // The four cells east, north-east, north and north-west of `cell`: with the cell itself they visit every
+  // neighbouring pair of cells once (a half stencil). Valid when the grid is at least 3 cells wide.
+  std::array<int, 4> forward_cells(int cell) const {
+    int cx = cell % n_, cy = cell / n_;
+    return {cell_at(cx + 1, cy), cell_at(cx + 1, cy + 1), cell_at(cx, cy + 1), cell_at(cx - 1, cy + 1)};
+  }
 
   // Bins wrapped positions; afterwards particles of cell c are order()[start(c) .. start(c+1)).
   void bin(const double* x, const double* y, int count);
@@ -41,7 +47,7 @@ class CellGrid {
  private:
   double box_, size_, inv_size_;
   int n_;
-  std::vector<int> start_, order_, cell_of_particle_;
+  std::vector<int> start_, order_, cell_of_particle_, next_;
 };
 
 }  // namespace shaker

@@ -25,7 +25,8 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
       Y_(scene.Y),
       gamma_n_(scene.gamma_n),
       gamma_s_(scene.gamma_s),
-      max_overlap_(kMaxOverlapFraction * scene.R) {
+      max_overlap_(kMaxOverlapFraction * scene.R),
+      grid_(initial.box, 2 * scene.R + scene.skin * scene.R) {
   // Whole number of steps per sample interval, so samples fall exactly on the step grid.
   double interval = 1.0 / (scene.nu * scene.samples_per_cycle);
   double wanted = shaker::time_step(scene);
@@ -87,34 +88,102 @@ void SoftSphereBackend::rebuild_neighbours() {
     y_[i] = wrap_periodic(y_[i], box_);
   }
   x_ref_ = x_, y_ref_ = y_, z_ref_ = z_;
-  CellGrid grid(box_, cutoff_);
-  grid.bin(x_.data(), y_.data(), n_);
+  grid_.bin(x_.data(), y_.data(), n_);
   pair_i_.clear(), pair_j_.clear(), shift_x_.clear(), shift_y_.clear();
-  const double rc2 = cutoff_ * cutoff_;
-  std::array<int, 9> cells;
-  for (int c = 0; c < grid.cell_count(); ++c) {
-    int count = grid.neighbour_cells(c, cells);
-    for (int pa = grid.start(c); pa < grid.start(c + 1); ++pa) {
-      int i = grid.order()[pa];
-      for (int k = 0; k < count; ++k)
-        for (int pb = grid.start(cells[k]); pb < grid.start(cells[k] + 1); ++pb) {
-          int j = grid.order()[pb];
-          if (j <= i) continue;
-          double rx = x_[j] - x_[i], ry = y_[j] - y_[i], rz = z_[j] - z_[i];
-          double sx = -box_ * std::round(rx / box_), sy = -box_ * std::round(ry / box_);
-          rx += sx, ry += sy;
-          if (rx * rx + ry * ry + rz * rz < rc2) {
-            pair_i_.push_back(i), pair_j_.push_back(j), shift_x_.push_back(sx), shift_y_.push_back(sy);
-          }
-        }
+  const double rc2 = cutoff_ * cutoff_, half = 0.5 * box_;
+  const std::vector<int>& order = grid_.order();
+  auto consider = [&](int i, int j) {
+    double rx = x_[j] - x_[i], ry = y_[j] - y_[i], rz = z_[j] - z_[i];
+    double sx = rx > half ? -box_ : (rx < -half ? box_ : 0.0);
+    double sy = ry > half ? -box_ : (ry < -half ? box_ : 0.0);
+    rx += sx, ry += sy;
+    if (rx * rx + ry * ry + rz * rz < rc2) {
+      if (i > j) std::swap(i, j), sx = -sx, sy = -sy;  // fixed orientation keeps the force sums reproducible
+      pair_i_.push_back(i), pair_j_.push_back(j), shift_x_.push_back(sx), shift_y_.push_back(sy);
+    }
+  };
+  // The constructor guarantees L >= 2 cutoff, so the grid is at least 2 cells wide; the half stencil needs 3.
+  const bool half_stencil = grid_.cells_per_side() >= 3;
+  std::array<int, 9> all;
+  for (int c = 0; c < grid_.cell_count(); ++c) {
+    const int begin = grid_.start(c), end = grid_.start(c + 1);
+    if (half_stencil) {
+      for (int pa = begin; pa < end; ++pa) {
+        for (int pb = pa + 1; pb < end; ++pb) consider(order[pa], order[pb]);
+        for (int other : grid_.forward_cells(c))
+          for (int pb = grid_.start(other); pb < grid_.start(other + 1); ++pb) consider(order[pa], order[pb]);
+      }
+    } else {
+      int count = grid_.neighbour_cells(c, all);
+      for (int pa = begin; pa < end; ++pa)
+        for (int k = 0; k < count; ++k)
+          for (int pb = grid_.start(all[k]); pb < grid_.start(all[k] + 1); ++pb)
+            if (order[pb] > order[pa]) consider(order[pa], order[pb]);
     }
   }
   ++rebuilds_;
 }
 
+namespace {
+// Gravity plus the plate's spring-dashpot and viscous friction on one sphere, branch-free so that the particle
+// loop vectorises. v*, w* are the (predicted) velocities at the time of the force.
+template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+inline void plate_and_gravity(double z, double vx, double vy, double vz, double wx, double wy, double zp,
+                              double vzp, double R, double Y, double gn, double gs, double g, double& ax,
+                              double& ay, double& az, double& bx, double& by, int& touching_count,
+                              double overlap_bound, int& too_deep) {
+  ax = 0, ay = 0, az = -g, bx = 0, by = 0;
+  if constexpr (kPlate) {
+    double overlap = R - (z - zp);
+    bool touching = overlap > 0;
+    double f = Y * overlap + gn * (vzp - vz);
+    if constexpr (kClip) f = f > 0 ? f : 0.0;
+    az += touching ? f : 0.0;
+    touching_count += touching;
+    too_deep |= overlap > overlap_bound;  // an OR, not a max: it keeps the loop vectorisable
+    if constexpr (kRotation) {
+      double ux = vx, uy = vy;
+      if constexpr (kSpinSlip) ux -= R * wy, uy += R * wx;
+      double ftx = touching ? -gs * ux : 0.0, fty = touching ? -gs * uy : 0.0;
+      ax = ftx, ay = fty;
+      const double spin_gain = 2.5 / R;  // (m R) / I for the torque (-R z) x F_t
+      bx = spin_gain * fty, by = -spin_gain * ftx;
+    }
+  }
+}
+}  // namespace
+
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
 void SoftSphereBackend::forces(double t, double c) {
-  // Writes a(x, v + c a_old) into buffer 1 - cur_; a_old is buffer cur_.
+  // Full force evaluation at the present positions (used once, for a(0)); the time steps fuse the plate part
+  // into the drift loop instead.
+  const int nxt = 1 - cur_;
+  const double zp = kPlate ? drive_.plate_height(t) : 0.0, vzp = kPlate ? drive_.plate_velocity(t) : 0.0;
+  int touching = 0, too_deep = 0;
+  double unused_b = 0;
+  for (int i = 0; i < n_; ++i) {
+    plate_and_gravity<kRotation, kPlate, kClip, kSpinSlip>(
+        z_[i], vx_[i] + c * ax_[cur_][i], vy_[i] + c * ay_[cur_][i], vz_[i] + c * az_[cur_][i],
+        wx_[i] + c * bx_[cur_][i], wy_[i] + c * by_[cur_][i], zp, vzp, R_, Y_, gamma_n_, gamma_s_, g_, ax_[nxt][i],
+        ay_[nxt][i], az_[nxt][i], kRotation ? bx_[nxt][i] : unused_b, kRotation ? by_[nxt][i] : unused_b, touching,
+        max_overlap_, too_deep);
+    if constexpr (kRotation) bz_[nxt][i] = 0.0;
+  }
+  if (too_deep) note_wall_overlap(t, zp);
+  pair_forces<kRotation, kClip, kSpinSlip>(t, c);
+}
+
+void SoftSphereBackend::note_wall_overlap(double t, double zp) {
+  for (int i = 0; i < n_; ++i) {
+    double overlap = R_ - (z_[i] - zp);
+    if (overlap > deepest_overlap_) deepest_overlap_ = overlap, deepest_time_ = t, deepest_partner_ = -1, deepest_particle_ = i;
+  }
+}
+
+template <bool kRotation, bool kClip, bool kSpinSlip>
+void SoftSphereBackend::pair_forces(double t, double c) {
+  // Adds pair contacts from the Verlet list to buffer 1 - cur_, with velocities predicted as v + c a_old.
+  // Few pairs touch per step, so a plain scalar loop.
   const int nxt = 1 - cur_;
   const double* __restrict oax = ax_[cur_].data();
   const double* __restrict oay = ay_[cur_].data();
@@ -137,47 +206,8 @@ void SoftSphereBackend::forces(double t, double c) {
   const double* __restrict wx = wx_.data();
   const double* __restrict wy = wy_.data();
   const double* __restrict wz = wz_.data();
-  const double R = R_, Y = Y_, gn = gamma_n_, gs = gamma_s_, g = g_;
-  const double spin_gain = 2.5 / R;  // R / I per unit mass: (m R) / (2/5 m R^2)
-
-  // Gravity and the plate: branch-free so the loop vectorises.
-  const double zp = kPlate ? drive_.plate_height(t) : 0.0, vzp = kPlate ? drive_.plate_velocity(t) : 0.0;
-  long long wall_contacts = 0;
-  double deepest_wall = 0;
-  for (int i = 0; i < n_; ++i) {
-    double fx = 0, fy = 0, fz = -g, tx = 0, ty = 0;
-    if constexpr (kPlate) {
-      double overlap = R - (z[i] - zp);
-      bool touching = overlap > 0;
-      double vz_pred = vz[i] + c * oaz[i];
-      double f = Y * overlap + gn * (vzp - vz_pred);
-      if constexpr (kClip) f = f > 0 ? f : 0.0;
-      fz += touching ? f : 0.0;
-      wall_contacts += touching;
-      deepest_wall = overlap > deepest_wall ? overlap : deepest_wall;
-      if constexpr (kRotation) {
-        double ux = vx[i] + c * oax[i], uy = vy[i] + c * oay[i];
-        if constexpr (kSpinSlip) {
-          ux -= R * (wy[i] + c * oby[i]);
-          uy += R * (wx[i] + c * obx[i]);
-        }
-        double ftx = touching ? -gs * ux : 0.0, fty = touching ? -gs * uy : 0.0;
-        fx += ftx, fy += fty;
-        // torque (-R z) x F_t per I
-        tx = spin_gain * fty, ty = -spin_gain * ftx;
-      }
-    }
-    ax[i] = fx, ay[i] = fy, az[i] = fz;
-    if constexpr (kRotation) bx[i] = tx, by[i] = ty, bz[i] = 0.0;
-  }
-  wall_contact_steps_ += wall_contacts;
-  if (deepest_wall > deepest_overlap_) {
-    deepest_overlap_ = deepest_wall, deepest_time_ = t, deepest_partner_ = -1;
-    for (int i = 0; i < n_; ++i)
-      if (R - (z[i] - zp) == deepest_wall) deepest_particle_ = i;
-  }
-
-  // Pair contacts from the Verlet list: few per step, so a plain scalar loop.
+  const double R = R_, Y = Y_, gn = gamma_n_, gs = gamma_s_;
+  const double spin_gain = 2.5 / R;  // (m R) / I
   const int pairs = static_cast<int>(pair_i_.size());
   const double contact2 = 4 * R * R;
   for (int p = 0; p < pairs; ++p) {
@@ -191,7 +221,7 @@ void SoftSphereBackend::forces(double t, double c) {
     double overlap = 2 * R - d;
     if (overlap > deepest_overlap_)
       deepest_overlap_ = overlap, deepest_particle_ = i, deepest_partner_ = j, deepest_time_ = t;
-    // Relative velocity of i with respect to j (predicted at t).
+    // Velocity of i relative to j, predicted at t.
     double ux = (vx[i] + c * oax[i]) - (vx[j] + c * oax[j]);
     double uy = (vy[i] + c * oay[i]) - (vy[j] + c * oay[j]);
     double uz = (vz[i] + c * oaz[i]) - (vz[j] + c * oaz[j]);
@@ -202,7 +232,7 @@ void SoftSphereBackend::forces(double t, double c) {
     if constexpr (kRotation) {
       double sx = ux, sy = uy, sz = uz;
       if constexpr (kSpinSlip) {
-        // + R (w_i + w_j) x n: the contact point's slip
+        // + R (w_i + w_j) x n: the slip of the contact point
         double ox = wx[i] + c * obx[i] + wx[j] + c * obx[j];
         double oy = wy[i] + c * oby[i] + wy[j] + c * oby[j];
         double oz = wz[i] + c * obz[i] + wz[j] + c * obz[j];
@@ -213,7 +243,7 @@ void SoftSphereBackend::forces(double t, double c) {
       double sn = sx * nx + sy * ny + sz * nz;
       double ftx = -gs * (sx - sn * nx), fty = -gs * (sy - sn * ny), ftz = -gs * (sz - sn * nz);
       fx += ftx, fy += fty, fz += ftz;
-      // Both spheres get the torque (R n) x F_t(i) per I (the lever to the contact point is R, not |r_ij|).
+      // Both spheres get the torque (R n) x F_t(i) per I: the lever arm to the contact point is R.
       double tx = spin_gain * (ny * ftz - nz * fty);
       double ty = spin_gain * (nz * ftx - nx * ftz);
       double tz = spin_gain * (nx * fty - ny * ftx);
@@ -227,41 +257,66 @@ void SoftSphereBackend::forces(double t, double c) {
 
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
 void SoftSphereBackend::step(double h) {
-  const double kick = pending_kick_ + 0.5 * h;
-  const double* __restrict ax = ax_[cur_].data();
-  const double* __restrict ay = ay_[cur_].data();
-  const double* __restrict az = az_[cur_].data();
+  // One fused pass: kick, drift, displacement since the list build, gravity and the plate at t + h.
+  const double kick = pending_kick_ + 0.5 * h, c = 0.5 * h;
+  const double t = time_ + h;
+  const double zp = kPlate ? drive_.plate_height(t) : 0.0, vzp = kPlate ? drive_.plate_velocity(t) : 0.0;
+  const int nxt = 1 - cur_;
+  const double* __restrict oax = ax_[cur_].data();
+  const double* __restrict oay = ay_[cur_].data();
+  const double* __restrict oaz = az_[cur_].data();
+  const double* __restrict obx = bx_[cur_].data();
+  const double* __restrict oby = by_[cur_].data();
+  const double* __restrict obz = bz_[cur_].data();
+  double* __restrict ax = ax_[nxt].data();
+  double* __restrict ay = ay_[nxt].data();
+  double* __restrict az = az_[nxt].data();
+  double* __restrict bx = bx_[nxt].data();
+  double* __restrict by = by_[nxt].data();
+  double* __restrict bz = bz_[nxt].data();
   double* __restrict x = x_.data();
   double* __restrict y = y_.data();
   double* __restrict z = z_.data();
   double* __restrict vx = vx_.data();
   double* __restrict vy = vy_.data();
   double* __restrict vz = vz_.data();
+  double* __restrict wx = wx_.data();
+  double* __restrict wy = wy_.data();
+  double* __restrict wz = wz_.data();
   const double* __restrict xr = x_ref_.data();
   const double* __restrict yr = y_ref_.data();
   const double* __restrict zr = z_ref_.data();
-  double moved2 = 0;
-  for (int i = 0; i < n_; ++i) {
-    vx[i] += kick * ax[i], vy[i] += kick * ay[i], vz[i] += kick * az[i];
-    x[i] += h * vx[i], y[i] += h * vy[i], z[i] += h * vz[i];
-    double dx = x[i] - xr[i], dy = y[i] - yr[i], dz = z[i] - zr[i];
+  const double R = R_, Y = Y_, gn = gamma_n_, gs = gamma_s_, g = g_;
+  const double half_skin2 = half_skin2_, overlap_bound = max_overlap_;
+  int moved_far = 0, too_deep = 0, touching = 0;
+  const int n = n_;
+#pragma omp simd reduction(| : moved_far, too_deep) reduction(+ : touching)
+  for (int i = 0; i < n; ++i) {
+    double vxi = vx[i] + kick * oax[i], vyi = vy[i] + kick * oay[i], vzi = vz[i] + kick * oaz[i];
+    double xi = x[i] + h * vxi, yi = y[i] + h * vyi, zi = z[i] + h * vzi;
+    vx[i] = vxi, vy[i] = vyi, vz[i] = vzi, x[i] = xi, y[i] = yi, z[i] = zi;
+    double dx = xi - xr[i], dy = yi - yr[i], dz = zi - zr[i];
     double d2 = dx * dx + dy * dy + dz * dz;
-    moved2 = d2 > moved2 ? d2 : moved2;
+    moved_far |= d2 > half_skin2;
+    double wxi = 0, wyi = 0;
+    if constexpr (kRotation) {
+      wxi = wx[i] + kick * obx[i], wyi = wy[i] + kick * oby[i];
+      wx[i] = wxi, wy[i] = wyi, wz[i] += kick * obz[i];
+    }
+    double bxi, byi;
+    plate_and_gravity<kRotation, kPlate, kClip, kSpinSlip>(
+        zi, vxi + c * oax[i], vyi + c * oay[i], vzi + c * oaz[i], wxi + c * (kRotation ? obx[i] : 0.0),
+        wyi + c * (kRotation ? oby[i] : 0.0), zp, vzp, R, Y, gn, gs, g, ax[i], ay[i], az[i], bxi, byi, touching,
+        overlap_bound, too_deep);
+    if constexpr (kRotation) bx[i] = bxi, by[i] = byi, bz[i] = 0.0;
   }
-  if constexpr (kRotation) {
-    const double* __restrict bx = bx_[cur_].data();
-    const double* __restrict by = by_[cur_].data();
-    const double* __restrict bz = bz_[cur_].data();
-    double* __restrict wx = wx_.data();
-    double* __restrict wy = wy_.data();
-    double* __restrict wz = wz_.data();
-    for (int i = 0; i < n_; ++i) wx[i] += kick * bx[i], wy[i] += kick * by[i], wz[i] += kick * bz[i];
-  }
-  time_ += h;
-  if (moved2 > half_skin2_) rebuild_neighbours();
-  forces<kRotation, kPlate, kClip, kSpinSlip>(time_, 0.5 * h);
-  cur_ = 1 - cur_;
-  pending_kick_ = 0.5 * h;
+  time_ = t;
+  wall_contact_steps_ += touching;
+  if (too_deep) note_wall_overlap(t, zp);
+  if (moved_far) rebuild_neighbours();
+  pair_forces<kRotation, kClip, kSpinSlip>(t, c);
+  cur_ = nxt;
+  pending_kick_ = c;
   ++steps_;
 }
 

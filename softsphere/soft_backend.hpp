@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/backend.hpp"
+#include "core/cell_grid.hpp"
 #include "core/drive.hpp"
 #include "core/scene.hpp"
 
@@ -43,6 +44,9 @@ class SoftSphereBackend final : public Backend {
   void step(double h);
   template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
   void forces(double t, double predictor);
+  template <bool kRotation, bool kClip, bool kSpinSlip>
+  void pair_forces(double t, double predictor);
+  void note_wall_overlap(double t, double plate_height);
   void rebuild_neighbours();
   void check_watchdogs();
 
@@ -53,6 +57,7 @@ class SoftSphereBackend final : public Backend {
   Drive drive_;
   int n_;
   double box_, R_, g_, Y_, gamma_n_, gamma_s_, max_overlap_;
+  CellGrid grid_;
   double dt_, time_ = 0, pending_kick_ = 0;
   long long steps_ = 0;
 
