@@ -40,11 +40,12 @@ Parsed parse(const std::vector<std::string>& args, po::options_description& desc
   pos.add("scene", 1);
   Parsed p;
   po::store(po::command_line_parser(args).options(desc).positional(pos).run(), p.vm);
-  po::notify(p.vm);
   if (p.vm.count("help")) {
     std::cout << usage << "\n" << desc << "\n";
     p.help = true;
+    return p;
   }
+  po::notify(p.vm);
   return p;
 }
 

@@ -15,15 +15,17 @@ Estimate block_average(const std::vector<double>& series, int blocks) {
   blocks = std::min(blocks, n);
   if (blocks < 2) return e;
   const int len = n / blocks;
-  double s1 = 0, s2 = 0;
+  std::vector<double> means(blocks, 0.0);
   for (int b = 0; b < blocks; ++b) {
-    double m = 0;
-    for (int i = b * len; i < (b + 1) * len; ++i) m += series[i];
-    m /= len;
-    s1 += m;
-    s2 += m * m;
+    for (int i = b * len; i < (b + 1) * len; ++i) means[b] += series[i];
+    means[b] /= len;
   }
-  double mean = s1 / blocks, var = std::max(0.0, (s2 / blocks - mean * mean) * blocks / (blocks - 1));
+  // Two passes: the one-pass formula loses all digits when the scatter is small against the mean.
+  double mean = 0, var = 0;
+  for (double m : means) mean += m;
+  mean /= blocks;
+  for (double m : means) var += (m - mean) * (m - mean);
+  var /= blocks - 1;
   e.error = std::sqrt(var / blocks);
   return e;
 }

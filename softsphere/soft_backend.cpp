@@ -142,12 +142,13 @@ inline void plate_and_gravity(double z, double vx, double vy, double vz, double 
     touching_count += touching;
     too_deep |= overlap > overlap_bound;  // an OR, not a max: it keeps the loop vectorisable
     if constexpr (kRotation) {
+      const double lever = z - zp;  // centre to the contact point on the plate
       double ux = vx, uy = vy;
-      if constexpr (kSpinSlip) ux -= R * wy, uy += R * wx;
+      if constexpr (kSpinSlip) ux -= lever * wy, uy += lever * wx;
       double ftx = touching ? -gs * ux : 0.0, fty = touching ? -gs * uy : 0.0;
       ax = ftx, ay = fty;
-      const double spin_gain = 2.5 / R;  // (m R) / I for the torque (-R z) x F_t
-      bx = spin_gain * fty, by = -spin_gain * ftx;
+      const double gain = 2.5 * lever / (R * R);  // m lever / I for the torque (-lever z) x F_t
+      bx = gain * fty, by = -gain * ftx;
     }
   }
 }
@@ -207,7 +208,7 @@ void SoftSphereBackend::pair_forces(double t, double c) {
   const double* __restrict wy = wy_.data();
   const double* __restrict wz = wz_.data();
   const double R = R_, Y = Y_, gn = gamma_n_, gs = gamma_s_;
-  const double spin_gain = 2.5 / R;  // (m R) / I
+  const double spin_per_torque = 2.5 / (R * R);  // m / I
   const int pairs = static_cast<int>(pair_i_.size());
   const double contact2 = 4 * R * R;
   for (int p = 0; p < pairs; ++p) {
@@ -230,23 +231,27 @@ void SoftSphereBackend::pair_forces(double t, double c) {
     if constexpr (kClip) fn = fn > 0 ? fn : 0.0;
     double fx = -fn * nx, fy = -fn * ny, fz = -fn * nz;
     if constexpr (kRotation) {
+      // Lever arm d/2 from each centre to the contact point (R minus half the overlap): with it the torques
+      // conserve angular momentum exactly; with R they would not, by overlap x F_t.
+      const double lever = 0.5 * d;
       double sx = ux, sy = uy, sz = uz;
       if constexpr (kSpinSlip) {
-        // + R (w_i + w_j) x n: the slip of the contact point
+        // + lever (w_i + w_j) x n: the slip of the contact point
         double ox = wx[i] + c * obx[i] + wx[j] + c * obx[j];
         double oy = wy[i] + c * oby[i] + wy[j] + c * oby[j];
         double oz = wz[i] + c * obz[i] + wz[j] + c * obz[j];
-        sx += R * (oy * nz - oz * ny);
-        sy += R * (oz * nx - ox * nz);
-        sz += R * (ox * ny - oy * nx);
+        sx += lever * (oy * nz - oz * ny);
+        sy += lever * (oz * nx - ox * nz);
+        sz += lever * (ox * ny - oy * nx);
       }
       double sn = sx * nx + sy * ny + sz * nz;
       double ftx = -gs * (sx - sn * nx), fty = -gs * (sy - sn * ny), ftz = -gs * (sz - sn * nz);
       fx += ftx, fy += fty, fz += ftz;
-      // Both spheres get the torque (R n) x F_t(i) per I: the lever arm to the contact point is R.
-      double tx = spin_gain * (ny * ftz - nz * fty);
-      double ty = spin_gain * (nz * ftx - nx * ftz);
-      double tz = spin_gain * (nx * fty - ny * ftx);
+      // Both spheres get the torque (lever n) x F_t(i) / I.
+      const double gain = spin_per_torque * lever;
+      double tx = gain * (ny * ftz - nz * fty);
+      double ty = gain * (nz * ftx - nx * ftz);
+      double tz = gain * (nx * fty - ny * ftx);
       bx[i] += tx, by[i] += ty, bz[i] += tz;
       bx[j] += tx, by[j] += ty, bz[j] += tz;
     }

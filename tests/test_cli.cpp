@@ -1,0 +1,81 @@
+// The shaker command as a user meets it: exit statuses, one-line errors, nothing written on bad input.
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+namespace {
+struct Result {
+  int status;
+  std::string output;
+};
+Result shell(const std::string& args) {
+  std::string cmd = std::string(SHAKER_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+std::string temp(const std::string& name) {
+  auto p = std::filesystem::temp_directory_path() / ("shaker_cli_" + std::to_string(getpid()) + "_" + name);
+  std::filesystem::remove_all(p);
+  return p.string();
+}
+}  // namespace
+
+TEST_CASE("bad input: exit status 2, one line naming the problem, no output directory", "[cli]") {
+  std::string out = temp("bad");
+  Result r = shell("run default --set rho=1.2 --quiet --out " + out);
+  CHECK(r.status == 2);
+  CHECK(r.output.find("rho = 1.2") != std::string::npos);
+  CHECK(r.output.find("(0, 0.9069)") != std::string::npos);
+  CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+  CHECK_FALSE(std::filesystem::exists(out));
+
+  std::string scene = temp("scene.ini");
+  std::ofstream(scene) << "N = 10\nnu = -70\n";
+  r = shell("run " + scene + " --quiet");
+  CHECK(r.status == 2);
+  CHECK(r.output.find(scene + ":2: nu = -70: must be > 0") != std::string::npos);
+
+  CHECK(shell("run default --initial /nonexistent.xyz").status == 2);
+  CHECK(shell("frobnicate").status == 2);
+  CHECK(shell("run default --no-such-flag").status == 2);
+}
+
+TEST_CASE("help answers for every subcommand", "[cli]") {
+  Result r = shell("--help");
+  CHECK(r.status == 0);
+  for (const char* sub : {"run", "init", "laws"}) {
+    Result h = shell(std::string(sub) + " --help");
+    INFO(sub);
+    CHECK(h.status == 0);
+    CHECK(h.output.find("--set") != std::string::npos);
+  }
+}
+
+TEST_CASE("init writes a state that run accepts as --initial", "[cli]") {
+  std::string file = temp("init.xyz"), dir = temp("fromstate");
+  Result r = shell("init default --set N=64 -o " + file);
+  REQUIRE(r.status == 0);
+  r = shell("run default --set N=64 --set equilibrate_cycles=1 --set average_cycles=1 --quiet --initial " + file +
+            " --out " + dir);
+  CHECK(r.status == 0);
+  CHECK(std::filesystem::exists(dir + "/summary.json"));
+  // A state from another scene is refused.
+  r = shell("run default --set N=65 --quiet --initial " + file);
+  CHECK(r.status == 2);
+  CHECK(r.output.find("N = 65") != std::string::npos);
+}
+
+TEST_CASE("laws --json has the keys scripts rely on", "[cli]") {
+  Result r = shell("laws default --json");
+  CHECK(r.status == 0);
+  for (const char* key : {"restitution_pair", "restitution_wall", "contact_duration_pair", "contact_duration_wall",
+                          "tangential_restitution_pair", "tangential_restitution_wall", "\"dt\""})
+    CHECK(r.output.find(key) != std::string::npos);
+}

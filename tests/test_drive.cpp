@@ -1,0 +1,65 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/drive.hpp"
+
+using namespace shaker;
+
+namespace {
+// Central differences of the plate height (independent of the analytic derivatives).
+void check_derivatives(const Drive& d, double t0, double t1) {
+  const double h = 1e-7;
+  for (int k = 0; k <= 200; ++k) {
+    double t = t0 + (t1 - t0) * k / 200.0;
+    double v_fd = (d.plate_height(t + h) - d.plate_height(t - h)) / (2 * h);
+    double a_fd = (d.plate_height(t + h) - 2 * d.plate_height(t) + d.plate_height(t - h)) / (h * h);
+    double scale_v = d.amplitude(t) * d.omega() + 1e-12, scale_a = d.amplitude(t) * d.omega() * d.omega() + 1e-9;
+    INFO("t = " << t);
+    CHECK(std::abs(d.plate_velocity(t) - v_fd) < 1e-6 * scale_v);
+    CHECK(std::abs(d.plate_acceleration(t) - a_fd) < 2e-3 * scale_a);
+  }
+}
+}  // namespace
+
+TEST_CASE("constant drive: z_p = A cos(omega t) and its derivatives", "[drive]") {
+  Scene s;
+  s.Gamma = 2;
+  Drive d(s);
+  CHECK(d.gamma(0.3) == Approx(2));
+  CHECK(d.plate_height(0) == Approx(s.amplitude()));
+  CHECK(d.plate_acceleration(0) == Approx(-2 * s.g));  // Gamma g at the top
+  check_derivatives(d, 0.001, 0.05);
+}
+
+TEST_CASE("linear ramp: A/A0 = 1 - (t - t_hold)/tau, derivatives include dA/dt", "[drive]") {
+  Scene s;
+  s.Gamma = 3;
+  s.protocol = DriveProtocol::ramp;
+  s.tau = 0.05;  // short, so dA/dt matters
+  s.ramp_hold_cycles = 2;
+  Drive d(s);
+  double t_hold = 2 / s.nu;
+  CHECK(d.amplitude(0.5 * t_hold) == Approx(s.amplitude()));
+  CHECK(d.amplitude(t_hold + 0.025) == Approx(0.5 * s.amplitude()));
+  CHECK(d.amplitude(t_hold + 0.06) == 0);
+  CHECK(d.gamma(t_hold + 0.025) == Approx(1.5));
+  check_derivatives(d, t_hold + 1e-4, t_hold + 0.04);
+  CHECK(std::abs(d.plate_acceleration(t_hold + 0.01)) <= d.max_plate_acceleration());
+}
+
+TEST_CASE("Gamma schedule changes A where cos(omega t) = 0: plate height continuous", "[drive]") {
+  Scene s;
+  s.protocol = DriveProtocol::schedule;
+  s.schedule = {{4, 3}, {1, 2}, {0.5, 5}};
+  s.Gamma = 4;
+  Drive d(s);
+  REQUIRE(d.change_times().size() == 2);
+  double t1 = d.change_times()[0];
+  CHECK(t1 == Approx(3.25 / s.nu));
+  CHECK(d.gamma(t1 - 1e-9) == Approx(4));
+  CHECK(d.gamma(t1 + 1e-9) == Approx(1));
+  CHECK(std::abs(d.plate_height(t1 - 1e-12) - d.plate_height(t1 + 1e-12)) < 1e-12);
+  CHECK(d.schedule_end() == Approx(10.25 / s.nu));
+  check_derivatives(d, 0.001, t1 - 1e-4);
+  check_derivatives(d, t1 + 1e-4, d.change_times()[1] - 1e-4);
+}

@@ -1,0 +1,132 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "core/cell_grid.hpp"
+#include "core/error.hpp"
+#include "core/initial_state.hpp"
+#include "core/xyz_io.hpp"
+
+using namespace shaker;
+
+namespace {
+double min_distance_brute_force(const State& s) {
+  double best = 1e300;
+  for (int i = 0; i < s.size(); ++i)
+    for (int j = i + 1; j < s.size(); ++j) {
+      double dx = minimum_image(s.x[i] - s.x[j], s.box), dy = minimum_image(s.y[i] - s.y[j], s.box);
+      best = std::min(best, std::sqrt(dx * dx + dy * dy + std::pow(s.z[i] - s.z[j], 2)));
+    }
+  return best;
+}
+std::string bytes(const State& s) {
+  std::ostringstream out;
+  write_xyz(out, s);
+  return out.str();
+}
+}  // namespace
+
+TEST_CASE("random initial layer: exact N and rho, no overlaps, above the plate", "[initial]") {
+  Scene s;
+  s.N = 600;
+  State st = initial_state(s);
+  REQUIRE(st.size() == 600);
+  CHECK(s.N * std::numbers::pi * s.R * s.R / (st.box * st.box) == Approx(s.rho).epsilon(1e-14));
+  CHECK(min_distance_brute_force(st) >= 2 * s.R);
+  for (int i = 0; i < st.size(); ++i) {
+    CHECK(st.z[i] - s.R > s.amplitude());
+    CHECK(st.x[i] >= 0);
+    CHECK(st.x[i] < st.box);
+  }
+  REQUIRE_NOTHROW(validate_state(st, s, "initial"));
+}
+
+TEST_CASE("initial layer is deterministic in the seed", "[initial]") {
+  Scene s;
+  s.N = 300;
+  std::string a = bytes(initial_state(s)), b = bytes(initial_state(s));
+  CHECK(a == b);
+  s.seed = 2;
+  CHECK(bytes(initial_state(s)) != a);
+}
+
+TEST_CASE("initial velocities are isotropic Gaussian with the requested spread", "[initial]") {
+  Scene s;
+  s.N = 2000;
+  s.initial_speed = 0.05;
+  State st = initial_state(s);
+  for (const auto* v : {&st.vx, &st.vy, &st.vz}) {
+    double mean = v->mean(), var = (*v - mean).square().mean();
+    CHECK(std::abs(mean) < 5 * 0.05 / std::sqrt(2000.0));
+    CHECK(std::sqrt(var) == Approx(0.05).epsilon(0.06));
+  }
+}
+
+TEST_CASE("random placement beyond the jamming density fails quickly with a clear error", "[initial]") {
+  Scene s;
+  s.N = 400;
+  s.rho = 0.7;
+  try {
+    initial_state(s);
+    FAIL("expected an error");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("layout = lattice") != std::string::npos);
+  }
+}
+
+TEST_CASE("lattice layout reaches dense layers without overlap", "[initial]") {
+  Scene s;
+  s.N = 500;
+  s.rho = 0.85;
+  s.layout = InitialLayout::lattice;
+  State st = initial_state(s);
+  CHECK(min_distance_brute_force(st) >= 2 * s.R * (1 - 1e-12));
+}
+
+TEST_CASE("validate_state rejects overlaps, spheres under the plate and wrong counts", "[initial]") {
+  Scene s;
+  s.N = 50;
+  State st = initial_state(s);
+  State bad = st;
+  bad.x[1] = bad.x[0], bad.y[1] = bad.y[0];
+  CHECK_THROWS_WITH(validate_state(bad, s, "f.xyz"), Catch::Contains("overlap"));
+  bad = st;
+  bad.z[3] = -1e-3;
+  CHECK_THROWS_WITH(validate_state(bad, s, "f.xyz"), Catch::Contains("below the plate"));
+  Scene other = s;
+  other.N = 51;
+  CHECK_THROWS_WITH(validate_state(st, other, "f.xyz"), Catch::Contains("N = 51"));
+}
+
+TEST_CASE("cell grid: bins every particle once and finds all close pairs", "[grid]") {
+  Scene s;
+  s.N = 400;
+  State st = initial_state(s);
+  CellGrid grid(st.box, 3 * s.R);
+  grid.bin(st.x.data(), st.y.data(), st.size());
+  std::vector<int> seen(st.size(), 0);
+  for (int c = 0; c < grid.cell_count(); ++c)
+    for (int p = grid.start(c); p < grid.start(c + 1); ++p) ++seen[grid.order()[p]];
+  for (int v : seen) CHECK(v == 1);
+  // Pairs within 3R by brute force equal those found through neighbour cells.
+  long brute = 0, via_cells = 0;
+  for (int i = 0; i < st.size(); ++i)
+    for (int j = i + 1; j < st.size(); ++j) {
+      double dx = minimum_image(st.x[i] - st.x[j], st.box), dy = minimum_image(st.y[i] - st.y[j], st.box);
+      brute += dx * dx + dy * dy < 9 * s.R * s.R;
+    }
+  std::array<int, 9> cells;
+  for (int i = 0; i < st.size(); ++i) {
+    int count = grid.neighbour_cells(grid.cell_of_particle()[i], cells);
+    for (int k = 0; k < count; ++k)
+      for (int p = grid.start(cells[k]); p < grid.start(cells[k] + 1); ++p) {
+        int j = grid.order()[p];
+        if (j <= i) continue;
+        double dx = minimum_image(st.x[i] - st.x[j], st.box), dy = minimum_image(st.y[i] - st.y[j], st.box);
+        via_cells += dx * dx + dy * dy < 9 * s.R * s.R;
+      }
+  }
+  CHECK(brute > 0);
+  CHECK(via_cells == brute);
+}

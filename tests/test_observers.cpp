@@ -1,0 +1,100 @@
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/observers.hpp"
+
+using namespace shaker;
+
+namespace {
+struct Rng {
+  gsl_rng* r = gsl_rng_alloc(gsl_rng_mt19937);
+  ~Rng() { gsl_rng_free(r); }
+};
+
+State synthetic(int n) {
+  State s;
+  s.resize(n);
+  s.box = 1;
+  s.radius = 1e-3;
+  return s;
+}
+}  // namespace
+
+TEST_CASE("Gaussian velocity components: kurtosis 3 and the known temperatures", "[observers]") {
+  Rng rng;
+  const double sh = 0.02, sv = 0.05;
+  VelocityObserver obs(400);
+  State s = synthetic(2000);
+  for (int k = 0; k < 400; ++k) {
+    for (int i = 0; i < s.size(); ++i) {
+      s.vx[i] = gsl_ran_gaussian(rng.r, sh);
+      s.vy[i] = gsl_ran_gaussian(rng.r, sh);
+      s.vz[i] = gsl_ran_gaussian(rng.r, sv);
+    }
+    obs.sample(s, 0.0);
+  }
+  // T_H = <vx^2 + vy^2> = 2 sh^2, T_V = 2 <vz^2> = 2 sv^2; 8e5 samples each.
+  CHECK(obs.horizontal_temperature().value == Approx(2 * sh * sh).epsilon(0.01));
+  CHECK(obs.vertical_temperature().value == Approx(2 * sv * sv).epsilon(0.01));
+  CHECK(obs.kurtosis().value == Approx(3).epsilon(0.02));
+  // Histogram of vx/v_rms matches the unit Gaussian density at the origin: 1/sqrt(2 pi).
+  Histogram h = obs.vx_histogram();
+  double area = 0, at_zero = 0;
+  for (size_t k = 0; k < h.centres.size(); ++k) {
+    area += h.density[k] * (h.centres[1] - h.centres[0]);
+    if (std::abs(h.centres[k]) < 0.5 * (h.centres[1] - h.centres[0])) at_zero = h.density[k];
+  }
+  CHECK(area == Approx(1).epsilon(1e-9));
+  CHECK(at_zero == Approx(1 / std::sqrt(2 * M_PI)).epsilon(0.03));
+}
+
+TEST_CASE("Laplace velocity components: kurtosis 6", "[observers]") {
+  Rng rng;
+  VelocityObserver obs(400);
+  State s = synthetic(4000);
+  for (int k = 0; k < 400; ++k) {
+    for (int i = 0; i < s.size(); ++i) {
+      s.vx[i] = gsl_ran_laplace(rng.r, 0.01);
+      s.vy[i] = gsl_ran_laplace(rng.r, 0.01);
+      s.vz[i] = gsl_ran_laplace(rng.r, 0.01);
+    }
+    obs.sample(s, 0.0);
+  }
+  CHECK(obs.kurtosis().value == Approx(6).epsilon(0.05));
+  // Laplace with scale b: <v^2> = 2 b^2, so T_H = 4 b^2 and T_H/T_V = 1.
+  CHECK(obs.horizontal_temperature().value == Approx(4e-4).epsilon(0.02));
+  CHECK(obs.horizontal_temperature().value / obs.vertical_temperature().value == Approx(1).epsilon(0.03));
+}
+
+TEST_CASE("block averaging of independent samples gives the standard error of the mean", "[observers]") {
+  Rng rng;
+  // Many repetitions: the reported error must match the observed scatter of the means.
+  double sum_err = 0, sum_sq_dev = 0;
+  const int reps = 400, n = 1000;
+  for (int r = 0; r < reps; ++r) {
+    std::vector<double> series(n);
+    for (double& v : series) v = 1 + gsl_ran_gaussian(rng.r, 2.0);
+    Estimate e = block_average(series, 10);
+    sum_err += e.error;
+    sum_sq_dev += (e.value - 1) * (e.value - 1);
+  }
+  double true_se = 2.0 / std::sqrt(double(n));
+  CHECK(std::sqrt(sum_sq_dev / reps) == Approx(true_se).epsilon(0.1));
+  CHECK(sum_err / reps == Approx(true_se).epsilon(0.1));
+}
+
+TEST_CASE("block averaging sees correlation that a naive error misses", "[observers]") {
+  Rng rng;
+  // AR(1) series with correlation time ~ 20 samples: blocks of 100 capture it.
+  std::vector<double> series(20000);
+  double x = 0, phi = 0.95;
+  for (double& v : series) v = x = phi * x + gsl_ran_gaussian(rng.r, 1.0);
+  Estimate e = block_average(series, 20);
+  double var = 1 / (1 - phi * phi), naive = std::sqrt(var / series.size());
+  double true_se = std::sqrt(var * (1 + phi) / (1 - phi) / series.size());
+  CHECK(e.error > 3 * naive);
+  CHECK(e.error == Approx(true_se).epsilon(0.45));
+}

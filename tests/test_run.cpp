@@ -1,0 +1,97 @@
+// The run driver end to end, through a ballistic stub backend whose answers are known exactly.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/backend.hpp"
+#include "core/initial_state.hpp"
+#include "core/run.hpp"
+#include "softsphere/soft_backend.hpp"
+
+using namespace shaker;
+
+namespace {
+// Free flight under gravity, no collisions: the smallest Backend.
+class BallisticBackend final : public Backend {
+ public:
+  BallisticBackend(const Scene& s, State initial) : g_(s.g), start_(initial), now_(std::move(initial)) {}
+  std::string name() const override { return "ballistic"; }
+  void advance_to(double t) override {
+    double dt = t - start_.time;
+    now_.x = start_.x + start_.vx * dt;
+    now_.y = start_.y + start_.vy * dt;
+    now_.z = start_.z + start_.vz * dt - 0.5 * g_ * dt * dt;
+    now_.vz = start_.vz - g_ * dt;
+    now_.time = t;
+    ++calls_;
+  }
+  double time() const override { return now_.time; }
+  const State& state() override { return now_; }
+  Counters counters() const override { return {{"steps", double(calls_)}}; }
+  std::string work_unit() const override { return "steps"; }
+
+ private:
+  double g_;
+  State start_, now_;
+  long calls_ = 0;
+};
+}  // namespace
+
+TEST_CASE("run driver: samples at fixed phases and exact averages for ballistic motion", "[run]") {
+  Scene s = default_scene({"N=100", "equilibrate_cycles=2", "average_cycles=4", "samples_per_cycle=5"});
+  State st = initial_state(s);
+  BallisticBackend b(s, st);
+  RunOptions options;
+  options.quiet = true;
+  RunSummary r = run_scene(b, s, options);
+  CHECK(r.samples == 20);
+  // T_H is constant; T_V = 2 <(vz0 - g t)^2> over the 20 sample times t_k = (2 + k/5)/nu.
+  double th = (st.vx.square() + st.vy.square()).mean();
+  double tv = 0;
+  for (int k = 0; k < 20; ++k) {
+    double t = (2 + k / 5.0) / s.nu;
+    tv += 2 * (st.vz - s.g * t).square().mean() / 20;
+  }
+  CHECK(r.T_H.value == Approx(th).epsilon(1e-12));
+  CHECK(r.T_H.error == Approx(0).margin(1e-15));
+  CHECK(r.T_V.value == Approx(tv).epsilon(1e-12));
+  CHECK(b.time() == Approx(6 / s.nu));
+}
+
+TEST_CASE("a run directory holds a complete summary.json, CSV and final state", "[run]") {
+  auto dir = (std::filesystem::temp_directory_path() / "shaker_run_test").string();
+  std::filesystem::remove_all(dir);
+  Scene s = default_scene({"N=64", "equilibrate_cycles=1", "average_cycles=2"});
+  SoftSphereBackend b(s, initial_state(s));
+  RunOptions options;
+  options.out_dir = dir;
+  options.quiet = true;
+  run_scene(b, s, options);
+  std::ifstream in(dir + "/summary.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* key : {"backend", "gamma", "T_H", "T_H_err", "T_V", "T_V_err", "kurtosis", "wall_seconds", "steps"})
+    CHECK(j.contains(key));
+  CHECK(j["backend"] == "soft");
+  CHECK(j["gamma"].get<double>() == Approx(2));
+  CHECK(j["steps"].get<double>() > 0);
+  CHECK(std::filesystem::exists(dir + "/observables.csv"));
+  CHECK(std::filesystem::exists(dir + "/final.xyz"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/summary.json.partial"));
+  std::ifstream csv(dir + "/observables.csv");
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  CHECK(lines == 1 + 3);  // header + one row per cycle
+}
+
+TEST_CASE("same scene and seed give bit-identical results", "[run][soft]") {
+  Scene s = default_scene({"N=200", "equilibrate_cycles=1", "average_cycles=2"});
+  auto once = [&] {
+    SoftSphereBackend b(s, initial_state(s));
+    b.advance_to(3 / s.nu);
+    return b.state();
+  };
+  State a = once(), c = once();
+  CHECK(a == c);
+}

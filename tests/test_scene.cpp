@@ -1,0 +1,125 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <unistd.h>
+
+#include "core/error.hpp"
+#include "core/scene.hpp"
+#include "core/spring_dashpot.hpp"
+
+using namespace shaker;
+
+namespace {
+std::string write_scene(const std::string& name, const std::string& text) {
+  // One directory per process: ctest runs test cases in parallel.
+  auto dir = std::filesystem::temp_directory_path() / ("shaker_test_scenes_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  auto path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    load_scene(write_scene("bad.ini", text), overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("default scene carries the paper's parameters in SI units", "[scene]") {
+  Scene s = default_scene();
+  CHECK(s.R == 0.595e-3);
+  CHECK(s.m == 1.0);
+  CHECK(s.g == 9.8);
+  CHECK(s.Y == 1e7);
+  CHECK(s.gamma_n == 200);
+  CHECK(s.gamma_s == 100);
+  CHECK(s.nu == 70);
+  CHECK(s.N == 2000);
+  CHECK(s.rho == 0.463);
+  // L from the filling fraction N pi R^2 / L^2
+  CHECK(s.N * std::numbers::pi * s.R * s.R / (s.box_side() * s.box_side()) == Approx(0.463).epsilon(1e-14));
+}
+
+TEST_CASE("shipped paper scene parses to the default", "[scene]") {
+  Scene s = load_scene(std::string(SHAKER_SOURCE_DIR) + "/scenes/paper.ini");
+  Scene d = default_scene();
+  CHECK(s.R == d.R);
+  CHECK(s.Y == d.Y);
+  CHECK(s.gamma_n == d.gamma_n);
+  CHECK(s.N == d.N);
+  CHECK(s.rho == d.rho);
+  CHECK(s.nu == d.nu);
+}
+
+TEST_CASE("Gamma and A describe the same drive", "[scene]") {
+  Scene a = load_scene(write_scene("a.ini", "A = 1e-4\n"));
+  double omega = 2 * std::numbers::pi * 70;
+  CHECK(a.Gamma == Approx(1e-4 * omega * omega / 9.8).epsilon(1e-14));
+  CHECK(a.amplitude() == Approx(1e-4).epsilon(1e-14));
+  CHECK(error_of("A = 1e-4\nGamma = 2\n").find("either Gamma or A") != std::string::npos);
+}
+
+TEST_CASE("set overrides a file value and names itself in errors", "[scene]") {
+  Scene s = load_scene(write_scene("o.ini", "N = 100\nrho = 0.3\n"), {"N=50", "Gamma = 1.5"});
+  CHECK(s.N == 50);
+  CHECK(s.Gamma == 1.5);
+  CHECK(error_of("N = 100\n", {"N=-3"}).find("--set N") != std::string::npos);
+  CHECK(error_of("N = 100\n", {"bogus=1"}).find("unknown key 'bogus'") != std::string::npos);
+  CHECK(error_of("N = 100\n", {"N"}).find("KEY=VALUE") != std::string::npos);
+}
+
+TEST_CASE("every validation error names file, line, key, value and range", "[scene]") {
+  std::string e = error_of("# comment\nR = 1e-3\nwhat = 3\n");
+  CHECK(e.find("bad.ini:3") != std::string::npos);
+  CHECK(e.find("unknown key 'what'") != std::string::npos);
+
+  e = error_of("N = 12x\n");
+  CHECK(e.find("bad.ini:1: N = 12x") != std::string::npos);
+  e = error_of("g = abc\n");
+  CHECK(e.find("g = abc: not a number") != std::string::npos);
+  CHECK(error_of("Y = nan\n").find("finite") != std::string::npos);
+  CHECK(error_of("Y = inf\n").find("finite") != std::string::npos);
+  for (const char* key : {"R", "m", "g", "nu", "Y"}) {
+    INFO(key);
+    CHECK(error_of(std::string(key) + " = 0\n").find("must be > 0") != std::string::npos);
+    CHECK(error_of(std::string(key) + " = -1\n").find("must be > 0") != std::string::npos);
+  }
+  CHECK(error_of("N = 0\n").find("allowed range [1,") != std::string::npos);
+  CHECK(error_of("gamma_n = -1\n").find(">= 0") != std::string::npos);
+  CHECK(error_of("gamma_s = -0.5\n").find(">= 0") != std::string::npos);
+  CHECK(error_of("rho = 0.95\n").find("(0, 0.9069)") != std::string::npos);
+  CHECK(error_of("rho = 0\n").find("(0, 0.9069)") != std::string::npos);
+  e = error_of("N = 1\nrho = 0.8\n");
+  CHECK(e.find("smaller than one sphere") != std::string::npos);
+  CHECK(error_of("N = 3\nN = 4\n").find("set twice") != std::string::npos);
+  CHECK(error_of("[section]\n").find("sections") != std::string::npos);
+  CHECK(error_of("just words\n").find("expected KEY = VALUE") != std::string::npos);
+  CHECK(error_of("protocol = wobble\n").find("allowed values: constant, ramp, schedule") != std::string::npos);
+  CHECK(error_of("protocol = schedule\n").find("needs a schedule") != std::string::npos);
+  CHECK(error_of("protocol = schedule\nschedule = 2:10, 1\n").find("Gamma:cycles") != std::string::npos);
+  CHECK(error_of("dt = 1e-3\n").find("stability limit") != std::string::npos);
+  CHECK(error_of("gamma_n = 5000\n").find("overdamped") != std::string::npos);
+  CHECK(error_of("restitution_target = 1.5\n").find("(0, 1]") != std::string::npos);
+  std::string binary("R = 1\0\0", 7);
+  CHECK(error_of(binary).find("binary") != std::string::npos);
+}
+
+TEST_CASE("restitution_target chooses gamma_n for the requested pair restitution", "[scene][law]") {
+  Scene s = load_scene(write_scene("t.ini", "restitution_target = 0.95\n"));
+  CHECK(restitution(s, ContactGeometry::pair) == Approx(0.95).epsilon(1e-10));
+  CHECK(s.gamma_n < 200);
+}
+
+TEST_CASE("a schedule sets the starting Gamma", "[scene]") {
+  Scene s = load_scene(write_scene("s.ini", "protocol = schedule\nschedule = 3:10, 1.5:20\n"));
+  REQUIRE(s.schedule.size() == 2);
+  CHECK(s.Gamma == 3);
+  CHECK(s.schedule[1].gamma == 1.5);
+  CHECK(s.schedule[1].cycles == 20);
+}
