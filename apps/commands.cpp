@@ -12,6 +12,7 @@
 #include "core/run.hpp"
 #include "core/spring_dashpot.hpp"
 #include "core/xyz_io.hpp"
+#include "eventdriven/ed_backend.hpp"
 #include "softsphere/soft_backend.hpp"
 
 namespace po = boost::program_options;
@@ -25,7 +26,8 @@ Scene scene_from_argument(const std::string& path, const std::vector<std::string
 
 std::unique_ptr<Backend> make_backend(const std::string& name, const Scene& scene, const State& initial) {
   if (name == "soft") return std::make_unique<SoftSphereBackend>(scene, initial);
-  throw InputError("--backend " + name + ": unknown backend; allowed: soft");
+  if (name == "ed") return std::make_unique<EventDrivenBackend>(scene, initial);
+  throw InputError("--backend " + name + ": unknown backend; allowed: soft, ed");
 }
 
 namespace {
@@ -64,7 +66,7 @@ std::vector<std::string> overrides_of(const po::variables_map& vm) {
 int command_run(const std::vector<std::string>& args, const std::string& command_line) {
   po::options_description desc("shaker run options");
   add_scene_options(desc);
-  desc.add_options()("backend,b", po::value<std::string>()->default_value("soft"), "dynamics: soft")(
+  desc.add_options()("backend,b", po::value<std::string>()->default_value("soft"), "dynamics: soft (soft-sphere MD) or ed (event-driven hard spheres)")(
       "initial", po::value<std::string>(), "start from this extended-XYZ state instead of the seeded layer")(
       "out,o", po::value<std::string>()->default_value(""), "run directory to write (empty: print only)")(
       "snapshot-every", po::value<double>()->default_value(0), "write a snapshot every this many cycles")(

@@ -56,7 +56,7 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
       {"beta_wall", "event-driven plate tangential restitution (-1)"},
       {"match", "none | soft: take the event-driven e and beta from the soft contact law (none)"},
       {"tc_model", "event-driven TC window, s; 0 means the soft pair contact duration (0)"},
-      {"rest_speed", "event-driven: plate impact speed below which a sphere rests on the plate, m/s (1e-4)"},
+      {"rest_speed", "event-driven: rebound speed below which a sphere rests on the plate, m/s; 0: g t_c,wall/2 (0)"},
   };
   return keys;
 }

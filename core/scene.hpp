@@ -61,7 +61,7 @@ struct Scene {
   double beta_wall = -1;  // plate tangential restitution
   EdMatch match = EdMatch::none;
   double tc_model = 0;        // s, TC-model window; 0 means the soft pair contact duration
-  double rest_speed = 1e-4;   // m/s, impact speed below which a particle comes to rest on the plate
+  double rest_speed = 0;      // m/s, rebound speed below which a sphere rests on the plate; 0: g t_c,wall / 2
 
   // Where each key was set (file:line or --set), for messages.
   std::map<std::string, std::string> origin;

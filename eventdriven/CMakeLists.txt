@@ -1,2 +1,2 @@
-add_library(shaker_eventdriven INTERFACE)
-target_link_libraries(shaker_eventdriven INTERFACE shaker_core)
+add_library(shaker_eventdriven collision_rules.cpp ed_backend.cpp)
+target_link_libraries(shaker_eventdriven PUBLIC shaker_core)

@@ -1,0 +1,489 @@
+#include "eventdriven/ed_backend.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/spring_dashpot.hpp"
+#include "eventdriven/collision_rules.hpp"
+#include "eventdriven/first_root.hpp"
+#include "eventdriven/pair_prediction.hpp"
+
+namespace shaker {
+
+namespace {
+constexpr double kInf = INFINITY;
+constexpr double kTwoPi = 2 * std::numbers::pi;
+}  // namespace
+
+EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
+    : scene_(scene),
+      drive_(scene),
+      grid_(initial.box, 2 * scene.R),
+      n_(initial.size()),
+      box_(initial.box),
+      R_(scene.R),
+      g_(scene.g) {
+  if (scene.match == EdMatch::soft) {
+    e_ = restitution(scene, ContactGeometry::pair);
+    e_wall_ = restitution(scene, ContactGeometry::wall);
+    beta_ = tangential_restitution(scene, ContactGeometry::pair);
+    beta_wall_ = tangential_restitution(scene, ContactGeometry::wall);
+  } else {
+    e_ = scene.e, e_wall_ = scene.e_wall, beta_ = scene.beta, beta_wall_ = scene.beta_wall;
+  }
+  tc_ = scene.tc_model > 0 ? scene.tc_model : contact_duration(scene, ContactGeometry::pair);
+  rest_speed_ = scene.rest_speed > 0 ? scene.rest_speed : 0.5 * g_ * contact_duration(scene, ContactGeometry::wall);
+  max_accel_ = g_ + (scene.plate ? drive_.max_plate_acceleration() : 0.0);
+  now_ = start_time_ = rate_time_ = initial.time;
+
+  auto load = [&](std::vector<double>& dst, const Eigen::ArrayXd& src) { dst.assign(src.data(), src.data() + n_); };
+  load(x_, initial.x), load(y_, initial.y), load(z_, initial.z);
+  load(vx_, initial.vx), load(vy_, initial.vy), load(vz_, initial.vz);
+  load(wx_, initial.wx), load(wy_, initial.wy), load(wz_, initial.wz);
+  t0_.assign(n_, now_);
+  last_collision_.assign(n_, -kInf);
+  plate_clear_until_.assign(n_, -kInf);
+  vz2_integral_.assign(n_, 0.0);
+  resting_.assign(n_, 0);
+  count_.assign(n_, 0);
+  pending_.assign(n_, Pending{});
+  cell_.assign(n_, -1), next_.assign(n_, -1), prev_.assign(n_, -1);
+  head_.assign(grid_.cell_count(), -1);
+  calendar_.reset(n_);
+  sync_.resize(n_);
+  sync_.box = box_, sync_.radius = R_;
+
+  for (int i = 0; i < n_; ++i) {
+    x_[i] = wrap_periodic(x_[i], box_), y_[i] = wrap_periodic(y_[i], box_);
+    link(i, grid_.cell_of(x_[i], y_[i]));
+    if (!scene.plate) continue;
+    // A state handed over from the soft backend may carry its small plate overlaps: lift them onto the plate.
+    double zp = drive_.plate_height(now_), vp = drive_.plate_velocity(now_);
+    if (z_[i] - R_ < zp) z_[i] = zp + R_, ++initial_projections_;
+    if (z_[i] - R_ - zp < 1e-9 * R_ && std::abs(vz_[i] - vp) < rest_speed_ &&
+        drive_.plate_acceleration(now_) >= -g_)
+      resting_[i] = 1, vz_[i] = vp, z_[i] = zp + R_;
+  }
+  for (double t : drive_.change_times())
+    if (t > now_) changes_.push_back(t);
+  predict_all();
+}
+
+void EventDrivenBackend::link(int i, int cell) {
+  cell_[i] = cell;
+  prev_[i] = -1;
+  next_[i] = head_[cell];
+  if (head_[cell] >= 0) prev_[head_[cell]] = i;
+  head_[cell] = i;
+}
+
+void EventDrivenBackend::unlink(int i) {
+  int c = cell_[i];
+  if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
+  else head_[c] = next_[i];
+  if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
+  cell_[i] = -1;
+}
+
+void EventDrivenBackend::position_at(int i, double t, double& x, double& y, double& z, double& vz) const {
+  double s = t - t0_[i];
+  x = x_[i] + vx_[i] * s;
+  y = y_[i] + vy_[i] * s;
+  if (resting_[i]) {
+    z = drive_.plate_height(t) + R_;
+    vz = drive_.plate_velocity(t);
+  } else {
+    z = z_[i] + (vz_[i] - 0.5 * g_ * s) * s;
+    vz = vz_[i] - g_ * s;
+  }
+}
+
+namespace {
+// Integral of the plate's velocity squared over [a, b] (a resting sphere's share of the vz^2 integral).
+double plate_speed_square_integral(const Drive& d, double a, double b, bool ramp) {
+  if (b <= a) return 0.0;
+  if (!ramp) {
+    double A = d.amplitude(0.5 * (a + b)), w = d.omega();
+    return A * A * w * w * (0.5 * (b - a) - (std::sin(2 * w * b) - std::sin(2 * w * a)) / (4 * w));
+  }
+  int pieces = 2 * static_cast<int>(std::ceil((b - a) / (d.period() / 64))) + 2;
+  double h = (b - a) / pieces, sum = 0;
+  for (int k = 0; k <= pieces; ++k) {
+    double v = d.plate_velocity(a + k * h);
+    sum += v * v * (k == 0 || k == pieces ? 1 : (k % 2 ? 4 : 2));
+  }
+  return sum * h / 3;
+}
+}  // namespace
+
+void EventDrivenBackend::update(int i, double t) {
+  double s = t - t0_[i];
+  if (s == 0) return;
+  x_[i] += vx_[i] * s;
+  y_[i] += vy_[i] * s;
+  if (resting_[i]) {
+    vz2_integral_[i] +=
+        plate_speed_square_integral(drive_, t0_[i], t, scene_.protocol == DriveProtocol::ramp);
+    z_[i] = drive_.plate_height(t) + R_;
+    vz_[i] = drive_.plate_velocity(t);
+  } else {
+    double v = vz_[i];
+    vz2_integral_[i] += v * v * s - v * g_ * s * s + g_ * g_ * s * s * s / 3;
+    z_[i] += (v - 0.5 * g_ * s) * s;
+    vz_[i] = v - g_ * s;
+  }
+  t0_[i] = t;
+}
+
+double EventDrivenBackend::plate_event(int i, Kind& kind) const {
+  kind = Kind::none;
+  if (!scene_.plate) return kInf;
+  double horizon = next_change_ < changes_.size() ? changes_[next_change_] : kInf;
+  if (resting_[i]) {
+    // Leaves when z_p'' < -g: cos(omega t) > 1/Gamma, a window of phases (-phi_c, phi_c) each cycle.
+    double gamma = drive_.gamma(now_);
+    if (gamma <= 1) return kInf;
+    double w = drive_.omega(), phi_c = std::acos(1 / gamma);
+    double phase = std::fmod(w * now_, kTwoPi);
+    if (phase > kTwoPi - phi_c || phase < phi_c) {
+      kind = Kind::leave;
+      return now_;
+    }
+    kind = Kind::leave;
+    return now_ + (kTwoPi - phi_c - phase) / w;
+  }
+  const double tol = 1e-9 * R_;
+  auto gap = [&](double t, double& f, double& df) {
+    double x, y, z, vz;
+    position_at(i, t, x, y, z, vz);
+    f = z - R_ - drive_.plate_height(t);
+    df = vz - drive_.plate_velocity(t);
+  };
+  double start = std::max(now_, plate_clear_until_[i]);
+  if (start >= horizon) return kInf;
+  double f, df;
+  gap(start, f, df);
+  if (f <= tol) {
+    if (df <= 0) {
+      kind = Kind::plate;
+      return start;  // touching and approaching (or tangent): collide now
+    }
+    start += df / max_accel_;  // f(start + s) >= df s - M s^2/2 > 0 for s <= df / M
+  }
+  RootSearch r = first_root(gap, start, horizon, max_accel_, tol);
+  if (!r.found) return kInf;
+  kind = Kind::plate;
+  return r.time;
+}
+
+double EventDrivenBackend::pair_event(int i, int j, double horizon) const {
+  double xi, yi, zi, vzi, xj, yj, zj, vzj;
+  position_at(i, now_, xi, yi, zi, vzi);
+  position_at(j, now_, xj, yj, zj, vzj);
+  double dx = xj - xi, dy = yj - yi;
+  double sx = -box_ * std::round(dx / box_), sy = -box_ * std::round(dy / box_);
+  dx += sx, dy += sy;
+  double dz = zj - zi;
+  double ux = vx_[j] - vx_[i], uy = vy_[j] - vy_[i], uz = vzj - vzi;
+  const double contact2 = 4 * R_ * R_;
+  if (resting_[i] == resting_[j]) {
+    // Both free (gravity cancels) or both on the plate (same vertical motion): relative motion is linear.
+    double s = linear_contact_time(dx * dx + dy * dy + dz * dz, dx * ux + dy * uy + dz * uz,
+                                   ux * ux + uy * uy + uz * uz, contact2);
+    return now_ + s;
+  }
+  // One on the plate, one in flight: the vertical gap is a parabola against a cosine; search safely.
+  double end = std::min(horizon, now_ + 0.25 * drive_.period());
+  double T = end - now_;
+  double dv0 = std::sqrt(ux * ux + uy * uy + uz * uz), dr0 = std::sqrt(dx * dx + dy * dy + dz * dz);
+  double a = max_accel_;
+  double M = 2 * (dv0 + a * T) * (dv0 + a * T) + 2 * a * (dr0 + dv0 * T + 0.5 * a * T * T);
+  auto gap = [&](double t, double& f, double& df) {
+    double x1, y1, z1, w1, x2, y2, z2, w2;
+    position_at(i, t, x1, y1, z1, w1);
+    position_at(j, t, x2, y2, z2, w2);
+    double rx = x2 - x1 + sx, ry = y2 - y1 + sy, rz = z2 - z1;
+    f = rx * rx + ry * ry + rz * rz - contact2;
+    df = 2 * (rx * ux + ry * uy + rz * (w2 - w1));
+  };
+  const double tol = 1e-9 * contact2;
+  double f, df;
+  gap(now_, f, df);
+  double start = now_;
+  if (f <= tol) {
+    if (df < 0) return now_;
+    start += (df + 1e-300) / M;
+  }
+  RootSearch r = first_root(gap, start, end, M, tol);
+  return r.found ? r.time : kInf;
+}
+
+void EventDrivenBackend::predict(int i) {
+  Pending best_event;
+  double best = kInf;
+  // Cell crossings: the cell index is authoritative, positions are kept in that cell's frame.
+  {
+    double x, y, z, vz;
+    position_at(i, now_, x, y, z, vz);
+    const int n = grid_.cells_per_side();
+    const double cs = grid_.cell_size();
+    int cx = cell_[i] % n, cy = cell_[i] / n;
+    auto consider = [&](double v, double pos, int c, std::int8_t plus, std::int8_t minus) {
+      if (v > 0) {
+        double t = now_ + std::max(0.0, ((c + 1) * cs - pos) / v);
+        if (t < best) best = t, best_event = {Kind::cell, plus, -1, 0};
+      } else if (v < 0) {
+        double t = now_ + std::max(0.0, (c * cs - pos) / v);
+        if (t < best) best = t, best_event = {Kind::cell, minus, -1, 0};
+      }
+    };
+    if (n > 1) {
+      consider(vx_[i], x, cx, 0, 1);
+      consider(vy_[i], y, cy, 2, 3);
+    }
+  }
+  Kind plate_kind;
+  double tp = plate_event(i, plate_kind);
+  if (tp < best) best = tp, best_event = {plate_kind, 0, -1, 0};
+
+  std::array<int, 9> cells;
+  int count = grid_.neighbour_cells(cell_[i], cells);
+  // Exact (linear) pairs first; pairs of a resting and a flying sphere search only up to the best so far.
+  bool mixed = false;
+  for (int k = 0; k < count; ++k)
+    for (int j = head_[cells[k]]; j >= 0; j = next_[j]) {
+      if (j == i) continue;
+      if (resting_[i] != resting_[j]) {
+        mixed = true;
+        continue;
+      }
+      double t = pair_event(i, j, best);
+      if (t < best) best = t, best_event = {Kind::pair, 0, j, count_[j]};
+    }
+  if (mixed) {
+    double cap = now_ + 0.25 * drive_.period();
+    if (best > cap) best = cap, best_event = {Kind::recheck, 0, -1, 0};
+    for (int k = 0; k < count; ++k)
+      for (int j = head_[cells[k]]; j >= 0; j = next_[j]) {
+        if (j == i || resting_[i] == resting_[j]) continue;
+        double t = pair_event(i, j, best);
+        if (t < best) best = t, best_event = {Kind::pair, 0, j, count_[j]};
+      }
+  }
+  pending_[i] = best_event;
+  calendar_.set(i, best);
+}
+
+void EventDrivenBackend::predict_all() {
+  for (int i = 0; i < n_; ++i) predict(i);
+}
+
+void EventDrivenBackend::do_pair(int i, int j) {
+  update(i, now_);
+  update(j, now_);
+  Eigen::Vector3d n(x_[j] - x_[i], y_[j] - y_[i], z_[j] - z_[i]);
+  n.x() = minimum_image(n.x(), box_), n.y() = minimum_image(n.y(), box_);
+  n.normalize();
+  double e = e_, beta = beta_;
+  if (now_ - last_collision_[i] < tc_ || now_ - last_collision_[j] < tc_) e = 1, beta = -1, ++tc_elastic_;
+  SphereVelocity a{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
+  SphereVelocity b{{vx_[j], vy_[j], vz_[j]}, {wx_[j], wy_[j], wz_[j]}};
+  collide_pair(a, b, n, R_, e, beta);
+  vx_[i] = a.v.x(), vy_[i] = a.v.y(), vz_[i] = a.v.z(), wx_[i] = a.w.x(), wy_[i] = a.w.y(), wz_[i] = a.w.z();
+  vx_[j] = b.v.x(), vy_[j] = b.v.y(), vz_[j] = b.v.z(), wx_[j] = b.w.x(), wy_[j] = b.w.y(), wz_[j] = b.w.z();
+  if (resting_[i] && resting_[j]) {
+    // Both on the plate at the same height: the impulse is horizontal and both stay on the plate.
+    vz_[i] = vz_[j] = drive_.plate_velocity(now_);
+  } else {
+    resting_[i] = resting_[j] = 0;  // a sphere knocked off the plate flies (or hits it again at once)
+  }
+  last_collision_[i] = last_collision_[j] = now_;
+  ++count_[i], ++count_[j];
+  ++pair_events_;
+  predict(i);
+  predict(j);
+}
+
+void EventDrivenBackend::do_plate(int i) {
+  update(i, now_);
+  double vp = drive_.plate_velocity(now_);
+  SphereVelocity s{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
+  collide_plate(s, vp, R_, e_wall_, beta_wall_);
+  vx_[i] = s.v.x(), vy_[i] = s.v.y(), vz_[i] = s.v.z(), wx_[i] = s.w.x(), wy_[i] = s.w.y(), wz_[i] = s.w.z();
+  if (vz_[i] - vp < rest_speed_ && drive_.plate_acceleration(now_) >= -g_) {
+    resting_[i] = 1, vz_[i] = vp, z_[i] = drive_.plate_height(now_) + R_;
+    ++rest_entries_;
+  }
+  ++count_[i];
+  ++plate_events_;
+  predict(i);
+}
+
+void EventDrivenBackend::do_cell(int i, int direction) {
+  update(i, now_);
+  const int n = grid_.cells_per_side();
+  int cx = cell_[i] % n, cy = cell_[i] / n;
+  if (direction == 0 && ++cx == n) cx = 0, x_[i] -= box_;
+  if (direction == 1 && --cx < 0) cx = n - 1, x_[i] += box_;
+  if (direction == 2 && ++cy == n) cy = 0, y_[i] -= box_;
+  if (direction == 3 && --cy < 0) cy = n - 1, y_[i] += box_;
+  unlink(i);
+  link(i, cy * n + cx);
+  ++cell_events_;
+  predict(i);
+}
+
+void EventDrivenBackend::do_leave(int i) {
+  update(i, now_);
+  double gamma = drive_.gamma(now_);
+  if (drive_.plate_acceleration(now_) <= -g_ * (1 - 1e-9) && gamma > 1) {
+    resting_[i] = 0;
+    // Until the plate's acceleration returns to -g (the middle of the window is a safe bound) the gap only grows.
+    plate_clear_until_[i] = now_ + std::acos(1 / gamma) / drive_.omega();
+    ++count_[i];
+    ++leave_events_;
+  }
+  predict(i);
+}
+
+void EventDrivenBackend::check_rate() {
+  double span = now_ - rate_time_;
+  double events = double(events_ - rate_events_);
+  double allowed = max_events_per_particle_second * n_ * span + 100.0 * n_ + 1e5;
+  if (events > allowed) {
+    std::ostringstream msg;
+    msg << "event-driven watchdog: " << events << " events for " << n_ << " spheres in " << span
+        << " s of simulated time at t = " << now_
+        << " s (inelastic collapse the remedies did not stop); raise tc_model or rest_speed";
+    throw IntegrityError(msg.str());
+  }
+  if (span > drive_.period()) rate_time_ = now_, rate_events_ = events_;
+}
+
+void EventDrivenBackend::advance_to(double t) {
+  if (t < now_) throw std::logic_error("EventDrivenBackend::advance_to: time runs backwards");
+  for (;;) {
+    double change = next_change_ < changes_.size() ? changes_[next_change_] : kInf;
+    double te = calendar_.top_time();
+    if (std::min(te, change) > t) break;
+    if (change <= te) {
+      // The plate's velocity (or its slope) jumps: bring everyone here and predict anew.
+      now_ = change;
+      for (int i = 0; i < n_; ++i) update(i, now_);
+      ++next_change_;
+      ++drive_changes_;
+      predict_all();
+      continue;
+    }
+    int i = calendar_.top();
+    now_ = te;
+    ++events_;
+    const Pending p = pending_[i];
+    switch (p.kind) {
+      case Kind::pair:
+        if (count_[p.partner] != p.partner_count) {
+          ++stale_events_;
+          predict(i);
+        } else {
+          do_pair(i, p.partner);
+        }
+        break;
+      case Kind::plate:
+        do_plate(i);
+        break;
+      case Kind::cell:
+        do_cell(i, p.direction);
+        break;
+      case Kind::leave:
+        do_leave(i);
+        break;
+      case Kind::recheck:
+        ++recheck_events_;
+        predict(i);
+        break;
+      case Kind::none:
+        calendar_.set(i, kInf);
+        break;
+    }
+    if ((events_ & 0xFFFF) == 0) check_rate();
+  }
+  now_ = t;
+  check_rate();
+}
+
+const State& EventDrivenBackend::state() {
+  if (sync_time_ == now_) return sync_;
+  for (int i = 0; i < n_; ++i) {
+    double x, y, z, vz;
+    position_at(i, now_, x, y, z, vz);
+    sync_.x[i] = wrap_periodic(x, box_), sync_.y[i] = wrap_periodic(y, box_), sync_.z[i] = z;
+    sync_.vx[i] = vx_[i], sync_.vy[i] = vy_[i], sync_.vz[i] = vz;
+    sync_.wx[i] = wx_[i], sync_.wy[i] = wy_[i], sync_.wz[i] = wz_[i];
+  }
+  sync_.time = now_;
+  sync_time_ = now_;
+  return sync_;
+}
+
+double EventDrivenBackend::vertical_square_velocity_integral() const {
+  double total = 0;
+  for (int i = 0; i < n_; ++i) {
+    total += vz2_integral_[i];
+    double s = now_ - t0_[i];
+    if (resting_[i]) {
+      total += plate_speed_square_integral(drive_, t0_[i], now_, scene_.protocol == DriveProtocol::ramp);
+    } else {
+      double v = vz_[i];
+      total += v * v * s - v * g_ * s * s + g_ * g_ * s * s * s / 3;
+    }
+  }
+  return total;
+}
+
+std::string EventDrivenBackend::check_consistency(double tolerance) const {
+  std::ostringstream out;
+  if (!calendar_.consistent()) out << "calendar heap order broken; ";
+  std::array<int, 9> cells;
+  for (int i = 0; i < n_; ++i) {
+    double xi, yi, zi, vzi;
+    position_at(i, now_, xi, yi, zi, vzi);
+    if (scene_.plate && zi - R_ < drive_.plate_height(now_) - tolerance * R_)
+      out << "sphere " << i << " below the plate by " << (drive_.plate_height(now_) - zi + R_) / R_ << " R; ";
+    if (calendar_.time_of(i) < now_) out << "sphere " << i << " has an event in the past; ";
+    int count = grid_.neighbour_cells(cell_[i], cells);
+    for (int k = 0; k < count; ++k)
+      for (int j = head_[cells[k]]; j >= 0; j = next_[j]) {
+        if (j <= i) continue;
+        double xj, yj, zj, vzj;
+        position_at(j, now_, xj, yj, zj, vzj);
+        double dx = minimum_image(xj - xi, box_), dy = minimum_image(yj - yi, box_), dz = zj - zi;
+        double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+        if (d < 2 * R_ * (1 - tolerance)) out << "spheres " << i << ", " << j << " overlap by " << (2 * R_ - d) / R_ << " R; ";
+      }
+  }
+  return out.str();
+}
+
+Counters EventDrivenBackend::counters() const {
+  return {{"events", double(events_)},
+          {"pair_collisions", double(pair_events_)},
+          {"plate_collisions", double(plate_events_)},
+          {"cell_crossings", double(cell_events_)},
+          {"plate_departures", double(leave_events_)},
+          {"rechecks", double(recheck_events_)},
+          {"stale_events", double(stale_events_)},
+          {"remedy_tc_elastic", double(tc_elastic_)},
+          {"remedy_rest_on_plate", double(rest_entries_)},
+          {"initial_plate_projections", double(initial_projections_)},
+          {"drive_changes", double(drive_changes_)},
+          {"restitution_pair", e_},
+          {"restitution_wall", e_wall_},
+          {"tc_model_s", tc_},
+          {"rest_speed_m_s", rest_speed_}};
+}
+
+}  // namespace shaker
