@@ -293,6 +293,15 @@ void EventDrivenBackend::do_pair(int i, int j) {
   SphereVelocity a{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
   SphereVelocity b{{vx_[j], vy_[j], vz_[j]}, {wx_[j], wy_[j], wz_[j]}};
   collide_pair(a, b, n, R_, e, beta);
+  // A sphere supported by another (contact more than 30 degrees off the horizontal) cannot rest on it in
+  // hard-sphere dynamics: the pair would collide again at once, forever. Give such gentle contacts the
+  // rebound speed rest_speed along n (momentum conserved); horizontal contacts inside clusters are untouched.
+  double separating = (b.v - a.v).dot(n);
+  if (std::abs(n.z()) > 0.5 && separating < rest_speed_) {
+    Eigen::Vector3d kick = 0.5 * (rest_speed_ - separating) * n;
+    a.v -= kick, b.v += kick;
+    ++min_rebounds_;
+  }
   vx_[i] = a.v.x(), vy_[i] = a.v.y(), vz_[i] = a.v.z(), wx_[i] = a.w.x(), wy_[i] = a.w.y(), wz_[i] = a.w.z();
   vx_[j] = b.v.x(), vy_[j] = b.v.y(), vz_[j] = b.v.z(), wx_[j] = b.w.x(), wy_[j] = b.w.y(), wz_[j] = b.w.z();
   if (resting_[i] && resting_[j]) {
@@ -478,6 +487,7 @@ Counters EventDrivenBackend::counters() const {
           {"stale_events", double(stale_events_)},
           {"remedy_tc_elastic", double(tc_elastic_)},
           {"remedy_rest_on_plate", double(rest_entries_)},
+          {"remedy_min_rebound", double(min_rebounds_)},
           {"initial_plate_projections", double(initial_projections_)},
           {"drive_changes", double(drive_changes_)},
           {"restitution_pair", e_},

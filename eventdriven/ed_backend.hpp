@@ -14,6 +14,9 @@
 //    the speed whose flight is no longer than a soft contact) moves with the plate; it leaves when the plate
 //    accelerates downward faster than g, or when another sphere knocks it off. While resting its horizontal
 //    velocity and spin stay constant (the plate's tangential restitution acted at the impacts).
+//  - Minimum rebound: a sphere cannot rest on another sphere in hard-sphere dynamics (it would collide again at
+//    once, forever); a contact more than 30 degrees off the horizontal that would part slower than rest_speed
+//    parts at rest_speed instead (momentum conserved; a tiny energy input, counted).
 //  - A run that still collapses (more than max_events_per_particle_second events per sphere per second) stops
 //    with IntegrityError.
 #include <cstdint>
@@ -90,7 +93,7 @@ class EventDrivenBackend final : public Backend {
 
   std::uint64_t events_ = 0, pair_events_ = 0, plate_events_ = 0, cell_events_ = 0, leave_events_ = 0,
                 recheck_events_ = 0, stale_events_ = 0, tc_elastic_ = 0, rest_entries_ = 0,
-                initial_projections_ = 0, drive_changes_ = 0;
+                initial_projections_ = 0, drive_changes_ = 0, min_rebounds_ = 0;
   std::uint64_t rate_events_ = 0;
   double rate_time_ = 0;
 

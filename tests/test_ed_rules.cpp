@@ -1,0 +1,195 @@
+// Event-driven collision rules and contact prediction, against conservation laws and brute force.
+#include <gsl/gsl_rng.h>
+
+#include <Eigen/Geometry>
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/drive.hpp"
+#include "eventdriven/collision_rules.hpp"
+#include "eventdriven/first_root.hpp"
+#include "eventdriven/pair_prediction.hpp"
+
+using namespace shaker;
+
+namespace {
+struct Rng {
+  gsl_rng* r = gsl_rng_alloc(gsl_rng_mt19937);
+  ~Rng() { gsl_rng_free(r); }
+  double uniform(double a, double b) { return a + (b - a) * gsl_rng_uniform(r); }
+  Eigen::Vector3d vector(double scale) { return {uniform(-scale, scale), uniform(-scale, scale), uniform(-scale, scale)}; }
+};
+constexpr double R = 0.595e-3, q = 0.4;
+}  // namespace
+
+TEST_CASE("smooth pair collision: momentum, reversed normal velocity, energy loss (1-e^2) m vn^2 / 4", "[ed][rules]") {
+  Rng rng;
+  for (int k = 0; k < 1000; ++k) {
+    double e = rng.uniform(0, 1);
+    Eigen::Vector3d n = rng.vector(1).normalized();
+    SphereVelocity a{rng.vector(0.1), rng.vector(50)}, b{rng.vector(0.1), rng.vector(50)};
+    SphereVelocity a0 = a, b0 = b;
+    collide_pair(a, b, n, R, e, -1);
+    CHECK((a.v + b.v - a0.v - b0.v).norm() < 1e-15);
+    double vn0 = (a0.v - b0.v).dot(n), vn1 = (a.v - b.v).dot(n);
+    CHECK(vn1 == Approx(-e * vn0).margin(1e-15));
+    double loss = 0.5 * (a0.v.squaredNorm() + b0.v.squaredNorm() - a.v.squaredNorm() - b.v.squaredNorm());
+    CHECK(loss == Approx((1 - e * e) * vn0 * vn0 / 4).margin(1e-16));
+    CHECK((a.w - a0.w).norm() == 0);  // smooth: no torque
+  }
+}
+
+TEST_CASE("rough pair collision: slip scaled by -beta, angular momentum about the contact point conserved", "[ed][rules]") {
+  Rng rng;
+  for (int k = 0; k < 1000; ++k) {
+    double e = rng.uniform(0, 1), beta = rng.uniform(-1, 1);
+    Eigen::Vector3d n = rng.vector(1).normalized();
+    Eigen::Vector3d ra(0, 0, 0), rb = 2 * R * n, contact = R * n;
+    SphereVelocity a{rng.vector(0.1), rng.vector(50)}, b{rng.vector(0.1), rng.vector(50)};
+    auto slip = [&](const SphereVelocity& p, const SphereVelocity& s) {
+      return Eigen::Vector3d(p.v - s.v + R * (p.w + s.w).cross(n));
+    };
+    auto L = [&](const SphereVelocity& p, const SphereVelocity& s) {
+      return Eigen::Vector3d((ra - contact).cross(p.v) + (rb - contact).cross(s.v) + q * R * R * (p.w + s.w));
+    };
+    Eigen::Vector3d u0 = slip(a, b), L0 = L(a, b), P0 = a.v + b.v;
+    collide_pair(a, b, n, R, e, beta);
+    Eigen::Vector3d u1 = slip(a, b);
+    Eigen::Vector3d ut0 = u0 - u0.dot(n) * n, ut1 = u1 - u1.dot(n) * n;
+    CHECK((ut1 + beta * ut0).norm() < 1e-12 * (1 + ut0.norm()));
+    CHECK(u1.dot(n) == Approx(-e * u0.dot(n)).margin(1e-14));
+    CHECK((L(a, b) - L0).norm() < 1e-15);
+    CHECK((a.v + b.v - P0).norm() < 1e-15);
+  }
+}
+
+TEST_CASE("plate collision acts in the plate's frame", "[ed][rules]") {
+  Rng rng;
+  for (int k = 0; k < 1000; ++k) {
+    double e = rng.uniform(0, 1), beta = rng.uniform(-1, 1), vp = rng.uniform(-0.2, 0.2);
+    SphereVelocity s{rng.vector(0.1), rng.vector(50)};
+    Eigen::Vector3d contact(0, 0, -R);
+    auto slip = [&](const SphereVelocity& p) { return Eigen::Vector3d(p.v - Eigen::Vector3d(0, 0, vp) + p.w.cross(contact)); };
+    // Angular momentum about the contact point: the plate's impulse acts there.
+    auto L = [&](const SphereVelocity& p) { return Eigen::Vector3d((-contact).cross(p.v) + q * R * R * p.w); };
+    Eigen::Vector3d u0 = slip(s), L0 = L(s);
+    collide_plate(s, vp, R, e, beta);
+    Eigen::Vector3d u1 = slip(s);
+    CHECK(u1.z() == Approx(-e * u0.z()).margin(1e-15));
+    CHECK(u1.x() == Approx(-beta * u0.x()).margin(1e-14));
+    CHECK(u1.y() == Approx(-beta * u0.y()).margin(1e-14));
+    CHECK((L(s) - L0).norm() < 1e-15);
+  }
+}
+
+namespace {
+// Earliest root of f on a fine grid, refined by bisection; +inf when none.
+template <class F>
+double brute_force_root(const F& f, double t0, double t1, int samples) {
+  double prev = f(t0);
+  if (prev <= 0) return t0;
+  for (int k = 1; k <= samples; ++k) {
+    double t = t0 + (t1 - t0) * k / samples, v = f(t);
+    if (v <= 0) {
+      double lo = t0 + (t1 - t0) * (k - 1) / samples, hi = t;
+      for (int it = 0; it < 100; ++it) {
+        double mid = 0.5 * (lo + hi);
+        (f(mid) > 0 ? lo : hi) = mid;
+      }
+      return hi;
+    }
+    prev = v;
+  }
+  return INFINITY;
+}
+}  // namespace
+
+TEST_CASE("pair contact time equals brute force over 1e5 random and grazing cases", "[ed][prediction]") {
+  Rng rng;
+  int hits = 0, grazing = 0;
+  for (int k = 0; k < 100000; ++k) {
+    Eigen::Vector3d dr = rng.vector(4 * R), dv = rng.vector(0.1);
+    if (k % 4 == 0) {
+      // Grazing: aim so the closest approach is 2R within one part in 1e9 (either side).
+      Eigen::Vector3d dir = dv.normalized(), side = dr - dr.dot(dir) * dir;
+      if (side.norm() == 0) continue;
+      double b = 2 * R * (1 + rng.uniform(-1e-9, 1e-9));
+      dr = -3 * R * dir + b * side.normalized();
+      ++grazing;
+    }
+    if (dr.norm() < 2 * R) continue;
+    double s = linear_contact_time(dr.squaredNorm(), dr.dot(dv), dv.squaredNorm(), 4 * R * R);
+    auto f = [&](double t) { return (dr + dv * t).squaredNorm() - 4 * R * R; };
+    double horizon = 0.2;
+    double brute = brute_force_root(f, 0, horizon, 2000);
+    INFO("case " << k);
+    if (std::isinf(brute)) {
+      // No sign change on the grid: either no contact, or a graze the grid cannot see.
+      if (!std::isinf(s) && s < horizon) CHECK(std::abs(f(s)) < 1e-6 * 4 * R * R);
+    } else {
+      ++hits;
+      REQUIRE(std::isfinite(s));
+      CHECK(s == Approx(brute).margin(1e-12));
+    }
+  }
+  CHECK(hits > 5000);
+  CHECK(grazing > 20000);
+}
+
+TEST_CASE("touching pairs: collide now when approaching, no event when separating", "[ed][prediction]") {
+  double c2 = 4 * R * R;
+  CHECK(linear_contact_time(c2 * (1 - 1e-15), -1e-6, 1e-2, c2) == 0);
+  CHECK(std::isinf(linear_contact_time(c2 * (1 - 1e-15), 1e-6, 1e-2, c2)));
+  CHECK(std::isinf(linear_contact_time(c2, 0.0, 1e-2, c2)));
+}
+
+TEST_CASE("plate contact time equals brute force over 1e5 random phases, speeds, Gamma up to 10, ramp on and off",
+          "[ed][prediction]") {
+  Rng rng;
+  int hits = 0;
+  for (int k = 0; k < 100000; ++k) {
+    Scene s;
+    s.Gamma = rng.uniform(0, 10);
+    if (k % 2) {
+      s.protocol = DriveProtocol::ramp;
+      s.tau = rng.uniform(0.05, 2);
+      s.ramp_hold_cycles = rng.uniform(0, 3);
+    }
+    Drive d(s);
+    double t0 = rng.uniform(0, 0.1), zp0 = d.plate_height(t0);
+    double h0 = k % 7 == 0 ? rng.uniform(0, 1e-8) : rng.uniform(0, 5e-3);  // some start touching the plate
+    double z0 = zp0 + R + h0, v0 = rng.uniform(-0.3, 0.3);
+    if (k % 11 == 0) v0 = d.plate_velocity(t0) + rng.uniform(-1e-6, 1e-6);  // overtaken by the plate from below
+    auto gap = [&](double t, double& f, double& df) {
+      double u = t - t0;
+      f = z0 + v0 * u - 0.5 * s.g * u * u - R - d.plate_height(t);
+      df = v0 - s.g * u - d.plate_velocity(t);
+    };
+    auto f = [&](double t) {
+      double a, b;
+      gap(t, a, b);
+      return a;
+    };
+    // The backend limits each search to the next drive change (a kink of the ramp), where it predicts anew.
+    double horizon = t0 + 1 / s.nu, tol = 1e-9 * R;
+    for (double c : d.change_times())
+      if (c > t0) horizon = std::min(horizon, c);
+    double M = s.g + d.max_plate_acceleration();
+    RootSearch r = first_root(gap, t0, horizon, M, tol);
+    // First time the gap is within tolerance, and first time it closes: the prediction must lie between.
+    double brute_tol = brute_force_root([&](double t) { return f(t) - tol; }, t0, horizon, 1000);
+    double brute_zero = brute_force_root(f, t0, horizon, 1000);
+    INFO("case " << k << " Gamma " << s.Gamma);
+    if (std::isinf(brute_tol)) {
+      if (r.found) CHECK(f(r.time) <= tol);  // a dip the grid missed: must still be a real contact
+    } else {
+      ++hits;
+      REQUIRE(r.found);
+      CHECK(r.time >= brute_tol - 1e-12);
+      if (std::isfinite(brute_zero)) CHECK(r.time <= brute_zero + 1e-12);
+      CHECK(f(r.time) <= tol);
+      CHECK(f(r.time) >= -1e-3 * tol);
+    }
+  }
+  CHECK(hits > 30000);
+}
