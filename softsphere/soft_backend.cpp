@@ -44,6 +44,7 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
   load(x_, initial.x), load(y_, initial.y), load(z_, initial.z);
   load(vx_, initial.vx), load(vy_, initial.vy), load(vz_, initial.vz);
   load(wx_, initial.wx), load(wy_, initial.wy), load(wz_, initial.wz);
+  sorted_x_.assign(n_, 0.0), sorted_y_.assign(n_, 0.0), sorted_z_.assign(n_, 0.0);
   for (auto* a : {&ax_, &ay_, &az_, &bx_, &by_, &bz_})
     for (auto& buffer : *a) buffer.assign(n_, 0.0);
   sync_.resize(n_);
@@ -90,36 +91,57 @@ void SoftSphereBackend::rebuild_neighbours() {
   x_ref_ = x_, y_ref_ = y_, z_ref_ = z_;
   grid_.bin(x_.data(), y_.data(), n_);
   pair_i_.clear(), pair_j_.clear(), shift_x_.clear(), shift_y_.clear();
-  const double rc2 = cutoff_ * cutoff_, half = 0.5 * box_;
+  const double rc2 = cutoff_ * cutoff_;
   const std::vector<int>& order = grid_.order();
-  auto consider = [&](int i, int j) {
-    double rx = x_[j] - x_[i], ry = y_[j] - y_[i], rz = z_[j] - z_[i];
-    double sx = rx > half ? -box_ : (rx < -half ? box_ : 0.0);
-    double sy = ry > half ? -box_ : (ry < -half ? box_ : 0.0);
-    rx += sx, ry += sy;
-    if (rx * rx + ry * ry + rz * rz < rc2) {
-      if (i > j) std::swap(i, j), sx = -sx, sy = -sy;  // fixed orientation keeps the force sums reproducible
-      pair_i_.push_back(i), pair_j_.push_back(j), shift_x_.push_back(sx), shift_y_.push_back(sy);
+  // Positions gathered in cell order, so that the searches below run over contiguous memory.
+  for (int k = 0; k < n_; ++k) {
+    int i = order[k];
+    sorted_x_[k] = x_[i], sorted_y_[k] = y_[i], sorted_z_[k] = z_[i];
+  }
+  auto add = [&](int a, int b, double sx, double sy) {
+    int i = order[a], j = order[b];
+    if (i > j) std::swap(i, j), sx = -sx, sy = -sy;  // fixed orientation keeps the force sums reproducible
+    pair_i_.push_back(i), pair_j_.push_back(j), shift_x_.push_back(sx), shift_y_.push_back(sy);
+  };
+  auto search = [&](int a_begin, int a_end, int b_begin, int b_end, double sx, double sy, bool same) {
+    for (int a = a_begin; a < a_end; ++a) {
+      const double xa = sorted_x_[a] - sx, ya = sorted_y_[a] - sy, za = sorted_z_[a];
+      for (int b = same ? a + 1 : b_begin; b < b_end; ++b) {
+        double rx = sorted_x_[b] - xa, ry = sorted_y_[b] - ya, rz = sorted_z_[b] - za;
+        if (rx * rx + ry * ry + rz * rz < rc2) add(a, b, sx, sy);
+      }
     }
   };
-  // The constructor guarantees L >= 2 cutoff, so the grid is at least 2 cells wide; the half stencil needs 3.
-  const bool half_stencil = grid_.cells_per_side() >= 3;
-  std::array<int, 9> all;
-  for (int c = 0; c < grid_.cell_count(); ++c) {
-    const int begin = grid_.start(c), end = grid_.start(c + 1);
-    if (half_stencil) {
-      for (int pa = begin; pa < end; ++pa) {
-        for (int pb = pa + 1; pb < end; ++pb) consider(order[pa], order[pb]);
-        for (int other : grid_.forward_cells(c))
-          for (int pb = grid_.start(other); pb < grid_.start(other + 1); ++pb) consider(order[pa], order[pb]);
+  const int n = grid_.cells_per_side();
+  if (n >= 3) {
+    // Half stencil: the cell itself and its E, NE, N, NW neighbours visit every close pair once. The periodic
+    // image shift is a property of the neighbouring cell, not of the pair.
+    static constexpr int offsets[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};
+    for (int cy = 0; cy < n; ++cy)
+      for (int cx = 0; cx < n; ++cx) {
+        const int c = cy * n + cx, begin = grid_.start(c), end = grid_.start(c + 1);
+        if (begin == end) continue;
+        search(begin, end, begin, end, 0, 0, true);
+        for (const auto& o : offsets) {
+          int ox = cx + o[0], oy = cy + o[1];
+          double sx = 0, sy = 0;
+          if (ox == n) ox = 0, sx = box_;
+          if (ox < 0) ox = n - 1, sx = -box_;
+          if (oy == n) oy = 0, sy = box_;
+          const int other = oy * n + ox;
+          search(begin, end, grid_.start(other), grid_.start(other + 1), sx, sy, false);
+        }
       }
-    } else {
-      int count = grid_.neighbour_cells(c, all);
-      for (int pa = begin; pa < end; ++pa)
-        for (int k = 0; k < count; ++k)
-          for (int pb = grid_.start(all[k]); pb < grid_.start(all[k] + 1); ++pb)
-            if (order[pb] > order[pa]) consider(order[pa], order[pb]);
-    }
+  } else {
+    // Two cells per side (the constructor refuses fewer): compare all pairs with the minimum image.
+    for (int a = 0; a < n_; ++a)
+      for (int b = a + 1; b < n_; ++b) {
+        double rx = sorted_x_[b] - sorted_x_[a], ry = sorted_y_[b] - sorted_y_[a];
+        double sx = -box_ * std::round(rx / box_), sy = -box_ * std::round(ry / box_);
+        rx += sx, ry += sy;
+        double rz = sorted_z_[b] - sorted_z_[a];
+        if (rx * rx + ry * ry + rz * rz < rc2) add(a, b, sx, sy);
+      }
   }
   ++rebuilds_;
 }
@@ -130,8 +152,8 @@ namespace {
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
 inline void plate_and_gravity(double z, double vx, double vy, double vz, double wx, double wy, double zp,
                               double vzp, double R, double Y, double gn, double gs, double g, double& ax,
-                              double& ay, double& az, double& bx, double& by, int& touching_count,
-                              double overlap_bound, int& too_deep) {
+                              double& ay, double& az, double& bx, double& by, double& touching_count,
+                              double overlap_bound, double& too_deep) {
   ax = 0, ay = 0, az = -g, bx = 0, by = 0;
   if constexpr (kPlate) {
     double overlap = R - (z - zp);
@@ -139,8 +161,9 @@ inline void plate_and_gravity(double z, double vx, double vy, double vz, double 
     double f = Y * overlap + gn * (vzp - vz);
     if constexpr (kClip) f = f > 0 ? f : 0.0;
     az += touching ? f : 0.0;
-    touching_count += touching;
-    too_deep |= overlap > overlap_bound;  // an OR, not a max: it keeps the loop vectorisable
+    // Counts as double sums: the reductions GCC vectorises on this target (int and max reductions it does not).
+    touching_count += touching ? 1.0 : 0.0;
+    too_deep += overlap > overlap_bound ? 1.0 : 0.0;
     if constexpr (kRotation) {
       const double lever = z - zp;  // centre to the contact point on the plate
       double ux = vx, uy = vy;
@@ -160,8 +183,7 @@ void SoftSphereBackend::forces(double t, double c) {
   // into the drift loop instead.
   const int nxt = 1 - cur_;
   const double zp = kPlate ? drive_.plate_height(t) : 0.0, vzp = kPlate ? drive_.plate_velocity(t) : 0.0;
-  int touching = 0, too_deep = 0;
-  double unused_b = 0;
+  double touching = 0, too_deep = 0, unused_b = 0;
   for (int i = 0; i < n_; ++i) {
     plate_and_gravity<kRotation, kPlate, kClip, kSpinSlip>(
         z_[i], vx_[i] + c * ax_[cur_][i], vy_[i] + c * ay_[cur_][i], vz_[i] + c * az_[cur_][i],
@@ -170,7 +192,8 @@ void SoftSphereBackend::forces(double t, double c) {
         max_overlap_, too_deep);
     if constexpr (kRotation) bz_[nxt][i] = 0.0;
   }
-  if (too_deep) note_wall_overlap(t, zp);
+  wall_contact_steps_ += static_cast<long long>(touching);
+  if (too_deep > 0) note_wall_overlap(t, zp);
   pair_forces<kRotation, kClip, kSpinSlip>(t, c);
 }
 
@@ -293,16 +316,16 @@ void SoftSphereBackend::step(double h) {
   const double* __restrict zr = z_ref_.data();
   const double R = R_, Y = Y_, gn = gamma_n_, gs = gamma_s_, g = g_;
   const double half_skin2 = half_skin2_, overlap_bound = max_overlap_;
-  int moved_far = 0, too_deep = 0, touching = 0;
+  double moved_far = 0, too_deep = 0, touching = 0;
   const int n = n_;
-#pragma omp simd reduction(| : moved_far, too_deep) reduction(+ : touching)
+#pragma omp simd reduction(+ : moved_far, too_deep, touching)
   for (int i = 0; i < n; ++i) {
     double vxi = vx[i] + kick * oax[i], vyi = vy[i] + kick * oay[i], vzi = vz[i] + kick * oaz[i];
     double xi = x[i] + h * vxi, yi = y[i] + h * vyi, zi = z[i] + h * vzi;
     vx[i] = vxi, vy[i] = vyi, vz[i] = vzi, x[i] = xi, y[i] = yi, z[i] = zi;
     double dx = xi - xr[i], dy = yi - yr[i], dz = zi - zr[i];
     double d2 = dx * dx + dy * dy + dz * dz;
-    moved_far |= d2 > half_skin2;
+    moved_far += d2 > half_skin2 ? 1.0 : 0.0;
     double wxi = 0, wyi = 0;
     if constexpr (kRotation) {
       wxi = wx[i] + kick * obx[i], wyi = wy[i] + kick * oby[i];
@@ -316,9 +339,9 @@ void SoftSphereBackend::step(double h) {
     if constexpr (kRotation) bx[i] = bxi, by[i] = byi, bz[i] = 0.0;
   }
   time_ = t;
-  wall_contact_steps_ += touching;
-  if (too_deep) note_wall_overlap(t, zp);
-  if (moved_far) rebuild_neighbours();
+  wall_contact_steps_ += static_cast<long long>(touching);
+  if (too_deep > 0) note_wall_overlap(t, zp);
+  if (moved_far > 0) rebuild_neighbours();
   pair_forces<kRotation, kClip, kSpinSlip>(t, c);
   cur_ = nxt;
   pending_kick_ = c;

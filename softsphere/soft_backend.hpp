@@ -13,6 +13,8 @@
 //
 // Neighbours: a Verlet half-list with skin on the shared horizontal cell grid (3D distance), with the periodic
 // image shift of each pair stored at build time; rebuilt when any sphere has moved more than half the skin.
+// (A list on horizontal distance only, which vertical bouncing cannot invalidate, measured slower: 0.66 s
+// against 0.59 s for the bench scene, since it holds the vertically separated pairs too.)
 // The physics a scene does not use (rotation when gamma_s = 0, the plate, force clipping) is chosen once at
 // construction as a template instance; the hot loops carry no per-particle branches for it.
 #include <array>
@@ -66,7 +68,8 @@ class SoftSphereBackend final : public Backend {
   // Accelerations (force / m) and angular accelerations, double-buffered: [cur_] holds a(n).
   std::array<std::vector<double>, 2> ax_, ay_, az_, bx_, by_, bz_;
   int cur_ = 0;
-  std::vector<double> x_ref_, y_ref_, z_ref_;
+  std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last list build
+  std::vector<double> sorted_x_, sorted_y_, sorted_z_;  // positions in cell order, for the list build
   std::vector<int> pair_i_, pair_j_;
   std::vector<double> shift_x_, shift_y_;
   double cutoff_, half_skin2_;
