@@ -1,1 +1,2 @@
-
+add_executable(shaker_bench_throughput throughput.cpp)
+target_link_libraries(shaker_bench_throughput PRIVATE shaker_commands)

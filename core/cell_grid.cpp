@@ -21,6 +21,12 @@ int CellGrid::neighbour_cells(int cell, std::array<int, 9>& out) const {
   return count;
 }
 
+void CellGrid::build_table() const {
+  table_.resize(cell_count());
+  table_count_.resize(cell_count());
+  for (int c = 0; c < cell_count(); ++c) table_count_[c] = neighbour_cells(c, table_[c]);
+}
+
 void CellGrid::bin(const double* x, const double* y, int count) {
   cell_of_particle_.resize(count);
   order_.resize(count);

@@ -31,6 +31,12 @@ class CellGrid {
   int cell_at(int cx, int cy) const { return ((cy % n_ + n_) % n_) * n_ + (cx % n_ + n_) % n_; }
   // The distinct cells of the 3x3 block around `cell` (fewer than 9 when the grid is under 3 cells wide).
   int neighbour_cells(int cell, std::array<int, 9>& out) const;
+  // The same, from a table built on first use (for callers that ask per event).
+  const std::array<int, 9>& neighbour_table(int cell, int& count) const {
+    if (table_.empty()) build_table();
+    count = table_count_[cell];
+    return table_[cell];
+  }
   // The four cells east, north-east, north and north-west of `cell`: with the cell itself they visit every
   // neighbouring pair of cells once (a half stencil). Valid when the grid is at least 3 cells wide.
   std::array<int, 4> forward_cells(int cell) const {
@@ -47,7 +53,10 @@ class CellGrid {
  private:
   double box_, size_, inv_size_;
   int n_;
+  void build_table() const;
   std::vector<int> start_, order_, cell_of_particle_, next_;
+  mutable std::vector<std::array<int, 9>> table_;
+  mutable std::vector<int> table_count_;
 };
 
 }  // namespace shaker

@@ -62,6 +62,19 @@ double Drive::plate_acceleration(double t) const {
   return -2 * amplitude_rate(t) * omega_ * std::sin(phase) - amplitude(t) * omega_ * omega_ * std::cos(phase);
 }
 
+void Drive::plate_motion(double t, double& height, double& velocity) const {
+  double A = amplitude(t), rate = amplitude_rate(t), phase = omega_ * t;
+  double c = std::cos(phase), s = std::sin(phase);  // GCC fuses these into one sincos
+  height = A * c;
+  velocity = rate * c - A * omega_ * s;
+}
+
+double Drive::max_amplitude() const {
+  double a_max = A0_;
+  for (double a : step_amplitude_) a_max = std::max(a_max, a);
+  return a_max;
+}
+
 double Drive::max_plate_acceleration() const {
   double a_max = A0_;
   for (double a : step_amplitude_) a_max = std::max(a_max, a);

@@ -22,6 +22,10 @@ class Drive {
   double plate_height(double t) const;    // m
   double plate_velocity(double t) const;  // m/s
   double plate_acceleration(double t) const;  // m/s^2 (the impulse at a schedule step is not included)
+  // Height and velocity together (one sincos): the event-driven root searches call this in their inner loop.
+  void plate_motion(double t, double& height, double& velocity) const;
+  // Largest plate height over all time, m.
+  double max_amplitude() const;
   // Upper bound of |plate acceleration| over all time (for root bracketing).
   double max_plate_acceleration() const;
   // Times where A(t) or its slope changes (schedule steps, ramp start and end), ascending.

@@ -157,13 +157,20 @@ double EventDrivenBackend::plate_event(int i, Kind& kind) const {
     return now_ + (kTwoPi - phi_c - phase) / w;
   }
   const double tol = 1e-9 * R_;
+  const double z0 = z_[i], v0 = vz_[i], t0 = t0_[i];
   auto gap = [&](double t, double& f, double& df) {
-    double x, y, z, vz;
-    position_at(i, t, x, y, z, vz);
-    f = z - R_ - drive_.plate_height(t);
-    df = vz - drive_.plate_velocity(t);
+    double s = t - t0, zp, vp;
+    drive_.plate_motion(t, zp, vp);
+    f = z0 + (v0 - 0.5 * g_ * s) * s - R_ - zp;
+    df = v0 - g_ * s - vp;
   };
   double start = std::max(now_, plate_clear_until_[i]);
+  // The plate never rises above its largest amplitude: skip the flight above that height in closed form.
+  double above = z0 + (v0 - 0.5 * g_ * (now_ - t0)) * (now_ - t0) - R_ - drive_.max_amplitude();
+  if (above > 0) {
+    double v = v0 - g_ * (now_ - t0);
+    start = std::max(start, now_ + (v + std::sqrt(v * v + 2 * g_ * above)) / g_ * (1 - 1e-12));
+  }
   if (start >= horizon) return kInf;
   double f, df;
   gap(start, f, df);
@@ -250,8 +257,8 @@ void EventDrivenBackend::predict(int i) {
   double tp = plate_event(i, plate_kind);
   if (tp < best) best = tp, best_event = {plate_kind, 0, -1, 0};
 
-  std::array<int, 9> cells;
-  int count = grid_.neighbour_cells(cell_[i], cells);
+  int count;
+  const std::array<int, 9>& cells = grid_.neighbour_table(cell_[i], count);
   // Exact (linear) pairs first; pairs of a resting and a flying sphere search only up to the best so far.
   bool mixed = false;
   for (int k = 0; k < count; ++k)
@@ -311,6 +318,8 @@ void EventDrivenBackend::do_pair(int i, int j) {
     resting_[i] = resting_[j] = 0;  // a sphere knocked off the plate flies (or hits it again at once)
   }
   last_collision_[i] = last_collision_[j] = now_;
+  // The no-contact window after leaving the plate held only for the trajectory it was computed for.
+  plate_clear_until_[i] = plate_clear_until_[j] = -kInf;
   ++count_[i], ++count_[j];
   ++pair_events_;
   predict(i);
@@ -327,6 +336,7 @@ void EventDrivenBackend::do_plate(int i) {
     resting_[i] = 1, vz_[i] = vp, z_[i] = drive_.plate_height(now_) + R_;
     ++rest_entries_;
   }
+  plate_clear_until_[i] = -kInf;
   ++count_[i];
   ++plate_events_;
   predict(i);

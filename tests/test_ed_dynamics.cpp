@@ -194,12 +194,22 @@ TEST_CASE("event-driven: same seed gives bit-identical results", "[ed]") {
   CHECK(a == c);
 }
 
-TEST_CASE("the paper's layer at Gamma = 2 through the event-driven backend keeps its books", "[ed]") {
-  Scene s = default_scene({"N=500", "Gamma=2"});
-  EventDrivenBackend b(s, initial_state(s));
-  for (int k = 1; k <= 20; ++k) {
-    b.advance_to(k / s.nu);
-    REQUIRE(b.check_consistency(1e-9) == "");
+TEST_CASE("the paper's layer through the event-driven backend keeps its books at every Gamma and protocol", "[ed]") {
+  // No overlap, nobody under the plate, calendar in order, checked twice per cycle; includes a ramp and a
+  // schedule, whose drive changes force global re-prediction.
+  for (auto overrides : std::vector<std::vector<std::string>>{
+           {"Gamma=2"}, {"Gamma=1"}, {"Gamma=0.7"}, {"Gamma=0.5"},
+           {"Gamma=1.5", "protocol=ramp", "tau=0.5", "ramp_hold_cycles=10"},
+           {"protocol=schedule", "schedule=3:10, 1:10, 0.6:20"}}) {
+    overrides.push_back("N=500");
+    Scene s = default_scene(overrides);
+    EventDrivenBackend b(s, initial_state(s));
+    INFO(overrides.front());
+    for (int k = 1; k <= 80; ++k) {
+      b.advance_to(0.5 * k / s.nu);
+      INFO("t = " << b.time());
+      REQUIRE(b.check_consistency(1e-9) == "");
+    }
+    CHECK(b.counters()["pair_collisions"] > 1000);
   }
-  CHECK(b.counters()["pair_collisions"] > 1000);
 }

@@ -1,0 +1,99 @@
+// Throughput of both backends on the paper's scene: particle-steps per second (soft) and events per second and
+// per sphere per cycle (event-driven), medians of repeated runs alternated within one invocation.
+//   shaker_bench_throughput [--repeats 5] [--cycles 10] [--warmup 10] [--N 2000] [--gammas 2,1,0.7]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "apps/commands.hpp"
+#include "core/initial_state.hpp"
+#include "core/scene.hpp"
+
+using namespace shaker;
+
+namespace {
+std::vector<double> parse_list(const char* text) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(std::stod(item));
+  return out;
+}
+
+struct Sample {
+  double seconds, work, cycles;
+};
+
+Sample measure(const std::string& backend, const Scene& scene, const State& warm) {
+  auto b = make_backend(backend, scene, warm);
+  double work0 = b->counters()[b->work_unit()];
+  double t0 = b->time(), cycles = scene.average_cycles;
+  auto start = std::chrono::steady_clock::now();
+  b->advance_to(t0 + cycles / scene.nu);
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return {seconds, b->counters()[b->work_unit()] - work0, cycles};
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeats = 5;
+  double cycles = 10, warmup = 10;
+  std::vector<double> Ns = {2000}, gammas = {2, 1, 0.7};
+  std::vector<std::string> extra;
+  for (int k = 1; k < argc; ++k) {
+    auto arg = [&](const char* name) { return std::strcmp(argv[k], name) == 0 && k + 1 < argc; };
+    if (arg("--repeats")) repeats = std::atoi(argv[++k]);
+    else if (arg("--cycles")) cycles = std::atof(argv[++k]);
+    else if (arg("--warmup")) warmup = std::atof(argv[++k]);
+    else if (arg("--N")) Ns = parse_list(argv[++k]);
+    else if (arg("--gammas")) gammas = parse_list(argv[++k]);
+    else if (arg("--set")) extra.push_back(argv[++k]);
+    else {
+      std::fprintf(stderr, "usage: %s [--repeats R] [--cycles C] [--warmup W] [--N list] [--gammas list] [--set K=V]\n",
+                   argv[0]);
+      return 2;
+    }
+  }
+  std::printf("| backend | N | Gamma | median rate | min | max | per sphere per cycle |\n|---|---|---|---|---|---|---|\n");
+  for (double N : Ns)
+    for (double gamma : gammas) {
+      std::vector<std::string> overrides = {"N=" + std::to_string(int(N)), "Gamma=" + std::to_string(gamma),
+                                            "average_cycles=" + std::to_string(cycles)};
+      overrides.insert(overrides.end(), extra.begin(), extra.end());
+      Scene scene = default_scene(overrides);
+      // One warm state, reached by the soft backend, shared by every timed run.
+      State warm;
+      {
+        auto b = make_backend("soft", scene, initial_state(scene));
+        b->advance_to(warmup / scene.nu);
+        warm = b->state();
+      }
+      std::vector<double> soft_rate, ed_rate, ed_per;
+      for (int r = 0; r < repeats; ++r) {  // alternate the backends so drifts of the machine hit both
+        Sample s = measure("soft", scene, warm);
+        soft_rate.push_back(s.work * N / s.seconds);
+        Sample e = measure("ed", scene, warm);
+        ed_rate.push_back(e.work / e.seconds);
+        ed_per.push_back(e.work / (N * e.cycles));
+      }
+      auto row = [&](const char* name, const std::vector<double>& rate, const char* unit, double per) {
+        std::printf("| %s | %.0f | %.2f | %.3g %s | %.3g | %.3g | %s |\n", name, N, gamma, median(rate), unit,
+                    *std::min_element(rate.begin(), rate.end()), *std::max_element(rate.begin(), rate.end()),
+                    per > 0 ? (std::to_string(per) + " events").c_str() : "-");
+        std::fflush(stdout);
+      };
+      row("soft", soft_rate, "particle-steps/s", 0);
+      row("ed", ed_rate, "events/s", median(ed_per));
+    }
+  return 0;
+}
