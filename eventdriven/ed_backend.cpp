@@ -51,6 +51,10 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
   resting_.assign(n_, 0);
   count_.assign(n_, 0);
   pending_.assign(n_, Pending{});
+  plate_cache_time_.assign(n_, -kInf);
+  plate_cache_kind_.assign(n_, Kind::none);
+  plate_cache_count_.assign(n_, ~std::uint64_t(0));
+  plate_cache_epoch_.assign(n_, ~size_t(0));
   cell_.assign(n_, -1), next_.assign(n_, -1), prev_.assign(n_, -1);
   head_.assign(grid_.cell_count(), -1);
   calendar_.reset(n_);
@@ -192,7 +196,8 @@ double EventDrivenBackend::pair_event(int i, int j, double horizon) const {
   position_at(i, now_, xi, yi, zi, vzi);
   position_at(j, now_, xj, yj, zj, vzj);
   double dx = xj - xi, dy = yj - yi;
-  double sx = -box_ * std::round(dx / box_), sy = -box_ * std::round(dy / box_);
+  const double half = 0.5 * box_;  // positions stay within a cell of [0, L): one image shift at most
+  double sx = dx > half ? -box_ : (dx < -half ? box_ : 0.0), sy = dy > half ? -box_ : (dy < -half ? box_ : 0.0);
   dx += sx, dy += sy;
   double dz = zj - zi;
   double ux = vx_[j] - vx_[i], uy = vy_[j] - vy_[i], uz = vzj - vzi;
@@ -253,9 +258,16 @@ void EventDrivenBackend::predict(int i) {
       consider(vy_[i], y, cy, 2, 3);
     }
   }
-  Kind plate_kind;
-  double tp = plate_event(i, plate_kind);
-  if (tp < best) best = tp, best_event = {plate_kind, 0, -1, 0};
+  // The plate event depends only on the sphere's own trajectory: a cell crossing or a stale partner does not
+  // change it, so it is searched once per trajectory (count_) and drive segment.
+  if (plate_cache_count_[i] != count_[i] || plate_cache_epoch_[i] != next_change_ || plate_cache_time_[i] < now_) {
+    Kind kind;
+    plate_cache_time_[i] = plate_event(i, kind);
+    plate_cache_kind_[i] = kind;
+    plate_cache_count_[i] = count_[i];
+    plate_cache_epoch_[i] = next_change_;
+  }
+  if (plate_cache_time_[i] < best) best = plate_cache_time_[i], best_event = {plate_cache_kind_[i], 0, -1, 0};
 
   int count;
   const std::array<int, 9>& cells = grid_.neighbour_table(cell_[i], count);
@@ -314,8 +326,23 @@ void EventDrivenBackend::do_pair(int i, int j) {
   if (resting_[i] && resting_[j]) {
     // Both on the plate at the same height: the impulse is horizontal and both stay on the plate.
     vz_[i] = vz_[j] = drive_.plate_velocity(now_);
+  } else if (scene_.plate) {
+    // A sphere touching the plate after the collision with a vertical speed relative to it below rest_speed
+    // rests (as after a slow plate impact); otherwise it flies, or hits the plate again at once. Without this a
+    // sphere wedged between a neighbour and the plate trades zero-time collisions with both forever.
+    double zp = drive_.plate_height(now_), vp = drive_.plate_velocity(now_);
+    bool can_rest = drive_.plate_acceleration(now_) >= -g_;
+    for (int k : {i, j}) {
+      bool touching = z_[k] - R_ - zp <= 1e-9 * R_;
+      if (can_rest && touching && std::abs(vz_[k] - vp) < rest_speed_) {
+        if (!resting_[k]) ++rest_entries_;
+        resting_[k] = 1, vz_[k] = vp, z_[k] = zp + R_;
+      } else {
+        resting_[k] = 0;
+      }
+    }
   } else {
-    resting_[i] = resting_[j] = 0;  // a sphere knocked off the plate flies (or hits it again at once)
+    resting_[i] = resting_[j] = 0;
   }
   last_collision_[i] = last_collision_[j] = now_;
   // The no-contact window after leaving the plate held only for the trajectory it was computed for.
@@ -366,6 +393,7 @@ void EventDrivenBackend::do_leave(int i) {
     ++count_[i];
     ++leave_events_;
   }
+  plate_cache_count_[i] = ~std::uint64_t(0);  // search again even when the ramp kept it on the plate
   predict(i);
 }
 
@@ -376,8 +404,15 @@ void EventDrivenBackend::check_rate() {
   if (events > allowed) {
     std::ostringstream msg;
     msg << "event-driven watchdog: " << events << " events for " << n_ << " spheres in " << span
-        << " s of simulated time at t = " << now_
-        << " s (inelastic collapse the remedies did not stop); raise tc_model or rest_speed";
+        << " s of simulated time at t = " << now_ << " s (inelastic collapse the remedies did not stop); last events:";
+    static const char* names[] = {"none", "pair", "plate", "cell", "leave", "recheck"};
+    for (size_t k = 0; k < 6; ++k) {
+      const auto& r = recent_[(events_ - k) % recent_.size()];
+      msg << " " << names[r.kind] << "(" << r.particle;
+      if (r.partner >= 0) msg << "," << r.partner;
+      msg << ")";
+    }
+    msg << "; raise tc_model or rest_speed";
     throw IntegrityError(msg.str());
   }
   if (span > drive_.period()) rate_time_ = now_, rate_events_ = events_;
@@ -402,6 +437,7 @@ void EventDrivenBackend::advance_to(double t) {
     now_ = te;
     ++events_;
     const Pending p = pending_[i];
+    recent_[events_ % recent_.size()] = {now_, i, p.kind == Kind::pair ? p.partner : -1, static_cast<int>(p.kind)};
     switch (p.kind) {
       case Kind::pair:
         if (count_[p.partner] != p.partner_count) {

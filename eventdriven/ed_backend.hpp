@@ -19,6 +19,7 @@
 //    parts at rest_speed instead (momentum conserved; a tiny energy input, counted).
 //  - A run that still collapses (more than max_events_per_particle_second events per sphere per second) stops
 //    with IntegrityError.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -87,6 +88,11 @@ class EventDrivenBackend final : public Backend {
   std::vector<std::uint64_t> count_;
   std::vector<int> cell_, head_, next_, prev_;
   std::vector<Pending> pending_;
+  // Plate (or leave) event of each sphere's current trajectory, reused across cell crossings.
+  std::vector<double> plate_cache_time_;
+  std::vector<Kind> plate_cache_kind_;
+  std::vector<std::uint64_t> plate_cache_count_;
+  std::vector<size_t> plate_cache_epoch_;
   EventCalendar calendar_;
   std::vector<double> changes_;
   size_t next_change_ = 0;
@@ -96,6 +102,12 @@ class EventDrivenBackend final : public Backend {
                 initial_projections_ = 0, drive_changes_ = 0, min_rebounds_ = 0;
   std::uint64_t rate_events_ = 0;
   double rate_time_ = 0;
+
+  struct RecentEvent {
+    double time;
+    int particle, partner, kind;
+  };
+  std::array<RecentEvent, 16> recent_{};  // for the watchdog's diagnostic
 
   State sync_;
   double sync_time_ = -1;
