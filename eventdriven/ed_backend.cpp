@@ -17,6 +17,7 @@ namespace shaker {
 namespace {
 constexpr double kInf = INFINITY;
 constexpr double kTwoPi = 2 * std::numbers::pi;
+constexpr double kLeaningContact = 0.1;  // |n_z| beyond which a gentle pair contact gets the minimum rebound
 }  // namespace
 
 EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
@@ -312,11 +313,12 @@ void EventDrivenBackend::do_pair(int i, int j) {
   SphereVelocity a{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
   SphereVelocity b{{vx_[j], vy_[j], vz_[j]}, {wx_[j], wy_[j], wz_[j]}};
   collide_pair(a, b, n, R_, e, beta);
-  // A sphere supported by another (contact more than 30 degrees off the horizontal) cannot rest on it in
-  // hard-sphere dynamics: the pair would collide again at once, forever. Give such gentle contacts the
-  // rebound speed rest_speed along n (momentum conserved); horizontal contacts inside clusters are untouched.
+  // A sphere leaning on or supported by another (contact more than ~6 degrees off the horizontal) cannot stay
+  // in contact in hard-sphere dynamics: gravity and the plate would make the pair collide again at once,
+  // forever. Such gentle contacts part at rest_speed along n (momentum conserved); horizontal contacts, as
+  // inside clusters resting on the plate, are untouched.
   double separating = (b.v - a.v).dot(n);
-  if (std::abs(n.z()) > 0.5 && separating < rest_speed_) {
+  if (std::abs(n.z()) > kLeaningContact && separating < rest_speed_) {
     Eigen::Vector3d kick = 0.5 * (rest_speed_ - separating) * n;
     a.v -= kick, b.v += kick;
     ++min_rebounds_;

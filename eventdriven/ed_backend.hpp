@@ -14,9 +14,9 @@
 //    the speed whose flight is no longer than a soft contact) moves with the plate; it leaves when the plate
 //    accelerates downward faster than g, or when another sphere knocks it off. While resting its horizontal
 //    velocity and spin stay constant (the plate's tangential restitution acted at the impacts).
-//  - Minimum rebound: a sphere cannot rest on another sphere in hard-sphere dynamics (it would collide again at
-//    once, forever); a contact more than 30 degrees off the horizontal that would part slower than rest_speed
-//    parts at rest_speed instead (momentum conserved; a tiny energy input, counted).
+//  - Minimum rebound: a sphere cannot rest on or lean against another in hard-sphere dynamics (it would collide
+//    again at once, forever); a contact more than ~6 degrees off the horizontal that would part slower than
+//    rest_speed parts at rest_speed instead (momentum conserved; a tiny energy input, counted).
 //  - A run that still collapses (more than max_events_per_particle_second events per sphere per second) stops
 //    with IntegrityError.
 #include <array>
