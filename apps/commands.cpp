@@ -5,13 +5,17 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/run.hpp"
 #include "core/spring_dashpot.hpp"
+#include "core/sweep.hpp"
 #include "core/xyz_io.hpp"
+#include "apps/parallel.hpp"
 #include "eventdriven/ed_backend.hpp"
 #include "softsphere/soft_backend.hpp"
 
@@ -181,6 +185,157 @@ int command_laws(const std::vector<std::string>& args) {
 
 int command_keys(const std::vector<std::string>&) {
   for (auto& [key, help] : scene_keys()) std::cout << std::left << std::setw(20) << key << " " << help << "\n";
+  return 0;
+}
+
+}  // namespace shaker
+
+namespace shaker {
+
+namespace {
+std::vector<double> number_list(const std::string& text, const std::string& option) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      double v = std::stod(item, &used);
+      if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
+      out.push_back(v);
+    } catch (const std::exception&) {
+      throw InputError(option + " " + text + ": '" + item + "' is not a number (expected a comma-separated list)");
+    }
+  }
+  if (out.empty()) throw InputError(option + ": empty list");
+  return out;
+}
+}  // namespace
+
+BackendFactory backend_factory(const std::string& name) {
+  if (name != "soft" && name != "ed") throw InputError("--backend " + name + ": unknown backend; allowed: soft, ed");
+  return [name](const Scene& scene, const State& state) { return make_backend(name, scene, state); };
+}
+
+SweepReport sweep_seeds(const std::string& backend, const Scene& scene, const std::vector<long long>& seeds,
+                        const SweepOptions& base, const std::string& out_dir, int jobs) {
+  SweepReport report;
+  report.results.resize(seeds.size());
+  std::vector<Unit> units;
+  BackendFactory make = backend_factory(backend);
+  for (size_t k = 0; k < seeds.size(); ++k) {
+    units.push_back({backend + " seed " + std::to_string(seeds[k]), [&, k] {
+                       Scene s = scene;
+                       s.seed = static_cast<std::uint64_t>(seeds[k]);
+                       s.raw["seed"] = std::to_string(seeds[k]);
+                       SweepOptions o = base;
+                       std::string dir = out_dir.empty() ? "" : out_dir + "/seed_" + std::to_string(seeds[k]);
+                       o.out_dir = dir;
+                       report.results[k] = run_sweep(make, s, initial_state(s), o);
+                       if (!dir.empty()) write_sweep(dir, backend, s, report.results[k]);
+                     },
+                     ""});
+  }
+  run_units(units, jobs);
+  for (auto& u : units)
+    if (!u.error.empty()) report.failures.push_back(u.label + ": " + u.error);
+  return report;
+}
+
+int command_sweep(const std::vector<std::string>& args) {
+  po::options_description desc("shaker sweep options");
+  add_scene_options(desc);
+  desc.add_options()("backend,b", po::value<std::string>()->default_value("soft"), "soft or ed")(
+      "mode", po::value<std::string>()->default_value("quasistatic"),
+      "quasistatic (each Gamma from the previous state) or ramp (the paper's A/A0 = 1 - t/tau)")(
+      "gammas", po::value<std::string>(), "comma-separated Gamma schedule, descending (default: 25 points 6 .. 0.5)")(
+      "quick", "the short schedule (13 points)")("seeds", po::value<std::string>()->default_value("1"),
+                                                  "comma-separated seeds, run in parallel")(
+      "jobs,j", po::value<int>()->default_value(default_jobs()), "parallel sweeps (default: all cores)")(
+      "out,o", po::value<std::string>()->default_value(""), "directory: seed_K/sweep.csv, fit.json, point_*/");
+  auto p = parse(args, desc, "usage: shaker sweep SCENE [--backend soft|ed] [--seeds 1,2,3] [--out DIR]");
+  if (p.help) return 0;
+  Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
+  SweepOptions o;
+  std::string mode = p.vm["mode"].as<std::string>();
+  if (mode == "ramp") o.mode = SweepMode::ramp;
+  else if (mode != "quasistatic") throw InputError("--mode " + mode + ": allowed values: quasistatic, ramp");
+  o.gammas = p.vm.count("gammas") ? number_list(p.vm["gammas"].as<std::string>(), "--gammas")
+                                  : (p.vm.count("quick") ? quick_sweep_gammas() : default_sweep_gammas());
+  for (double g : o.gammas)
+    if (!(g >= 0 && g <= 100)) throw InputError("--gammas: Gamma " + std::to_string(g) + " outside [0, 100]");
+  std::vector<long long> seeds;
+  for (double v : number_list(p.vm["seeds"].as<std::string>(), "--seeds")) {
+    if (v < 0 || v != std::floor(v)) throw InputError("--seeds: " + std::to_string(v) + " is not a non-negative integer");
+    seeds.push_back(static_cast<long long>(v));
+  }
+  int jobs = p.vm["jobs"].as<int>();
+  if (jobs < 1) throw InputError("--jobs " + std::to_string(jobs) + ": allowed range [1, 1024]");
+  o.quiet = !(seeds.size() == 1 && isatty(STDERR_FILENO));
+  std::string backend = p.vm["backend"].as<std::string>();
+  SweepReport report = sweep_seeds(backend, scene, seeds, o, p.vm["out"].as<std::string>(), jobs);
+  std::cout << std::setprecision(4);
+  for (size_t k = 0; k < seeds.size(); ++k) {
+    const SweepResult& r = report.results[k];
+    if (r.points.empty()) continue;
+    std::cout << "seed " << seeds[k] << " (" << r.wall_seconds << " s):\n  Gamma    T_H cm2/s2      T_V cm2/s2      kappa  P0\n";
+    for (const auto& pt : r.points)
+      std::cout << "  " << std::setw(5) << pt.gamma << "  " << std::setw(8) << pt.run.T_H.value * 1e4 << " +- "
+                << std::setw(6) << pt.run.T_H.error * 1e4 << "  " << std::setw(8) << pt.run.T_V.value * 1e4 << " +- "
+                << std::setw(6) << pt.run.T_V.error * 1e4 << "  " << std::setw(5) << pt.run.kurtosis.value << "  "
+                << pt.run.with_plate.value << "\n";
+    if (r.fit.ok)
+      std::cout << "  Gamma_c = " << r.fit.gamma_c << " +- " << r.fit.gamma_c_err << " (fit of " << r.fit.points
+                << " points, Gamma " << r.fit.gamma_lo << " .. " << r.fit.gamma_hi << ")\n";
+    else
+      std::cout << "  Gamma_c: no linear window found\n";
+  }
+  for (const auto& f : report.failures) std::cerr << "shaker sweep: failed: " << f << "\n";
+  return report.failures.empty() ? 0 : 3;
+}
+
+int command_compare(const std::vector<std::string>& args) {
+  po::options_description desc("shaker compare options");
+  add_scene_options(desc);
+  desc.add_options()("initial", po::value<std::string>(), "state file both backends start from (default: the seeded layer)")(
+      "out,o", po::value<std::string>()->default_value(""), "directory: soft/ and ed/ run directories")(
+      "quiet,q", "no progress line");
+  auto p = parse(args, desc, "usage: shaker compare SCENE [--set KEY=VALUE ...] [--initial FILE] [--out DIR]");
+  if (p.help) return 0;
+  Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
+  State initial;
+  if (p.vm.count("initial")) {
+    std::string file = p.vm["initial"].as<std::string>();
+    initial = read_xyz_file(file);
+    validate_state(initial, scene, file);
+  } else {
+    initial = initial_state(scene);
+  }
+  std::string out = p.vm["out"].as<std::string>();
+  RunSummary r[2];
+  const char* names[2] = {"soft", "ed"};
+  for (int k = 0; k < 2; ++k) {
+    auto backend = make_backend(names[k], scene, initial);
+    RunOptions o;
+    o.quiet = p.vm.count("quiet") > 0;
+    o.out_dir = out.empty() ? "" : out + "/" + names[k];
+    r[k] = run_scene(*backend, scene, o);
+  }
+  std::cout << std::setprecision(4) << "both backends from the same initial state, Gamma = " << scene.Gamma << "\n";
+  std::cout << "quantity            soft                 ed                   ed - soft (sigma)\n";
+  auto row = [&](const char* name, Estimate a, Estimate b, double unit) {
+    double diff = b.value - a.value, err = std::hypot(a.error, b.error);
+    std::cout << std::left << std::setw(20) << name << std::setw(21)
+              << (std::to_string(a.value * unit).substr(0, 8) + " +- " + std::to_string(a.error * unit).substr(0, 6))
+              << std::setw(21)
+              << (std::to_string(b.value * unit).substr(0, 8) + " +- " + std::to_string(b.error * unit).substr(0, 6))
+              << diff * unit << " (" << (err > 0 ? diff / err : 0) << ")\n";
+  };
+  row("T_H [cm^2/s^2]", r[0].T_H, r[1].T_H, 1e4);
+  row("T_V [cm^2/s^2]", r[0].T_V, r[1].T_V, 1e4);
+  row("kurtosis", r[0].kurtosis, r[1].kurtosis, 1);
+  row("P0 (with plate)", r[0].with_plate, r[1].with_plate, 1);
+  std::cout << "wall seconds        " << r[0].wall_seconds << "  " << r[1].wall_seconds << "\n";
   return 0;
 }
 

@@ -5,6 +5,7 @@
 
 #include "core/backend.hpp"
 #include "core/scene.hpp"
+#include "core/sweep.hpp"
 
 namespace shaker {
 
@@ -12,6 +13,18 @@ int command_run(const std::vector<std::string>& args, const std::string& command
 int command_init(const std::vector<std::string>& args);
 int command_laws(const std::vector<std::string>& args);
 int command_keys(const std::vector<std::string>& args);
+int command_sweep(const std::vector<std::string>& args);
+int command_compare(const std::vector<std::string>& args);
+int command_reproduce(const std::vector<std::string>& args);
+
+struct SweepReport {
+  std::vector<SweepResult> results;  // one per seed, in order; empty points where a seed failed
+  std::vector<std::string> failures;
+};
+BackendFactory backend_factory(const std::string& name);
+// Sweeps of one scene for several seeds in parallel; out_dir/seed_K/ per seed when out_dir is not empty.
+SweepReport sweep_seeds(const std::string& backend, const Scene& scene, const std::vector<long long>& seeds,
+                        const SweepOptions& options, const std::string& out_dir, int jobs);
 
 // The one place that knows every backend.
 std::unique_ptr<Backend> make_backend(const std::string& name, const Scene& scene, const State& initial);

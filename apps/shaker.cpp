@@ -25,6 +25,9 @@ subcommands:
   init SCENE     write the seeded initial state of a scene as extended XYZ
   laws SCENE     print the contact law's analytic restitution, contact durations and time step
   keys           list every scene key with its meaning and default
+  sweep SCENE    lower Gamma from 6 to 0.5 (quasi-static or the paper's ramp), fit Gamma_c; seeds in parallel
+  compare SCENE  run both backends from the same initial state and print the differences with their errors
+  reproduce      the paper's figures and numbers for both backends, the robustness table: docs/RESULTS.md
 
 SCENE is an INI scene file (see scenes/paper.ini) or 'default' for the built-in paper monolayer.
 Any key can be overridden with --set KEY=VALUE. Errors in input exit with status 2.
@@ -48,6 +51,9 @@ int main(int argc, char** argv) {
     if (command == "init") return shaker::command_init(rest);
     if (command == "laws") return shaker::command_laws(rest);
     if (command == "keys") return shaker::command_keys(rest);
+    if (command == "sweep") return shaker::command_sweep(rest);
+    if (command == "compare") return shaker::command_compare(rest);
+    if (command == "reproduce") return shaker::command_reproduce(rest);
     std::cerr << "shaker: unknown subcommand '" << command << "' (shaker --help lists them)\n";
     return 2;
   } catch (const shaker::InputError& err) {

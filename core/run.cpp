@@ -60,6 +60,14 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
   j["kurtosis"] = r.kurtosis.value;
   j["kurtosis_err"] = r.kurtosis.error;
   j["max_height_m"] = r.max_height;
+  j["P0_with_plate"] = r.with_plate.value;
+  j["P0_with_plate_err"] = r.with_plate.error;
+  j["gas_fraction"] = 1 - r.with_plate.value;
+  j["immobile_fraction"] = r.immobile.value;
+  j["hexagonal_fraction"] = r.hexagonal.value;
+  j["gas_vertical_energy"] = r.gas_vertical_energy.value;
+  j["gas_vertical_energy_err"] = r.gas_vertical_energy.error;
+  j["E1"] = r.single_ball_energy;
   j["wall_seconds"] = r.wall_seconds;
   j["simulated_seconds"] = r.simulated_seconds;
   j["samples"] = r.samples;
@@ -96,6 +104,13 @@ RunSummary run_scene(Backend& backend, const Scene& scene, const RunOptions& opt
   if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
 
   VelocityObserver obs(static_cast<int>(K * avg_cycles));
+  LayerObserver layer(scene, static_cast<int>(K * avg_cycles));
+  std::ofstream trace;
+  std::string trace_path = options.out_dir + "/positions.csv";
+  if (options.trace_positions && !options.out_dir.empty()) {
+    trace.open(trace_path + ".partial");
+    trace << "cycle,x_m,y_m\n" << std::setprecision(8);
+  }
   std::vector<CycleRow> rows;
   rows.reserve(total_cycles);
   ProgressLine progress(!options.quiet, period, backend.work_unit());
@@ -118,12 +133,17 @@ RunSummary run_scene(Backend& backend, const Scene& scene, const RunOptions& opt
       s2 += h2;
       s4 += (s.vx.square().square() + s.vy.square().square()).sum();
       zmax = std::max(zmax, s.z.maxCoeff());
-      if (averaging) obs.sample(s, drive.plate_velocity(t));
+      if (averaging) {
+        obs.sample(s, drive.plate_velocity(t));
+        layer.sample(s, drive.plate_height(t), drive.plate_velocity(t));
+        if (trace.is_open() && k == 0)
+          for (int i = 0; i < s.size(); ++i) trace << c << "," << s.x[i] << "," << s.y[i] << "\n";
+      }
     }
     double n2 = 2.0 * K * scene.N;
     double kurt = s2 > 0 ? (s4 / n2) / ((s2 / n2) * (s2 / n2)) : 0.0;
     rows.push_back({double(c), t0 + c * period, drive.gamma(t0 + c * period), th / K, tv / K, kurt, zmax, averaging});
-    if (c == eq_cycles) r.gamma = drive.gamma(t0 + c * period);
+    if (c == eq_cycles) r.gamma = drive.gamma(t0 + (eq_cycles + 0.5 * avg_cycles) * period);
     if (!options.out_dir.empty() && options.snapshot_every_cycles > 0 &&
         (c + 1) % std::max(1L, std::lround(options.snapshot_every_cycles)) == 0) {
       std::ostringstream name;
@@ -138,6 +158,17 @@ RunSummary run_scene(Backend& backend, const Scene& scene, const RunOptions& opt
   r.T_V = obs.vertical_temperature();
   r.kurtosis = obs.kurtosis();
   r.max_height = obs.max_height();
+  r.with_plate = layer.with_plate_fraction();
+  r.immobile = layer.immobile_fraction();
+  r.hexagonal = layer.hexagonal_fraction();
+  r.gas_vertical_energy = layer.gas_vertical_energy();
+  r.single_ball_energy = layer.single_ball_energy();
+  r.vx_histogram = obs.vx_histogram();
+  r.vz_histogram = obs.vz_histogram();
+  if (trace.is_open()) {
+    trace.close();
+    std::filesystem::rename(trace_path + ".partial", trace_path);
+  }
   r.samples = obs.samples();
   r.counters = backend.counters();
   r.simulated_seconds = t_end - t0;

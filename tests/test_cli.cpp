@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <iterator>
 #include <unistd.h>
 
 namespace {
@@ -78,4 +79,28 @@ TEST_CASE("laws --json has the keys scripts rely on", "[cli]") {
   for (const char* key : {"restitution_pair", "restitution_wall", "contact_duration_pair", "contact_duration_wall",
                           "tangential_restitution_pair", "tangential_restitution_wall", "\"dt\""})
     CHECK(r.output.find(key) != std::string::npos);
+}
+
+TEST_CASE("reproduce --quick on a tiny layer writes the report and the six figures", "[cli][sweep]") {
+  std::string dir = temp("reproduce");
+  Result r = shell("reproduce --quick --jobs 2 --set N=64 --set equilibrate_cycles=2 --set average_cycles=3 --out " + dir);
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  std::ifstream md(dir + "/docs/RESULTS.md");
+  std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  CHECK(text.find("Gamma_c") != std::string::npos);
+  CHECK(text.find("0.763") != std::string::npos);
+  if (std::system("command -v gnuplot >/dev/null") == 0)
+    for (const char* f : {"fig1_positions_soft", "fig1_positions_ed", "fig2_temperatures", "fig3_critical",
+                          "fig4_vx_distribution", "fig5_vz_distribution", "fig6_P0"}) {
+      INFO(f);
+      CHECK(std::filesystem::file_size(dir + "/docs/figures/" + f + ".png") > 1000);
+    }
+}
+
+TEST_CASE("sweep and compare answer bad input with status 2", "[cli][sweep]") {
+  CHECK(shell("sweep default --gammas 2,x").status == 2);
+  CHECK(shell("sweep default --backend nope").status == 2);
+  CHECK(shell("sweep default --mode zigzag").status == 2);
+  CHECK(shell("compare default --set N=-1").status == 2);
 }

@@ -1,0 +1,55 @@
+#include "core/layer_observer.hpp"
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+namespace shaker {
+
+LayerObserver::LayerObserver(const Scene& s, int expected_samples)
+    : R_(s.R), grid_(s.box_side(), 2.5 * s.R) {
+  const double omega = s.omega(), period = 2 * std::numbers::pi / omega;
+  gap_limit_ = 0.05 * s.R;
+  speed_limit_ = 0.05 * s.g * period / 2;
+  e1_ = std::pow(std::numbers::pi * s.g / omega, 2) / 6;
+  immobile_speed_ = 0.05 * std::sqrt(2 * e1_);
+  for (auto* v : {&with_plate_, &immobile_, &hexagonal_, &gas_energy_}) v->reserve(expected_samples);
+}
+
+LayerSample LayerObserver::sample(const State& s, double zp, double vp) {
+  const int n = s.size();
+  LayerSample out;
+  double gas_energy = 0;
+  int gas = 0;
+  for (int i = 0; i < n; ++i) {
+    bool on_plate = s.z[i] - R_ - zp < gap_limit_ && std::abs(s.vz[i] - vp) < speed_limit_;
+    if (on_plate) out.with_plate += 1;
+    else gas_energy += 0.5 * s.vz[i] * s.vz[i], ++gas;
+    if (std::hypot(s.vx[i], s.vy[i]) < immobile_speed_) out.immobile += 1;
+  }
+  grid_.bin(s.x.data(), s.y.data(), n);
+  const double reach2 = 6.25 * R_ * R_;
+  std::array<int, 9> cells;
+  for (int i = 0; i < n; ++i) {
+    std::complex<double> psi = 0;
+    int bonds = 0;
+    int count = grid_.neighbour_cells(grid_.cell_of_particle()[i], cells);
+    for (int k = 0; k < count; ++k)
+      for (int p = grid_.start(cells[k]); p < grid_.start(cells[k] + 1); ++p) {
+        int j = grid_.order()[p];
+        if (j == i) continue;
+        double dx = minimum_image(s.x[j] - s.x[i], s.box), dy = minimum_image(s.y[j] - s.y[i], s.box);
+        if (dx * dx + dy * dy < reach2) psi += std::polar(1.0, 6 * std::atan2(dy, dx)), ++bonds;
+      }
+    if (bonds >= 4 && std::abs(psi) / bonds > 0.7) out.hexagonal += 1;
+  }
+  out.with_plate /= n, out.immobile /= n, out.hexagonal /= n;
+  out.gas_vertical_energy = gas > 0 ? gas_energy / gas : 0;
+  with_plate_.push_back(out.with_plate);
+  immobile_.push_back(out.immobile);
+  hexagonal_.push_back(out.hexagonal);
+  if (gas > 0) gas_energy_.push_back(out.gas_vertical_energy);
+  return out;
+}
+
+}  // namespace shaker

@@ -1,0 +1,40 @@
+#pragma once
+// What the paper reads off the layer below Gamma_c, per sample:
+//  - moving with the plate: a sphere touching the plate (gap below 0.05 R) whose vertical velocity differs from
+//    the plate's by less than 5% of g T / 2 (the speed scale of a ball on the period-one orbit). Its fraction is
+//    P_0 in the sense of the paper's Fig. 6 caption; 1 - P_0 is the gas fraction of the paper's text.
+//  - immobile: horizontal speed below 5% of sqrt(2 E_1), E_1 = (1/6)(pi g / omega)^2.
+//  - hexagonal: local bond order |psi_6| > 0.7 over at least 4 horizontal neighbours within 2.5 R.
+//  - the gas spheres' mean vertical kinetic energy per unit mass <vz^2>/2, to compare with E_1.
+#include <vector>
+
+#include "core/cell_grid.hpp"
+#include "core/observers.hpp"
+#include "core/scene.hpp"
+#include "core/state.hpp"
+
+namespace shaker {
+
+struct LayerSample {
+  double with_plate = 0, immobile = 0, hexagonal = 0, gas_vertical_energy = 0;
+};
+
+class LayerObserver {
+ public:
+  explicit LayerObserver(const Scene& scene, int expected_samples = 0);
+  LayerSample sample(const State& state, double plate_height, double plate_velocity);
+  Estimate with_plate_fraction() const { return block_average(with_plate_, 10); }
+  Estimate immobile_fraction() const { return block_average(immobile_, 10); }
+  Estimate hexagonal_fraction() const { return block_average(hexagonal_, 10); }
+  // Over samples that had gas spheres.
+  Estimate gas_vertical_energy() const { return block_average(gas_energy_, 10); }
+  // The first-excited-state energy of a single ball, E_1 = (1/6)(pi g / omega)^2, m^2/s^2.
+  double single_ball_energy() const { return e1_; }
+
+ private:
+  double R_, gap_limit_, speed_limit_, immobile_speed_, e1_;
+  CellGrid grid_;
+  std::vector<double> with_plate_, immobile_, hexagonal_, gas_energy_;
+};
+
+}  // namespace shaker

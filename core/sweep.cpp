@@ -1,0 +1,121 @@
+#include "core/sweep.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/drive.hpp"
+
+namespace shaker {
+
+std::vector<double> default_sweep_gammas() {
+  return {6, 5, 4, 3, 2.5, 2, 1.7, 1.4, 1.2, 1.1, 1.0, 0.95, 0.9, 0.86, 0.83, 0.8, 0.78, 0.76, 0.74, 0.72, 0.7, 0.65,
+          0.6, 0.55, 0.5};
+}
+
+std::vector<double> quick_sweep_gammas() { return {6, 3, 2, 1.4, 1.1, 1.0, 0.9, 0.85, 0.8, 0.76, 0.72, 0.65, 0.6}; }
+
+namespace {
+std::string point_dir(const std::string& out, int index, double gamma) {
+  if (out.empty()) return "";
+  std::ostringstream name;
+  name << out << "/point_" << std::setw(2) << std::setfill('0') << index << "_Gamma_" << std::fixed
+       << std::setprecision(3) << gamma;
+  return name.str();
+}
+bool traced(const SweepOptions& o, double gamma) {
+  for (double g : o.trace_gammas)
+    if (std::abs(g - gamma) < 1e-9) return true;
+  return false;
+}
+}  // namespace
+
+SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State& initial, const SweepOptions& o) {
+  auto start = std::chrono::steady_clock::now();
+  SweepResult result;
+  State state = initial;
+  // Begin at a quarter cycle, where the plate height is zero whatever the amplitude.
+  state.time = (std::floor(state.time * base.nu) + 0.25) / base.nu;
+  if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
+  if (o.mode == SweepMode::quasistatic) {
+    int index = 0;
+    for (double gamma : o.gammas) {
+      Scene scene = base;
+      scene.Gamma = gamma;
+      scene.protocol = DriveProtocol::constant;
+      auto backend = make(scene, state);
+      RunOptions run;
+      run.quiet = o.quiet;
+      run.out_dir = point_dir(o.out_dir, index++, gamma);
+      run.trace_positions = traced(o, gamma);
+      RunSummary summary = run_scene(*backend, scene, run);
+      result.points.push_back({gamma, summary});
+      state = backend->state();
+      if (!o.quiet) std::fprintf(stderr, "  Gamma = %.3f  T_H = %.4g cm^2/s^2\n", gamma, summary.T_H.value * 1e4);
+    }
+  } else {
+    Scene scene = base;
+    scene.protocol = DriveProtocol::ramp;
+    scene.ramp_hold_cycles = (std::floor(state.time * base.nu) - 0.25) + base.equilibrate_cycles;
+    auto backend = make(scene, state);
+    Drive drive(scene);
+    int index = 0;
+    bool first = true;
+    while (drive.gamma(backend->time()) > o.gamma_min) {
+      Scene window = scene;
+      window.equilibrate_cycles = first ? base.equilibrate_cycles : 0;
+      RunOptions run;
+      run.quiet = o.quiet;
+      double gamma_mid = drive.gamma(backend->time() + (window.equilibrate_cycles + 0.5 * window.average_cycles) / scene.nu);
+      run.out_dir = point_dir(o.out_dir, index++, gamma_mid);
+      RunSummary summary = run_scene(*backend, window, run);
+      result.points.push_back({summary.gamma, summary});
+      first = false;
+    }
+  }
+  std::vector<double> g, th, err;
+  for (const auto& p : result.points) g.push_back(p.gamma), th.push_back(p.run.T_H.value), err.push_back(p.run.T_H.error);
+  result.fit = fit_critical_point(g, th, err);
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+void write_sweep(const std::string& dir, const std::string& backend, const Scene& scene, const SweepResult& r) {
+  std::filesystem::create_directories(dir);
+  write_atomically(dir + "/sweep.csv", [&](std::ostream& out) {
+    out << "Gamma,T_H,T_H_err,T_V,T_V_err,T_H_over_T_V,kurtosis,kurtosis_err,P0_with_plate,P0_err,gas_fraction,"
+           "immobile_fraction,hexagonal_fraction,gas_vertical_energy,gas_vertical_energy_err,E1,max_height_m,"
+           "wall_seconds\n"
+        << std::setprecision(8);
+    for (const auto& p : r.points) {
+      const RunSummary& s = p.run;
+      out << p.gamma << "," << s.T_H.value << "," << s.T_H.error << "," << s.T_V.value << "," << s.T_V.error << ","
+          << (s.T_V.value > 0 ? s.T_H.value / s.T_V.value : 0) << "," << s.kurtosis.value << "," << s.kurtosis.error
+          << "," << s.with_plate.value << "," << s.with_plate.error << "," << 1 - s.with_plate.value << ","
+          << s.immobile.value << "," << s.hexagonal.value << "," << s.gas_vertical_energy.value << ","
+          << s.gas_vertical_energy.error << "," << s.single_ball_energy << "," << s.max_height << ","
+          << s.wall_seconds << "\n";
+    }
+  });
+  nlohmann::json j = {{"backend", backend},
+                      {"N", scene.N},
+                      {"seed", scene.seed},
+                      {"gamma_c", r.fit.gamma_c},
+                      {"gamma_c_err", r.fit.gamma_c_err},
+                      {"slope", r.fit.slope},
+                      {"slope_err", r.fit.slope_err},
+                      {"reduced_chi2", r.fit.reduced_chi2},
+                      {"window", {r.fit.gamma_lo, r.fit.gamma_hi}},
+                      {"fit_points", r.fit.points},
+                      {"fit_ok", r.fit.ok},
+                      {"wall_seconds", r.wall_seconds},
+                      {"scene", scene.raw}};
+  write_atomically(dir + "/fit.json", [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+}
+
+}  // namespace shaker

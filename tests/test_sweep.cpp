@@ -1,0 +1,85 @@
+// Sweep, fit and report: the fit against synthetic data with a known Gamma_c, and a tiny layer end to end.
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.hpp"
+#include "core/fit.hpp"
+#include "core/initial_state.hpp"
+#include "core/sweep.hpp"
+
+using namespace shaker;
+
+TEST_CASE("the Gamma_c fit recovers a known transition from noisy synthetic T_H, with calibrated errors", "[fit]") {
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  const double gamma_c = 0.763, B = 1e-3;  // m^2/s^2 per unit Gamma
+  std::vector<double> gammas = {6, 4, 2, 1.4, 1.2, 1.1, 1.0, 0.95, 0.9, 0.85, 0.8, 0.78, 0.74, 0.7, 0.6, 0.5};
+  double sum_pull = 0, sum_pull2 = 0;
+  const int reps = 400;
+  for (int r = 0; r < reps; ++r) {
+    std::vector<double> th, err;
+    for (double g : gammas) {
+      double clean = g > gamma_c ? B * (g - gamma_c) : 1e-8;  // collapsed below the transition
+      double sigma = 0.03 * clean + 2e-6;
+      th.push_back(clean + gsl_ran_gaussian(rng, sigma));
+      err.push_back(sigma);
+    }
+    CriticalFit fit = fit_critical_point(gammas, th, err);
+    REQUIRE(fit.ok);
+    CHECK(fit.gamma_hi <= 1.2);
+    CHECK(fit.gamma_lo > gamma_c);
+    double pull = (fit.gamma_c - gamma_c) / fit.gamma_c_err;
+    sum_pull += pull, sum_pull2 += pull * pull;
+  }
+  double mean = sum_pull / reps, sd = std::sqrt(sum_pull2 / reps - mean * mean);
+  CHECK(std::abs(mean) < 0.2);
+  CHECK(sd == Approx(1).margin(0.2));  // the quoted error is the real scatter
+  gsl_rng_free(rng);
+}
+
+TEST_CASE("a tiny layer through the sweep: T_H falls with Gamma, P_0 in [0, 1], files complete", "[sweep]") {
+  auto dir = (std::filesystem::temp_directory_path() / ("shaker_sweep_" + std::to_string(getpid()))).string();
+  std::filesystem::remove_all(dir);
+  for (const char* backend : {"soft", "ed"}) {
+    Scene s = default_scene({"N=64", "equilibrate_cycles=20", "average_cycles=10"});
+    SweepOptions o;
+    o.gammas = {3, 1.5, 1.0, 0.6};
+    o.trace_gammas = {1.0};
+    o.out_dir = dir + "/" + backend;
+    SweepResult r = run_sweep(backend_factory(backend), s, initial_state(s), o);
+    write_sweep(o.out_dir, backend, s, r);
+    REQUIRE(r.points.size() == 4);
+    INFO(backend);
+    CHECK(r.points[0].run.T_H.value > r.points[3].run.T_H.value);
+    CHECK(r.points[0].run.T_H.value > r.points[2].run.T_H.value);
+    for (const auto& p : r.points) {
+      CHECK(p.run.with_plate.value >= 0);
+      CHECK(p.run.with_plate.value <= 1);
+      CHECK(p.gamma == Approx(p.run.gamma));
+    }
+    CHECK(std::filesystem::exists(o.out_dir + "/sweep.csv"));
+    std::ifstream in(o.out_dir + "/fit.json");
+    nlohmann::json j = nlohmann::json::parse(in);
+    CHECK(j.contains("gamma_c"));
+    CHECK(std::filesystem::exists(o.out_dir + "/point_02_Gamma_1.000/positions.csv"));
+    CHECK(std::filesystem::exists(o.out_dir + "/point_03_Gamma_0.600/summary.json"));
+  }
+}
+
+TEST_CASE("the ramp protocol gives points at falling Gamma from one continuous run", "[sweep]") {
+  Scene s = default_scene({"N=64", "equilibrate_cycles=2", "average_cycles=5", "Gamma=2", "tau=0.5"});
+  SweepOptions o;
+  o.mode = SweepMode::ramp;
+  o.gamma_min = 1.0;
+  SweepResult r = run_sweep(backend_factory("soft"), s, initial_state(s), o);
+  REQUIRE(r.points.size() >= 3);
+  for (size_t k = 1; k < r.points.size(); ++k) CHECK(r.points[k].gamma < r.points[k - 1].gamma);
+  // A/A0 = 1 - t/tau: each 5-cycle window lowers Gamma by 2 * (5/70)/0.5.
+  CHECK(r.points[0].gamma - r.points[1].gamma == Approx(2 * 5 / 70.0 / 0.5).epsilon(1e-6));
+}
