@@ -16,7 +16,7 @@ LayerObserver::LayerObserver(const Scene& s, int expected_samples)
   for (auto* v : {&with_plate_, &immobile_, &hexagonal_, &gas_energy_}) v->reserve(expected_samples);
 }
 
-LayerSample LayerObserver::sample(const State& s, double zp, double vp) {
+LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool with_order) {
   const int n = s.size();
   LayerSample out;
   double gas_energy = 0;
@@ -27,27 +27,29 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp) {
     else gas_energy += 0.5 * s.vz[i] * s.vz[i], ++gas;
     if (std::hypot(s.vx[i], s.vy[i]) < immobile_speed_) out.immobile += 1;
   }
-  grid_.bin(s.x.data(), s.y.data(), n);
-  const double reach2 = 6.25 * R_ * R_;
-  std::array<int, 9> cells;
-  for (int i = 0; i < n; ++i) {
-    std::complex<double> psi = 0;
-    int bonds = 0;
-    int count = grid_.neighbour_cells(grid_.cell_of_particle()[i], cells);
-    for (int k = 0; k < count; ++k)
-      for (int p = grid_.start(cells[k]); p < grid_.start(cells[k] + 1); ++p) {
-        int j = grid_.order()[p];
-        if (j == i) continue;
-        double dx = minimum_image(s.x[j] - s.x[i], s.box), dy = minimum_image(s.y[j] - s.y[i], s.box);
-        if (dx * dx + dy * dy < reach2) psi += std::polar(1.0, 6 * std::atan2(dy, dx)), ++bonds;
-      }
-    if (bonds >= 4 && std::abs(psi) / bonds > 0.7) out.hexagonal += 1;
+  if (with_order) {
+    grid_.bin(s.x.data(), s.y.data(), n);
+    const double reach2 = 6.25 * R_ * R_;
+    std::array<int, 9> cells;
+    for (int i = 0; i < n; ++i) {
+      std::complex<double> psi = 0;
+      int bonds = 0;
+      int count = grid_.neighbour_cells(grid_.cell_of_particle()[i], cells);
+      for (int k = 0; k < count; ++k)
+        for (int p = grid_.start(cells[k]); p < grid_.start(cells[k] + 1); ++p) {
+          int j = grid_.order()[p];
+          if (j == i) continue;
+          double dx = minimum_image(s.x[j] - s.x[i], s.box), dy = minimum_image(s.y[j] - s.y[i], s.box);
+          if (dx * dx + dy * dy < reach2) psi += std::polar(1.0, 6 * std::atan2(dy, dx)), ++bonds;
+        }
+      if (bonds >= 4 && std::abs(psi) / bonds > 0.7) out.hexagonal += 1;
+    }
   }
   out.with_plate /= n, out.immobile /= n, out.hexagonal /= n;
   out.gas_vertical_energy = gas > 0 ? gas_energy / gas : 0;
   with_plate_.push_back(out.with_plate);
   immobile_.push_back(out.immobile);
-  hexagonal_.push_back(out.hexagonal);
+  if (with_order) hexagonal_.push_back(out.hexagonal);
   if (gas > 0) gas_energy_.push_back(out.gas_vertical_energy);
   return out;
 }

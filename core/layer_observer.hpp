@@ -22,10 +22,11 @@ struct LayerSample {
 class LayerObserver {
  public:
   explicit LayerObserver(const Scene& scene, int expected_samples = 0);
-  LayerSample sample(const State& state, double plate_height, double plate_velocity);
+  // with_order: also compute the bond order (a neighbour search; the run driver asks once per cycle).
+  LayerSample sample(const State& state, double plate_height, double plate_velocity, bool with_order = true);
   Estimate with_plate_fraction() const { return block_average(with_plate_, 10); }
   Estimate immobile_fraction() const { return block_average(immobile_, 10); }
-  Estimate hexagonal_fraction() const { return block_average(hexagonal_, 10); }
+  Estimate hexagonal_fraction() const { return block_average(hexagonal_, 10); }  // over ordered samples
   // Over samples that had gas spheres.
   Estimate gas_vertical_energy() const { return block_average(gas_energy_, 10); }
   // The first-excited-state energy of a single ball, E_1 = (1/6)(pi g / omega)^2, m^2/s^2.

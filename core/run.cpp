@@ -135,7 +135,7 @@ RunSummary run_scene(Backend& backend, const Scene& scene, const RunOptions& opt
       zmax = std::max(zmax, s.z.maxCoeff());
       if (averaging) {
         obs.sample(s, drive.plate_velocity(t));
-        layer.sample(s, drive.plate_height(t), drive.plate_velocity(t));
+        layer.sample(s, drive.plate_height(t), drive.plate_velocity(t), k == 0);
         if (trace.is_open() && k == 0)
           for (int i = 0; i < s.size(); ++i) trace << c << "," << s.x[i] << "," << s.y[i] << "\n";
       }
