@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <unistd.h>
@@ -74,6 +75,8 @@ int command_run(const std::vector<std::string>& args, const std::string& command
       "initial", po::value<std::string>(), "start from this extended-XYZ state instead of the seeded layer")(
       "out,o", po::value<std::string>()->default_value(""), "run directory to write (empty: print only)")(
       "snapshot-every", po::value<double>()->default_value(0), "write a snapshot every this many cycles")(
+      "checkpoint-every", po::value<double>()->default_value(0),
+      "write DIR/checkpoint.bin every this many cycles (SIGINT/SIGTERM always checkpoint); resume with shaker resume DIR")(
       "json", "print summary as JSON on stdout")("quiet,q", "no progress line");
   auto p = parse(args, desc, "usage: shaker run SCENE [--backend soft] [--set KEY=VALUE ...] [--out DIR]");
   if (p.help) return 0;
@@ -91,11 +94,24 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   options.out_dir = p.vm["out"].as<std::string>();
   options.quiet = p.vm.count("quiet") > 0;
   options.snapshot_every_cycles = p.vm["snapshot-every"].as<double>();
+  options.checkpoint_every_cycles = p.vm["checkpoint-every"].as<double>();
+  if (!(options.checkpoint_every_cycles >= 0) || !(options.snapshot_every_cycles >= 0))
+    throw InputError("--checkpoint-every and --snapshot-every must be >= 0 cycles");
+  if (options.checkpoint_every_cycles > 0 && options.out_dir.empty())
+    throw InputError("--checkpoint-every needs --out DIR");
   options.command_line = command_line;
   if (!options.out_dir.empty() && std::filesystem::exists(options.out_dir + "/summary.json"))
     throw InputError("--out " + options.out_dir + ": holds a complete run already; choose another directory");
+  if (!options.out_dir.empty() && std::filesystem::exists(options.out_dir + "/checkpoint.bin"))
+    throw InputError("--out " + options.out_dir + ": holds an unfinished run; continue it with shaker resume " +
+                     options.out_dir + " or choose another directory");
   RunSummary r = run_scene(*backend, scene, options);
-  if (p.vm.count("json")) {
+  return report_run(r, *backend, scene, options, p.vm.count("json") > 0);
+}
+
+int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, const RunOptions& options, bool json) {
+  Backend* backend = &backend_ref;
+  if (json) {
     nlohmann::json j = {{"backend", backend->name()}, {"gamma", r.gamma},     {"T_H", r.T_H.value},
                         {"T_H_err", r.T_H.error},    {"T_V", r.T_V.value},   {"T_V_err", r.T_V.error},
                         {"kurtosis", r.kurtosis.value}, {"wall_seconds", r.wall_seconds}};
@@ -110,7 +126,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   std::cout << "T_V = " << r.T_V.value * 1e4 << " +- " << r.T_V.error * 1e4 << " cm^2/s^2\n";
   std::cout << "T_H/T_V = " << (r.T_V.value > 0 ? r.T_H.value / r.T_V.value : 0) << "   kurtosis = "
             << r.kurtosis.value << " +- " << r.kurtosis.error << "\n";
-  auto work = r.counters[backend->work_unit()];
+  auto work = r.counters.at(backend->work_unit());
   std::cout << "wall " << r.wall_seconds << " s, " << work << " " << backend->work_unit() << ", "
             << work * (backend->work_unit() == "steps" ? scene.N : 1) / r.wall_seconds
             << (backend->work_unit() == "steps" ? " particle-steps/s" : " events/s") << "\n";
@@ -337,6 +353,42 @@ int command_compare(const std::vector<std::string>& args) {
   row("P0 (with plate)", r[0].with_plate, r[1].with_plate, 1);
   std::cout << "wall seconds        " << r[0].wall_seconds << "  " << r[1].wall_seconds << "\n";
   return 0;
+}
+
+}  // namespace shaker
+
+namespace shaker {
+
+int command_resume(const std::vector<std::string>& args) {
+  po::options_description desc("shaker resume options");
+  desc.add_options()("help,h", "show this help")("dir", po::value<std::string>(), "run directory with checkpoint.bin")(
+      "json", "print summary as JSON on stdout")("quiet,q", "no progress line");
+  po::positional_options_description pos;
+  pos.add("dir", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(desc).positional(pos).run(), vm);
+  if (vm.count("help")) {
+    std::cout << "usage: shaker resume DIR\n" << desc << "\n";
+    return 0;
+  }
+  if (!vm.count("dir")) throw InputError("resume: give the run directory (shaker resume DIR)");
+  std::string dir = vm["dir"].as<std::string>();
+  std::string path = dir + "/checkpoint.bin";
+  if (std::filesystem::exists(dir + "/summary.json") && !std::filesystem::exists(path))
+    throw InputError(dir + ": the run is complete; nothing to resume");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open checkpoint");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  ArchiveReader archive(unseal(buffer.str(), path), path);
+  CheckpointHeader header = read_checkpoint_header(archive);
+  Scene scene = default_scene(header.scene_overrides);
+  auto backend = make_backend(header.backend, scene, initial_state(scene));
+  RunOptions options = header.options;
+  options.out_dir = dir;
+  options.quiet = vm.count("quiet") > 0;
+  RunSummary r = resume_scene(*backend, scene, options, archive);
+  return report_run(r, *backend, scene, options, vm.count("json") > 0);
 }
 
 }  // namespace shaker

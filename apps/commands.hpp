@@ -5,6 +5,7 @@
 
 #include "core/backend.hpp"
 #include "core/scene.hpp"
+#include "core/run.hpp"
 #include "core/sweep.hpp"
 
 namespace shaker {
@@ -14,6 +15,8 @@ int command_init(const std::vector<std::string>& args);
 int command_laws(const std::vector<std::string>& args);
 int command_keys(const std::vector<std::string>& args);
 int command_sweep(const std::vector<std::string>& args);
+int command_resume(const std::vector<std::string>& args);
+int report_run(const RunSummary& r, Backend& backend, const Scene& scene, const RunOptions& options, bool json);
 int command_compare(const std::vector<std::string>& args);
 int command_reproduce(const std::vector<std::string>& args);
 

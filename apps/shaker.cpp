@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <boost/program_options.hpp>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +13,7 @@
 
 #include "apps/commands.hpp"
 #include "core/error.hpp"
+#include "core/run.hpp"
 
 namespace {
 
@@ -22,6 +24,7 @@ usage: shaker SUBCOMMAND [options]     (shaker SUBCOMMAND --help for its options
 
 subcommands:
   run SCENE      run one scene: equilibrate, average T_H, T_V, kurtosis, histograms; write a run directory
+  resume DIR     continue a run from DIR/checkpoint.bin (written by --checkpoint-every or on SIGINT/SIGTERM)
   init SCENE     write the seeded initial state of a scene as extended XYZ
   laws SCENE     print the contact law's analytic restitution, contact durations and time step
   keys           list every scene key with its meaning and default
@@ -46,12 +49,16 @@ int main(int argc, char** argv) {
   std::vector<std::string> rest(args.begin() + 1, args.end());
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+  // SIGINT and SIGTERM stop a run at the end of its cycle, after a checkpoint.
+  std::signal(SIGINT, shaker::request_stop);
+  std::signal(SIGTERM, shaker::request_stop);
   try {
     if (command == "run") return shaker::command_run(rest, command_line);
     if (command == "init") return shaker::command_init(rest);
     if (command == "laws") return shaker::command_laws(rest);
     if (command == "keys") return shaker::command_keys(rest);
     if (command == "sweep") return shaker::command_sweep(rest);
+    if (command == "resume") return shaker::command_resume(rest);
     if (command == "compare") return shaker::command_compare(rest);
     if (command == "reproduce") return shaker::command_reproduce(rest);
     std::cerr << "shaker: unknown subcommand '" << command << "' (shaker --help lists them)\n";
@@ -62,6 +69,9 @@ int main(int argc, char** argv) {
   } catch (const boost::program_options::error& err) {
     std::cerr << "shaker " << command << ": " << err.what() << " (shaker " << command << " --help)\n";
     return 2;
+  } catch (const shaker::RunInterrupted& err) {
+    std::cerr << "\nshaker: " << err.what() << "\n";
+    return 128 + shaker::stop_signal();
   } catch (const shaker::IntegrityError& err) {
     std::cerr << "shaker: run stopped: " << err.what() << "\n";
     return 3;

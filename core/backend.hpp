@@ -4,6 +4,7 @@
 #include <map>
 #include <string>
 
+#include "core/archive.hpp"
 #include "core/state.hpp"
 
 namespace shaker {
@@ -23,6 +24,10 @@ class Backend {
   virtual Counters counters() const = 0;
   // The main work counter ("steps" or "events"), for progress lines and benchmarks.
   virtual std::string work_unit() const = 0;
+  // Everything that affects the future (including list orders and counters), bit for bit; load() follows
+  // construction from the same scene and replaces all of it, so a resumed run continues identically.
+  virtual void save(ArchiveWriter& archive) const = 0;
+  virtual void load(ArchiveReader& archive) = 0;
 };
 
 }  // namespace shaker

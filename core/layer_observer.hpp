@@ -31,6 +31,14 @@ class LayerObserver {
   Estimate gas_vertical_energy() const { return block_average(gas_energy_, 10); }
   // The first-excited-state energy of a single ball, E_1 = (1/6)(pi g / omega)^2, m^2/s^2.
   double single_ball_energy() const { return e1_; }
+  void save(ArchiveWriter& a) const {
+    a.put("layer.with_plate", with_plate_), a.put("layer.immobile", immobile_);
+    a.put("layer.hexagonal", hexagonal_), a.put("layer.gas_energy", gas_energy_);
+  }
+  void load(ArchiveReader& a) {
+    a.get("layer.with_plate", with_plate_), a.get("layer.immobile", immobile_);
+    a.get("layer.hexagonal", hexagonal_), a.get("layer.gas_energy", gas_energy_);
+  }
 
  private:
   double R_, gap_limit_, speed_limit_, immobile_speed_, e1_;

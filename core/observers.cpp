@@ -118,3 +118,25 @@ Histogram VelocityObserver::vz_histogram() const {
 }
 
 }  // namespace shaker
+
+namespace shaker {
+
+void VelocityObserver::save(ArchiveWriter& a) const {
+  a.put("obs.t_h", t_h_), a.put("obs.t_v", t_v_), a.put("obs.m2", m2_), a.put("obs.m4", m4_);
+  a.put("obs.count", count_), a.put("obs.vx_counts", vx_counts_), a.put("obs.vz_counts", vz_counts_);
+  a.put("obs.scalars", std::vector<double>{vx_range_, vz_range_, vx2_sum_, n_total_, z_max_});
+}
+
+void VelocityObserver::load(ArchiveReader& a) {
+  a.get("obs.t_h", t_h_), a.get("obs.t_v", t_v_), a.get("obs.m2", m2_), a.get("obs.m4", m4_);
+  a.get("obs.count", count_), a.get("obs.vx_counts", vx_counts_), a.get("obs.vz_counts", vz_counts_);
+  std::vector<double> v;
+  a.get("obs.scalars", v);
+  if (v.size() != 5 || vx_counts_.size() != size_t(bins_) || vz_counts_.size() != size_t(bins_) ||
+      t_v_.size() != t_h_.size() || m2_.size() != t_h_.size() || m4_.size() != t_h_.size() ||
+      count_.size() != t_h_.size())
+    a.fail("observer fields disagree");
+  vx_range_ = v[0], vz_range_ = v[1], vx2_sum_ = v[2], n_total_ = v[3], z_max_ = v[4];
+}
+
+}  // namespace shaker

@@ -6,6 +6,7 @@
 // collisions; the README says so).
 #include <vector>
 
+#include "core/archive.hpp"
 #include "core/state.hpp"
 
 namespace shaker {
@@ -35,6 +36,8 @@ class VelocityObserver {
   const std::vector<double>& series_vertical() const { return t_v_; }
   // Moments of one sample: sums over particles of vx^2+vy^2 etc. for the kurtosis of that sample alone.
   double sample_kurtosis(int k) const { return 2 * count_[k] * m4_[k] / (m2_[k] * m2_[k]); }
+  void save(ArchiveWriter& a) const;
+  void load(ArchiveReader& a);
 
  private:
   void set_ranges(const State& s, double plate_velocity);

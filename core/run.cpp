@@ -1,5 +1,6 @@
 #include "core/run.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -93,88 +94,219 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
 
 }  // namespace
 
-RunSummary run_scene(Backend& backend, const Scene& scene, const RunOptions& options) {
-  auto wall_start = std::chrono::steady_clock::now();
-  Drive drive(scene);
-  const int K = scene.samples_per_cycle;
-  const double period = 1.0 / scene.nu, t0 = backend.time();
-  const long eq_cycles = std::lround(scene.equilibrate_cycles), avg_cycles = std::lround(scene.average_cycles);
-  const long total_cycles = eq_cycles + avg_cycles;
-  const double t_end = t0 + total_cycles * period;
-  if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
+namespace {
 
-  VelocityObserver obs(static_cast<int>(K * avg_cycles));
-  LayerObserver layer(scene, static_cast<int>(K * avg_cycles));
-  std::ofstream trace;
-  std::string trace_path = options.out_dir + "/positions.csv";
-  if (options.trace_positions && !options.out_dir.empty()) {
-    trace.open(trace_path + ".partial");
-    trace << "cycle,x_m,y_m\n" << std::setprecision(8);
-  }
+std::atomic<int> g_stop_signal{0};
+
+std::string serialize_scene(const Scene& s) {
+  std::string out;
+  for (const auto& [k, v] : s.raw) out += k + "=" + v + "\n";
+  return out;
+}
+
+std::string checkpoint_format() { return std::string("shaker checkpoint 1, revision ") + SHAKER_GIT_REVISION; }
+
+// The loop of a run, with everything it accumulates, so that a checkpoint can carry it.
+struct RunLoop {
+  const Scene& scene;
+  Backend& backend;
+  const RunOptions& options;
+  Drive drive;
+  int K;
+  double period, t0;
+  long eq_cycles, avg_cycles, total_cycles, next_cycle = 0;
+  double gamma = 0, wall_before = 0;
+  VelocityObserver obs;
+  LayerObserver layer;
   std::vector<CycleRow> rows;
-  rows.reserve(total_cycles);
-  ProgressLine progress(!options.quiet, period, backend.work_unit());
-  auto work = [&] {
-    auto c = backend.counters();
-    auto it = c.find(backend.work_unit());
-    return it == c.end() ? 0.0 : it->second;
-  };
-  RunSummary r;
-  for (long c = 0; c < total_cycles; ++c) {
-    const bool averaging = c >= eq_cycles;
-    double th = 0, tv = 0, s2 = 0, s4 = 0, zmax = -1e300;
-    for (int k = 0; k < K; ++k) {
-      double t = t0 + (c + static_cast<double>(k) / K) * period;
-      backend.advance_to(t);
-      const State& s = backend.state();
-      double h2 = (s.vx.square() + s.vy.square()).sum();
-      th += h2 / s.size();
-      tv += 2 * s.vz.square().sum() / s.size();
-      s2 += h2;
-      s4 += (s.vx.square().square() + s.vy.square().square()).sum();
-      zmax = std::max(zmax, s.z.maxCoeff());
-      if (averaging) {
-        obs.sample(s, drive.plate_velocity(t));
-        layer.sample(s, drive.plate_height(t), drive.plate_velocity(t), k == 0);
-        if (trace.is_open() && k == 0)
-          for (int i = 0; i < s.size(); ++i) trace << c << "," << s.x[i] << "," << s.y[i] << "\n";
+
+  RunLoop(Backend& b, const Scene& s, const RunOptions& o)
+      : scene(s),
+        backend(b),
+        options(o),
+        drive(s),
+        K(s.samples_per_cycle),
+        period(1.0 / s.nu),
+        t0(b.time()),
+        eq_cycles(std::lround(s.equilibrate_cycles)),
+        avg_cycles(std::lround(s.average_cycles)),
+        total_cycles(eq_cycles + avg_cycles),
+        obs(static_cast<int>(K * avg_cycles)),
+        layer(s, static_cast<int>(K * avg_cycles)) {
+    rows.reserve(total_cycles);
+  }
+
+  void save(ArchiveWriter& a) const {
+    a.put("format", checkpoint_format());
+    a.put("scene", serialize_scene(scene));
+    a.put("backend", backend.name());
+    a.put("command", options.command_line);
+    a.put("options", std::vector<double>{options.snapshot_every_cycles, options.checkpoint_every_cycles,
+                                         double(options.trace_positions)});
+    a.put("run.next_cycle", next_cycle);
+    a.put("run.t0", t0);
+    a.put("run.gamma", gamma);
+    a.put("run.wall_before", wall_before);
+    a.put("run.rows", rows);
+    obs.save(a);
+    layer.save(a);
+    backend.save(a);
+  }
+
+  void load(ArchiveReader& a) {
+    a.get("run.next_cycle", next_cycle);
+    a.get("run.t0", t0);
+    a.get("run.gamma", gamma);
+    a.get("run.wall_before", wall_before);
+    a.get("run.rows", rows);
+    if (next_cycle < 0 || next_cycle > total_cycles || rows.size() != static_cast<size_t>(next_cycle))
+      a.fail("run progress disagrees with the scene's cycles");
+    obs.load(a);
+    layer.load(a);
+    backend.load(a);
+    if (!a.at_end()) a.fail("trailing data");
+    // The backend must stand where the loop left it: the last sample of cycle next_cycle - 1.
+    double expected = next_cycle == 0 ? t0 : t0 + (next_cycle - 1 + static_cast<double>(K - 1) / K) * period;
+    if (backend.time() != expected) a.fail("backend time disagrees with the run's progress");
+  }
+
+  void checkpoint() const {
+    ArchiveWriter a;
+    save(a);
+    // The previous checkpoint stays in place until the new one is complete (rename is atomic).
+    write_atomically(options.out_dir + "/checkpoint.bin", [&](std::ostream& out) { out << seal(a.bytes()); });
+  }
+
+  RunSummary run() {
+    auto wall_start = std::chrono::steady_clock::now();
+    const double t_end = t0 + total_cycles * period;
+    std::ofstream trace;
+    std::string trace_path = options.out_dir + "/positions.csv";
+    if (options.trace_positions && !options.out_dir.empty()) {
+      trace.open(trace_path + ".partial");
+      trace << "cycle,x_m,y_m\n" << std::setprecision(8);
+    }
+    ProgressLine progress(!options.quiet, period, backend.work_unit());
+    auto work = [&] {
+      auto c = backend.counters();
+      auto it = c.find(backend.work_unit());
+      return it == c.end() ? 0.0 : it->second;
+    };
+    const long every = options.checkpoint_every_cycles > 0 ? std::max(1L, std::lround(options.checkpoint_every_cycles)) : 0;
+    for (long c = next_cycle; c < total_cycles; ++c) {
+      const bool averaging = c >= eq_cycles;
+      double th = 0, tv = 0, s2 = 0, s4 = 0, zmax = -1e300;
+      for (int k = 0; k < K; ++k) {
+        double t = t0 + (c + static_cast<double>(k) / K) * period;
+        backend.advance_to(t);
+        const State& s = backend.state();
+        double h2 = (s.vx.square() + s.vy.square()).sum();
+        th += h2 / s.size();
+        tv += 2 * s.vz.square().sum() / s.size();
+        s2 += h2;
+        s4 += (s.vx.square().square() + s.vy.square().square()).sum();
+        zmax = std::max(zmax, s.z.maxCoeff());
+        if (averaging) {
+          obs.sample(s, drive.plate_velocity(t));
+          layer.sample(s, drive.plate_height(t), drive.plate_velocity(t), k == 0);
+          if (trace.is_open() && k == 0)
+            for (int i = 0; i < s.size(); ++i) trace << c << "," << s.x[i] << "," << s.y[i] << "\n";
+        }
       }
+      double n2 = 2.0 * K * scene.N;
+      double kurt = s2 > 0 ? (s4 / n2) / ((s2 / n2) * (s2 / n2)) : 0.0;
+      rows.push_back({double(c), t0 + c * period, drive.gamma(t0 + c * period), th / K, tv / K, kurt, zmax, averaging});
+      if (c == eq_cycles) gamma = drive.gamma(t0 + (eq_cycles + 0.5 * avg_cycles) * period);
+      if (!options.out_dir.empty() && options.snapshot_every_cycles > 0 &&
+          (c + 1) % std::max(1L, std::lround(options.snapshot_every_cycles)) == 0) {
+        std::ostringstream name;
+        name << options.out_dir << "/snapshot_" << std::setw(7) << std::setfill('0') << (c + 1) << ".xyz";
+        write_xyz_file(name.str(), backend.state());
+      }
+      next_cycle = c + 1;
+      const bool stop = g_stop_signal.load() != 0;
+      if (!options.out_dir.empty() && ((every && next_cycle % every == 0 && next_cycle < total_cycles) || stop)) {
+        double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+        wall_before += elapsed, wall_start = std::chrono::steady_clock::now();
+        checkpoint();
+      }
+      if (stop) {
+        progress.finish();
+        throw RunInterrupted(options.out_dir.empty()
+                                 ? std::string("interrupted; no run directory, nothing to resume")
+                                 : "interrupted at cycle " + std::to_string(next_cycle) + " of " +
+                                       std::to_string(total_cycles) + "; continue with: shaker resume " +
+                                       options.out_dir);
+      }
+      progress.update(backend.time(), t_end, drive.gamma(backend.time()), work());
     }
-    double n2 = 2.0 * K * scene.N;
-    double kurt = s2 > 0 ? (s4 / n2) / ((s2 / n2) * (s2 / n2)) : 0.0;
-    rows.push_back({double(c), t0 + c * period, drive.gamma(t0 + c * period), th / K, tv / K, kurt, zmax, averaging});
-    if (c == eq_cycles) r.gamma = drive.gamma(t0 + (eq_cycles + 0.5 * avg_cycles) * period);
-    if (!options.out_dir.empty() && options.snapshot_every_cycles > 0 &&
-        (c + 1) % std::max(1L, std::lround(options.snapshot_every_cycles)) == 0) {
-      std::ostringstream name;
-      name << options.out_dir << "/snapshot_" << std::setw(7) << std::setfill('0') << (c + 1) << ".xyz";
-      write_xyz_file(name.str(), backend.state());
+    backend.advance_to(t_end);
+    progress.finish();
+    RunSummary r;
+    r.gamma = gamma;
+    r.T_H = obs.horizontal_temperature();
+    r.T_V = obs.vertical_temperature();
+    r.kurtosis = obs.kurtosis();
+    r.max_height = obs.max_height();
+    r.samples = obs.samples();
+    r.with_plate = layer.with_plate_fraction();
+    r.immobile = layer.immobile_fraction();
+    r.hexagonal = layer.hexagonal_fraction();
+    r.gas_vertical_energy = layer.gas_vertical_energy();
+    r.single_ball_energy = layer.single_ball_energy();
+    r.vx_histogram = obs.vx_histogram();
+    r.vz_histogram = obs.vz_histogram();
+    if (trace.is_open()) {
+      trace.close();
+      std::filesystem::rename(trace_path + ".partial", trace_path);
     }
-    progress.update(backend.time(), t_end, drive.gamma(backend.time()), work());
+    r.counters = backend.counters();
+    r.simulated_seconds = t_end - t0;
+    r.wall_seconds =
+        wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    if (!options.out_dir.empty()) {
+      write_outputs(options.out_dir, backend, scene, r, obs, rows, options);
+      std::filesystem::remove(options.out_dir + "/checkpoint.bin");
+    }
+    return r;
   }
-  backend.advance_to(t_end);
-  progress.finish();
-  r.T_H = obs.horizontal_temperature();
-  r.T_V = obs.vertical_temperature();
-  r.kurtosis = obs.kurtosis();
-  r.max_height = obs.max_height();
-  r.with_plate = layer.with_plate_fraction();
-  r.immobile = layer.immobile_fraction();
-  r.hexagonal = layer.hexagonal_fraction();
-  r.gas_vertical_energy = layer.gas_vertical_energy();
-  r.single_ball_energy = layer.single_ball_energy();
-  r.vx_histogram = obs.vx_histogram();
-  r.vz_histogram = obs.vz_histogram();
-  if (trace.is_open()) {
-    trace.close();
-    std::filesystem::rename(trace_path + ".partial", trace_path);
-  }
-  r.samples = obs.samples();
-  r.counters = backend.counters();
-  r.simulated_seconds = t_end - t0;
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  if (!options.out_dir.empty()) write_outputs(options.out_dir, backend, scene, r, obs, rows, options);
-  return r;
+};
+
+}  // namespace
+
+void request_stop(int signal_number) { g_stop_signal.store(signal_number); }
+int stop_signal() { return g_stop_signal.load(); }
+
+RunSummary run_scene(Backend& backend, const Scene& scene, const RunOptions& options) {
+  if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
+  RunLoop loop(backend, scene, options);
+  return loop.run();
+}
+
+CheckpointHeader read_checkpoint_header(ArchiveReader& a) {
+  CheckpointHeader h;
+  std::string format, scene;
+  a.get("format", format);
+  if (format != checkpoint_format())
+    a.fail("written by '" + format + "', this is '" + checkpoint_format() + "'");
+  a.get("scene", scene);
+  a.get("backend", h.backend);
+  a.get("command", h.command_line);
+  std::vector<double> o;
+  a.get("options", o);
+  if (o.size() != 3) a.fail("options field has the wrong length");
+  h.options.snapshot_every_cycles = o[0], h.options.checkpoint_every_cycles = o[1], h.options.trace_positions = o[2] != 0;
+  h.options.command_line = h.command_line;
+  std::istringstream lines(scene);
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty()) h.scene_overrides.push_back(line);
+  return h;
+}
+
+RunSummary resume_scene(Backend& backend, const Scene& scene, const RunOptions& options, ArchiveReader& rest) {
+  RunLoop loop(backend, scene, options);
+  loop.load(rest);
+  return loop.run();
 }
 
 }  // namespace shaker

@@ -1,6 +1,8 @@
 #pragma once
 // The run driver: equilibrate, then sample at fixed plate phases, then write the run directory.
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/backend.hpp"
 #include "core/layer_observer.hpp"
@@ -14,6 +16,7 @@ struct RunOptions {
   bool quiet = false;             // no progress line
   double snapshot_every_cycles = 0;  // 0: only final.xyz
   bool trace_positions = false;      // positions.csv: x, y of every sphere once per averaged cycle (Fig. 1)
+  double checkpoint_every_cycles = 0;  // 0: checkpoint only when stopped by a signal
   std::string command_line;
 };
 
@@ -30,6 +33,27 @@ struct RunSummary {
   int samples = 0;
 };
 
+// Runs to the end; with out_dir, writes the run directory (summary.json last) and, every
+// checkpoint_every_cycles and when a stop was requested, out_dir/checkpoint.bin (removed at the end).
+// A requested stop ends the run with RunInterrupted after the checkpoint is written.
 RunSummary run_scene(Backend& backend, const Scene& scene, const RunOptions& options);
+
+class RunInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+// Called from a signal handler: the run stops at the end of the current cycle.
+void request_stop(int signal_number);
+int stop_signal();
+
+struct CheckpointHeader {
+  std::string backend, command_line;
+  RunOptions options;  // out_dir and quiet are the resumer's
+  std::vector<std::string> scene_overrides;  // the scene's keys as KEY=VALUE
+};
+// Reads and checks the header of a checkpoint (format and revision); the rest goes to resume_scene.
+CheckpointHeader read_checkpoint_header(ArchiveReader& archive);
+// Continues a checkpointed run: `backend` freshly built for `scene`, then overwritten from the archive.
+RunSummary resume_scene(Backend& backend, const Scene& scene, const RunOptions& options, ArchiveReader& rest);
 
 }  // namespace shaker

@@ -545,3 +545,90 @@ Counters EventDrivenBackend::counters() const {
 }
 
 }  // namespace shaker
+
+namespace shaker {
+
+namespace {
+template <class F>
+void each_array(F&& f, std::vector<double>& t0, std::vector<double>& x, std::vector<double>& y, std::vector<double>& z,
+                std::vector<double>& vx, std::vector<double>& vy, std::vector<double>& vz, std::vector<double>& wx,
+                std::vector<double>& wy, std::vector<double>& wz, std::vector<double>& last,
+                std::vector<double>& clear, std::vector<double>& vz2, std::vector<double>& cache_time) {
+  f("ed.t0", t0), f("ed.x", x), f("ed.y", y), f("ed.z", z), f("ed.vx", vx), f("ed.vy", vy), f("ed.vz", vz);
+  f("ed.wx", wx), f("ed.wy", wy), f("ed.wz", wz), f("ed.last_collision", last), f("ed.plate_clear", clear);
+  f("ed.vz2_integral", vz2), f("ed.plate_cache_time", cache_time);
+}
+}  // namespace
+
+void EventDrivenBackend::save(ArchiveWriter& a) const {
+  auto* self = const_cast<EventDrivenBackend*>(this);  // each_array serves save and load; save only reads
+  a.put("ed.n", n_);
+  a.put("ed.now", now_);
+  each_array([&](const char* tag, std::vector<double>& v) { a.put(tag, v); }, self->t0_, self->x_, self->y_,
+             self->z_, self->vx_, self->vy_, self->vz_, self->wx_, self->wy_, self->wz_, self->last_collision_,
+             self->plate_clear_until_, self->vz2_integral_, self->plate_cache_time_);
+  a.put("ed.resting", resting_);
+  a.put("ed.count", count_);
+  a.put("ed.cell", cell_);
+  a.put("ed.head", head_);
+  a.put("ed.next", next_);
+  a.put("ed.prev", prev_);
+  a.put("ed.pending", pending_);
+  a.put("ed.plate_cache_kind", plate_cache_kind_);
+  a.put("ed.plate_cache_count", plate_cache_count_);
+  a.put("ed.plate_cache_epoch", plate_cache_epoch_);
+  a.put("ed.next_change", next_change_);
+  calendar_.save(a);
+  a.put("ed.counters", std::vector<std::uint64_t>{events_, pair_events_, plate_events_, cell_events_, leave_events_,
+                                                  recheck_events_, stale_events_, tc_elastic_, rest_entries_,
+                                                  initial_projections_, drive_changes_, min_rebounds_, rate_events_});
+  a.put("ed.rate_time", rate_time_);
+  a.put("ed.recent", recent_);
+}
+
+void EventDrivenBackend::load(ArchiveReader& a) {
+  int n = 0;
+  a.get("ed.n", n);
+  if (n != n_) a.fail("sphere count differs from the scene's");
+  a.get("ed.now", now_);
+  each_array(
+      [&](const char* tag, std::vector<double>& v) {
+        a.get(tag, v);
+        if (static_cast<int>(v.size()) != n_) a.fail(std::string(tag) + " has the wrong length");
+      },
+      t0_, x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_, last_collision_, plate_clear_until_, vz2_integral_,
+      plate_cache_time_);
+  a.get("ed.resting", resting_);
+  a.get("ed.count", count_);
+  a.get("ed.cell", cell_);
+  a.get("ed.head", head_);
+  a.get("ed.next", next_);
+  a.get("ed.prev", prev_);
+  a.get("ed.pending", pending_);
+  a.get("ed.plate_cache_kind", plate_cache_kind_);
+  a.get("ed.plate_cache_count", plate_cache_count_);
+  a.get("ed.plate_cache_epoch", plate_cache_epoch_);
+  a.get("ed.next_change", next_change_);
+  const size_t N = n_;
+  if (resting_.size() != N || count_.size() != N || cell_.size() != N || next_.size() != N || prev_.size() != N ||
+      pending_.size() != N || plate_cache_kind_.size() != N || plate_cache_count_.size() != N ||
+      plate_cache_epoch_.size() != N || head_.size() != static_cast<size_t>(grid_.cell_count()) ||
+      next_change_ > changes_.size())
+    a.fail("event-driven fields disagree with the scene");
+  for (int i = 0; i < n_; ++i)
+    if (cell_[i] < 0 || cell_[i] >= grid_.cell_count() || next_[i] < -1 || next_[i] >= n_ || prev_[i] < -1 ||
+        prev_[i] >= n_ || pending_[i].partner < -1 || pending_[i].partner >= n_)
+      a.fail("event-driven indices out of range");
+  calendar_.load(a);
+  std::vector<std::uint64_t> c;
+  a.get("ed.counters", c);
+  if (c.size() != 13) a.fail("counter field has the wrong length");
+  events_ = c[0], pair_events_ = c[1], plate_events_ = c[2], cell_events_ = c[3], leave_events_ = c[4];
+  recheck_events_ = c[5], stale_events_ = c[6], tc_elastic_ = c[7], rest_entries_ = c[8];
+  initial_projections_ = c[9], drive_changes_ = c[10], min_rebounds_ = c[11], rate_events_ = c[12];
+  a.get("ed.rate_time", rate_time_);
+  a.get("ed.recent", recent_);
+  sync_time_ = -1;
+}
+
+}  // namespace shaker

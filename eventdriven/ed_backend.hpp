@@ -41,6 +41,8 @@ class EventDrivenBackend final : public Backend {
   const State& state() override;
   Counters counters() const override;
   std::string work_unit() const override { return "events"; }
+  void save(ArchiveWriter& archive) const override;
+  void load(ArchiveReader& archive) override;
 
   // Exact time integral of vz^2 summed over spheres since the start, m^2/s (for exact time averages).
   double vertical_square_velocity_integral() const;

@@ -4,6 +4,8 @@
 // The calendar knows nothing of physics.
 #include <vector>
 
+#include "core/archive.hpp"
+
 namespace shaker {
 
 class EventCalendar {
@@ -24,12 +26,25 @@ class EventCalendar {
     if (t < old) up(slot_[particle]);
     else down(slot_[particle]);
   }
+  void save(ArchiveWriter& a) const {
+    a.put("calendar.time", time_);
+    a.put("calendar.heap", heap_);
+    a.put("calendar.slot", slot_);
+  }
+  void load(ArchiveReader& a) {
+    a.get("calendar.time", time_);
+    a.get("calendar.heap", heap_);
+    a.get("calendar.slot", slot_);
+    if (heap_.size() != time_.size() || slot_.size() != time_.size() || !consistent())
+      a.fail("event calendar is inconsistent");
+  }
   // Heap order holds (for debug checks).
   bool consistent() const {
     for (size_t k = 1; k < heap_.size(); ++k)
       if (less(heap_[k], heap_[(k - 1) / 2])) return false;
     for (size_t k = 0; k < heap_.size(); ++k)
-      if (slot_[heap_[k]] != static_cast<int>(k)) return false;
+      if (heap_[k] < 0 || heap_[k] >= static_cast<int>(heap_.size()) || slot_[heap_[k]] != static_cast<int>(k))
+        return false;
     return true;
   }
 

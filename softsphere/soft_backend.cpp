@@ -415,3 +415,62 @@ Counters SoftSphereBackend::counters() const {
 }
 
 }  // namespace shaker
+
+namespace shaker {
+
+void SoftSphereBackend::save(ArchiveWriter& a) const {
+  a.put("soft.n", n_);
+  a.put("soft.time", time_);
+  a.put("soft.pending_kick", pending_kick_);
+  a.put("soft.steps", steps_);
+  for (auto [tag, v] : {std::pair{"soft.x", &x_}, {"soft.y", &y_}, {"soft.z", &z_}, {"soft.vx", &vx_}, {"soft.vy", &vy_},
+                        {"soft.vz", &vz_}, {"soft.wx", &wx_}, {"soft.wy", &wy_}, {"soft.wz", &wz_},
+                        {"soft.ax", &ax_[cur_]}, {"soft.ay", &ay_[cur_]}, {"soft.az", &az_[cur_]},
+                        {"soft.bx", &bx_[cur_]}, {"soft.by", &by_[cur_]}, {"soft.bz", &bz_[cur_]},
+                        {"soft.x_ref", &x_ref_}, {"soft.y_ref", &y_ref_}, {"soft.z_ref", &z_ref_},
+                        {"soft.shift_x", &shift_x_}, {"soft.shift_y", &shift_y_}})
+    a.put(tag, *v);
+  a.put("soft.pair_i", pair_i_);
+  a.put("soft.pair_j", pair_j_);
+  a.put("soft.counters", std::vector<long long>{rebuilds_, pair_contact_steps_, wall_contact_steps_});
+  a.put("soft.deepest", std::vector<double>{deepest_overlap_, deepest_time_});
+  a.put("soft.deepest_ids", std::vector<int>{deepest_particle_, deepest_partner_});
+}
+
+void SoftSphereBackend::load(ArchiveReader& a) {
+  int n = 0;
+  a.get("soft.n", n);
+  if (n != n_) a.fail("sphere count differs from the scene's");
+  a.get("soft.time", time_);
+  a.get("soft.pending_kick", pending_kick_);
+  a.get("soft.steps", steps_);
+  cur_ = 0;
+  for (auto [tag, v] : {std::pair{"soft.x", &x_}, {"soft.y", &y_}, {"soft.z", &z_}, {"soft.vx", &vx_}, {"soft.vy", &vy_},
+                        {"soft.vz", &vz_}, {"soft.wx", &wx_}, {"soft.wy", &wy_}, {"soft.wz", &wz_},
+                        {"soft.ax", &ax_[0]}, {"soft.ay", &ay_[0]}, {"soft.az", &az_[0]},
+                        {"soft.bx", &bx_[0]}, {"soft.by", &by_[0]}, {"soft.bz", &bz_[0]},
+                        {"soft.x_ref", &x_ref_}, {"soft.y_ref", &y_ref_}, {"soft.z_ref", &z_ref_},
+                        {"soft.shift_x", &shift_x_}, {"soft.shift_y", &shift_y_}}) {
+    a.get(tag, *v);
+    if (v != &shift_x_ && v != &shift_y_ && static_cast<int>(v->size()) != n_) a.fail(std::string(tag) + " has the wrong length");
+  }
+  a.get("soft.pair_i", pair_i_);
+  a.get("soft.pair_j", pair_j_);
+  if (pair_i_.size() != pair_j_.size() || pair_i_.size() != shift_x_.size() || shift_x_.size() != shift_y_.size())
+    a.fail("neighbour list fields disagree in length");
+  for (size_t k = 0; k < pair_i_.size(); ++k)
+    if (pair_i_[k] < 0 || pair_i_[k] >= n_ || pair_j_[k] < 0 || pair_j_[k] >= n_) a.fail("neighbour index out of range");
+  std::vector<long long> c;
+  a.get("soft.counters", c);
+  std::vector<double> d;
+  a.get("soft.deepest", d);
+  std::vector<int> ids;
+  a.get("soft.deepest_ids", ids);
+  if (c.size() != 3 || d.size() != 2 || ids.size() != 2) a.fail("counter fields have the wrong length");
+  rebuilds_ = c[0], pair_contact_steps_ = c[1], wall_contact_steps_ = c[2];
+  deepest_overlap_ = d[0], deepest_time_ = d[1], deepest_particle_ = ids[0], deepest_partner_ = ids[1];
+  for (auto* buffer : {&ax_[1], &ay_[1], &az_[1], &bx_[1], &by_[1], &bz_[1]}) buffer->assign(n_, 0.0);
+  sync_time_ = -1;
+}
+
+}  // namespace shaker

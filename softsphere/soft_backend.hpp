@@ -37,6 +37,8 @@ class SoftSphereBackend final : public Backend {
   const State& state() override;
   Counters counters() const override;
   std::string work_unit() const override { return "steps"; }
+  void save(ArchiveWriter& archive) const override;
+  void load(ArchiveReader& archive) override;
 
   double time_step() const { return dt_; }
   long long neighbour_pairs() const { return static_cast<long long>(pair_i_.size()); }

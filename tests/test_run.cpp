@@ -31,6 +31,8 @@ class BallisticBackend final : public Backend {
   const State& state() override { return now_; }
   Counters counters() const override { return {{"steps", double(calls_)}}; }
   std::string work_unit() const override { return "steps"; }
+  void save(ArchiveWriter&) const override {}
+  void load(ArchiveReader&) override {}
 
  private:
   double g_;

@@ -1,0 +1,152 @@
+// Long runs survive faults: SIGKILL at a random moment and resume gives bit-identical outputs; SIGINT and
+// SIGTERM checkpoint and exit cleanly; damaged or foreign checkpoints are refused.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+namespace fs = std::filesystem;
+
+namespace {
+std::string temp(const std::string& name) {
+  auto p = fs::temp_directory_path() / ("shaker_resume_" + std::to_string(getpid()) + "_" + name);
+  fs::remove_all(p);
+  return p.string();
+}
+
+pid_t spawn(const std::vector<std::string>& args) {
+  pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string binary = SHAKER_BINARY;
+    argv.push_back(binary.data());
+    std::vector<std::string> copy = args;
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, 1), dup2(devnull, 2);
+    execv(binary.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// summary.json without the lines that legitimately differ (wall time, command line).
+std::string comparable_summary(const std::string& dir) {
+  std::istringstream in(read(dir + "/summary.json"));
+  std::string out;
+  for (std::string line; std::getline(in, line);)
+    if (line.find("wall_seconds") == std::string::npos && line.find("\"command\"") == std::string::npos) out += line + "\n";
+  return out;
+}
+
+std::vector<std::string> run_args(const std::string& backend, const std::string& dir) {
+  return {"run", "default", "--backend", backend, "--set", "N=300", "--set", "equilibrate_cycles=10",
+          "--set", "average_cycles=60", "--quiet", "--out", dir, "--checkpoint-every", "1"};
+}
+}  // namespace
+
+TEST_CASE("SIGKILL at a random moment, then resume: bit-identical to the uninterrupted run", "[resume]") {
+  std::mt19937 rng(12345);
+  for (const char* backend : {"soft", "ed"}) {
+    INFO(backend);
+    std::string reference = temp(std::string("ref_") + backend);
+    REQUIRE(wait_for(spawn(run_args(backend, reference))) == 0);
+    int resumed = 0;
+    for (int attempt = 0; attempt < 12 && resumed < 2; ++attempt) {
+      std::string dir = temp(std::string("kill_") + backend + std::to_string(attempt));
+      pid_t pid = spawn(run_args(backend, dir));
+      std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(20, 150)(rng)));
+      kill(pid, SIGKILL);
+      wait_for(pid);
+      if (fs::exists(dir + "/summary.json") || !fs::exists(dir + "/checkpoint.bin")) continue;  // too late or too early
+      // An interrupted directory is never taken for a complete one.
+      CHECK_FALSE(fs::exists(dir + "/summary.json"));
+      REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
+      CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
+      CHECK(read(dir + "/observables.csv") == read(reference + "/observables.csv"));
+      CHECK(read(dir + "/histograms.csv") == read(reference + "/histograms.csv"));
+      CHECK(comparable_summary(dir) == comparable_summary(reference));
+      CHECK_FALSE(fs::exists(dir + "/checkpoint.bin"));
+      ++resumed;
+    }
+    CHECK(resumed >= 1);
+  }
+}
+
+TEST_CASE("SIGINT and SIGTERM write a checkpoint and exit cleanly; resume finishes the run", "[resume]") {
+  for (int sig : {SIGINT, SIGTERM}) {
+    std::string dir = temp("signal" + std::to_string(sig)), reference = temp("signal_ref" + std::to_string(sig));
+    REQUIRE(wait_for(spawn(run_args("soft", reference))) == 0);
+    auto args = run_args("soft", dir);
+    args.resize(args.size() - 2);  // no periodic checkpoints: the signal alone writes one
+    pid_t pid = spawn(args);
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    kill(pid, sig);
+    int status = wait_for(pid);
+    if (status == 0) continue;  // finished before the signal
+    CHECK(status == 128 + sig);
+    REQUIRE(fs::exists(dir + "/checkpoint.bin"));
+    CHECK_FALSE(fs::exists(dir + "/summary.json"));
+    REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
+    CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
+  }
+}
+
+TEST_CASE("damaged, foreign or misplaced checkpoints are refused with status 2", "[resume]") {
+  std::string dir = temp("damaged");
+  auto args = run_args("soft", dir);
+  pid_t pid = spawn(args);
+  for (int k = 0; k < 400 && !fs::exists(dir + "/checkpoint.bin"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  kill(pid, SIGKILL);
+  wait_for(pid);
+  REQUIRE(fs::exists(dir + "/checkpoint.bin"));
+  std::string good = read(dir + "/checkpoint.bin");
+  // A new run into a directory holding an unfinished one is refused.
+  CHECK(wait_for(spawn(run_args("soft", dir))) == 2);
+  auto write = [&](const std::string& bytes) { std::ofstream(dir + "/checkpoint.bin", std::ios::binary) << bytes; };
+  write(good.substr(0, good.size() / 2));  // truncated
+  CHECK(wait_for(spawn({"resume", dir})) == 2);
+  // Another version: the format string differs (resealed, so the checksum alone would not catch it).
+  std::string payload = good.substr(0, good.size() - 8);
+  auto at = payload.find("revision");
+  REQUIRE(at != std::string::npos);
+  payload[at] = 'R';
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : payload) h = (h ^ c) * 1099511628211ull;
+  write(payload + std::string(reinterpret_cast<const char*>(&h), 8));
+  CHECK(wait_for(spawn({"resume", dir})) == 2);
+  write("garbage that is not a checkpoint at all");
+  CHECK(wait_for(spawn({"resume", dir})) == 2);
+  std::mt19937 rng(7);
+  for (int k = 0; k < 20; ++k) {  // random byte flips anywhere: the checksum refuses every one
+    std::string flipped = good;
+    flipped[std::uniform_int_distribution<size_t>(0, flipped.size() - 1)(rng)] ^= 0x5a;
+    write(flipped);
+    INFO("flip " << k);
+    CHECK(wait_for(spawn({"resume", dir, "--quiet"})) == 2);
+  }
+  CHECK_FALSE(fs::exists(dir + "/summary.json"));
+}
