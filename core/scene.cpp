@@ -168,7 +168,8 @@ std::vector<ScheduleStep> parse_schedule(const Setter& set, const std::string& t
   return steps;
 }
 
-Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, std::string> origin) {
+Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, std::string> origin,
+                  const std::string& source) {
   Scene s;
   Setter set{raw, origin};
   set.positive("R", s.R);
@@ -203,9 +204,9 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   set.range("ramp_hold_cycles", s.ramp_hold_cycles, 0, 1e9);
   if (raw.count("schedule")) s.schedule = parse_schedule(set, raw.at("schedule"));
   if (s.protocol == DriveProtocol::schedule && s.schedule.empty())
-    throw InputError("scene: protocol = schedule needs a schedule = Gamma:cycles, ... key");
+    throw InputError(source + ": protocol = schedule needs a schedule = Gamma:cycles, ... key");
   if (s.protocol == DriveProtocol::schedule) s.Gamma = s.schedule.front().gamma;
-  set.integer("N", s.N, 1, 50'000'000);
+  set.integer("N", s.N, 1, 10'000'000);  // ~1 KiB per sphere across the backends: 10^7 fits this machine
   set.number("rho", s.rho);
   if (raw.count("rho") && !(s.rho > 0 && s.rho < 0.9069))
     set.fail("rho", "allowed range (0, 0.9069), the close packing of discs");
@@ -228,7 +229,7 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
 
   if (s.box_side() < 2 * s.R) {
     std::ostringstream msg;
-    msg << "scene: box side L = " << s.box_side() << " m from N = " << s.N << " and rho = " << s.rho
+    msg << source << ": box side L = " << s.box_side() << " m from N = " << s.N << " and rho = " << s.rho
         << " is smaller than one sphere (2R = " << 2 * s.R << " m)";
     throw InputError(msg.str());
   }
@@ -236,13 +237,13 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
     if (s.restitution_target > 0) s.gamma_n = gamma_n_for_restitution(s, s.restitution_target);
     normal_law(s, ContactGeometry::pair).damped_freq();
   } catch (const InputError& err) {
-    throw InputError("scene: " + std::string(err.what()));
+    throw InputError(source + ": " + std::string(err.what()));
   }
   double dt = time_step(s), limit = stable_time_step_limit(s);
   if (dt > limit) {
     std::ostringstream msg;
     msg << (raw.count("dt") ? origin.at("dt") + ": dt = " + raw.at("dt")
-                            : std::string("scene: dt = t_c/dt_fraction = ") + std::to_string(dt))
+                            : source + ": dt = t_c/dt_fraction = " + std::to_string(dt))
         << ": exceeds the velocity-Verlet stability limit 2/sqrt(14 Y) = " << limit
         << " s for a close-packed layer on the plate; allowed range (0, " << limit << "]";
     throw InputError(msg.str());
@@ -317,13 +318,13 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   std::map<std::string, std::string> raw;
   for (auto& [key, value] : vm) raw[key] = trim(value.as<std::string>());
   apply_overrides(overrides, raw, origin);
-  return build_scene(std::move(raw), std::move(origin));
+  return build_scene(std::move(raw), std::move(origin), path);
 }
 
 Scene default_scene(const std::vector<std::string>& overrides) {
   std::map<std::string, std::string> raw, origin;
   apply_overrides(overrides, raw, origin);
-  return build_scene(std::move(raw), std::move(origin));
+  return build_scene(std::move(raw), std::move(origin), "scene");
 }
 
 }  // namespace shaker

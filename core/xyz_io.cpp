@@ -1,5 +1,6 @@
 #include "core/xyz_io.hpp"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -105,7 +106,8 @@ State read_xyz(std::istream& in, const std::string& name) {
     s.box = a[0];
   }
   if (!comment_value(line, "Time", value) || !parse_double(value, s.time)) fail(2, "missing or bad Time=");
-  s.resize(static_cast<int>(n));
+  // Grow as lines arrive: a short file that claims a huge count must fail at its end, not allocate first.
+  std::vector<std::array<double, 10>> rows;
   for (long long i = 0; i < n; ++i) {
     long line_no = 3 + i;
     if (!std::getline(in, line)) fail(line_no, "file ends after " + std::to_string(i) + " of " + std::to_string(n) + " particles");
@@ -133,11 +135,18 @@ State read_xyz(std::istream& in, const std::string& name) {
     if (!(v[3] > 0)) fail(line_no, "radius must be > 0");
     if (i == 0) s.radius = v[3];
     else if (v[3] != s.radius) fail(line_no, "all spheres must have the same radius");
+    if (!(v[0] >= 0 && v[0] < s.box && v[1] >= 0 && v[1] < s.box))
+      fail(line_no, "horizontal position outside the periodic cell [0, L)");
+    std::array<double, 10> row;
+    std::copy(v, v + 10, row.begin());
+    rows.push_back(row);
+  }
+  s.resize(static_cast<int>(n));
+  for (long long i = 0; i < n; ++i) {
+    const auto& v = rows[i];
     s.x[i] = v[0], s.y[i] = v[1], s.z[i] = v[2];
     s.vx[i] = v[4], s.vy[i] = v[5], s.vz[i] = v[6];
     s.wx[i] = v[7], s.wy[i] = v[8], s.wz[i] = v[9];
-    if (!(s.x[i] >= 0 && s.x[i] < s.box && s.y[i] >= 0 && s.y[i] < s.box))
-      fail(line_no, "horizontal position outside the periodic cell [0, L)");
   }
   return s;
 }
