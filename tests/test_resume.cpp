@@ -95,7 +95,7 @@ TEST_CASE("SIGKILL at a random moment, then resume: bit-identical to the uninter
   }
 }
 
-TEST_CASE("SIGINT and SIGTERM write a checkpoint and exit cleanly; resume finishes the run", "[resume]") {
+TEST_CASE("SIGINT and SIGTERM write a checkpoint and exit cleanly, and resume finishes the run", "[resume]") {
   for (int sig : {SIGINT, SIGTERM}) {
     std::string dir = temp("signal" + std::to_string(sig)), reference = temp("signal_ref" + std::to_string(sig));
     REQUIRE(wait_for(spawn(run_args("soft", reference))) == 0);
