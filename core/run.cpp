@@ -1,6 +1,7 @@
 #include "core/run.hpp"
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -147,6 +148,7 @@ struct RunLoop {
     a.put("run.t0", t0);
     a.put("run.gamma", gamma);
     a.put("run.wall_before", wall_before);
+    a.put("run.initial_speed_bound", initial_speed_bound);
     a.put("run.rows", rows);
     obs.save(a);
     layer.save(a);
@@ -158,6 +160,7 @@ struct RunLoop {
     a.get("run.t0", t0);
     a.get("run.gamma", gamma);
     a.get("run.wall_before", wall_before);
+    a.get("run.initial_speed_bound", initial_speed_bound);
     a.get("run.rows", rows);
     if (next_cycle < 0 || next_cycle > total_cycles || rows.size() != static_cast<size_t>(next_cycle))
       a.fail("run progress disagrees with the scene's cycles");
@@ -177,8 +180,39 @@ struct RunLoop {
     write_atomically(options.out_dir + "/checkpoint.bin", [&](std::ostream& out) { out << seal(a.bytes()); });
   }
 
+  // Backend-independent watchdogs on every sample: non-finite values, a speed the drive cannot explain, a sphere
+  // through the plate. The run stops with IntegrityError; the last periodic checkpoint stays in place.
+  void watch(const State& s, double t) const {
+    const double speed_limit = std::max({1.0, 100 * drive.max_amplitude() * drive.omega(), 10 * initial_speed_bound});
+    const double floor = scene.plate ? drive.plate_height(t) - scene.R : -INFINITY;
+    for (int i = 0; i < s.size(); ++i) {
+      double v2 = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i];
+      std::ostringstream msg;
+      msg << std::setprecision(4) << "watchdog: sphere " << i << " at t = " << t << " s ";
+      if (!std::isfinite(v2 + s.x[i] + s.y[i] + s.z[i])) {
+        msg << "has a non-finite position or velocity; the integration is unstable (soft: lower dt)";
+        throw IntegrityError(msg.str());
+      }
+      if (v2 > speed_limit * speed_limit) {
+        msg << "moves at " << std::sqrt(v2) << " m/s, beyond the " << speed_limit
+            << " m/s the drive can explain (100 A omega); the integration gains energy: lower dt (soft) or check e <= 1";
+        throw IntegrityError(msg.str());
+      }
+      if (s.z[i] < floor) {
+        msg << "is below the plate by " << (floor - s.z[i]) / scene.R + 1
+            << " R: it passed through the plate; raise Y or lower dt (soft), or report a prediction failure (ed)";
+        throw IntegrityError(msg.str());
+      }
+    }
+  }
+  double initial_speed_bound = 0;
+
   RunSummary run() {
     auto wall_start = std::chrono::steady_clock::now();
+    if (next_cycle == 0) {
+      const State& s0 = backend.state();
+      initial_speed_bound = std::sqrt((s0.vx.square() + s0.vy.square() + s0.vz.square()).maxCoeff());
+    }
     const double t_end = t0 + total_cycles * period;
     std::ofstream trace;
     std::string trace_path = options.out_dir + "/positions.csv";
@@ -200,6 +234,7 @@ struct RunLoop {
         double t = t0 + (c + static_cast<double>(k) / K) * period;
         backend.advance_to(t);
         const State& s = backend.state();
+        watch(s, t);
         double h2 = (s.vx.square() + s.vy.square()).sum();
         th += h2 / s.size();
         tv += 2 * s.vz.square().sum() / s.size();

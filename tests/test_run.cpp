@@ -3,7 +3,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
 
 #include "core/backend.hpp"
 #include "core/initial_state.hpp"
@@ -16,6 +19,10 @@ namespace {
 // Free flight under gravity, no collisions: the smallest Backend.
 class BallisticBackend final : public Backend {
  public:
+  // Sphere `victim` is given `kick` at time `when` (to trigger the watchdogs on purpose).
+  int victim = -1;
+  double when = 1e300;
+  std::function<void(State&)> kick;
   BallisticBackend(const Scene& s, State initial) : g_(s.g), start_(initial), now_(std::move(initial)) {}
   std::string name() const override { return "ballistic"; }
   void advance_to(double t) override {
@@ -25,6 +32,7 @@ class BallisticBackend final : public Backend {
     now_.z = start_.z + start_.vz * dt - 0.5 * g_ * dt * dt;
     now_.vz = start_.vz - g_ * dt;
     now_.time = t;
+    if (t >= when && kick) kick(now_);
     ++calls_;
   }
   double time() const override { return now_.time; }
@@ -42,7 +50,7 @@ class BallisticBackend final : public Backend {
 }  // namespace
 
 TEST_CASE("run driver: samples at fixed phases and exact averages for ballistic motion", "[run]") {
-  Scene s = default_scene({"N=100", "equilibrate_cycles=2", "average_cycles=4", "samples_per_cycle=5"});
+  Scene s = default_scene({"N=100", "equilibrate_cycles=2", "average_cycles=4", "samples_per_cycle=5", "plate=false"});
   State st = initial_state(s);
   BallisticBackend b(s, st);
   RunOptions options;
@@ -96,4 +104,24 @@ TEST_CASE("same scene and seed give bit-identical results", "[run][soft]") {
   };
   State a = once(), c = once();
   CHECK(a == c);
+}
+
+TEST_CASE("the run driver's watchdogs stop a run that goes wrong, naming sphere and time", "[run][watchdog]") {
+  Scene s = default_scene({"N=50", "equilibrate_cycles=1", "average_cycles=2", "Gamma=0"});
+  auto attempt = [&](std::function<void(State&)> kick) {
+    State st = initial_state(s);
+    st.vz.setZero();
+    st.z = st.z * 0 + 0.1;  // high above the still plate: 2 cycles of free fall stay above it
+    BallisticBackend b(s, st);
+    b.when = 1.5 / s.nu;
+    b.kick = std::move(kick);
+    RunOptions options;
+    options.quiet = true;
+    run_scene(b, s, options);
+  };
+  CHECK_NOTHROW(attempt(nullptr));
+  CHECK_THROWS_WITH(attempt([](State& q) { q.vx[7] = NAN; }), Catch::Contains("sphere 7") && Catch::Contains("non-finite"));
+  CHECK_THROWS_WITH(attempt([](State& q) { q.vz[3] = 50.0; }), Catch::Contains("sphere 3") && Catch::Contains("m/s"));
+  CHECK_THROWS_WITH(attempt([](State& q) { q.z[9] = -0.01; }), Catch::Contains("sphere 9") && Catch::Contains("below the plate"));
+  CHECK_THROWS_AS(attempt([](State& q) { q.z[9] = -0.01; }), IntegrityError);
 }
