@@ -155,8 +155,7 @@ int command_laws(const std::vector<std::string>& args) {
   if (p.help) return 0;
   Scene s = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
   NormalLaw pair = normal_law(s, ContactGeometry::pair), wall = normal_law(s, ContactGeometry::wall);
-  double interval = 1.0 / (s.nu * s.samples_per_cycle);
-  double dt = interval / std::ceil(interval / time_step(s) * (1 - 1e-12));
+  double dt = SoftSphereBackend::fitted_time_step(s);
   nlohmann::json j = {
       {"restitution_pair", pair.restitution()},
       {"restitution_wall", wall.restitution()},

@@ -28,6 +28,7 @@ namespace {
 struct Variant {
   std::string key, title, backend;
   std::vector<std::string> overrides;
+  double max_gamma = 100;  // schedule starts at the first point not above this
 };
 
 struct Job {
@@ -179,7 +180,9 @@ int command_reproduce(const std::vector<std::string>& args) {
   static const std::vector<Variant> all_variants = {
       {"soft", "soft, paper gamma_n = 200", "soft", {}},
       {"ed", "event-driven, e = 0.95 smooth", "ed", {}},
-      {"soft_e095", "soft, gamma_n for pair e = 0.95", "soft", {"restitution_target=0.95"}},
+      // From Gamma = 2.5: with the weaker damping the hotter gas at Gamma = 6 drives plate overlaps past 0.5 R
+      // (Y = 1e7 s^-2 is too soft for it), and the watchdog stops it.
+      {"soft_e095", "soft, gamma_n for pair e = 0.95 (from Gamma = 2.5)", "soft", {"restitution_target=0.95"}, 2.5},
       {"ed_matched", "event-driven matched to the soft law (rough)", "ed", {"match=soft"}},
       {"ed_rough", "event-driven, e = 0.95, rough beta = 0.5", "ed", {"beta=0.5", "beta_wall=0.5"}},
       {"soft_N8000", "soft, N = 8000", "soft", {"N=8000"}},
@@ -194,7 +197,8 @@ int command_reproduce(const std::vector<std::string>& args) {
       o.insert(o.end(), v.overrides.begin(), v.overrides.end());
       o.push_back("seed=" + std::to_string(seed));
       Job job{&v, seed, default_scene(o), {}, out + "/" + v.key + "/seed_" + std::to_string(seed), {}};
-      job.options.gammas = quick ? quick_sweep_gammas() : default_sweep_gammas();
+      for (double g : quick ? quick_sweep_gammas() : default_sweep_gammas())
+        if (g <= v.max_gamma) job.options.gammas.push_back(g);
       if (seed == 1 && (v.key == "soft" || v.key == "ed")) job.options.trace_gammas = {1.0, 0.6};
       job.options.out_dir = job.dir;
       plan.push_back(std::move(job));

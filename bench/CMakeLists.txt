@@ -1,2 +1,4 @@
 add_executable(shaker_bench_throughput throughput.cpp)
 target_link_libraries(shaker_bench_throughput PRIVATE shaker_commands)
+add_executable(shaker_bench_collision_accuracy collision_accuracy.cpp)
+target_link_libraries(shaker_bench_collision_accuracy PRIVATE shaker_commands)

@@ -17,7 +17,9 @@ namespace shaker {
 namespace {
 constexpr double kInf = INFINITY;
 constexpr double kTwoPi = 2 * std::numbers::pi;
-constexpr double kLeaningContact = 0.1;  // |n_z| beyond which a gentle pair contact gets the minimum rebound
+// |n_z| beyond which a gentle pair contact gets the minimum rebound: any tilt lets gravity or the plate close a
+// slowly parting pair again within nanoseconds (seen at n_z = 0.05), so only truly horizontal contacts are spared.
+constexpr double kLeaningContact = 1e-6;
 }  // namespace
 
 EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
@@ -313,7 +315,7 @@ void EventDrivenBackend::do_pair(int i, int j) {
   SphereVelocity a{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
   SphereVelocity b{{vx_[j], vy_[j], vz_[j]}, {wx_[j], wy_[j], wz_[j]}};
   collide_pair(a, b, n, R_, e, beta);
-  // A sphere leaning on or supported by another (contact more than ~6 degrees off the horizontal) cannot stay
+  // A sphere leaning on or supported by another (any contact off the horizontal) cannot stay
   // in contact in hard-sphere dynamics: gravity and the plate would make the pair collide again at once,
   // forever. Such gentle contacts part at rest_speed along n (momentum conserved); horizontal contacts, as
   // inside clusters resting on the plate, are untouched.
@@ -345,6 +347,16 @@ void EventDrivenBackend::do_pair(int i, int j) {
     }
   } else {
     resting_[i] = resting_[j] = 0;
+  }
+  // Putting a sphere on the plate removes its vertical speed, which can leave a gentle pair still approaching:
+  // it would collide again at once. Part such a pair horizontally at a tiny speed instead (counted).
+  Eigen::Vector3d va(vx_[i], vy_[i], vz_[i]), vb(vx_[j], vy_[j], vz_[j]);
+  double parting = (vb - va).dot(n), nh2 = n.x() * n.x() + n.y() * n.y();
+  const double tiny = 1e-6 * rest_speed_;
+  if (parting < tiny && nh2 > 0) {
+    double k = 0.5 * (tiny - parting) / nh2;
+    vx_[i] -= k * n.x(), vy_[i] -= k * n.y(), vx_[j] += k * n.x(), vy_[j] += k * n.y();
+    ++min_rebounds_;
   }
   last_collision_[i] = last_collision_[j] = now_;
   // The no-contact window after leaving the plate held only for the trajectory it was computed for.
@@ -413,6 +425,21 @@ void EventDrivenBackend::check_rate() {
       msg << " " << names[r.kind] << "(" << r.particle;
       if (r.partner >= 0) msg << "," << r.partner;
       msg << ")";
+    }
+    const auto& last = recent_[events_ % recent_.size()];
+    if (last.partner >= 0) {
+      int i = last.particle, j = last.partner;
+      double xi, yi, zi, vzi, xj, yj, zj, vzj;
+      position_at(i, now_, xi, yi, zi, vzi);
+      position_at(j, now_, xj, yj, zj, vzj);
+      Eigen::Vector3d n(minimum_image(xj - xi, box_), minimum_image(yj - yi, box_), zj - zi);
+      double d = n.norm();
+      n /= d;
+      Eigen::Vector3d dv(vx_[j] - vx_[i], vy_[j] - vy_[i], vzj - vzi);
+      double zp = drive_.plate_height(now_);
+      msg << " [pair " << i << "," << j << ": resting " << int(resting_[i]) << int(resting_[j]) << ", gap "
+          << (d - 2 * R_) / R_ << " R, parting speed " << dv.dot(n) << " m/s, n_z " << n.z() << ", heights "
+          << (zi - R_ - zp) / R_ << ", " << (zj - R_ - zp) / R_ << " R]";
     }
     msg << "; raise tc_model or rest_speed";
     throw IntegrityError(msg.str());

@@ -15,8 +15,9 @@
 //    accelerates downward faster than g, or when another sphere knocks it off. While resting its horizontal
 //    velocity and spin stay constant (the plate's tangential restitution acted at the impacts).
 //  - Minimum rebound: a sphere cannot rest on or lean against another in hard-sphere dynamics (it would collide
-//    again at once, forever); a contact more than ~6 degrees off the horizontal that would part slower than
-//    rest_speed parts at rest_speed instead (momentum conserved; a tiny energy input, counted).
+//    again at once, forever); a contact off the horizontal (|n_z| > 1e-6) that would part slower than
+//    rest_speed parts at rest_speed instead (momentum conserved; a tiny energy input, counted). Horizontal
+//    contacts (between spheres resting on the plate) are untouched.
 //  - A run that still collapses (more than max_events_per_particle_second events per sphere per second) stops
 //    with IntegrityError.
 #include <array>

@@ -1,2 +1,2 @@
-add_library(shaker_softsphere soft_backend.cpp)
+add_library(shaker_softsphere collision_probe.cpp soft_backend.cpp)
 target_link_libraries(shaker_softsphere PUBLIC shaker_core)

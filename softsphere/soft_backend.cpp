@@ -27,10 +27,7 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
       gamma_s_(scene.gamma_s),
       max_overlap_(kMaxOverlapFraction * scene.R),
       grid_(initial.box, 2 * scene.R + scene.skin * scene.R) {
-  // Whole number of steps per sample interval, so samples fall exactly on the step grid.
-  double interval = 1.0 / (scene.nu * scene.samples_per_cycle);
-  double wanted = shaker::time_step(scene);
-  dt_ = interval / std::ceil(interval / wanted * (1 - 1e-12));
+  dt_ = fitted_time_step(scene);
   cutoff_ = 2 * R_ + scene.skin * R_;
   half_skin2_ = 0.25 * scene.skin * R_ * scene.skin * R_;
   if (box_ < 2 * cutoff_) {
@@ -81,6 +78,12 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
   (this->*force_table[rotation * 8 + plate * 4 + clip * 2 + spin])(time_, 0.0);
   cur_ = 1 - cur_;
   check_watchdogs();
+}
+
+double SoftSphereBackend::fitted_time_step(const Scene& scene) {
+  // Whole number of steps per sample interval, so samples fall exactly on the step grid.
+  double interval = 1.0 / (scene.nu * scene.samples_per_cycle);
+  return interval / std::ceil(interval / shaker::time_step(scene) * (1 - 1e-12));
 }
 
 void SoftSphereBackend::rebuild_neighbours() {

@@ -41,6 +41,8 @@ class SoftSphereBackend final : public Backend {
   void load(ArchiveReader& archive) override;
 
   double time_step() const { return dt_; }
+  // The step a scene gets: its dt (or t_c / dt_fraction), shrunk to fit a whole number into a sample interval.
+  static double fitted_time_step(const Scene& scene);
   long long neighbour_pairs() const { return static_cast<long long>(pair_i_.size()); }
 
  private:
