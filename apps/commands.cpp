@@ -62,6 +62,15 @@ void add_scene_options(po::options_description& desc) {
       "set", po::value<std::vector<std::string>>()->composing(), "override a scene key: --set KEY=VALUE");
 }
 
+// --initial FILE (checked against the scene), or the seeded layer.
+State initial_from(const po::variables_map& vm, const Scene& scene) {
+  if (!vm.count("initial")) return initial_state(scene);
+  std::string file = vm["initial"].as<std::string>();
+  State initial = read_xyz_file(file);
+  validate_state(initial, scene, file);
+  return initial;
+}
+
 std::vector<std::string> overrides_of(const po::variables_map& vm) {
   return vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
 }
@@ -81,14 +90,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   auto p = parse(args, desc, "usage: shaker run SCENE [--backend soft] [--set KEY=VALUE ...] [--out DIR]");
   if (p.help) return 0;
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
-  State initial;
-  if (p.vm.count("initial")) {
-    std::string file = p.vm["initial"].as<std::string>();
-    initial = read_xyz_file(file);
-    validate_state(initial, scene, file);
-  } else {
-    initial = initial_state(scene);
-  }
+  State initial = initial_from(p.vm, scene);
   auto backend = make_backend(p.vm["backend"].as<std::string>(), scene, initial);
   RunOptions options;
   options.out_dir = p.vm["out"].as<std::string>();
@@ -318,14 +320,7 @@ int command_compare(const std::vector<std::string>& args) {
   auto p = parse(args, desc, "usage: shaker compare SCENE [--set KEY=VALUE ...] [--initial FILE] [--out DIR]");
   if (p.help) return 0;
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
-  State initial;
-  if (p.vm.count("initial")) {
-    std::string file = p.vm["initial"].as<std::string>();
-    initial = read_xyz_file(file);
-    validate_state(initial, scene, file);
-  } else {
-    initial = initial_state(scene);
-  }
+  State initial = initial_from(p.vm, scene);
   std::string out = p.vm["out"].as<std::string>();
   RunSummary r[2];
   const char* names[2] = {"soft", "ed"};

@@ -1,6 +1,8 @@
 // Throughput of both backends on the paper's scene: particle-steps per second (soft) and events per second and
 // per sphere per cycle (event-driven), medians of repeated runs alternated within one invocation.
 //   shaker_bench_throughput [--repeats 5] [--cycles 10] [--warmup 10] [--N 2000] [--gammas 2,1,0.7]
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -64,7 +66,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("| backend | N | Gamma | median rate | min | max | per sphere per cycle |\n|---|---|---|---|---|---|---|\n");
+  std::printf("| backend | N | Gamma | median rate | min | max | per sphere per cycle | peak RSS so far |\n|---|---|---|---|---|---|---|---|\n");
   for (double N : Ns)
     for (double gamma : gammas) {
       std::vector<std::string> overrides = {"N=" + std::to_string(int(N)), "Gamma=" + std::to_string(gamma),
@@ -87,9 +89,11 @@ int main(int argc, char** argv) {
         ed_per.push_back(e.work / (N * e.cycles));
       }
       auto row = [&](const char* name, const std::vector<double>& rate, const char* unit, double per) {
-        std::printf("| %s | %.0f | %.2f | %.3g %s | %.3g | %.3g | %s |\n", name, N, gamma, median(rate), unit,
+        rusage usage{};
+        getrusage(RUSAGE_SELF, &usage);
+        std::printf("| %s | %.0f | %.2f | %.3g %s | %.3g | %.3g | %s | %.0f MiB |\n", name, N, gamma, median(rate), unit,
                     *std::min_element(rate.begin(), rate.end()), *std::max_element(rate.begin(), rate.end()),
-                    per > 0 ? (std::to_string(per) + " events").c_str() : "-");
+                    per > 0 ? (std::to_string(per) + " events").c_str() : "-", usage.ru_maxrss / 1024.0);
         std::fflush(stdout);
       };
       row("soft", soft_rate, "particle-steps/s", 0);
