@@ -18,6 +18,7 @@
 #include "core/xyz_io.hpp"
 #include "apps/parallel.hpp"
 #include "eventdriven/ed_backend.hpp"
+#include "softsphere/collision_probe.hpp"
 #include "softsphere/soft_backend.hpp"
 
 namespace po = boost::program_options;
@@ -152,8 +153,9 @@ int command_init(const std::vector<std::string>& args) {
 int command_laws(const std::vector<std::string>& args) {
   po::options_description desc("shaker laws options");
   add_scene_options(desc);
-  desc.add_options()("json", "print JSON for scripts");
-  auto p = parse(args, desc, "usage: shaker laws SCENE [--json] [--set KEY=VALUE ...]");
+  desc.add_options()("json", "print JSON for scripts")(
+      "measure", "also integrate a head-on pair collision and an oblique plate impact at the scene's time step");
+  auto p = parse(args, desc, "usage: shaker laws SCENE [--json] [--measure] [--set KEY=VALUE ...]");
   if (p.help) return 0;
   Scene s = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
   NormalLaw pair = normal_law(s, ContactGeometry::pair), wall = normal_law(s, ContactGeometry::wall);
@@ -174,6 +176,16 @@ int command_laws(const std::vector<std::string>& args) {
       {"dt_stability_limit", stable_time_step_limit(s)},
       {"max_overlap_per_impact_speed_pair", pair.max_overlap_per_speed()},
   };
+  ProbeResult pair_probe, wall_probe;
+  if (p.vm.count("measure")) {
+    pair_probe = probe_pair(s, 0.1, 0.0, dt, 0.5);
+    wall_probe = probe_wall(s, 0.05, 0.02, dt, 0.5);
+    j["measured_restitution_pair"] = pair_probe.restitution;
+    j["measured_contact_duration_pair"] = pair_probe.contact_duration;
+    j["measured_restitution_wall"] = wall_probe.restitution;
+    j["measured_contact_duration_wall"] = wall_probe.contact_duration;
+    j["measured_tangential_restitution_wall"] = wall_probe.tangential_restitution;
+  }
   if (p.vm.count("json")) {
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -197,6 +209,10 @@ int command_laws(const std::vector<std::string>& args) {
             << (s.tangential_velocity == TangentialVelocity::contact_point ? "contact point (v + R w x n)"
                                                                             : "translational only (paper's text)")
             << "\n";
+  if (p.vm.count("measure"))
+    std::cout << "  measured at this step: pair restitution " << pair_probe.restitution << ", contact "
+              << pair_probe.contact_duration << " s; plate restitution " << wall_probe.restitution << ", contact "
+              << wall_probe.contact_duration << " s, tangential " << wall_probe.tangential_restitution << "\n";
   return 0;
 }
 

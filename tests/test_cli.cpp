@@ -7,6 +7,8 @@
 #include <iterator>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 namespace {
 struct Result {
   int status;
@@ -103,4 +105,16 @@ TEST_CASE("sweep and compare answer bad input with status 2", "[cli][sweep]") {
   CHECK(shell("sweep default --backend nope").status == 2);
   CHECK(shell("sweep default --mode zigzag").status == 2);
   CHECK(shell("compare default --set N=-1").status == 2);
+}
+
+TEST_CASE("laws --measure integrates the law and agrees with the closed forms", "[cli][law]") {
+  Result r = shell("laws default --measure --json");
+  REQUIRE(r.status == 0);
+  auto j = nlohmann::json::parse(r.output);
+  CHECK(j["measured_restitution_pair"].get<double>() == Approx(j["restitution_pair"].get<double>()).epsilon(0.005));
+  CHECK(j["measured_restitution_wall"].get<double>() == Approx(j["restitution_wall"].get<double>()).epsilon(0.005));
+  CHECK(j["measured_contact_duration_pair"].get<double>() ==
+        Approx(j["contact_duration_pair"].get<double>()).epsilon(0.01));
+  CHECK(j["measured_tangential_restitution_wall"].get<double>() ==
+        Approx(j["tangential_restitution_wall"].get<double>()).epsilon(0.01));
 }
