@@ -15,6 +15,8 @@
 #include "apps/commands.hpp"
 #include "core/initial_state.hpp"
 #include "core/scene.hpp"
+#include "softsphere/soft_backend.hpp"
+#include <cmath>
 
 using namespace shaker;
 
@@ -60,11 +62,18 @@ int main(int argc, char** argv) {
     else if (arg("--N")) Ns = parse_list(argv[++k]);
     else if (arg("--gammas")) gammas = parse_list(argv[++k]);
     else if (arg("--set")) extra.push_back(argv[++k]);
+    else if (arg("--csv") || arg("--plot")) ++k;
     else {
       std::fprintf(stderr, "usage: %s [--repeats R] [--cycles C] [--warmup W] [--N list] [--gammas list] [--set K=V]\n",
                    argv[0]);
       return 2;
     }
+  }
+  std::vector<std::pair<double, double>> soft_cost, ed_cost;  // (N, seconds per simulated cycle), first Gamma
+  std::string csv_path, plot_dir;
+  for (int k = 1; k < argc; ++k) {
+    if (!std::strcmp(argv[k], "--csv") && k + 1 < argc) csv_path = argv[k + 1];
+    if (!std::strcmp(argv[k], "--plot") && k + 1 < argc) plot_dir = argv[k + 1];
   }
   std::printf("| backend | N | Gamma | median rate | min | max | per sphere per cycle | peak RSS so far |\n|---|---|---|---|---|---|---|---|\n");
   for (double N : Ns)
@@ -98,6 +107,40 @@ int main(int argc, char** argv) {
       };
       row("soft", soft_rate, "particle-steps/s", 0);
       row("ed", ed_rate, "events/s", median(ed_per));
+      if (gamma == gammas.front()) {
+        double steps_per_cycle = 1 / (scene.nu * SoftSphereBackend::fitted_time_step(scene));
+        soft_cost.push_back({N, N * steps_per_cycle / median(soft_rate)});
+        ed_cost.push_back({N, median(ed_per) * N / median(ed_rate)});
+      }
     }
+  // Cost growth: least-squares slope of log(seconds per cycle) against log(N).
+  auto exponent = [](const std::vector<std::pair<double, double>>& c) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, n = c.size();
+    for (auto [x, y] : c) sx += std::log(x), sy += std::log(y), sxx += std::log(x) * std::log(x), sxy += std::log(x) * std::log(y);
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  };
+  if (soft_cost.size() > 1)
+    std::printf("cost per simulated cycle grows as N^%.3f (soft) and N^%.3f (event-driven) at Gamma = %.2f\n",
+                exponent(soft_cost), exponent(ed_cost), gammas.front());
+  if (!csv_path.empty()) {
+    std::FILE* f = std::fopen(csv_path.c_str(), "w");
+    std::fprintf(f, "N,soft_seconds_per_cycle,ed_seconds_per_cycle\n");
+    for (size_t k = 0; k < soft_cost.size(); ++k)
+      std::fprintf(f, "%g,%.6g,%.6g\n", soft_cost[k].first, soft_cost[k].second, ed_cost[k].second);
+    std::fclose(f);
+    if (!plot_dir.empty()) {
+      std::string gp = plot_dir + "/bench_cost_growth.gp";
+      std::FILE* g = std::fopen(gp.c_str(), "w");
+      std::fprintf(g, "set terminal pngcairo size 900,600 font 'Sans,12'\nset output '%s/bench_cost_growth.png'\n"
+                      "set datafile separator ','\nset logscale xy\nset xlabel 'N'\nset ylabel 'CPU seconds per simulated cycle'\n"
+                      "set key top left\nset title 'Cost growth at the paper''s density, Gamma = %.1f'\n"
+                      "plot '%s' u 1:2 w lp pt 7 t 'soft (dt = t_c/50)', '%s' u 1:3 w lp pt 5 t 'event-driven', "
+                      "x*%g dt 2 t 'linear'\n",
+                      plot_dir.c_str(), gammas.front(), csv_path.c_str(), csv_path.c_str(),
+                      soft_cost.front().second / soft_cost.front().first);
+      std::fclose(g);
+      if (std::system(("gnuplot '" + gp + "'").c_str()) != 0) std::fprintf(stderr, "gnuplot failed\n");
+    }
+  }
   return 0;
 }
