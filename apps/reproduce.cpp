@@ -91,14 +91,16 @@ std::string gnuplot_script(const std::string& data, const std::string& figures, 
     << "plot S.'_sweep.dat' u 1:2:3 w yerrorlines t 'T_H " << soft_title << "', S.'_sweep.dat' u 1:4:5 w yerrorlines t 'T_V "
     << soft_title << "', E.'_sweep.dat' u 1:2:3 w yerrorlines t 'T_H " << ed_title
     << "', E.'_sweep.dat' u 1:4:5 w yerrorlines t 'T_V " << ed_title << "'\nunset logscale y\n";
-  g << "reset\nset key top left\nset output '" << figures << "/fig3_critical.png'\nset xlabel 'Gamma'\nset xrange [0.5:1.3]\nset ylabel 'T_H [cm^2/s^2]'\n"
-    << "set title 'Fig. 3: T_H near Gamma_c with the fit T_H = B (Gamma - Gamma_c)'\n"
+  g << "reset\nset key top left\nset output '" << figures << "/fig3_critical.png'\nset xlabel 'Gamma'\n"
+    << "set multiplot layout 1,2 title 'Fig. 3: T_H near Gamma_c with the fit T_H = B (Gamma - Gamma_c)'\n"
+    << "set xrange [0.5:1.3]\nset yrange [0:*]\nset ylabel 'T_H [cm^2/s^2]'\nset samples 400\n"
     << "fs(x) = (x > " << fs.gamma_c << " && x < " << fs.gamma_hi << ") ? " << fs.slope * 1e4 << " * (x - " << fs.gamma_c
     << ") : 1/0\nfe(x) = (x > " << fe.gamma_c << " && x < " << fe.gamma_hi << ") ? " << fe.slope * 1e4 << " * (x - "
-    << fe.gamma_c << ") : 1/0\nset samples 400\n"
-    << "plot S.'_sweep.dat' u 1:2:3 w yerrorbars pt 7 t '" << soft_title << "', fs(x) lw 2 t 'fit soft, Gamma_c = "
-    << fmt(fs.gamma_c) << "', E.'_sweep.dat' u 1:2:3 w yerrorbars pt 5 t '" << ed_title
-    << "', fe(x) lw 2 t 'fit ed, Gamma_c = " << fmt(fe.gamma_c) << "'\nset autoscale x\n";
+    << fe.gamma_c << ") : 1/0\n"
+    << "set title '" << soft_title << "'\nplot S.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 7 t 'T_H', "
+    << "fs(x) lw 2 t 'fit, Gamma_c = " << fmt(fs.gamma_c) << "'\n"
+    << "set title '" << ed_title << "'\nplot E.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 5 t 'T_H', "
+    << "fe(x) lw 2 t 'fit, Gamma_c = " << fmt(fe.gamma_c) << "'\nunset multiplot\n";
   g << "reset\nset key top left\nset output '" << figures << "/fig4_vx_distribution.png'\nset logscale y\nset yrange [1e-5:2]\n"
     << "set xrange [-6:6]\nset xlabel 'v_x / v_{rms}'\nset ylabel 'P(v_x / v_{rms})'\n"
     << "set title 'Fig. 4: horizontal velocity distribution; inset kurtosis against T_H/T_V'\n"
@@ -185,8 +187,10 @@ int command_reproduce(const std::vector<std::string>& args) {
       {"soft_e095", "soft, gamma_n for pair e = 0.95 (from Gamma = 2.5)", "soft", {"restitution_target=0.95"}, 2.5},
       {"ed_matched", "event-driven matched to the soft law (rough)", "ed", {"match=soft"}},
       {"ed_rough", "event-driven, e = 0.95, rough beta = 0.5", "ed", {"beta=0.5", "beta_wall=0.5"}},
-      {"soft_N8000", "soft, N = 8000", "soft", {"N=8000"}},
-      {"ed_N8000", "event-driven, N = 8000", "ed", {"N=8000"}},
+      // N = 8000 from Gamma = 2: the question is the transition's size dependence, and it keeps the full run
+      // within 30 minutes on two cores.
+      {"soft_N8000", "soft, N = 8000 (from Gamma = 2)", "soft", {"N=8000"}, 2},
+      {"ed_N8000", "event-driven, N = 8000 (from Gamma = 2)", "ed", {"N=8000"}, 2},
   };
   std::vector<long long> seeds = quick ? std::vector<long long>{1} : std::vector<long long>{1, 2, 3};
   std::vector<Job> plan;
