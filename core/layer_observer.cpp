@@ -25,7 +25,7 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool wit
     bool on_plate = s.z[i] - R_ - zp < gap_limit_ && std::abs(s.vz[i] - vp) < speed_limit_;
     if (on_plate) out.with_plate += 1;
     else gas_energy += 0.5 * s.vz[i] * s.vz[i], ++gas;
-    if (std::hypot(s.vx[i], s.vy[i]) < immobile_speed_) out.immobile += 1;
+    if (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] < immobile_speed_ * immobile_speed_) out.immobile += 1;
   }
   if (with_order) {
     grid_.bin(s.x.data(), s.y.data(), n);

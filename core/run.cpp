@@ -187,22 +187,19 @@ struct RunLoop {
     const double floor = scene.plate ? drive.plate_height(t) - scene.R : -INFINITY;
     for (int i = 0; i < s.size(); ++i) {
       double v2 = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i];
-      std::ostringstream msg;
+      bool finite = std::isfinite(v2 + s.x[i] + s.y[i] + s.z[i]);
+      if (finite && v2 <= speed_limit * speed_limit && s.z[i] >= floor) continue;
+      std::ostringstream msg;  // only on the way out: a stream per sphere per sample costs more than the physics
       msg << std::setprecision(4) << "watchdog: sphere " << i << " at t = " << t << " s ";
-      if (!std::isfinite(v2 + s.x[i] + s.y[i] + s.z[i])) {
+      if (!finite)
         msg << "has a non-finite position or velocity; the integration is unstable (soft: lower dt)";
-        throw IntegrityError(msg.str());
-      }
-      if (v2 > speed_limit * speed_limit) {
+      else if (v2 > speed_limit * speed_limit)
         msg << "moves at " << std::sqrt(v2) << " m/s, beyond the " << speed_limit
             << " m/s the drive can explain (100 A omega); the integration gains energy: lower dt (soft) or check e <= 1";
-        throw IntegrityError(msg.str());
-      }
-      if (s.z[i] < floor) {
+      else
         msg << "is below the plate by " << (floor - s.z[i]) / scene.R + 1
             << " R: it passed through the plate; raise Y or lower dt (soft), or report a prediction failure (ed)";
-        throw IntegrityError(msg.str());
-      }
+      throw IntegrityError(msg.str());
     }
   }
   double initial_speed_bound = 0;
