@@ -8,7 +8,8 @@
 //   kn = Y m;  pair: gamma_n = 2 gamma_n(paper), gamma_t = 2 gamma_s;  wall: gamma_n = gamma_n(paper), gamma_t = gamma_s;
 //   xmu = 1e4 (LAMMPS' largest: the paper has no Coulomb limit), dampflag = 1, kt unused by gran/hooke.
 // LAMMPS' wall moves as A sin(omega t) from its start, shaker's plate as A cos(omega t): a phase shift that
-// steady-state averages do not see. Nothing is installed here: without LAMMPS the program says how and skips.
+// steady-state averages do not see. The top of the box is shrink-wrapped (boundary p p fm), as a LAMMPS user
+// would set it: a fixed tall box would fill LAMMPS' neighbour bins with empty space. Nothing is installed here: without LAMMPS the program says how and skips.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -41,7 +42,7 @@ void write_lammps(const std::string& dir, const Scene& s, const State& st, doubl
   data.precision(17);
   const double density = s.m / (4.0 / 3.0 * M_PI * s.R * s.R * s.R);
   data << "shaker warm state\n\n" << st.size() << " atoms\n1 atom types\n\n0 " << st.box << " xlo xhi\n0 " << st.box
-       << " ylo yhi\n-0.005 1.0 zlo zhi\n\nAtoms # sphere\n\n";
+       << " ylo yhi\n-0.005 0.02 zlo zhi\n\nAtoms # sphere\n\n";
   for (int i = 0; i < st.size(); ++i)
     data << i + 1 << " 1 " << 2 * s.R << " " << density << " " << st.x[i] << " " << st.y[i] << " " << st.z[i] << "\n";
   data << "\nVelocities\n\n";
@@ -50,7 +51,7 @@ void write_lammps(const std::string& dir, const Scene& s, const State& st, doubl
          << st.wz[i] << "\n";
   std::ofstream in(dir + "/in.shaker");
   in.precision(17);
-  in << "units si\natom_style sphere\nboundary p p f\ncomm_modify vel yes\nread_data " << dir << "/layer.data\n"
+  in << "units si\natom_style sphere\nboundary p p fm\ncomm_modify vel yes\nread_data " << dir << "/layer.data\n"
      << "pair_style gran/hooke " << s.Y * s.m << " 0 " << 2 * s.gamma_n << " " << 2 * s.gamma_s << " 1e4 1\n"
      << "pair_coeff * *\nneighbor " << s.skin * s.R << " bin\nneigh_modify delay 0 every 1 check yes\n"
      << "fix integrate all nve/sphere\nfix down all gravity " << s.g << " vector 0 0 -1\n"
