@@ -32,6 +32,8 @@ if(SHAKER_NATIVE AND NOT SHAKER_SANITIZE)
   add_compile_options(-march=native)
 endif()
 if(SHAKER_SANITIZE)
+  # SHAKER_CHECKS: the debug-build invariant checks (event-driven consistency after every advance) run too.
+  add_compile_definitions(SHAKER_CHECKS)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -497,8 +497,9 @@ void EventDrivenBackend::advance_to(double t) {
   }
   now_ = t;
   check_rate();
-#ifndef NDEBUG
-  // Debug builds verify every advance: no overlap beyond rounding, nobody under the plate, calendar in order.
+#if !defined(NDEBUG) || defined(SHAKER_CHECKS)
+  // Debug and sanitizer builds verify every advance: no overlap beyond rounding, nobody under the plate,
+  // calendar in order.
   if (std::string broken = check_consistency(1e-9); !broken.empty())
     throw IntegrityError("event-driven consistency check failed at t = " + std::to_string(now_) + " s: " + broken);
 #endif
