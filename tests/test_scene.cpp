@@ -123,3 +123,14 @@ TEST_CASE("a schedule sets the starting Gamma", "[scene]") {
   CHECK(s.schedule[1].gamma == 1.5);
   CHECK(s.schedule[1].cycles == 20);
 }
+
+TEST_CASE("every shipped scene file parses", "[scene]") {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(SHAKER_SOURCE_DIR) + "/scenes")) {
+    if (entry.path().extension() != ".ini") continue;
+    INFO(entry.path().string());
+    CHECK_NOTHROW(load_scene(entry.path().string()));
+    ++count;
+  }
+  CHECK(count >= 5);
+}
