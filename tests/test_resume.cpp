@@ -102,7 +102,10 @@ TEST_CASE("SIGINT and SIGTERM write a checkpoint and exit cleanly, and resume fi
     auto args = run_args("soft", dir);
     args.resize(args.size() - 2);  // no periodic checkpoints: the signal alone writes one
     pid_t pid = spawn(args);
-    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    // Signal only once the run has begun (its directory exists): earlier, the process may not yet have installed
+    // its handlers (slow start-up under the sanitizers) and would simply die.
+    for (int k = 0; k < 2000 && !fs::exists(dir); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     kill(pid, sig);
     int status = wait_for(pid);
     if (status == 0) continue;  // finished before the signal
