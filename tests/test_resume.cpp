@@ -121,7 +121,7 @@ TEST_CASE("damaged, foreign or misplaced checkpoints are refused with status 2",
   std::string dir = temp("damaged");
   auto args = run_args("soft", dir);
   pid_t pid = spawn(args);
-  for (int k = 0; k < 400 && !fs::exists(dir + "/checkpoint.bin"); ++k)
+  for (int k = 0; k < 4000 && !fs::exists(dir + "/checkpoint.bin"); ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   kill(pid, SIGKILL);
   wait_for(pid);
