@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "apps/commands.hpp"
+#include "bench/bench_args.hpp"
 #include "core/initial_state.hpp"
 #include "core/observers.hpp"
 #include "core/run.hpp"
@@ -101,11 +102,8 @@ int main(int argc, char** argv) {
   std::string lmp = "lmp";
   for (int k = 1; k < argc; ++k) {
     auto is = [&](const char* name) { return std::strcmp(argv[k], name) == 0 && k + 1 < argc; };
-    if (is("--gammas")) {
-      gammas.clear();
-      std::stringstream ss(argv[++k]);
-      for (std::string item; std::getline(ss, item, ',');) gammas.push_back(std::stod(item));
-    } else if (is("--repeats")) repeats = std::atoi(argv[++k]);
+    if (is("--gammas")) gammas = bench::number_list(argv[++k]);
+    else if (is("--repeats")) repeats = std::atoi(argv[++k]);
     else if (is("--equilibrate")) equilibrate = std::atof(argv[++k]);
     else if (is("--average")) average = std::atof(argv[++k]);
     else if (is("--lmp")) lmp = argv[++k];

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "apps/commands.hpp"
+#include "bench/bench_args.hpp"
 #include "core/initial_state.hpp"
 #include "core/run.hpp"
 
@@ -25,11 +26,8 @@ int main(int argc, char** argv) {
   std::string plot_dir, csv = "observable_accuracy.csv";
   for (int k = 1; k < argc; ++k) {
     auto is = [&](const char* name) { return std::strcmp(argv[k], name) == 0 && k + 1 < argc; };
-    if (is("--gammas")) {
-      gammas.clear();
-      std::stringstream ss(argv[++k]);
-      for (std::string item; std::getline(ss, item, ',');) gammas.push_back(std::stod(item));
-    } else if (is("--cycles")) cycles = std::atof(argv[++k]);
+    if (is("--gammas")) gammas = bench::number_list(argv[++k]);
+    else if (is("--cycles")) cycles = std::atof(argv[++k]);
     else if (is("--plot")) plot_dir = argv[++k];
     else if (is("--csv")) csv = argv[++k];
     else {

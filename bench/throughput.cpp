@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "apps/commands.hpp"
+#include "bench/bench_args.hpp"
 #include "core/initial_state.hpp"
 #include "core/scene.hpp"
 #include "softsphere/soft_backend.hpp"
@@ -21,13 +22,6 @@
 using namespace shaker;
 
 namespace {
-std::vector<double> parse_list(const char* text) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(std::stod(item));
-  return out;
-}
 
 struct Sample {
   double seconds, work, cycles;
@@ -59,8 +53,8 @@ int main(int argc, char** argv) {
     if (arg("--repeats")) repeats = std::atoi(argv[++k]);
     else if (arg("--cycles")) cycles = std::atof(argv[++k]);
     else if (arg("--warmup")) warmup = std::atof(argv[++k]);
-    else if (arg("--N")) Ns = parse_list(argv[++k]);
-    else if (arg("--gammas")) gammas = parse_list(argv[++k]);
+    else if (arg("--N")) Ns = bench::number_list(argv[++k]);
+    else if (arg("--gammas")) gammas = bench::number_list(argv[++k]);
     else if (arg("--set")) extra.push_back(argv[++k]);
     else if (arg("--csv") || arg("--plot")) ++k;
     else {

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include <algorithm>
+
+#include "core/cell_grid.hpp"
 #include "core/scene.hpp"
 #include "core/state.hpp"
 
@@ -28,6 +31,17 @@ inline State empty_state(const Scene& s) {
   st.box = s.box_side();
   st.radius = s.R;
   return st;
+}
+
+// Closest centre distance over all pairs, by brute force (an independent check of any neighbour search).
+inline double min_pair_distance(const State& s) {
+  double best = 1e300;
+  for (int i = 0; i < s.size(); ++i)
+    for (int j = i + 1; j < s.size(); ++j) {
+      double dx = minimum_image(s.x[j] - s.x[i], s.box), dy = minimum_image(s.y[j] - s.y[i], s.box);
+      best = std::min(best, std::sqrt(dx * dx + dy * dy + std::pow(s.z[j] - s.z[i], 2)));
+    }
+  return best;
 }
 
 }  // namespace shaker::test

@@ -7,19 +7,11 @@
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/xyz_io.hpp"
+#include "helpers.hpp"
 
 using namespace shaker;
 
 namespace {
-double min_distance_brute_force(const State& s) {
-  double best = 1e300;
-  for (int i = 0; i < s.size(); ++i)
-    for (int j = i + 1; j < s.size(); ++j) {
-      double dx = minimum_image(s.x[i] - s.x[j], s.box), dy = minimum_image(s.y[i] - s.y[j], s.box);
-      best = std::min(best, std::sqrt(dx * dx + dy * dy + std::pow(s.z[i] - s.z[j], 2)));
-    }
-  return best;
-}
 std::string bytes(const State& s) {
   std::ostringstream out;
   write_xyz(out, s);
@@ -33,7 +25,7 @@ TEST_CASE("random initial layer: exact N and rho, no overlaps, above the plate",
   State st = initial_state(s);
   REQUIRE(st.size() == 600);
   CHECK(s.N * std::numbers::pi * s.R * s.R / (st.box * st.box) == Approx(s.rho).epsilon(1e-14));
-  CHECK(min_distance_brute_force(st) >= 2 * s.R);
+  CHECK(test::min_pair_distance(st) >= 2 * s.R);
   for (int i = 0; i < st.size(); ++i) {
     CHECK(st.z[i] - s.R > s.amplitude());
     CHECK(st.x[i] >= 0);
@@ -81,7 +73,7 @@ TEST_CASE("lattice layout reaches dense layers without overlap", "[initial]") {
   s.rho = 0.85;
   s.layout = InitialLayout::lattice;
   State st = initial_state(s);
-  CHECK(min_distance_brute_force(st) >= 2 * s.R * (1 - 1e-12));
+  CHECK(test::min_pair_distance(st) >= 2 * s.R * (1 - 1e-12));
 }
 
 TEST_CASE("validate_state rejects overlaps, spheres under the plate and wrong counts", "[initial]") {

@@ -19,15 +19,6 @@ bool finite(const State& s) {
           s.vz.isFinite())
       .all();
 }
-double min_pair_distance(const State& s) {
-  double best = 1e300;
-  for (int i = 0; i < s.size(); ++i)
-    for (int j = i + 1; j < s.size(); ++j) {
-      double dx = minimum_image(s.x[j] - s.x[i], s.box), dy = minimum_image(s.y[j] - s.y[i], s.box);
-      best = std::min(best, std::sqrt(dx * dx + dy * dy + std::pow(s.z[j] - s.z[i], 2)));
-    }
-  return best;
-}
 State head_on(const Scene& s, double v) {
   State st = empty_state(s);
   st.x[0] = 0.5 * st.box - 1.1 * s.R, st.x[1] = 0.5 * st.box + 1.1 * s.R;
@@ -90,7 +81,7 @@ TEST_CASE("dense hexagonal cluster resting on the plate at Gamma just below 1", 
     REQUIRE(finite(q));
     double zp = drive.plate_height(q.time);
     lowest_gap = std::min(lowest_gap, (q.z - s.R).minCoeff() - zp);
-    closest = std::min(closest, min_pair_distance(q));
+    closest = std::min(closest, shaker::test::min_pair_distance(q));
   }
   CHECK(lowest_gap > -0.01 * s.R);   // nobody sinks into the plate
   CHECK(closest > 2 * s.R * 0.99);   // nobody passes through a neighbour
