@@ -69,6 +69,7 @@ Scene pair_scene(double dt_fraction) {
 }  // namespace
 
 TEST_CASE("head-on pair: restitution and contact duration at the default step", "[soft][law]") {
+  // One onset phase; the worst phase is 0.54% off at t_c/50 (see the next test and docs/BENCHMARKS.md).
   for (bool clipped : {false, true}) {
     Scene s = pair_scene(50);
     s.clip_normal_force = clipped;
@@ -79,14 +80,17 @@ TEST_CASE("head-on pair: restitution and contact duration at the default step", 
   }
 }
 
-TEST_CASE("head-on pair: error shrinks at second order in the time step", "[soft][law]") {
+TEST_CASE("head-on pair: error bounded by the dashpot's switching and shrinking with the step", "[soft][law]") {
+  // The dashpot force jumps from 0 to gamma_n m v when a contact begins (and back when it ends) inside a step,
+  // so velocity Verlet is first order here: the impulse misplaced at each end is at most ~gamma_n v h per
+  // sphere, i.e. |error of e| <= 2 gamma_n h for the relative motion. Worst case over onset phases.
   Scene base = pair_scene(20);
   const double e = restitution(base, ContactGeometry::pair), tc = contact_duration(base, ContactGeometry::pair);
-  // Worst case over contact onsets at several phases of the step, so that no lucky phase hides the error.
   auto worst = [&](double fraction) {
     Scene s = pair_scene(fraction);
     double err_e = 0, err_t = 0;
-    for (double gap : {1.0e-6, 2.7e-6, 4.1e-6, 6.6e-6, 8.3e-6}) {
+    for (int k = 0; k < 16; ++k) {
+      double gap = 0.1 * (1 + k / 16.0) * tc / fraction;  // relative speed 0.1 m/s: onsets spread over a step
       Measured m = collide(s, 0.1, 0, gap);
       err_e = std::max(err_e, std::abs(m.restitution - e));
       err_t = std::max(err_t, std::abs(m.duration - tc));
@@ -95,9 +99,9 @@ TEST_CASE("head-on pair: error shrinks at second order in the time step", "[soft
   };
   auto [e20, t20] = worst(20);
   auto [e80, t80] = worst(80);
-  // Fourfold finer step: a second-order scheme cuts the error sixteenfold; allow down to order 1.6 (9.2x).
-  CHECK(e20 / e80 > 9.2);
-  CHECK(e80 < 1e-3);
+  CHECK(e20 <= 2 * base.gamma_n * tc / 20);
+  CHECK(e80 <= 2 * base.gamma_n * tc / 80);
+  CHECK(e20 / e80 > 3);  // first order: 4 for a fourfold smaller step
   CHECK(t80 < 0.01 * tc);
   CHECK(t20 > t80);
 }
