@@ -1,22 +1,23 @@
 #include "apps/commands.hpp"
 
+#include <unistd.h>
+
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <filesystem>
-#include <iomanip>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
-#include <sstream>
-#include <unistd.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
+#include "apps/parallel.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/run.hpp"
 #include "core/spring_dashpot.hpp"
 #include "core/sweep.hpp"
 #include "core/xyz_io.hpp"
-#include "apps/parallel.hpp"
 #include "eventdriven/ed_backend.hpp"
 #include "softsphere/collision_probe.hpp"
 #include "softsphere/soft_backend.hpp"
@@ -58,8 +59,8 @@ Parsed parse(const std::vector<std::string>& args, po::options_description& desc
 }
 
 void add_scene_options(po::options_description& desc) {
-  desc.add_options()("help,h", "show this help")(
-      "scene", po::value<std::string>()->default_value("default"), "scene file, or 'default' (the paper's)")(
+  desc.add_options()("help,h", "show this help")("scene", po::value<std::string>()->default_value("default"),
+                                                 "scene file, or 'default' (the paper's)")(
       "set", po::value<std::vector<std::string>>()->composing(), "override a scene key: --set KEY=VALUE");
 }
 
@@ -81,13 +82,14 @@ std::vector<std::string> overrides_of(const po::variables_map& vm) {
 int command_run(const std::vector<std::string>& args, const std::string& command_line) {
   po::options_description desc("shaker run options");
   add_scene_options(desc);
-  desc.add_options()("backend,b", po::value<std::string>()->default_value("soft"), "dynamics: soft (soft-sphere MD) or ed (event-driven hard spheres)")(
+  desc.add_options()("backend,b", po::value<std::string>()->default_value("soft"),
+                     "dynamics: soft (soft-sphere MD) or ed (event-driven hard spheres)")(
       "initial", po::value<std::string>(), "start from this extended-XYZ state instead of the seeded layer")(
       "out,o", po::value<std::string>()->default_value(""), "run directory to write (empty: print only)")(
       "snapshot-every", po::value<double>()->default_value(0), "write a snapshot every this many cycles")(
       "checkpoint-every", po::value<double>()->default_value(0),
-      "write DIR/checkpoint.bin every this many cycles (SIGINT/SIGTERM always checkpoint); resume with shaker resume DIR")(
-      "json", "print summary as JSON on stdout")("quiet,q", "no progress line");
+      "write DIR/checkpoint.bin every this many cycles (SIGINT/SIGTERM always checkpoint); resume with "
+      "shaker resume DIR")("json", "print summary as JSON on stdout")("quiet,q", "no progress line");
   auto p = parse(args, desc, "usage: shaker run SCENE [--backend soft] [--set KEY=VALUE ...] [--out DIR]");
   if (p.help) return 0;
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
@@ -106,17 +108,20 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   if (!options.out_dir.empty() && std::filesystem::exists(options.out_dir + "/summary.json"))
     throw InputError("--out " + options.out_dir + ": holds a complete run already; choose another directory");
   if (!options.out_dir.empty() && std::filesystem::exists(options.out_dir + "/checkpoint.bin"))
-    throw InputError("--out " + options.out_dir + ": holds an unfinished run; continue it with shaker resume " +
-                     options.out_dir + " or choose another directory");
+    throw InputError("--out " + options.out_dir +
+                     ": holds an unfinished run; continue it with shaker resume " + options.out_dir +
+                     " or choose another directory");
   RunSummary r = run_scene(*backend, scene, options);
   return report_run(r, *backend, scene, options, p.vm.count("json") > 0);
 }
 
-int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, const RunOptions& options, bool json) {
+int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, const RunOptions& options,
+               bool json) {
   Backend* backend = &backend_ref;
   if (json) {
-    nlohmann::json j = {{"backend", backend->name()}, {"gamma", r.gamma},     {"T_H", r.T_H.value},
-                        {"T_H_err", r.T_H.error},    {"T_V", r.T_V.value},   {"T_V_err", r.T_V.error},
+    nlohmann::json j = {{"backend", backend->name()},   {"gamma", r.gamma},
+                        {"T_H", r.T_H.value},           {"T_H_err", r.T_H.error},
+                        {"T_V", r.T_V.value},           {"T_V_err", r.T_V.error},
                         {"kurtosis", r.kurtosis.value}, {"wall_seconds", r.wall_seconds}};
     for (auto& [k, v] : r.counters) j[k] = v;
     std::cout << j.dump(2) << "\n";
@@ -127,8 +132,8 @@ int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, co
             << scene.average_cycles << " cycles averaged after " << scene.equilibrate_cycles << ")\n";
   std::cout << "T_H = " << r.T_H.value * 1e4 << " +- " << r.T_H.error * 1e4 << " cm^2/s^2\n";
   std::cout << "T_V = " << r.T_V.value * 1e4 << " +- " << r.T_V.error * 1e4 << " cm^2/s^2\n";
-  std::cout << "T_H/T_V = " << (r.T_V.value > 0 ? r.T_H.value / r.T_V.value : 0) << "   kurtosis = "
-            << r.kurtosis.value << " +- " << r.kurtosis.error << "\n";
+  std::cout << "T_H/T_V = " << (r.T_V.value > 0 ? r.T_H.value / r.T_V.value : 0)
+            << "   kurtosis = " << r.kurtosis.value << " +- " << r.kurtosis.error << "\n";
   auto work = r.counters.at(backend->work_unit());
   std::cout << "wall " << r.wall_seconds << " s, " << work << " " << backend->work_unit() << ", "
             << work * (backend->work_unit() == "steps" ? scene.N : 1) / r.wall_seconds
@@ -154,7 +159,8 @@ int command_laws(const std::vector<std::string>& args) {
   po::options_description desc("shaker laws options");
   add_scene_options(desc);
   desc.add_options()("json", "print JSON for scripts")(
-      "measure", "also integrate a head-on pair collision and an oblique plate impact at the scene's time step");
+      "measure",
+      "also integrate a head-on pair collision and an oblique plate impact at the scene's time step");
   auto p = parse(args, desc, "usage: shaker laws SCENE [--json] [--measure] [--set KEY=VALUE ...]");
   if (p.help) return 0;
   Scene s = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
@@ -206,18 +212,21 @@ int command_laws(const std::vector<std::string>& args) {
   std::cout << "  time step " << dt << " s (t_c/" << pair.contact_duration() / dt << "; stable below "
             << stable_time_step_limit(s) << " s)\n";
   std::cout << "  tangential slip reading: "
-            << (s.tangential_velocity == TangentialVelocity::contact_point ? "contact point (v + R w x n)"
-                                                                            : "translational only (paper's text)")
+            << (s.tangential_velocity == TangentialVelocity::contact_point
+                    ? "contact point (v + R w x n)"
+                    : "translational only (paper's text)")
             << "\n";
   if (p.vm.count("measure"))
     std::cout << "  measured at this step: pair restitution " << pair_probe.restitution << ", contact "
-              << pair_probe.contact_duration << " s; plate restitution " << wall_probe.restitution << ", contact "
-              << wall_probe.contact_duration << " s, tangential " << wall_probe.tangential_restitution << "\n";
+              << pair_probe.contact_duration << " s; plate restitution " << wall_probe.restitution
+              << ", contact " << wall_probe.contact_duration << " s, tangential "
+              << wall_probe.tangential_restitution << "\n";
   return 0;
 }
 
 int command_keys(const std::vector<std::string>&) {
-  for (auto& [key, help] : scene_keys()) std::cout << std::left << std::setw(20) << key << " " << help << "\n";
+  for (auto& [key, help] : scene_keys())
+    std::cout << std::left << std::setw(20) << key << " " << help << "\n";
   return 0;
 }
 
@@ -237,7 +246,8 @@ std::vector<double> number_list(const std::string& text, const std::string& opti
       if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
       out.push_back(v);
     } catch (const std::exception&) {
-      throw InputError(option + " " + text + ": '" + item + "' is not a number (expected a comma-separated list)");
+      throw InputError(option + " " + text + ": '" + item +
+                       "' is not a number (expected a comma-separated list)");
     }
   }
   if (out.empty()) throw InputError(option + ": empty list");
@@ -246,7 +256,8 @@ std::vector<double> number_list(const std::string& text, const std::string& opti
 }  // namespace
 
 BackendFactory backend_factory(const std::string& name) {
-  if (name != "soft" && name != "ed") throw InputError("--backend " + name + ": unknown backend; allowed: soft, ed");
+  if (name != "soft" && name != "ed")
+    throw InputError("--backend " + name + ": unknown backend; allowed: soft, ed");
   return [name](const Scene& scene, const State& state) { return make_backend(name, scene, state); };
 }
 
@@ -257,7 +268,8 @@ SweepReport sweep_seeds(const std::string& backend, const Scene& scene, const st
   std::vector<Unit> units;
   BackendFactory make = backend_factory(backend);
   for (size_t k = 0; k < seeds.size(); ++k) {
-    units.push_back({backend + " seed " + std::to_string(seeds[k]), [&, k] {
+    units.push_back({backend + " seed " + std::to_string(seeds[k]),
+                     [&, k] {
                        Scene s = scene;
                        s.seed = static_cast<std::uint64_t>(seeds[k]);
                        s.raw["seed"] = std::to_string(seeds[k]);
@@ -281,25 +293,30 @@ int command_sweep(const std::vector<std::string>& args) {
   desc.add_options()("backend,b", po::value<std::string>()->default_value("soft"), "soft or ed")(
       "mode", po::value<std::string>()->default_value("quasistatic"),
       "quasistatic (each Gamma from the previous state) or ramp (the paper's A/A0 = 1 - t/tau)")(
-      "gammas", po::value<std::string>(), "comma-separated Gamma schedule, descending (default: 25 points 6 .. 0.5)")(
+      "gammas", po::value<std::string>(),
+      "comma-separated Gamma schedule, descending (default: 25 points 6 .. 0.5)")(
       "quick", "the short schedule (13 points)")("seeds", po::value<std::string>()->default_value("1"),
-                                                  "comma-separated seeds, run in parallel")(
+                                                 "comma-separated seeds, run in parallel")(
       "jobs,j", po::value<int>()->default_value(default_jobs()), "parallel sweeps (default: all cores)")(
-      "out,o", po::value<std::string>()->default_value(""), "directory: seed_K/sweep.csv, fit.json, point_*/");
+      "out,o", po::value<std::string>()->default_value(""),
+      "directory: seed_K/sweep.csv, fit.json, point_*/");
   auto p = parse(args, desc, "usage: shaker sweep SCENE [--backend soft|ed] [--seeds 1,2,3] [--out DIR]");
   if (p.help) return 0;
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
   SweepOptions o;
   std::string mode = p.vm["mode"].as<std::string>();
-  if (mode == "ramp") o.mode = SweepMode::ramp;
-  else if (mode != "quasistatic") throw InputError("--mode " + mode + ": allowed values: quasistatic, ramp");
+  if (mode == "ramp")
+    o.mode = SweepMode::ramp;
+  else if (mode != "quasistatic")
+    throw InputError("--mode " + mode + ": allowed values: quasistatic, ramp");
   o.gammas = p.vm.count("gammas") ? number_list(p.vm["gammas"].as<std::string>(), "--gammas")
                                   : (p.vm.count("quick") ? quick_sweep_gammas() : default_sweep_gammas());
   for (double g : o.gammas)
     if (!(g >= 0 && g <= 100)) throw InputError("--gammas: Gamma " + std::to_string(g) + " outside [0, 100]");
   std::vector<long long> seeds;
   for (double v : number_list(p.vm["seeds"].as<std::string>(), "--seeds")) {
-    if (v < 0 || v != std::floor(v)) throw InputError("--seeds: " + std::to_string(v) + " is not a non-negative integer");
+    if (v < 0 || v != std::floor(v))
+      throw InputError("--seeds: " + std::to_string(v) + " is not a non-negative integer");
     seeds.push_back(static_cast<long long>(v));
   }
   int jobs = p.vm["jobs"].as<int>();
@@ -311,15 +328,16 @@ int command_sweep(const std::vector<std::string>& args) {
   for (size_t k = 0; k < seeds.size(); ++k) {
     const SweepResult& r = report.results[k];
     if (r.points.empty()) continue;
-    std::cout << "seed " << seeds[k] << " (" << r.wall_seconds << " s):\n  Gamma    T_H cm2/s2      T_V cm2/s2      kappa  P0\n";
+    std::cout << "seed " << seeds[k] << " (" << r.wall_seconds
+              << " s):\n  Gamma    T_H cm2/s2      T_V cm2/s2      kappa  P0\n";
     for (const auto& pt : r.points)
-      std::cout << "  " << std::setw(5) << pt.gamma << "  " << std::setw(8) << pt.run.T_H.value * 1e4 << " +- "
-                << std::setw(6) << pt.run.T_H.error * 1e4 << "  " << std::setw(8) << pt.run.T_V.value * 1e4 << " +- "
-                << std::setw(6) << pt.run.T_V.error * 1e4 << "  " << std::setw(5) << pt.run.kurtosis.value << "  "
-                << pt.run.with_plate.value << "\n";
+      std::cout << "  " << std::setw(5) << pt.gamma << "  " << std::setw(8) << pt.run.T_H.value * 1e4
+                << " +- " << std::setw(6) << pt.run.T_H.error * 1e4 << "  " << std::setw(8)
+                << pt.run.T_V.value * 1e4 << " +- " << std::setw(6) << pt.run.T_V.error * 1e4 << "  "
+                << std::setw(5) << pt.run.kurtosis.value << "  " << pt.run.with_plate.value << "\n";
     if (r.fit.ok)
-      std::cout << "  Gamma_c = " << r.fit.gamma_c << " +- " << r.fit.gamma_c_err << " (fit of " << r.fit.points
-                << " points, Gamma " << r.fit.gamma_lo << " .. " << r.fit.gamma_hi << ")\n";
+      std::cout << "  Gamma_c = " << r.fit.gamma_c << " +- " << r.fit.gamma_c_err << " (fit of "
+                << r.fit.points << " points, Gamma " << r.fit.gamma_lo << " .. " << r.fit.gamma_hi << ")\n";
     else
       std::cout << "  Gamma_c: no linear window found\n";
   }
@@ -330,10 +348,12 @@ int command_sweep(const std::vector<std::string>& args) {
 int command_compare(const std::vector<std::string>& args) {
   po::options_description desc("shaker compare options");
   add_scene_options(desc);
-  desc.add_options()("initial", po::value<std::string>(), "state file both backends start from (default: the seeded layer)")(
+  desc.add_options()("initial", po::value<std::string>(),
+                     "state file both backends start from (default: the seeded layer)")(
       "out,o", po::value<std::string>()->default_value(""), "directory: soft/ and ed/ run directories")(
       "quiet,q", "no progress line");
-  auto p = parse(args, desc, "usage: shaker compare SCENE [--set KEY=VALUE ...] [--initial FILE] [--out DIR]");
+  auto p =
+      parse(args, desc, "usage: shaker compare SCENE [--set KEY=VALUE ...] [--initial FILE] [--out DIR]");
   if (p.help) return 0;
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
   State initial = initial_from(p.vm, scene);
@@ -347,14 +367,17 @@ int command_compare(const std::vector<std::string>& args) {
     o.out_dir = out.empty() ? "" : out + "/" + names[k];
     r[k] = run_scene(*backend, scene, o);
   }
-  std::cout << std::setprecision(4) << "both backends from the same initial state, Gamma = " << scene.Gamma << "\n";
+  std::cout << std::setprecision(4) << "both backends from the same initial state, Gamma = " << scene.Gamma
+            << "\n";
   std::cout << "quantity            soft                 ed                   ed - soft (sigma)\n";
   auto row = [&](const char* name, Estimate a, Estimate b, double unit) {
     double diff = b.value - a.value, err = std::hypot(a.error, b.error);
     std::cout << std::left << std::setw(20) << name << std::setw(21)
-              << (std::to_string(a.value * unit).substr(0, 8) + " +- " + std::to_string(a.error * unit).substr(0, 6))
+              << (std::to_string(a.value * unit).substr(0, 8) + " +- " +
+                  std::to_string(a.error * unit).substr(0, 6))
               << std::setw(21)
-              << (std::to_string(b.value * unit).substr(0, 8) + " +- " + std::to_string(b.error * unit).substr(0, 6))
+              << (std::to_string(b.value * unit).substr(0, 8) + " +- " +
+                  std::to_string(b.error * unit).substr(0, 6))
               << diff * unit << " (" << (err > 0 ? diff / err : 0) << ")\n";
   };
   row("T_H [cm^2/s^2]", r[0].T_H, r[1].T_H, 1e4);
@@ -371,7 +394,8 @@ namespace shaker {
 
 int command_resume(const std::vector<std::string>& args) {
   po::options_description desc("shaker resume options");
-  desc.add_options()("help,h", "show this help")("dir", po::value<std::string>(), "run directory with checkpoint.bin")(
+  desc.add_options()("help,h", "show this help")("dir", po::value<std::string>(),
+                                                 "run directory with checkpoint.bin")(
       "json", "print summary as JSON on stdout")("quiet,q", "no progress line");
   po::positional_options_description pos;
   pos.add("dir", 1);

@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "core/backend.hpp"
-#include "core/scene.hpp"
 #include "core/run.hpp"
+#include "core/scene.hpp"
 #include "core/sweep.hpp"
 
 namespace shaker {
@@ -16,7 +16,8 @@ int command_laws(const std::vector<std::string>& args);
 int command_keys(const std::vector<std::string>& args);
 int command_sweep(const std::vector<std::string>& args);
 int command_resume(const std::vector<std::string>& args);
-int report_run(const RunSummary& r, Backend& backend, const Scene& scene, const RunOptions& options, bool json);
+int report_run(const RunSummary& r, Backend& backend, const Scene& scene, const RunOptions& options,
+               bool json);
 int command_compare(const std::vector<std::string>& args);
 int command_reproduce(const std::vector<std::string>& args);
 

@@ -1,6 +1,6 @@
 #pragma once
-// Independent units of work (seeds, scene variants) on a fixed number of threads. A unit that throws is reported
-// with its label and does not stop the others.
+// Independent units of work (seeds, scene variants) on a fixed number of threads. A unit that throws is
+// reported with its label and does not stop the others.
 #include <atomic>
 #include <functional>
 #include <mutex>
@@ -32,6 +32,8 @@ inline void run_units(std::vector<Unit>& units, int jobs) {
   for (auto& t : pool) t.join();
 }
 
-inline int default_jobs() { return std::max(1u, std::thread::hardware_concurrency()); }
+inline int default_jobs() {
+  return std::max(1u, std::thread::hardware_concurrency());
+}
 
 }  // namespace shaker

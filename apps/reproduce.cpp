@@ -63,12 +63,13 @@ void write_text(const std::string& path, const std::string& text) {
 // Data files for gnuplot from one main sweep.
 void write_plot_data(const std::string& dir, const std::string& tag, const SweepResult& r) {
   std::ostringstream sweep;
-  sweep << "# Gamma T_H T_H_err T_V T_V_err kurtosis kurtosis_err T_H/T_V P0 P0_err\n" << std::setprecision(8);
+  sweep << "# Gamma T_H T_H_err T_V T_V_err kurtosis kurtosis_err T_H/T_V P0 P0_err\n"
+        << std::setprecision(8);
   for (const auto& p : r.points)
-    sweep << p.gamma << " " << p.run.T_H.value * 1e4 << " " << p.run.T_H.error * 1e4 << " " << p.run.T_V.value * 1e4
-          << " " << p.run.T_V.error * 1e4 << " " << p.run.kurtosis.value << " " << p.run.kurtosis.error << " "
-          << (p.run.T_V.value > 0 ? p.run.T_H.value / p.run.T_V.value : 0) << " " << p.run.with_plate.value << " "
-          << p.run.with_plate.error << "\n";
+    sweep << p.gamma << " " << p.run.T_H.value * 1e4 << " " << p.run.T_H.error * 1e4 << " "
+          << p.run.T_V.value * 1e4 << " " << p.run.T_V.error * 1e4 << " " << p.run.kurtosis.value << " "
+          << p.run.kurtosis.error << " " << (p.run.T_V.value > 0 ? p.run.T_H.value / p.run.T_V.value : 0)
+          << " " << p.run.with_plate.value << " " << p.run.with_plate.error << "\n";
   write_text(dir + "/" + tag + "_sweep.dat", sweep.str());
   auto histogram = [&](const Histogram& h, const std::string& name) {
     std::ostringstream out;
@@ -86,34 +87,44 @@ std::string gnuplot_script(const std::string& data, const std::string& figures, 
   std::ostringstream g;
   g << "set terminal pngcairo size 900,650 font 'Sans,12'\nset key top left\n"
     << "S = '" << data << "/soft'\nE = '" << data << "/ed'\n";
-  g << "reset\nset key top left\nset output '" << figures << "/fig2_temperatures.png'\nset logscale y\nset xlabel 'Gamma'\n"
+  g << "reset\nset key top left\nset output '" << figures
+    << "/fig2_temperatures.png'\nset logscale y\nset xlabel 'Gamma'\n"
     << "set ylabel 'temperature [cm^2/s^2]'\nset title 'Fig. 2: T_H and T_V against Gamma'\n"
-    << "plot S.'_sweep.dat' u 1:2:3 w yerrorlines t 'T_H " << soft_title << "', S.'_sweep.dat' u 1:4:5 w yerrorlines t 'T_V "
-    << soft_title << "', E.'_sweep.dat' u 1:2:3 w yerrorlines t 'T_H " << ed_title
+    << "plot S.'_sweep.dat' u 1:2:3 w yerrorlines t 'T_H " << soft_title
+    << "', S.'_sweep.dat' u 1:4:5 w yerrorlines t 'T_V " << soft_title
+    << "', E.'_sweep.dat' u 1:2:3 w yerrorlines t 'T_H " << ed_title
     << "', E.'_sweep.dat' u 1:4:5 w yerrorlines t 'T_V " << ed_title << "'\nunset logscale y\n";
   g << "reset\nset key top left\nset output '" << figures << "/fig3_critical.png'\nset xlabel 'Gamma'\n"
     << "set multiplot layout 1,2 title 'Fig. 3: T_H near Gamma_c with the fit T_H = B (Gamma - Gamma_c)'\n"
     << "set xrange [0.5:1.3]\nset yrange [0:*]\nset ylabel 'T_H [cm^2/s^2]'\nset samples 400\n"
-    << "fs(x) = (x > " << fs.gamma_c << " && x < " << fs.gamma_hi << ") ? " << fs.slope * 1e4 << " * (x - " << fs.gamma_c
-    << ") : 1/0\nfe(x) = (x > " << fe.gamma_c << " && x < " << fe.gamma_hi << ") ? " << fe.slope * 1e4 << " * (x - "
-    << fe.gamma_c << ") : 1/0\n"
-    << "set title '" << soft_title << "'\nplot S.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 7 t 'T_H', "
+    << "fs(x) = (x > " << fs.gamma_c << " && x < " << fs.gamma_hi << ") ? " << fs.slope * 1e4 << " * (x - "
+    << fs.gamma_c << ") : 1/0\nfe(x) = (x > " << fe.gamma_c << " && x < " << fe.gamma_hi << ") ? "
+    << fe.slope * 1e4 << " * (x - " << fe.gamma_c << ") : 1/0\n"
+    << "set title '" << soft_title
+    << "'\nplot S.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 7 t 'T_H', "
     << "fs(x) lw 2 t 'fit, Gamma_c = " << fmt(fs.gamma_c) << "'\n"
-    << "set title '" << ed_title << "'\nplot E.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 5 t 'T_H', "
+    << "set title '" << ed_title
+    << "'\nplot E.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 5 t 'T_H', "
     << "fe(x) lw 2 t 'fit, Gamma_c = " << fmt(fe.gamma_c) << "'\nunset multiplot\n";
-  g << "reset\nset key top left\nset output '" << figures << "/fig4_vx_distribution.png'\nset logscale y\nset yrange [1e-5:2]\n"
+  g << "reset\nset key top left\nset output '" << figures
+    << "/fig4_vx_distribution.png'\nset logscale y\nset yrange [1e-5:2]\n"
     << "set xrange [-6:6]\nset xlabel 'v_x / v_{rms}'\nset ylabel 'P(v_x / v_{rms})'\n"
     << "set title 'Fig. 4: horizontal velocity distribution; inset kurtosis against T_H/T_V'\n"
-    << "set multiplot\nplot S.'_vx_G6.dat' w l lw 2 t 'soft Gamma = 6', S.'_vx_G0.8.dat' w l lw 2 t 'soft Gamma = 0.8', "
+    << "set multiplot\nplot S.'_vx_G6.dat' w l lw 2 t 'soft Gamma = 6', S.'_vx_G0.8.dat' w l lw 2 t 'soft "
+       "Gamma = 0.8', "
     << "E.'_vx_G6.dat' w l dt 2 lw 2 t 'ed Gamma = 6', E.'_vx_G0.8.dat' w l dt 2 lw 2 t 'ed Gamma = 0.8', "
     << "exp(-x*x/2)/sqrt(2*pi) lc rgb 'black' t 'Gaussian'\n"
-    << "set origin 0.58,0.12\nset size 0.38,0.38\nunset logscale y\nset autoscale\nunset title\nset xlabel 'T_H/T_V'\n"
+    << "set origin 0.58,0.12\nset size 0.38,0.38\nunset logscale y\nset autoscale\nunset title\nset xlabel "
+       "'T_H/T_V'\n"
     << "set ylabel 'kappa'\nset key off\nplot S.'_sweep.dat' u 8:6 w p pt 7, E.'_sweep.dat' u 8:6 w p pt 5\n"
     << "unset multiplot\nset origin 0,0\nset size 1,1\nset key top left\n";
-  g << "reset\nset key top left\nset output '" << figures << "/fig5_vz_distribution.png'\nset autoscale\nset logscale y\nset xlabel 'v_z [m/s]'\n"
-    << "set ylabel 'P(v_z)'\nset title 'Fig. 5: vertical velocity distribution at Gamma = 0.6 (cluster-gas)'\n"
+  g << "reset\nset key top left\nset output '" << figures
+    << "/fig5_vz_distribution.png'\nset autoscale\nset logscale y\nset xlabel 'v_z [m/s]'\n"
+    << "set ylabel 'P(v_z)'\nset title 'Fig. 5: vertical velocity distribution at Gamma = 0.6 "
+       "(cluster-gas)'\n"
     << "plot S.'_vz_G0.6.dat' w l lw 2 t 'soft', E.'_vz_G0.6.dat' w l lw 2 t 'ed'\nunset logscale y\n";
-  g << "reset\nset key top right\nset output '" << figures << "/fig6_P0.png'\nset autoscale\nset yrange [0:1]\nset xlabel 'Gamma'\n"
+  g << "reset\nset key top right\nset output '" << figures
+    << "/fig6_P0.png'\nset autoscale\nset yrange [0:1]\nset xlabel 'Gamma'\n"
     << "set ylabel 'P_0'\nset title 'Fig. 6: fraction P_0 moving with the plate'\n"
     << "plot S.'_sweep.dat' u 1:9:10 w yerrorlines t 'soft', E.'_sweep.dat' u 1:9:10 w yerrorlines t 'ed'\n";
   return g.str();
@@ -123,14 +134,16 @@ std::string positions_script(const std::string& prefix, const std::string& figur
                              double box, double cycles) {
   // Fig. 1: instantaneous and accumulated positions at Gamma = 1.0 and 0.6.
   std::ostringstream g;
-  g << "reset\nset terminal pngcairo size 1000,1000 font 'Sans,11'\nset output '" << figures << "/fig1_positions_" << tag
-    << ".png'\nset multiplot layout 2,2 title 'Fig. 1 (" << tag << "): positions, instantaneous (left) and over "
-    << cycles << " cycles (right)'\nset size ratio -1\nunset key\nset xrange [0:" << box << "]\nset yrange [0:" << box
+  g << "reset\nset terminal pngcairo size 1000,1000 font 'Sans,11'\nset output '" << figures
+    << "/fig1_positions_" << tag << ".png'\nset multiplot layout 2,2 title 'Fig. 1 (" << tag
+    << "): positions, instantaneous (left) and over " << cycles
+    << " cycles (right)'\nset size ratio -1\nunset key\nset xrange [0:" << box << "]\nset yrange [0:" << box
     << "]\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset datafile separator whitespace\n";
   for (const char* gamma : {"1.000", "0.600"}) {
     std::string point = prefix + "_point_" + gamma;
     g << "set title 'Gamma = " << gamma << "'\nplot '" << point << ".xyz' every ::2 u 2:3 w p pt 7 ps 0.35\n";
-    g << "set datafile separator ','\nplot '" << point << ".csv' every ::1 u 2:3 w d\nset datafile separator whitespace\n";
+    g << "set datafile separator ','\nplot '" << point
+      << ".csv' every ::1 u 2:3 w d\nset datafile separator whitespace\n";
   }
   g << "unset multiplot\n";
   return g.str();
@@ -157,10 +170,12 @@ void collect_positions(const std::string& sweep_dir, const std::string& data, co
 
 int command_reproduce(const std::vector<std::string>& args) {
   po::options_description desc("shaker reproduce options");
-  desc.add_options()("help,h", "show this help")("quick", "short version: both backends, one seed, 13 points, 20 + 40 cycles")(
+  desc.add_options()("help,h", "show this help")(
+      "quick", "short version: both backends, one seed, 13 points, 20 + 40 cycles")(
       "jobs,j", po::value<int>()->default_value(default_jobs()), "parallel sweeps (default: all cores)")(
       "out,o", po::value<std::string>(), "work directory (default: reproduce, or reproduce-quick)")(
-      "docs", po::value<std::string>(), "where RESULTS.md and figures/ go (default: docs, or OUT/docs with --quick)")(
+      "docs", po::value<std::string>(),
+      "where RESULTS.md and figures/ go (default: docs, or OUT/docs with --quick)")(
       "set", po::value<std::vector<std::string>>()->composing(), "override a scene key for every sweep");
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(desc).run(), vm);
@@ -171,20 +186,27 @@ int command_reproduce(const std::vector<std::string>& args) {
   const bool quick = vm.count("quick") > 0;
   const int jobs = vm["jobs"].as<int>();
   if (jobs < 1) throw InputError("--jobs " + std::to_string(jobs) + ": allowed range [1, 1024]");
-  const std::string out = vm.count("out") ? vm["out"].as<std::string>() : (quick ? "reproduce-quick" : "reproduce");
+  const std::string out =
+      vm.count("out") ? vm["out"].as<std::string>() : (quick ? "reproduce-quick" : "reproduce");
   const std::string docs = vm.count("docs") ? vm["docs"].as<std::string>() : (quick ? out + "/docs" : "docs");
-  std::vector<std::string> common = vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
-  const std::vector<std::string> cycles = quick ? std::vector<std::string>{"equilibrate_cycles=20", "average_cycles=40"}
-                                                : std::vector<std::string>{"equilibrate_cycles=50", "average_cycles=100"};
+  std::vector<std::string> common =
+      vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
+  const std::vector<std::string> cycles =
+      quick ? std::vector<std::string>{"equilibrate_cycles=20", "average_cycles=40"}
+            : std::vector<std::string>{"equilibrate_cycles=50", "average_cycles=100"};
   common.insert(common.begin(), cycles.begin(), cycles.end());
   default_scene(common);  // bad --set values fail here, before any work
 
   static const std::vector<Variant> all_variants = {
       {"soft", "soft, paper gamma_n = 200", "soft", {}},
       {"ed", "event-driven, e = 0.95 smooth", "ed", {}},
-      // From Gamma = 2.5: with the weaker damping the hotter gas at Gamma = 6 drives plate overlaps past 0.5 R
-      // (Y = 1e7 s^-2 is too soft for it), and the watchdog stops it.
-      {"soft_e095", "soft, gamma_n for pair e = 0.95 (from Gamma = 2.5)", "soft", {"restitution_target=0.95"}, 2.5},
+      // From Gamma = 2.5: with the weaker damping the hotter gas at Gamma = 6 drives plate overlaps past 0.5
+      // R (Y = 1e7 s^-2 is too soft for it), and the watchdog stops it.
+      {"soft_e095",
+       "soft, gamma_n for pair e = 0.95 (from Gamma = 2.5)",
+       "soft",
+       {"restitution_target=0.95"},
+       2.5},
       {"ed_matched", "event-driven matched to the soft law (rough)", "ed", {"match=soft"}},
       {"ed_rough", "event-driven, e = 0.95, rough beta = 0.5", "ed", {"beta=0.5", "beta_wall=0.5"}},
       // N = 8000 from Gamma = 2: the question is the transition's size dependence, and it keeps the full run
@@ -209,21 +231,25 @@ int command_reproduce(const std::vector<std::string>& args) {
     }
   }
   // Largest first, so the pool does not end waiting on one long sweep.
-  std::stable_sort(plan.begin(), plan.end(), [](const Job& a, const Job& b) { return a.scene.N > b.scene.N; });
+  std::stable_sort(plan.begin(), plan.end(),
+                   [](const Job& a, const Job& b) { return a.scene.N > b.scene.N; });
   std::vector<Unit> units;
   std::mutex print;
   auto start = std::chrono::steady_clock::now();
   for (auto& job : plan)
-    units.push_back({job.variant->key + " seed " + std::to_string(job.seed), [&job, &print, start] {
-                       job.result = run_sweep(backend_factory(job.variant->backend), job.scene, initial_state(job.scene),
-                                              job.options);
+    units.push_back({job.variant->key + " seed " + std::to_string(job.seed),
+                     [&job, &print, start] {
+                       job.result = run_sweep(backend_factory(job.variant->backend), job.scene,
+                                              initial_state(job.scene), job.options);
                        write_sweep(job.dir, job.variant->backend, job.scene, job.result);
                        std::lock_guard<std::mutex> lock(print);
-                       double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-                       std::cerr << "  [" << std::fixed << std::setprecision(0) << t << " s] " << job.variant->key
-                                 << " seed " << job.seed << ": Gamma_c = " << std::setprecision(3)
-                                 << job.result.fit.gamma_c << " +- " << job.result.fit.gamma_c_err << " ("
-                                 << std::setprecision(0) << job.result.wall_seconds << " s)\n";
+                       double t =
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                       std::cerr << "  [" << std::fixed << std::setprecision(0) << t << " s] "
+                                 << job.variant->key << " seed " << job.seed
+                                 << ": Gamma_c = " << std::setprecision(3) << job.result.fit.gamma_c << " +- "
+                                 << job.result.fit.gamma_c_err << " (" << std::setprecision(0)
+                                 << job.result.wall_seconds << " s)\n";
                      },
                      ""});
   std::cerr << "shaker reproduce: " << units.size() << " sweeps on " << jobs << " threads\n";
@@ -249,13 +275,16 @@ int command_reproduce(const std::vector<std::string>& args) {
   write_plot_data(data, "ed", ed->result);
   collect_positions(soft->dir, data, "soft");
   collect_positions(ed->dir, data, "ed");
-  write_text(data + "/figures.gp", gnuplot_script(data, figures, "soft", "ed", soft->result.fit, ed->result.fit) +
-                                       positions_script(data + "/soft", figures, "soft", soft->scene.box_side(),
-                                                        soft->scene.average_cycles) +
-                                       positions_script(data + "/ed", figures, "ed", ed->scene.box_side(),
-                                                        ed->scene.average_cycles));
+  write_text(
+      data + "/figures.gp",
+      gnuplot_script(data, figures, "soft", "ed", soft->result.fit, ed->result.fit) +
+          positions_script(data + "/soft", figures, "soft", soft->scene.box_side(),
+                           soft->scene.average_cycles) +
+          positions_script(data + "/ed", figures, "ed", ed->scene.box_side(), ed->scene.average_cycles));
   bool plotted = std::system(("gnuplot '" + data + "/figures.gp' 2>" + data + "/gnuplot.log").c_str()) == 0;
-  if (!plotted) std::cerr << "shaker reproduce: gnuplot failed or is missing (scripts/setup installs it); see " << data << "/gnuplot.log\n";
+  if (!plotted)
+    std::cerr << "shaker reproduce: gnuplot failed or is missing (scripts/setup installs it); see " << data
+              << "/gnuplot.log\n";
 
   // The report.
   std::ostringstream md;
@@ -269,16 +298,19 @@ int command_reproduce(const std::vector<std::string>& args) {
         double v = p.run.gas_vertical_energy.value / p.run.single_ball_energy;
         sum += v, sum2 += v * v, ++n;
       }
-    double mean = n ? sum / n : NAN, sd = n > 1 ? std::sqrt(std::max(0.0, (sum2 - n * mean * mean) / (n - 1))) : 0;
+    double mean = n ? sum / n : NAN,
+           sd = n > 1 ? std::sqrt(std::max(0.0, (sum2 - n * mean * mean) / (n - 1))) : 0;
     return std::pair{mean, n > 1 ? sd / std::sqrt(n) : 0.0};
   };
   auto at = [&](const SweepResult& r, double gamma) { return nearest(r, gamma)->run; };
   md << "# Reproduction of Nie, Ben-Naim & Chen with both backends\n\n"
-     << "Written by `shaker reproduce" << (quick ? " --quick" : "") << "` (" << std::fixed << std::setprecision(0) << total
-     << " s on " << jobs << " threads). Quasi-static sweeps over Gamma = " << (quick ? "13" : "25")
-     << " points from 6 to " << (quick ? "0.6" : "0.5") << ", each from the previous state, "
-     << paper.equilibrate_cycles << " cycles to equilibrate and " << paper.average_cycles
-     << " averaged, N = 2000, rho = 0.463, the paper's parameters; the event-driven backend with the paper's stated "
+     << "Written by `shaker reproduce" << (quick ? " --quick" : "") << "` (" << std::fixed
+     << std::setprecision(0) << total << " s on " << jobs
+     << " threads). Quasi-static sweeps over Gamma = " << (quick ? "13" : "25") << " points from 6 to "
+     << (quick ? "0.6" : "0.5") << ", each from the previous state, " << paper.equilibrate_cycles
+     << " cycles to equilibrate and " << paper.average_cycles
+     << " averaged, N = 2000, rho = 0.463, the paper's parameters; the event-driven backend with the paper's "
+        "stated "
         "e = 0.95. Errors are block-averaging errors (one sweep) or the standard error over seeds.\n\n";
   md << std::setprecision(6);
   md.unsetf(std::ios::fixed);
@@ -286,30 +318,33 @@ int command_reproduce(const std::vector<std::string>& args) {
   const auto& fe_ = ed->result.fit;
   auto [gs, gse] = gas_ratio(soft->result, fs_.gamma_c);
   auto [ge, gee] = gas_ratio(ed->result, fe_.gamma_c);
-  RunSummary s6 = at(soft->result, 6), e6 = at(ed->result, 6), s08 = at(soft->result, 0.8), e08 = at(ed->result, 0.8);
-  RunSummary s06 = at(soft->result, 0.6), e06 = at(ed->result, 0.6), s1 = at(soft->result, 1.0), e1 = at(ed->result, 1.0);
+  RunSummary s6 = at(soft->result, 6), e6 = at(ed->result, 6), s08 = at(soft->result, 0.8),
+             e08 = at(ed->result, 0.8);
+  RunSummary s06 = at(soft->result, 0.6), e06 = at(ed->result, 0.6), s1 = at(soft->result, 1.0),
+             e1 = at(ed->result, 1.0);
   auto ratio = [](const RunSummary& r) { return r.T_V.value > 0 ? r.T_H.value / r.T_V.value : 0.0; };
   auto ratio_err = [](const RunSummary& r) {
     double q = r.T_H.value / r.T_V.value;
     return q * std::hypot(r.T_H.error / r.T_H.value, r.T_V.error / r.T_V.value);
   };
   md << "| quantity | paper | soft-sphere | event-driven |\n|---|---|---|---|\n";
-  md << "| Gamma_c (fit T_H = B (Gamma - Gamma_c)) | 0.763 (experiment 0.77) | " << pm(fs_.gamma_c, fs_.gamma_c_err)
-     << " | " << pm(fe_.gamma_c, fe_.gamma_c_err) << " |\n";
-  md << "| fit window (points) | — | " << fmt(fs_.gamma_lo) << "–" << fmt(fs_.gamma_hi) << " (" << fs_.points << ") | "
-     << fmt(fe_.gamma_lo) << "–" << fmt(fe_.gamma_hi) << " (" << fe_.points << ") |\n";
+  md << "| Gamma_c (fit T_H = B (Gamma - Gamma_c)) | 0.763 (experiment 0.77) | "
+     << pm(fs_.gamma_c, fs_.gamma_c_err) << " | " << pm(fe_.gamma_c, fe_.gamma_c_err) << " |\n";
+  md << "| fit window (points) | — | " << fmt(fs_.gamma_lo) << "–" << fmt(fs_.gamma_hi) << " (" << fs_.points
+     << ") | " << fmt(fe_.gamma_lo) << "–" << fmt(fe_.gamma_hi) << " (" << fe_.points << ") |\n";
   md << "| gas <vz^2>/2 below Gamma_c, over E_1 = 8.16 cm^2/s^2 | within 10% of 1 | " << pm(gs, gse) << " | "
      << pm(ge, gee) << " |\n";
-  md << "| T_H/T_V at Gamma = 6 | about 0.5 | " << pm(ratio(s6), ratio_err(s6)) << " | " << pm(ratio(e6), ratio_err(e6))
-     << " |\n";
+  md << "| T_H/T_V at Gamma = 6 | about 0.5 | " << pm(ratio(s6), ratio_err(s6)) << " | "
+     << pm(ratio(e6), ratio_err(e6)) << " |\n";
   md << "| kurtosis at Gamma = 6 | near 3 | " << pm(s6.kurtosis.value, s6.kurtosis.error) << " | "
      << pm(e6.kurtosis.value, e6.kurtosis.error) << " |\n";
-  md << "| kurtosis at Gamma = 0.8 (near Gamma_c) | near 6 | " << pm(s08.kurtosis.value, s08.kurtosis.error) << " | "
-     << pm(e08.kurtosis.value, e08.kurtosis.error) << " |\n";
+  md << "| kurtosis at Gamma = 0.8 (near Gamma_c) | near 6 | " << pm(s08.kurtosis.value, s08.kurtosis.error)
+     << " | " << pm(e08.kurtosis.value, e08.kurtosis.error) << " |\n";
   md << "| T_H at Gamma = 1.0 / at 0.6 | about 10^3 | " << fmt(s1.T_H.value / s06.T_H.value) << " | "
      << fmt(e1.T_H.value / e06.T_H.value) << " |\n";
   md << "| P_0 (moving with the plate) at Gamma = 0.6 | roughly constant below Gamma_c | "
-     << pm(s06.with_plate.value, s06.with_plate.error) << " | " << pm(e06.with_plate.value, e06.with_plate.error) << " |\n";
+     << pm(s06.with_plate.value, s06.with_plate.error) << " | "
+     << pm(e06.with_plate.value, e06.with_plate.error) << " |\n";
   md << "| P_0 at Gamma = 6 | vanishes | " << pm(s6.with_plate.value, s6.with_plate.error) << " | "
      << pm(e6.with_plate.value, e6.with_plate.error) << " |\n";
   md << "| hexagonal fraction at Gamma = 0.6 | clusters | " << fmt(s06.hexagonal.value) << " | "
@@ -321,7 +356,8 @@ int command_reproduce(const std::vector<std::string>& args) {
      << " and plate restitution " << fmt(restitution(soft_law, ContactGeometry::wall))
      << ", not its stated 0.95 (`shaker laws default`).\n\n";
   if (!quick) {
-    md << "## Robustness of Gamma_c\n\nEach row: 3 seeds; mean ± standard error over seeds, and each seed's fit.\n\n"
+    md << "## Robustness of Gamma_c\n\nEach row: 3 seeds; mean ± standard error over seeds, and each seed's "
+          "fit.\n\n"
        << "| variant | Gamma_c | per seed |\n|---|---|---|\n";
     for (const auto& v : all_variants) {
       std::vector<double> values;
@@ -334,8 +370,8 @@ int command_reproduce(const std::vector<std::string>& args) {
       double mean = 0, var = 0;
       for (double x : values) mean += x / values.size();
       for (double x : values) var += (x - mean) * (x - mean) / std::max<size_t>(1, values.size() - 1);
-      md << "| " << v.title << " | " << (values.empty() ? "—" : pm(mean, std::sqrt(var / values.size()))) << " | "
-         << per << " |\n";
+      md << "| " << v.title << " | " << (values.empty() ? "—" : pm(mean, std::sqrt(var / values.size())))
+         << " | " << per << " |\n";
     }
     md << "\n";
   }
@@ -343,10 +379,12 @@ int command_reproduce(const std::vector<std::string>& args) {
   for (const char* f : {"fig1_positions_soft", "fig1_positions_ed", "fig2_temperatures", "fig3_critical",
                         "fig4_vx_distribution", "fig5_vz_distribution", "fig6_P0"})
     md << "![" << f << "](figures/" << f << ".png)\n\n";
-  md << "Data: `" << out << "/` (per variant and seed: `sweep.csv`, `fit.json`, one run directory per point).\n";
+  md << "Data: `" << out
+     << "/` (per variant and seed: `sweep.csv`, `fit.json`, one run directory per point).\n";
   write_text(docs + "/RESULTS.md", md.str());
-  std::cout << "Gamma_c soft " << pm(fs_.gamma_c, fs_.gamma_c_err) << ", event-driven " << pm(fe_.gamma_c, fe_.gamma_c_err)
-            << "; wrote " << docs << "/RESULTS.md (" << std::setprecision(3) << total << " s)\n";
+  std::cout << "Gamma_c soft " << pm(fs_.gamma_c, fs_.gamma_c_err) << ", event-driven "
+            << pm(fe_.gamma_c, fe_.gamma_c_err) << "; wrote " << docs << "/RESULTS.md ("
+            << std::setprecision(3) << total << " s)\n";
   return 0;
 }
 

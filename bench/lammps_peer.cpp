@@ -5,11 +5,13 @@
 //
 // Mapping of the paper's law (forces per unit mass of one sphere, m = 1) to LAMMPS, whose dampings act on the
 // reduced mass m_eff (m/2 for a pair, m for a sphere on the wall):
-//   kn = Y m;  pair: gamma_n = 2 gamma_n(paper), gamma_t = 2 gamma_s;  wall: gamma_n = gamma_n(paper), gamma_t = gamma_s;
-//   xmu = 1e4 (LAMMPS' largest: the paper has no Coulomb limit), dampflag = 1, kt unused by gran/hooke.
+//   kn = Y m;  pair: gamma_n = 2 gamma_n(paper), gamma_t = 2 gamma_s;  wall: gamma_n = gamma_n(paper),
+//   gamma_t = gamma_s; xmu = 1e4 (LAMMPS' largest: the paper has no Coulomb limit), dampflag = 1, kt unused
+//   by gran/hooke.
 // LAMMPS' wall moves as A sin(omega t) from its start, shaker's plate as A cos(omega t): a phase shift that
 // steady-state averages do not see. The top of the box is shrink-wrapped (boundary p p fm), as a LAMMPS user
-// would set it: a fixed tall box would fill LAMMPS' neighbour bins with empty space. Nothing is installed here: without LAMMPS the program says how and skips.
+// would set it: a fixed tall box would fill LAMMPS' neighbour bins with empty space. Nothing is installed
+// here: without LAMMPS the program says how and skips.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -42,24 +44,29 @@ void write_lammps(const std::string& dir, const Scene& s, const State& st, doubl
   std::ofstream data(dir + "/layer.data");
   data.precision(17);
   const double density = s.m / (4.0 / 3.0 * M_PI * s.R * s.R * s.R);
-  data << "shaker warm state\n\n" << st.size() << " atoms\n1 atom types\n\n0 " << st.box << " xlo xhi\n0 " << st.box
+  data << "shaker warm state\n\n"
+       << st.size() << " atoms\n1 atom types\n\n0 " << st.box << " xlo xhi\n0 " << st.box
        << " ylo yhi\n-0.005 0.02 zlo zhi\n\nAtoms # sphere\n\n";
   for (int i = 0; i < st.size(); ++i)
-    data << i + 1 << " 1 " << 2 * s.R << " " << density << " " << st.x[i] << " " << st.y[i] << " " << st.z[i] << "\n";
+    data << i + 1 << " 1 " << 2 * s.R << " " << density << " " << st.x[i] << " " << st.y[i] << " " << st.z[i]
+         << "\n";
   data << "\nVelocities\n\n";
   for (int i = 0; i < st.size(); ++i)
-    data << i + 1 << " " << st.vx[i] << " " << st.vy[i] << " " << st.vz[i] << " " << st.wx[i] << " " << st.wy[i] << " "
-         << st.wz[i] << "\n";
+    data << i + 1 << " " << st.vx[i] << " " << st.vy[i] << " " << st.vz[i] << " " << st.wx[i] << " "
+         << st.wy[i] << " " << st.wz[i] << "\n";
   std::ofstream in(dir + "/in.shaker");
   in.precision(17);
-  in << "units si\natom_style sphere\nboundary p p fm\ncomm_modify vel yes\nread_data " << dir << "/layer.data\n"
+  in << "units si\natom_style sphere\nboundary p p fm\ncomm_modify vel yes\nread_data " << dir
+     << "/layer.data\n"
      << "pair_style gran/hooke " << s.Y * s.m << " 0 " << 2 * s.gamma_n << " " << 2 * s.gamma_s << " 1e4 1\n"
      << "pair_coeff * *\nneighbor " << s.skin * s.R << " bin\nneigh_modify delay 0 every 1 check yes\n"
      << "fix integrate all nve/sphere\nfix down all gravity " << s.g << " vector 0 0 -1\n"
-     << "fix plate all wall/gran hooke " << s.Y * s.m << " 0 " << s.gamma_n << " " << s.gamma_s << " 1e4 1 zplane 0.0 NULL wiggle z "
-     << s.amplitude() << " " << 1 / s.nu << "\n"
-     << "variable h atom vx*vx+vy*vy\nvariable v atom 2*vz*vz\ncompute th all reduce ave v_h\ncompute tv all reduce ave v_v\n"
-     << "fix samples all ave/time " << every << " 1 " << every << " c_th c_tv file " << dir << "/samples.txt\n"
+     << "fix plate all wall/gran hooke " << s.Y * s.m << " 0 " << s.gamma_n << " " << s.gamma_s
+     << " 1e4 1 zplane 0.0 NULL wiggle z " << s.amplitude() << " " << 1 / s.nu << "\n"
+     << "variable h atom vx*vx+vy*vy\nvariable v atom 2*vz*vz\ncompute th all reduce ave v_h\ncompute tv all "
+        "reduce ave v_v\n"
+     << "fix samples all ave/time " << every << " 1 " << every << " c_th c_tv file " << dir
+     << "/samples.txt\n"
      << "thermo_modify lost ignore\nthermo 1000000\ntimestep " << dt << "\nrun " << steps << "\n";
 }
 
@@ -76,8 +83,8 @@ Result run_lammps(const std::string& lmp, const std::string& dir, long average_f
     double seconds;
     long steps, atoms;
     int procs;
-    if (std::sscanf(line.c_str(), "Loop time of %lf on %d procs for %ld steps with %ld atoms", &seconds, &procs,
-                    &steps, &atoms) == 4)
+    if (std::sscanf(line.c_str(), "Loop time of %lf on %d procs for %ld steps with %ld atoms", &seconds,
+                    &procs, &steps, &atoms) == 4)
       r.rate = double(steps) * atoms / seconds;
   }
   std::ifstream samples(dir + "/samples.txt");
@@ -102,25 +109,36 @@ int main(int argc, char** argv) {
   std::string lmp = "lmp";
   for (int k = 1; k < argc; ++k) {
     auto is = [&](const char* name) { return std::strcmp(argv[k], name) == 0 && k + 1 < argc; };
-    if (is("--gammas")) gammas = bench::number_list(argv[++k]);
-    else if (is("--repeats")) repeats = std::atoi(argv[++k]);
-    else if (is("--equilibrate")) equilibrate = std::atof(argv[++k]);
-    else if (is("--average")) average = std::atof(argv[++k]);
-    else if (is("--lmp")) lmp = argv[++k];
+    if (is("--gammas"))
+      gammas = bench::number_list(argv[++k]);
+    else if (is("--repeats"))
+      repeats = std::atoi(argv[++k]);
+    else if (is("--equilibrate"))
+      equilibrate = std::atof(argv[++k]);
+    else if (is("--average"))
+      average = std::atof(argv[++k]);
+    else if (is("--lmp"))
+      lmp = argv[++k];
     else {
-      std::fprintf(stderr, "usage: %s [--gammas 6,2,1] [--repeats 3] [--equilibrate 20] [--average 40] [--lmp lmp]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--gammas 6,2,1] [--repeats 3] [--equilibrate 20] [--average 40] [--lmp lmp]\n",
+                   argv[0]);
       return 2;
     }
   }
   if (std::system(("command -v " + lmp + " >/dev/null 2>&1").c_str()) != 0) {
-    std::printf("LAMMPS (%s) not found: install it with `apt-get install lammps` and run again. Skipped.\n", lmp.c_str());
+    std::printf("LAMMPS (%s) not found: install it with `apt-get install lammps` and run again. Skipped.\n",
+                lmp.c_str());
     return 0;
   }
-  std::printf("| Gamma | shaker particle-steps/s | LAMMPS particle-steps/s | ratio | T_H shaker | T_H LAMMPS | T_V shaker | T_V LAMMPS |\n"
-              "|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| Gamma | shaker particle-steps/s | LAMMPS particle-steps/s | ratio | T_H shaker | T_H LAMMPS | T_V "
+      "shaker | T_V LAMMPS |\n"
+      "|---|---|---|---|---|---|---|---|\n");
   for (double gamma : gammas) {
-    Scene s = default_scene({"Gamma=" + std::to_string(gamma), "equilibrate_cycles=" + std::to_string(equilibrate),
-                             "average_cycles=" + std::to_string(average)});
+    Scene s =
+        default_scene({"Gamma=" + std::to_string(gamma), "equilibrate_cycles=" + std::to_string(equilibrate),
+                       "average_cycles=" + std::to_string(average)});
     State warm;
     {
       SoftSphereBackend b(s, initial_state(s));
@@ -131,7 +149,8 @@ int main(int argc, char** argv) {
     const double dt = SoftSphereBackend::fitted_time_step(s);
     const int every = static_cast<int>(std::lround(1 / (s.nu * s.samples_per_cycle) / dt));
     const long steps = std::lround((equilibrate + average) / s.nu / dt);
-    std::string dir = (std::filesystem::temp_directory_path() / ("shaker_lammps_" + std::to_string(getpid()))).string();
+    std::string dir =
+        (std::filesystem::temp_directory_path() / ("shaker_lammps_" + std::to_string(getpid()))).string();
     std::filesystem::create_directories(dir);
     write_lammps(dir, s, warm, dt, steps, every);
     std::vector<double> ours, theirs, ratios;
@@ -149,10 +168,10 @@ int main(int argc, char** argv) {
       theirs.push_back(peer.rate);
       ratios.push_back(ours.back() / theirs.back());
     }
-    std::printf("| %.1f | %.3g | %.3g | %.2f | %.4g ± %.2g | %.4g ± %.2g | %.4g ± %.2g | %.4g ± %.2g |\n", gamma,
-                median(ours), median(theirs), median(ratios), mine.T_H.value * 1e4, mine.T_H.error * 1e4,
-                peer.t_h * 1e4, peer.t_h_err * 1e4, mine.T_V.value * 1e4, mine.T_V.error * 1e4, peer.t_v * 1e4,
-                peer.t_v_err * 1e4);
+    std::printf("| %.1f | %.3g | %.3g | %.2f | %.4g ± %.2g | %.4g ± %.2g | %.4g ± %.2g | %.4g ± %.2g |\n",
+                gamma, median(ours), median(theirs), median(ratios), mine.T_H.value * 1e4,
+                mine.T_H.error * 1e4, peer.t_h * 1e4, peer.t_h_err * 1e4, mine.T_V.value * 1e4,
+                mine.T_V.error * 1e4, peer.t_v * 1e4, peer.t_v_err * 1e4);
     std::fflush(stdout);
   }
   std::printf("(temperatures in cm^2/s^2; rates: medians of %d alternated runs on one core)\n", repeats);

@@ -26,10 +26,14 @@ int main(int argc, char** argv) {
   std::string plot_dir, csv = "observable_accuracy.csv";
   for (int k = 1; k < argc; ++k) {
     auto is = [&](const char* name) { return std::strcmp(argv[k], name) == 0 && k + 1 < argc; };
-    if (is("--gammas")) gammas = bench::number_list(argv[++k]);
-    else if (is("--cycles")) cycles = std::atof(argv[++k]);
-    else if (is("--plot")) plot_dir = argv[++k];
-    else if (is("--csv")) csv = argv[++k];
+    if (is("--gammas"))
+      gammas = bench::number_list(argv[++k]);
+    else if (is("--cycles"))
+      cycles = std::atof(argv[++k]);
+    else if (is("--plot"))
+      plot_dir = argv[++k];
+    else if (is("--csv"))
+      csv = argv[++k];
     else {
       std::fprintf(stderr, "usage: %s [--gammas list] [--cycles C] [--plot DIR] [--csv FILE]\n", argv[0]);
       return 2;
@@ -45,8 +49,10 @@ int main(int argc, char** argv) {
                                              {"soft t_c/100", "soft", {"dt_fraction=100"}},
                                              {"ed matched", "ed", {"match=soft"}}};
   std::ofstream out(csv);
-  out << "Gamma,candidate,cpu_s_per_cycle,T_H_rel_err,T_H_sigma,T_V_rel_err,T_V_sigma,kappa_err,kappa_sigma\n";
-  std::printf("| Gamma | run | CPU s/cycle | T_H error | T_V error | kappa error |\n|---|---|---|---|---|---|\n");
+  out << "Gamma,candidate,cpu_s_per_cycle,T_H_rel_err,T_H_sigma,T_V_rel_err,T_V_sigma,kappa_err,kappa_"
+         "sigma\n";
+  std::printf(
+      "| Gamma | run | CPU s/cycle | T_H error | T_V error | kappa error |\n|---|---|---|---|---|---|\n");
   for (double gamma : gammas) {
     std::vector<std::string> base = {"Gamma=" + std::to_string(gamma), "equilibrate_cycles=20",
                                      "average_cycles=" + std::to_string(cycles)};
@@ -75,26 +81,32 @@ int main(int argc, char** argv) {
       double cpu;
       RunSummary r = measure(c.backend, c.overrides, cpu);
       auto rel = [](const Estimate& a, const Estimate& b) { return (a.value - b.value) / b.value; };
-      auto sig = [](const Estimate& a, const Estimate& b) { return (a.value - b.value) / std::hypot(a.error, b.error); };
+      auto sig = [](const Estimate& a, const Estimate& b) {
+        return (a.value - b.value) / std::hypot(a.error, b.error);
+      };
       double eh = rel(r.T_H, ref.T_H), ev = rel(r.T_V, ref.T_V), ek = r.kurtosis.value - ref.kurtosis.value;
-      out << gamma << "," << c.label << "," << cpu << "," << eh << "," << sig(r.T_H, ref.T_H) << "," << ev << ","
-          << sig(r.T_V, ref.T_V) << "," << ek << "," << sig(r.kurtosis, ref.kurtosis) << "\n";
-      std::printf("| %.1f | %s | %.3g | %+.3f (%+.1f sigma) | %+.3f (%+.1f sigma) | %+.3f (%+.1f sigma) |\n", gamma,
-                  c.label.c_str(), cpu, eh, sig(r.T_H, ref.T_H), ev, sig(r.T_V, ref.T_V), ek,
+      out << gamma << "," << c.label << "," << cpu << "," << eh << "," << sig(r.T_H, ref.T_H) << "," << ev
+          << "," << sig(r.T_V, ref.T_V) << "," << ek << "," << sig(r.kurtosis, ref.kurtosis) << "\n";
+      std::printf("| %.1f | %s | %.3g | %+.3f (%+.1f sigma) | %+.3f (%+.1f sigma) | %+.3f (%+.1f sigma) |\n",
+                  gamma, c.label.c_str(), cpu, eh, sig(r.T_H, ref.T_H), ev, sig(r.T_V, ref.T_V), ek,
                   sig(r.kurtosis, ref.kurtosis));
       std::fflush(stdout);
     }
-    std::printf("| %.1f | reference soft t_c/200 | %.3g | T_H = %.4g cm^2/s^2 | T_V = %.4g cm^2/s^2 | kappa = %.3f |\n",
-                gamma, cpu_ref, ref.T_H.value * 1e4, ref.T_V.value * 1e4, ref.kurtosis.value);
+    std::printf(
+        "| %.1f | reference soft t_c/200 | %.3g | T_H = %.4g cm^2/s^2 | T_V = %.4g cm^2/s^2 | kappa = %.3f "
+        "|\n",
+        gamma, cpu_ref, ref.T_H.value * 1e4, ref.T_V.value * 1e4, ref.kurtosis.value);
   }
   out.close();
   if (!plot_dir.empty()) {
     std::ofstream gp(plot_dir + "/bench_observable_accuracy.gp");
     gp << "set terminal pngcairo size 900,600 font 'Sans,12'\nset output '" << plot_dir
        << "/bench_observable_accuracy.png'\nset datafile separator ','\nset logscale xy\n"
-       << "set xlabel 'CPU seconds per simulated cycle'\nset ylabel '|T_H error| (relative to soft t_c/200)'\n"
+       << "set xlabel 'CPU seconds per simulated cycle'\nset ylabel '|T_H error| (relative to soft "
+          "t_c/200)'\n"
        << "set title 'Accuracy of T_H against cost, N = 2000'\nset key outside right\n"
-       << "plot for [G in '6 2 1 0.8'] '" << csv << "' u (strcol(1) eq G ? $3 : 1/0):(abs($4)) w p ps 1.5 pt 7 t 'Gamma = '.G\n";
+       << "plot for [G in '6 2 1 0.8'] '" << csv
+       << "' u (strcol(1) eq G ? $3 : 1/0):(abs($4)) w p ps 1.5 pt 7 t 'Gamma = '.G\n";
     gp.close();
     if (std::system(("gnuplot '" + plot_dir + "/bench_observable_accuracy.gp'").c_str()) != 0)
       std::fprintf(stderr, "gnuplot failed\n");

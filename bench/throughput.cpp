@@ -1,10 +1,11 @@
-// Throughput of both backends on the paper's scene: particle-steps per second (soft) and events per second and
-// per sphere per cycle (event-driven), medians of repeated runs alternated within one invocation.
+// Throughput of both backends on the paper's scene: particle-steps per second (soft) and events per second
+// and per sphere per cycle (event-driven), medians of repeated runs alternated within one invocation.
 //   shaker_bench_throughput [--repeats 5] [--cycles 10] [--warmup 10] [--N 2000] [--gammas 2,1,0.7]
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -17,7 +18,6 @@
 #include "core/initial_state.hpp"
 #include "core/scene.hpp"
 #include "softsphere/soft_backend.hpp"
-#include <cmath>
 
 using namespace shaker;
 
@@ -50,16 +50,25 @@ int main(int argc, char** argv) {
   std::vector<std::string> extra;
   for (int k = 1; k < argc; ++k) {
     auto arg = [&](const char* name) { return std::strcmp(argv[k], name) == 0 && k + 1 < argc; };
-    if (arg("--repeats")) repeats = std::atoi(argv[++k]);
-    else if (arg("--cycles")) cycles = std::atof(argv[++k]);
-    else if (arg("--warmup")) warmup = std::atof(argv[++k]);
-    else if (arg("--N")) Ns = bench::number_list(argv[++k]);
-    else if (arg("--gammas")) gammas = bench::number_list(argv[++k]);
-    else if (arg("--set")) extra.push_back(argv[++k]);
-    else if (arg("--csv") || arg("--plot")) ++k;
+    if (arg("--repeats"))
+      repeats = std::atoi(argv[++k]);
+    else if (arg("--cycles"))
+      cycles = std::atof(argv[++k]);
+    else if (arg("--warmup"))
+      warmup = std::atof(argv[++k]);
+    else if (arg("--N"))
+      Ns = bench::number_list(argv[++k]);
+    else if (arg("--gammas"))
+      gammas = bench::number_list(argv[++k]);
+    else if (arg("--set"))
+      extra.push_back(argv[++k]);
+    else if (arg("--csv") || arg("--plot"))
+      ++k;
     else {
-      std::fprintf(stderr, "usage: %s [--repeats R] [--cycles C] [--warmup W] [--N list] [--gammas list] [--set K=V]\n",
-                   argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--repeats R] [--cycles C] [--warmup W] [--N list] [--gammas list] [--set K=V]\n",
+          argv[0]);
       return 2;
     }
   }
@@ -69,7 +78,9 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[k], "--csv") && k + 1 < argc) csv_path = argv[k + 1];
     if (!std::strcmp(argv[k], "--plot") && k + 1 < argc) plot_dir = argv[k + 1];
   }
-  std::printf("| backend | N | Gamma | median rate | min | max | per sphere per cycle | peak RSS so far |\n|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| backend | N | Gamma | median rate | min | max | per sphere per cycle | peak RSS so far "
+      "|\n|---|---|---|---|---|---|---|---|\n");
   for (double N : Ns)
     for (double gamma : gammas) {
       std::vector<std::string> overrides = {"N=" + std::to_string(int(N)), "Gamma=" + std::to_string(gamma),
@@ -94,8 +105,9 @@ int main(int argc, char** argv) {
       auto row = [&](const char* name, const std::vector<double>& rate, const char* unit, double per) {
         rusage usage{};
         getrusage(RUSAGE_SELF, &usage);
-        std::printf("| %s | %.0f | %.2f | %.3g %s | %.3g | %.3g | %s | %.0f MiB |\n", name, N, gamma, median(rate), unit,
-                    *std::min_element(rate.begin(), rate.end()), *std::max_element(rate.begin(), rate.end()),
+        std::printf("| %s | %.0f | %.2f | %.3g %s | %.3g | %.3g | %s | %.0f MiB |\n", name, N, gamma,
+                    median(rate), unit, *std::min_element(rate.begin(), rate.end()),
+                    *std::max_element(rate.begin(), rate.end()),
                     per > 0 ? (std::to_string(per) + " events").c_str() : "-", usage.ru_maxrss / 1024.0);
         std::fflush(stdout);
       };
@@ -110,7 +122,9 @@ int main(int argc, char** argv) {
   // Cost growth: least-squares slope of log(seconds per cycle) against log(N).
   auto exponent = [](const std::vector<std::pair<double, double>>& c) {
     double sx = 0, sy = 0, sxx = 0, sxy = 0, n = c.size();
-    for (auto [x, y] : c) sx += std::log(x), sy += std::log(y), sxx += std::log(x) * std::log(x), sxy += std::log(x) * std::log(y);
+    for (auto [x, y] : c)
+      sx += std::log(x), sy += std::log(y), sxx += std::log(x) * std::log(x),
+          sxy += std::log(x) * std::log(y);
     return (n * sxy - sx * sy) / (n * sxx - sx * sx);
   };
   if (soft_cost.size() > 1)
@@ -125,13 +139,16 @@ int main(int argc, char** argv) {
     if (!plot_dir.empty()) {
       std::string gp = plot_dir + "/bench_cost_growth.gp";
       std::FILE* g = std::fopen(gp.c_str(), "w");
-      std::fprintf(g, "set terminal pngcairo size 900,600 font 'Sans,12'\nset output '%s/bench_cost_growth.png'\n"
-                      "set datafile separator ','\nset logscale xy\nset xlabel 'N'\nset ylabel 'CPU seconds per simulated cycle'\n"
-                      "set key top left\nset title 'Cost growth at the paper''s density, Gamma = %.1f'\n"
-                      "plot '%s' u 1:2 w lp pt 7 t 'soft (dt = t_c/50)', '%s' u 1:3 w lp pt 5 t 'event-driven', "
-                      "x*%g dt 2 t 'linear'\n",
-                      plot_dir.c_str(), gammas.front(), csv_path.c_str(), csv_path.c_str(),
-                      soft_cost.front().second / soft_cost.front().first);
+      std::fprintf(
+          g,
+          "set terminal pngcairo size 900,600 font 'Sans,12'\nset output '%s/bench_cost_growth.png'\n"
+          "set datafile separator ','\nset logscale xy\nset xlabel 'N'\nset ylabel 'CPU seconds per "
+          "simulated cycle'\n"
+          "set key top left\nset title 'Cost growth at the paper''s density, Gamma = %.1f'\n"
+          "plot '%s' u 1:2 w lp pt 7 t 'soft (dt = t_c/50)', '%s' u 1:3 w lp pt 5 t 'event-driven', "
+          "x*%g dt 2 t 'linear'\n",
+          plot_dir.c_str(), gammas.front(), csv_path.c_str(), csv_path.c_str(),
+          soft_cost.front().second / soft_cost.front().first);
       std::fclose(g);
       if (std::system(("gnuplot '" + gp + "'").c_str()) != 0) std::fprintf(stderr, "gnuplot failed\n");
     }

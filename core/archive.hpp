@@ -1,6 +1,6 @@
 #pragma once
-// A minimal binary archive for checkpoints: tagged fields, so that a file from another version, another scene or
-// another backend is refused with a clear message instead of being misread. Values are stored bit for bit
+// A minimal binary archive for checkpoints: tagged fields, so that a file from another version, another scene
+// or another backend is refused with a clear message instead of being misread. Values are stored bit for bit
 // (doubles as their 8 bytes), which is what makes a resumed run bit-identical to an uninterrupted one.
 #include <cstdint>
 #include <cstring>
@@ -58,7 +58,8 @@ class ArchiveReader {
   void get(const char* tag, std::vector<T>& values, size_t max_count = size_t(1) << 32) {
     static_assert(std::is_trivially_copyable_v<T>);
     std::uint64_t count = expect(tag, sizeof(T), -1);
-    if (count > max_count || count * sizeof(T) > bytes_.size() - pos_) fail(std::string("field ") + tag + " is truncated or too large");
+    if (count > max_count || count * sizeof(T) > bytes_.size() - pos_)
+      fail(std::string("field ") + tag + " is truncated or too large");
     values.resize(count);
     take(values.data(), count * sizeof(T));
   }
@@ -70,7 +71,8 @@ class ArchiveReader {
   }
   bool at_end() const { return pos_ == bytes_.size(); }
   [[noreturn]] void fail(const std::string& why) const {
-    throw InputError(name_ + ": " + why + " (at byte " + std::to_string(pos_) + "); not a checkpoint of this version");
+    throw InputError(name_ + ": " + why + " (at byte " + std::to_string(pos_) +
+                     "); not a checkpoint of this version");
   }
 
  private:
@@ -85,7 +87,8 @@ class ArchiveReader {
     take(&e, sizeof e);
     take(&c, sizeof c);
     if (e != element) fail(std::string("field ") + tag + " has the wrong element size");
-    if (count >= 0 && c != static_cast<std::uint64_t>(count)) fail(std::string("field ") + tag + " has the wrong length");
+    if (count >= 0 && c != static_cast<std::uint64_t>(count))
+      fail(std::string("field ") + tag + " has the wrong length");
     return c;
   }
   void take(void* p, size_t n) {
@@ -112,7 +115,8 @@ inline std::string unseal(const std::string& file, const std::string& name) {
   std::string payload = file.substr(0, file.size() - sizeof(std::uint64_t));
   std::uint64_t h = 0;
   std::memcpy(&h, file.data() + payload.size(), sizeof h);
-  if (h != fnv1a(payload)) throw InputError(name + ": checksum mismatch: the checkpoint is damaged or truncated");
+  if (h != fnv1a(payload))
+    throw InputError(name + ": checksum mismatch: the checkpoint is damaged or truncated");
   return payload;
 }
 

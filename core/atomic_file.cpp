@@ -15,7 +15,8 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
     out.flush();
     if (!out) throw std::runtime_error("error while writing " + tmp);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + tmp + " to " + path);
 }
 
 }  // namespace shaker

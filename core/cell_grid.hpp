@@ -8,7 +8,9 @@
 namespace shaker {
 
 // Horizontal separation folded into (-L/2, L/2].
-inline double minimum_image(double d, double box) { return d - box * std::round(d / box); }
+inline double minimum_image(double d, double box) {
+  return d - box * std::round(d / box);
+}
 inline double wrap_periodic(double x, double box) {
   double w = x - box * std::floor(x / box);
   return w < box ? w : 0.0;  // floor rounding can give exactly box

@@ -48,9 +48,13 @@ double Drive::amplitude_rate(double t) const {
   return 0.0;
 }
 
-double Drive::gamma(double t) const { return amplitude(t) * omega_ * omega_ / g_; }
+double Drive::gamma(double t) const {
+  return amplitude(t) * omega_ * omega_ / g_;
+}
 
-double Drive::plate_height(double t) const { return amplitude(t) * std::cos(omega_ * t); }
+double Drive::plate_height(double t) const {
+  return amplitude(t) * std::cos(omega_ * t);
+}
 
 double Drive::plate_velocity(double t) const {
   double phase = omega_ * t;

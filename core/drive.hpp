@@ -2,8 +2,8 @@
 // Plate kinematics z_p(t) = A(t) cos(omega t) for the three protocols.
 //
 // A stepwise Gamma schedule changes A only at t = (C + 1/4)/nu (C whole cycles), where cos(omega t) = 0, so
-// the plate height stays continuous and only its velocity jumps. The linear ramp A/A0 = 1 - (t - t_hold)/tau is
-// continuous; A stays 0 once it reaches it.
+// the plate height stays continuous and only its velocity jumps. The linear ramp A/A0 = 1 - (t - t_hold)/tau
+// is continuous; A stays 0 once it reaches it.
 #include <vector>
 
 #include "core/scene.hpp"
@@ -16,11 +16,11 @@ class Drive {
 
   double omega() const { return omega_; }
   double period() const { return 2 * 3.14159265358979323846 / omega_; }
-  double amplitude(double t) const;       // A(t), m
-  double amplitude_rate(double t) const;  // dA/dt, m/s
-  double gamma(double t) const;           // A(t) omega^2 / g
-  double plate_height(double t) const;    // m
-  double plate_velocity(double t) const;  // m/s
+  double amplitude(double t) const;           // A(t), m
+  double amplitude_rate(double t) const;      // dA/dt, m/s
+  double gamma(double t) const;               // A(t) omega^2 / g
+  double plate_height(double t) const;        // m
+  double plate_velocity(double t) const;      // m/s
   double plate_acceleration(double t) const;  // m/s^2 (the impulse at a schedule step is not included)
   // Height and velocity together (one sincos): the event-driven root searches call this in their inner loop.
   void plate_motion(double t, double& height, double& velocity) const;

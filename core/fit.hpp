@@ -1,11 +1,11 @@
 #pragma once
 // Gamma_c from the linear law T_H = B (Gamma - Gamma_c) near the transition, by weighted least squares (GSL).
 //
-// Window, chosen automatically: the points with Gamma <= gamma_max (default 1.2, the near-critical range of the
-// paper's Fig. 3) whose T_H is at least `floor_fraction` (default 5%) of the largest T_H in that range, i.e. the
-// gas side of the transition without the collapsed cluster-phase points; widened to the next higher Gamma
-// points until it holds at least 3. Weights are 1/err^2 (errors floored at 1% of the value); when the scatter
-// exceeds the errors (reduced chi^2 > 1) the covariance is scaled by it.
+// Window, chosen automatically: the points with Gamma <= gamma_max (default 1.2, the near-critical range of
+// the paper's Fig. 3) whose T_H is at least `floor_fraction` (default 5%) of the largest T_H in that range,
+// i.e. the gas side of the transition without the collapsed cluster-phase points; widened to the next higher
+// Gamma points until it holds at least 3. Weights are 1/err^2 (errors floored at 1% of the value); when the
+// scatter exceeds the errors (reduced chi^2 > 1) the covariance is scaled by it.
 #include <vector>
 
 namespace shaker {

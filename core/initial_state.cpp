@@ -33,8 +33,9 @@ void place_random(State& s, const Scene& scene, gsl_rng* rng) {
   for (int placed = 0; placed < scene.N;) {
     if (++tries > max_tries) {
       std::ostringstream msg;
-      msg << "scene: random placement of N = " << scene.N << " at rho = " << scene.rho << " placed only " << placed
-          << " spheres in " << max_tries << " tries (random sequential addition jams near rho = 0.547); "
+      msg << "scene: random placement of N = " << scene.N << " at rho = " << scene.rho << " placed only "
+          << placed << " spheres in " << max_tries
+          << " tries (random sequential addition jams near rho = 0.547); "
           << "use layout = lattice or a lower rho";
       throw InputError(msg.str());
     }
@@ -94,8 +95,10 @@ State initial_state(const Scene& scene) {
   s.radius = scene.R;
   s.time = 0;
   Rng rng = make_rng(scene.seed);
-  if (scene.layout == InitialLayout::random) place_random(s, scene, rng.get());
-  else place_lattice(s, scene, rng.get());
+  if (scene.layout == InitialLayout::random)
+    place_random(s, scene, rng.get());
+  else
+    place_lattice(s, scene, rng.get());
   double floor = scene.plate ? Drive(scene).plate_height(0) : 0.0;
   for (int i = 0; i < scene.N; ++i) {
     s.z[i] = floor + scene.R * 1.01;  // just clear of the plate
@@ -139,8 +142,8 @@ void validate_state(const State& s, const Scene& scene, const std::string& name)
         double rx = minimum_image(s.x[j] - s.x[i], s.box), ry = minimum_image(s.y[j] - s.y[i], s.box);
         double rz = s.z[j] - s.z[i];
         if (rx * rx + ry * ry + rz * rz < min_d * min_d)
-          fail("spheres " + std::to_string(i) + " and " + std::to_string(j) + " (lines " + std::to_string(i + 3) +
-               ", " + std::to_string(j + 3) + ") overlap by more than 5% of R");
+          fail("spheres " + std::to_string(i) + " and " + std::to_string(j) + " (lines " +
+               std::to_string(i + 3) + ", " + std::to_string(j + 3) + ") overlap by more than 5% of R");
       }
   }
 }

@@ -6,8 +6,7 @@
 
 namespace shaker {
 
-LayerObserver::LayerObserver(const Scene& s, int expected_samples)
-    : R_(s.R), grid_(s.box_side(), 2.5 * s.R) {
+LayerObserver::LayerObserver(const Scene& s, int expected_samples) : R_(s.R), grid_(s.box_side(), 2.5 * s.R) {
   const double omega = s.omega(), period = 2 * std::numbers::pi / omega;
   gap_limit_ = 0.05 * s.R;
   speed_limit_ = 0.05 * s.g * period / 2;
@@ -23,8 +22,10 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool wit
   int gas = 0;
   for (int i = 0; i < n; ++i) {
     bool on_plate = s.z[i] - R_ - zp < gap_limit_ && std::abs(s.vz[i] - vp) < speed_limit_;
-    if (on_plate) out.with_plate += 1;
-    else gas_energy += 0.5 * s.vz[i] * s.vz[i], ++gas;
+    if (on_plate)
+      out.with_plate += 1;
+    else
+      gas_energy += 0.5 * s.vz[i] * s.vz[i], ++gas;
     if (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] < immobile_speed_ * immobile_speed_) out.immobile += 1;
   }
   if (with_order) {

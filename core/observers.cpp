@@ -71,8 +71,12 @@ void VelocityObserver::sample(const State& s, double plate_velocity) {
   n_total_ += 2.0 * n;
 }
 
-Estimate VelocityObserver::horizontal_temperature(int blocks) const { return block_average(t_h_, blocks); }
-Estimate VelocityObserver::vertical_temperature(int blocks) const { return block_average(t_v_, blocks); }
+Estimate VelocityObserver::horizontal_temperature(int blocks) const {
+  return block_average(t_h_, blocks);
+}
+Estimate VelocityObserver::vertical_temperature(int blocks) const {
+  return block_average(t_v_, blocks);
+}
 
 Estimate VelocityObserver::kurtosis(int blocks) const {
   // kappa = <v^4>/<v^2>^2 over all horizontal components of the window; error from per-block kurtosis.

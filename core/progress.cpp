@@ -21,8 +21,8 @@ void ProgressLine::update(double t, double t_end, double gamma, double work) {
   double rate = (work - start_work_) / std::max(wall, 1e-9);
   double sim_rate = (t - start_t_) / std::max(wall, 1e-9);
   double eta = sim_rate > 0 ? (t_end - t) / sim_rate : 0;
-  std::fprintf(stderr, "\r  t = %.4f s  cycle %.0f/%.0f  Gamma = %.3f  %.3g %s/s  ETA %.0f s   ", t, t / cycle_,
-               t_end / cycle_, gamma, rate, unit_.c_str(), eta);
+  std::fprintf(stderr, "\r  t = %.4f s  cycle %.0f/%.0f  Gamma = %.3f  %.3g %s/s  ETA %.0f s   ", t,
+               t / cycle_, t_end / cycle_, gamma, rate, unit_.c_str(), eta);
   std::fflush(stderr);
   printed_ = true;
 }

@@ -1,7 +1,7 @@
 #include "core/run.hpp"
 
-#include <atomic>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -32,10 +32,12 @@ struct CycleRow {
   bool averaging;
 };
 
-nlohmann::json histogram_json(const Histogram& h) { return {{"centres", h.centres}, {"density", h.density}}; }
+nlohmann::json histogram_json(const Histogram& h) {
+  return {{"centres", h.centres}, {"density", h.density}};
+}
 
-void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
-                   const RunSummary& r, const VelocityObserver& obs, const std::vector<CycleRow>& rows,
+void write_outputs(const std::string& dir, Backend& backend, const Scene& scene, const RunSummary& r,
+                   const VelocityObserver& obs, const std::vector<CycleRow>& rows,
                    const RunOptions& options) {
   write_atomically(dir + "/observables.csv", [&](std::ostream& out) {
     out << "cycle,time_s,Gamma,T_H_m2s2,T_V_m2s2,kurtosis,z_max_m,window\n" << std::setprecision(10);
@@ -78,12 +80,18 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
   j["seed"] = scene.seed;
   j["N"] = scene.N;
   j["scene"] = scene.raw;
-  j["resolved"] = {{"R", scene.R},         {"m", scene.m},
-                   {"g", scene.g},         {"Y", scene.Y},
-                   {"gamma_n", scene.gamma_n}, {"gamma_s", scene.gamma_s},
-                   {"nu", scene.nu},       {"Gamma", scene.Gamma},
-                   {"A", scene.amplitude()}, {"rho", scene.rho},
-                   {"L", scene.box_side()}, {"dt", time_step(scene)},
+  j["resolved"] = {{"R", scene.R},
+                   {"m", scene.m},
+                   {"g", scene.g},
+                   {"Y", scene.Y},
+                   {"gamma_n", scene.gamma_n},
+                   {"gamma_s", scene.gamma_s},
+                   {"nu", scene.nu},
+                   {"Gamma", scene.Gamma},
+                   {"A", scene.amplitude()},
+                   {"rho", scene.rho},
+                   {"L", scene.box_side()},
+                   {"dt", time_step(scene)},
                    {"samples_per_cycle", scene.samples_per_cycle}};
   j["build"] = {{"revision", SHAKER_GIT_REVISION}, {"type", SHAKER_BUILD_TYPE}, {"compiler", __VERSION__}};
   j["command"] = options.command_line;
@@ -105,7 +113,9 @@ std::string serialize_scene(const Scene& s) {
   return out;
 }
 
-std::string checkpoint_format() { return std::string("shaker checkpoint 1, revision ") + SHAKER_GIT_REVISION; }
+std::string checkpoint_format() {
+  return std::string("shaker checkpoint 1, revision ") + SHAKER_GIT_REVISION;
+}
 
 // The loop of a run, with everything it accumulates, so that a checkpoint can carry it.
 struct RunLoop {
@@ -180,25 +190,29 @@ struct RunLoop {
     write_atomically(options.out_dir + "/checkpoint.bin", [&](std::ostream& out) { out << seal(a.bytes()); });
   }
 
-  // Backend-independent watchdogs on every sample: non-finite values, a speed the drive cannot explain, a sphere
-  // through the plate. The run stops with IntegrityError; the last periodic checkpoint stays in place.
+  // Backend-independent watchdogs on every sample: non-finite values, a speed the drive cannot explain, a
+  // sphere through the plate. The run stops with IntegrityError; the last periodic checkpoint stays in place.
   void watch(const State& s, double t) const {
-    const double speed_limit = std::max({1.0, 100 * drive.max_amplitude() * drive.omega(), 10 * initial_speed_bound});
+    const double speed_limit =
+        std::max({1.0, 100 * drive.max_amplitude() * drive.omega(), 10 * initial_speed_bound});
     const double floor = scene.plate ? drive.plate_height(t) - scene.R : -INFINITY;
     for (int i = 0; i < s.size(); ++i) {
       double v2 = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i];
       bool finite = std::isfinite(v2 + s.x[i] + s.y[i] + s.z[i]);
       if (finite && v2 <= speed_limit * speed_limit && s.z[i] >= floor) continue;
-      std::ostringstream msg;  // only on the way out: a stream per sphere per sample costs more than the physics
+      std::ostringstream
+          msg;  // only on the way out: a stream per sphere per sample costs more than the physics
       msg << std::setprecision(4) << "watchdog: sphere " << i << " at t = " << t << " s ";
       if (!finite)
         msg << "has a non-finite position or velocity; the integration is unstable (soft: lower dt)";
       else if (v2 > speed_limit * speed_limit)
         msg << "moves at " << std::sqrt(v2) << " m/s, beyond the " << speed_limit
-            << " m/s the drive can explain (100 A omega); the integration gains energy: lower dt (soft) or check e <= 1";
+            << " m/s the drive can explain (100 A omega); the integration gains energy: lower dt (soft) or "
+               "check e <= 1";
       else
         msg << "is below the plate by " << (floor - s.z[i]) / scene.R + 1
-            << " R: it passed through the plate; raise Y or lower dt (soft), or report a prediction failure (ed)";
+            << " R: it passed through the plate; raise Y or lower dt (soft), or report a prediction failure "
+               "(ed)";
       throw IntegrityError(msg.str());
     }
   }
@@ -223,7 +237,8 @@ struct RunLoop {
       auto it = c.find(backend.work_unit());
       return it == c.end() ? 0.0 : it->second;
     };
-    const long every = options.checkpoint_every_cycles > 0 ? std::max(1L, std::lround(options.checkpoint_every_cycles)) : 0;
+    const long every =
+        options.checkpoint_every_cycles > 0 ? std::max(1L, std::lround(options.checkpoint_every_cycles)) : 0;
     for (long c = next_cycle; c < total_cycles; ++c) {
       const bool averaging = c >= eq_cycles;
       double th = 0, tv = 0, s2 = 0, s4 = 0, zmax = -1e300;
@@ -247,7 +262,8 @@ struct RunLoop {
       }
       double n2 = 2.0 * K * scene.N;
       double kurt = s2 > 0 ? (s4 / n2) / ((s2 / n2) * (s2 / n2)) : 0.0;
-      rows.push_back({double(c), t0 + c * period, drive.gamma(t0 + c * period), th / K, tv / K, kurt, zmax, averaging});
+      rows.push_back(
+          {double(c), t0 + c * period, drive.gamma(t0 + c * period), th / K, tv / K, kurt, zmax, averaging});
       if (c == eq_cycles) gamma = drive.gamma(t0 + (eq_cycles + 0.5 * avg_cycles) * period);
       if (!options.out_dir.empty() && options.snapshot_every_cycles > 0 &&
           (c + 1) % std::max(1L, std::lround(options.snapshot_every_cycles)) == 0) {
@@ -257,7 +273,8 @@ struct RunLoop {
       }
       next_cycle = c + 1;
       const bool stop = g_stop_signal.load() != 0;
-      if (!options.out_dir.empty() && ((every && next_cycle % every == 0 && next_cycle < total_cycles) || stop)) {
+      if (!options.out_dir.empty() &&
+          ((every && next_cycle % every == 0 && next_cycle < total_cycles) || stop)) {
         double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
         wall_before += elapsed, wall_start = std::chrono::steady_clock::now();
         checkpoint();
@@ -306,8 +323,12 @@ struct RunLoop {
 
 }  // namespace
 
-void request_stop(int signal_number) { g_stop_signal.store(signal_number); }
-int stop_signal() { return g_stop_signal.load(); }
+void request_stop(int signal_number) {
+  g_stop_signal.store(signal_number);
+}
+int stop_signal() {
+  return g_stop_signal.load();
+}
 
 RunSummary run_scene(Backend& backend, const Scene& scene, const RunOptions& options) {
   if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
@@ -327,7 +348,8 @@ CheckpointHeader read_checkpoint_header(ArchiveReader& a) {
   std::vector<double> o;
   a.get("options", o);
   if (o.size() != 3) a.fail("options field has the wrong length");
-  h.options.snapshot_every_cycles = o[0], h.options.checkpoint_every_cycles = o[1], h.options.trace_positions = o[2] != 0;
+  h.options.snapshot_every_cycles = o[0], h.options.checkpoint_every_cycles = o[1],
+  h.options.trace_positions = o[2] != 0;
   h.options.command_line = h.command_line;
   std::istringstream lines(scene);
   for (std::string line; std::getline(lines, line);)
@@ -335,7 +357,8 @@ CheckpointHeader read_checkpoint_header(ArchiveReader& a) {
   return h;
 }
 
-RunSummary resume_scene(Backend& backend, const Scene& scene, const RunOptions& options, ArchiveReader& rest) {
+RunSummary resume_scene(Backend& backend, const Scene& scene, const RunOptions& options,
+                        ArchiveReader& rest) {
   RunLoop loop(backend, scene, options);
   loop.load(rest);
   return loop.run();

@@ -12,10 +12,10 @@
 namespace shaker {
 
 struct RunOptions {
-  std::string out_dir;            // empty: write nothing
-  bool quiet = false;             // no progress line
-  double snapshot_every_cycles = 0;  // 0: only final.xyz
-  bool trace_positions = false;      // positions.csv: x, y of every sphere once per averaged cycle (Fig. 1)
+  std::string out_dir;                 // empty: write nothing
+  bool quiet = false;                  // no progress line
+  double snapshot_every_cycles = 0;    // 0: only final.xyz
+  bool trace_positions = false;        // positions.csv: x, y of every sphere once per averaged cycle (Fig. 1)
   double checkpoint_every_cycles = 0;  // 0: checkpoint only when stopped by a signal
   std::string command_line;
 };
@@ -23,10 +23,10 @@ struct RunOptions {
 struct RunSummary {
   Estimate T_H, T_V, kurtosis;
   Estimate with_plate, immobile, hexagonal, gas_vertical_energy;  // see layer_observer.hpp
-  double single_ball_energy = 0;  // E_1, m^2/s^2
+  double single_ball_energy = 0;                                  // E_1, m^2/s^2
   Histogram vx_histogram, vz_histogram;
-  double gamma = 0;        // Gamma at the middle of the averaging window
-  double max_height = 0;   // m, highest sphere centre seen in any sample
+  double gamma = 0;       // Gamma at the middle of the averaging window
+  double max_height = 0;  // m, highest sphere centre seen in any sample
   double wall_seconds = 0;
   double simulated_seconds = 0;
   Counters counters;
@@ -48,7 +48,7 @@ int stop_signal();
 
 struct CheckpointHeader {
   std::string backend, command_line;
-  RunOptions options;  // out_dir and quiet are the resumer's
+  RunOptions options;                        // out_dir and quiet are the resumer's
   std::vector<std::string> scene_overrides;  // the scene's keys as KEY=VALUE
 };
 // Reads and checks the header of a checkpoint (format and revision); the rest goes to resume_scene.

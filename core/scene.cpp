@@ -16,9 +16,15 @@ namespace po = boost::program_options;
 
 namespace shaker {
 
-double Scene::omega() const { return 2 * std::numbers::pi * nu; }
-double Scene::amplitude() const { return Gamma * g / (omega() * omega()); }
-double Scene::box_side() const { return std::sqrt(N * std::numbers::pi * R * R / rho); }
+double Scene::omega() const {
+  return 2 * std::numbers::pi * nu;
+}
+double Scene::amplitude() const {
+  return Gamma * g / (omega() * omega());
+}
+double Scene::box_side() const {
+  return std::sqrt(N * std::numbers::pi * R * R / rho);
+}
 
 const std::vector<std::pair<std::string, std::string>>& scene_keys() {
   static const std::vector<std::pair<std::string, std::string>> keys = {
@@ -56,7 +62,8 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
       {"beta_wall", "event-driven plate tangential restitution (-1)"},
       {"match", "none | soft: take the event-driven e and beta from the soft contact law (none)"},
       {"tc_model", "event-driven TC window, s; 0 means the soft pair contact duration (0)"},
-      {"rest_speed", "event-driven: rebound speed below which a sphere rests on the plate, m/s; 0: g t_c,wall/2 (0)"},
+      {"rest_speed",
+       "event-driven: rebound speed below which a sphere rests on the plate, m/s; 0: g t_c,wall/2 (0)"},
   };
   return keys;
 }
@@ -118,12 +125,16 @@ struct Setter {
   void boolean(const std::string& key, bool& out) const {
     auto it = raw.find(key);
     if (it == raw.end()) return;
-    if (it->second == "true" || it->second == "1" || it->second == "yes") out = true;
-    else if (it->second == "false" || it->second == "0" || it->second == "no") out = false;
-    else fail(key, "allowed values: true, false");
+    if (it->second == "true" || it->second == "1" || it->second == "yes")
+      out = true;
+    else if (it->second == "false" || it->second == "0" || it->second == "no")
+      out = false;
+    else
+      fail(key, "allowed values: true, false");
   }
   template <class E>
-  void choice(const std::string& key, E& out, std::initializer_list<std::pair<const char*, E>> options) const {
+  void choice(const std::string& key, E& out,
+              std::initializer_list<std::pair<const char*, E>> options) const {
     auto it = raw.find(key);
     if (it == raw.end()) return;
     std::string allowed;
@@ -261,7 +272,8 @@ void apply_overrides(const std::vector<std::string>& overrides, std::map<std::st
     auto eq = item.find('=');
     if (eq == std::string::npos) throw InputError("--set " + item + ": expected KEY=VALUE");
     std::string key = trim(item.substr(0, eq)), value = trim(item.substr(eq + 1));
-    if (!known.count(key)) throw InputError("--set " + item + ": unknown key '" + key + "' (see shaker keys)");
+    if (!known.count(key))
+      throw InputError("--set " + item + ": unknown key '" + key + "' (see shaker keys)");
     if (key == "A") raw.erase("Gamma");
     if (key == "Gamma") raw.erase("A");
     raw[key] = value;
@@ -303,7 +315,8 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   }
 
   po::options_description desc;
-  for (auto& [key, help] : scene_keys()) desc.add_options()(key.c_str(), po::value<std::string>(), help.c_str());
+  for (auto& [key, help] : scene_keys())
+    desc.add_options()(key.c_str(), po::value<std::string>(), help.c_str());
   po::variables_map vm;
   std::istringstream stream(text);
   try {

@@ -23,20 +23,20 @@ struct Scene {
   double m = 1.0;       // kg; the paper sets m = 1 "without loss of generality"
   double g = 9.8;       // m/s^2
   // Contact law: forces are per unit mass of one particle (the paper writes Y m_i, gamma_n m_i).
-  double Y = 1e7;        // s^-2, spring constant per unit mass
-  double gamma_n = 200;  // s^-1, normal dashpot per unit mass
-  double gamma_s = 100;  // s^-1, tangential viscous friction per unit mass
-  double restitution_target = 0;  // if > 0, gamma_n is chosen so that the pair restitution equals it
+  double Y = 1e7;                  // s^-2, spring constant per unit mass
+  double gamma_n = 200;            // s^-1, normal dashpot per unit mass
+  double gamma_s = 100;            // s^-1, tangential viscous friction per unit mass
+  double restitution_target = 0;   // if > 0, gamma_n is chosen so that the pair restitution equals it
   bool clip_normal_force = false;  // false: the paper's law as written (may turn attractive)
   TangentialVelocity tangential_velocity = TangentialVelocity::contact_point;
   bool plate = true;  // false: no plate (free gas tests)
 
   // Drive.
-  double nu = 70;        // Hz
-  double Gamma = 2.0;    // A omega^2 / g at the start of the drive
+  double nu = 70;      // Hz
+  double Gamma = 2.0;  // A omega^2 / g at the start of the drive
   DriveProtocol protocol = DriveProtocol::constant;
-  double tau = 1000;             // s, ramp decay time of A/A0 = 1 - t/tau
-  double ramp_hold_cycles = 0;   // cycles at A0 before the ramp starts
+  double tau = 1000;            // s, ramp decay time of A/A0 = 1 - t/tau
+  double ramp_hold_cycles = 0;  // cycles at A0 before the ramp starts
   std::vector<ScheduleStep> schedule;
 
   // Layer.
@@ -47,9 +47,9 @@ struct Scene {
   std::uint64_t seed = 1;
 
   // Integration and sampling.
-  double dt = 0;             // s; 0 means contact_duration_pair / dt_fraction
-  double dt_fraction = 50;   // dt = t_c / dt_fraction
-  double skin = 0.3;         // Verlet skin in units of R
+  double dt = 0;            // s; 0 means contact_duration_pair / dt_fraction
+  double dt_fraction = 50;  // dt = t_c / dt_fraction
+  double skin = 0.3;        // Verlet skin in units of R
   double equilibrate_cycles = 100;
   double average_cycles = 100;
   int samples_per_cycle = 20;
@@ -60,16 +60,16 @@ struct Scene {
   double beta = -1;       // pair tangential restitution (-1 smooth)
   double beta_wall = -1;  // plate tangential restitution
   EdMatch match = EdMatch::none;
-  double tc_model = 0;        // s, TC-model window; 0 means the soft pair contact duration
-  double rest_speed = 0;      // m/s, rebound speed below which a sphere rests on the plate; 0: g t_c,wall / 2
+  double tc_model = 0;    // s, TC-model window; 0 means the soft pair contact duration
+  double rest_speed = 0;  // m/s, rebound speed below which a sphere rests on the plate; 0: g t_c,wall / 2
 
   // Where each key was set (file:line or --set), for messages.
   std::map<std::string, std::string> origin;
   std::map<std::string, std::string> raw;  // every key as given (for summary.json)
 
-  double omega() const;         // rad/s
-  double amplitude() const;     // m, A0 = Gamma g / omega^2
-  double box_side() const;      // m, L from N and rho
+  double omega() const;      // rad/s
+  double amplitude() const;  // m, A0 = Gamma g / omega^2
+  double box_side() const;   // m, L from N and rho
   double cycle() const { return 1.0 / nu; }
 };
 

@@ -54,7 +54,9 @@ NormalLaw normal_law(const Scene& s, ContactGeometry geometry) {
   return {0.5 * s.gamma_n, std::sqrt(s.Y), s.clip_normal_force};
 }
 
-double restitution(const Scene& s, ContactGeometry geometry) { return normal_law(s, geometry).restitution(); }
+double restitution(const Scene& s, ContactGeometry geometry) {
+  return normal_law(s, geometry).restitution();
+}
 
 double contact_duration(const Scene& s, ContactGeometry geometry) {
   return normal_law(s, geometry).contact_duration();
@@ -82,7 +84,9 @@ double gamma_n_for_restitution(const Scene& s, double target) {
   return 0.5 * (lo + hi);
 }
 
-double stable_time_step_limit(const Scene& s) { return 2.0 / std::sqrt(14.0 * s.Y); }
+double stable_time_step_limit(const Scene& s) {
+  return 2.0 / std::sqrt(14.0 * s.Y);
+}
 
 double time_step(const Scene& s) {
   return s.dt > 0 ? s.dt : contact_duration(s, ContactGeometry::pair) / s.dt_fraction;

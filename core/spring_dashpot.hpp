@@ -9,7 +9,8 @@
 // Unclipped (the paper's law as written) the contact ends when delta returns to 0:
 //     t_c = pi / wd,  wd = sqrt(w0^2 - beta^2),  e = exp(-beta t_c).
 // Clipped (normal force never attractive) the force vanishes first at
-//     wd t_f = pi - atan2(2 beta wd, w0^2 - 2 beta^2), and then e = exp(-beta t_f) (cos wd t_f - beta/wd sin wd t_f)
+//     wd t_f = pi - atan2(2 beta wd, w0^2 - 2 beta^2), and then e = exp(-beta t_f) (cos wd t_f - beta/wd sin
+//     wd t_f)
 // after which the spheres separate at constant speed while still overlapping.
 // Tangential viscous force F = -gamma_s m u on the contact-point slip u (spin included):
 //     pair: du/dt = -7 gamma_s u,  wall: du/dt = -(7/2) gamma_s u   (I = 2/5 m R^2)
@@ -26,10 +27,10 @@ struct NormalLaw {
   double damping;       // beta, s^-1
   double natural_freq;  // w0, rad/s
   bool clipped;
-  double damped_freq() const;         // wd, rad/s; throws InputError when overdamped
-  double restitution() const;         // e
-  double force_zero_time() const;     // time at which the force reaches zero (== contact time unclipped)
-  double contact_duration() const;    // until the overlap ends
+  double damped_freq() const;            // wd, rad/s; throws InputError when overdamped
+  double restitution() const;            // e
+  double force_zero_time() const;        // time at which the force reaches zero (== contact time unclipped)
+  double contact_duration() const;       // until the overlap ends
   double max_overlap_per_speed() const;  // max delta / impact speed, s
 };
 
@@ -39,8 +40,8 @@ double contact_duration(const Scene& s, ContactGeometry geometry);
 double tangential_restitution(const Scene& s, ContactGeometry geometry);
 // gamma_n that gives pair restitution `target` (bisection on the monotone e(gamma_n)), s^-1.
 double gamma_n_for_restitution(const Scene& s, double target);
-// Largest stable velocity-Verlet step: 2 / w_max with w_max^2 = 14 Y, the Gershgorin bound of a sphere with six
-// in-plane neighbours and the plate all in contact (the stiffest state of a monolayer).
+// Largest stable velocity-Verlet step: 2 / w_max with w_max^2 = 14 Y, the Gershgorin bound of a sphere with
+// six in-plane neighbours and the plate all in contact (the stiffest state of a monolayer).
 double stable_time_step_limit(const Scene& s);
 // The integration step the scene asks for (dt, or t_c pair / dt_fraction).
 double time_step(const Scene& s);

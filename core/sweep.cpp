@@ -14,11 +14,13 @@
 namespace shaker {
 
 std::vector<double> default_sweep_gammas() {
-  return {6, 5, 4, 3, 2.5, 2, 1.7, 1.4, 1.2, 1.1, 1.0, 0.95, 0.9, 0.86, 0.83, 0.8, 0.78, 0.76, 0.74, 0.72, 0.7, 0.65,
-          0.6, 0.55, 0.5};
+  return {6,    5,    4,   3,    2.5,  2,    1.7,  1.4, 1.2,  1.1, 1.0,  0.95, 0.9,
+          0.86, 0.83, 0.8, 0.78, 0.76, 0.74, 0.72, 0.7, 0.65, 0.6, 0.55, 0.5};
 }
 
-std::vector<double> quick_sweep_gammas() { return {6, 3, 2, 1.4, 1.1, 1.0, 0.9, 0.85, 0.8, 0.76, 0.72, 0.65, 0.6}; }
+std::vector<double> quick_sweep_gammas() {
+  return {6, 3, 2, 1.4, 1.1, 1.0, 0.9, 0.85, 0.8, 0.76, 0.72, 0.65, 0.6};
+}
 
 namespace {
 std::string point_dir(const std::string& out, int index, double gamma) {
@@ -35,7 +37,8 @@ bool traced(const SweepOptions& o, double gamma) {
 }
 }  // namespace
 
-SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State& initial, const SweepOptions& o) {
+SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State& initial,
+                      const SweepOptions& o) {
   auto start = std::chrono::steady_clock::now();
   SweepResult result;
   State state = initial;
@@ -56,7 +59,8 @@ SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State
       RunSummary summary = run_scene(*backend, scene, run);
       result.points.push_back({gamma, summary});
       state = backend->state();
-      if (!o.quiet) std::fprintf(stderr, "  Gamma = %.3f  T_H = %.4g cm^2/s^2\n", gamma, summary.T_H.value * 1e4);
+      if (!o.quiet)
+        std::fprintf(stderr, "  Gamma = %.3f  T_H = %.4g cm^2/s^2\n", gamma, summary.T_H.value * 1e4);
     }
   } else {
     Scene scene = base;
@@ -71,7 +75,8 @@ SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State
       window.equilibrate_cycles = first ? base.equilibrate_cycles : 0;
       RunOptions run;
       run.quiet = o.quiet;
-      double gamma_mid = drive.gamma(backend->time() + (window.equilibrate_cycles + 0.5 * window.average_cycles) / scene.nu);
+      double gamma_mid =
+          drive.gamma(backend->time() + (window.equilibrate_cycles + 0.5 * window.average_cycles) / scene.nu);
       run.out_dir = point_dir(o.out_dir, index++, gamma_mid);
       RunSummary summary = run_scene(*backend, window, run);
       result.points.push_back({summary.gamma, summary});
@@ -79,27 +84,30 @@ SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State
     }
   }
   std::vector<double> g, th, err;
-  for (const auto& p : result.points) g.push_back(p.gamma), th.push_back(p.run.T_H.value), err.push_back(p.run.T_H.error);
+  for (const auto& p : result.points)
+    g.push_back(p.gamma), th.push_back(p.run.T_H.value), err.push_back(p.run.T_H.error);
   result.fit = fit_critical_point(g, th, err);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
-void write_sweep(const std::string& dir, const std::string& backend, const Scene& scene, const SweepResult& r) {
+void write_sweep(const std::string& dir, const std::string& backend, const Scene& scene,
+                 const SweepResult& r) {
   std::filesystem::create_directories(dir);
   write_atomically(dir + "/sweep.csv", [&](std::ostream& out) {
-    out << "Gamma,T_H,T_H_err,T_V,T_V_err,T_H_over_T_V,kurtosis,kurtosis_err,P0_with_plate,P0_err,gas_fraction,"
+    out << "Gamma,T_H,T_H_err,T_V,T_V_err,T_H_over_T_V,kurtosis,kurtosis_err,P0_with_plate,P0_err,gas_"
+           "fraction,"
            "immobile_fraction,hexagonal_fraction,gas_vertical_energy,gas_vertical_energy_err,E1,max_height_m,"
            "wall_seconds\n"
         << std::setprecision(8);
     for (const auto& p : r.points) {
       const RunSummary& s = p.run;
-      out << p.gamma << "," << s.T_H.value << "," << s.T_H.error << "," << s.T_V.value << "," << s.T_V.error << ","
-          << (s.T_V.value > 0 ? s.T_H.value / s.T_V.value : 0) << "," << s.kurtosis.value << "," << s.kurtosis.error
-          << "," << s.with_plate.value << "," << s.with_plate.error << "," << 1 - s.with_plate.value << ","
-          << s.immobile.value << "," << s.hexagonal.value << "," << s.gas_vertical_energy.value << ","
-          << s.gas_vertical_energy.error << "," << s.single_ball_energy << "," << s.max_height << ","
-          << s.wall_seconds << "\n";
+      out << p.gamma << "," << s.T_H.value << "," << s.T_H.error << "," << s.T_V.value << "," << s.T_V.error
+          << "," << (s.T_V.value > 0 ? s.T_H.value / s.T_V.value : 0) << "," << s.kurtosis.value << ","
+          << s.kurtosis.error << "," << s.with_plate.value << "," << s.with_plate.error << ","
+          << 1 - s.with_plate.value << "," << s.immobile.value << "," << s.hexagonal.value << ","
+          << s.gas_vertical_energy.value << "," << s.gas_vertical_energy.error << "," << s.single_ball_energy
+          << "," << s.max_height << "," << s.wall_seconds << "\n";
     }
   });
   nlohmann::json j = {{"backend", backend},

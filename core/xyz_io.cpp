@@ -26,7 +26,8 @@ void put(std::string& line, double v) {
 // Value of KEY=VALUE or KEY="VALUE" in the comment line.
 bool comment_value(const std::string& comment, const std::string& key, std::string& value) {
   auto pos = comment.find(key + "=");
-  while (pos != std::string::npos && pos > 0 && comment[pos - 1] != ' ') pos = comment.find(key + "=", pos + 1);
+  while (pos != std::string::npos && pos > 0 && comment[pos - 1] != ' ')
+    pos = comment.find(key + "=", pos + 1);
   if (pos == std::string::npos) return false;
   pos += key.size() + 1;
   if (pos < comment.size() && comment[pos] == '"') {
@@ -110,7 +111,8 @@ State read_xyz(std::istream& in, const std::string& name) {
   std::vector<std::array<double, 10>> rows;
   for (long long i = 0; i < n; ++i) {
     long line_no = 3 + i;
-    if (!std::getline(in, line)) fail(line_no, "file ends after " + std::to_string(i) + " of " + std::to_string(n) + " particles");
+    if (!std::getline(in, line))
+      fail(line_no, "file ends after " + std::to_string(i) + " of " + std::to_string(n) + " particles");
     std::string_view rest(line);
     double v[10];
     int count = 0;
@@ -126,15 +128,20 @@ State read_xyz(std::istream& in, const std::string& name) {
         first = false;
       } else {
         if (count >= 10) fail(line_no, "more than 11 columns");
-        if (!parse_double(tok, v[count])) fail(line_no, "column " + std::to_string(count + 2) + " is not a finite number");
+        if (!parse_double(tok, v[count]))
+          fail(line_no, "column " + std::to_string(count + 2) + " is not a finite number");
         ++count;
       }
       pos = end;
     }
-    if (count != 10) fail(line_no, "expected 11 columns (species x y z radius vx vy vz wx wy wz), got " + std::to_string(count + (first ? 0 : 1)));
+    if (count != 10)
+      fail(line_no, "expected 11 columns (species x y z radius vx vy vz wx wy wz), got " +
+                        std::to_string(count + (first ? 0 : 1)));
     if (!(v[3] > 0)) fail(line_no, "radius must be > 0");
-    if (i == 0) s.radius = v[3];
-    else if (v[3] != s.radius) fail(line_no, "all spheres must have the same radius");
+    if (i == 0)
+      s.radius = v[3];
+    else if (v[3] != s.radius)
+      fail(line_no, "all spheres must have the same radius");
     if (!(v[0] >= 0 && v[0] < s.box && v[1] >= 0 && v[1] < s.box))
       fail(line_no, "horizontal position outside the periodic cell [0, L)");
     std::array<double, 10> row;

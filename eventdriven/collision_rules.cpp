@@ -4,13 +4,14 @@
 
 namespace shaker {
 
-void collide_pair(SphereVelocity& a, SphereVelocity& b, const Eigen::Vector3d& n, double R, double e, double beta) {
+void collide_pair(SphereVelocity& a, SphereVelocity& b, const Eigen::Vector3d& n, double R, double e,
+                  double beta) {
   const double q = kInertiaFactor;
   Eigen::Vector3d u = a.v - b.v + R * (a.w + b.w).cross(n);
   double un = u.dot(n);
   Eigen::Vector3d ut = u - un * n;
-  // Impulse on a per unit mass: the normal part reverses u_n by (1+e), the tangential part scales u_t by -beta
-  // given the spin it also drives (both spheres turn the same way, hence the 1/(1+q) share).
+  // Impulse on a per unit mass: the normal part reverses u_n by (1+e), the tangential part scales u_t by
+  // -beta given the spin it also drives (both spheres turn the same way, hence the 1/(1+q) share).
   Eigen::Vector3d J = -0.5 * (1 + e) * un * n - 0.5 * (1 + beta) * q / (1 + q) * ut;
   a.v += J;
   b.v -= J;

@@ -15,7 +15,8 @@ struct SphereVelocity {
 constexpr double kInertiaFactor = 0.4;  // I / (m R^2) of a solid sphere
 
 // n points from sphere a to sphere b, |n| = 1.
-void collide_pair(SphereVelocity& a, SphereVelocity& b, const Eigen::Vector3d& n, double R, double e, double beta);
+void collide_pair(SphereVelocity& a, SphereVelocity& b, const Eigen::Vector3d& n, double R, double e,
+                  double beta);
 // The plate below the sphere moves vertically at plate_velocity.
 void collide_plate(SphereVelocity& s, double plate_velocity, double R, double e, double beta);
 

@@ -17,8 +17,9 @@ namespace shaker {
 namespace {
 constexpr double kInf = INFINITY;
 constexpr double kTwoPi = 2 * std::numbers::pi;
-// |n_z| beyond which a gentle pair contact gets the minimum rebound: any tilt lets gravity or the plate close a
-// slowly parting pair again within nanoseconds (seen at n_z = 0.05), so only truly horizontal contacts are spared.
+// |n_z| beyond which a gentle pair contact gets the minimum rebound: any tilt lets gravity or the plate close
+// a slowly parting pair again within nanoseconds (seen at n_z = 0.05), so only truly horizontal contacts are
+// spared.
 constexpr double kLeaningContact = 1e-6;
 }  // namespace
 
@@ -39,11 +40,14 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
     e_ = scene.e, e_wall_ = scene.e_wall, beta_ = scene.beta, beta_wall_ = scene.beta_wall;
   }
   tc_ = scene.tc_model > 0 ? scene.tc_model : contact_duration(scene, ContactGeometry::pair);
-  rest_speed_ = scene.rest_speed > 0 ? scene.rest_speed : 0.5 * g_ * contact_duration(scene, ContactGeometry::wall);
+  rest_speed_ =
+      scene.rest_speed > 0 ? scene.rest_speed : 0.5 * g_ * contact_duration(scene, ContactGeometry::wall);
   max_accel_ = g_ + (scene.plate ? drive_.max_plate_acceleration() : 0.0);
   now_ = start_time_ = rate_time_ = initial.time;
 
-  auto load = [&](std::vector<double>& dst, const Eigen::ArrayXd& src) { dst.assign(src.data(), src.data() + n_); };
+  auto load = [&](std::vector<double>& dst, const Eigen::ArrayXd& src) {
+    dst.assign(src.data(), src.data() + n_);
+  };
   load(x_, initial.x), load(y_, initial.y), load(z_, initial.z);
   load(vx_, initial.vx), load(vy_, initial.vy), load(vz_, initial.vz);
   load(wx_, initial.wx), load(wy_, initial.wy), load(wz_, initial.wz);
@@ -90,8 +94,10 @@ void EventDrivenBackend::link(int i, int cell) {
 
 void EventDrivenBackend::unlink(int i) {
   int c = cell_[i];
-  if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
-  else head_[c] = next_[i];
+  if (prev_[i] >= 0)
+    next_[prev_[i]] = next_[i];
+  else
+    head_[c] = next_[i];
   if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
   cell_[i] = -1;
 }
@@ -200,7 +206,8 @@ double EventDrivenBackend::pair_event(int i, int j, double horizon) const {
   position_at(j, now_, xj, yj, zj, vzj);
   double dx = xj - xi, dy = yj - yi;
   const double half = 0.5 * box_;  // positions stay within a cell of [0, L): one image shift at most
-  double sx = dx > half ? -box_ : (dx < -half ? box_ : 0.0), sy = dy > half ? -box_ : (dy < -half ? box_ : 0.0);
+  double sx = dx > half ? -box_ : (dx < -half ? box_ : 0.0),
+         sy = dy > half ? -box_ : (dy < -half ? box_ : 0.0);
   dx += sx, dy += sy;
   double dz = zj - zi;
   double ux = vx_[j] - vx_[i], uy = vy_[j] - vy_[i], uz = vzj - vzi;
@@ -263,7 +270,8 @@ void EventDrivenBackend::predict(int i) {
   }
   // The plate event depends only on the sphere's own trajectory: a cell crossing or a stale partner does not
   // change it, so it is searched once per trajectory (count_) and drive segment.
-  if (plate_cache_count_[i] != count_[i] || plate_cache_epoch_[i] != next_change_ || plate_cache_time_[i] < now_) {
+  if (plate_cache_count_[i] != count_[i] || plate_cache_epoch_[i] != next_change_ ||
+      plate_cache_time_[i] < now_) {
     Kind kind;
     plate_cache_time_[i] = plate_event(i, kind);
     plate_cache_kind_[i] = kind;
@@ -332,8 +340,8 @@ void EventDrivenBackend::do_pair(int i, int j) {
     vz_[i] = vz_[j] = drive_.plate_velocity(now_);
   } else if (scene_.plate) {
     // A sphere touching the plate after the collision with a vertical speed relative to it below rest_speed
-    // rests (as after a slow plate impact); otherwise it flies, or hits the plate again at once. Without this a
-    // sphere wedged between a neighbour and the plate trades zero-time collisions with both forever.
+    // rests (as after a slow plate impact); otherwise it flies, or hits the plate again at once. Without this
+    // a sphere wedged between a neighbour and the plate trades zero-time collisions with both forever.
     double zp = drive_.plate_height(now_), vp = drive_.plate_velocity(now_);
     bool can_rest = drive_.plate_acceleration(now_) >= -g_;
     for (int k : {i, j}) {
@@ -348,8 +356,9 @@ void EventDrivenBackend::do_pair(int i, int j) {
   } else {
     resting_[i] = resting_[j] = 0;
   }
-  // Putting a sphere on the plate removes its vertical speed, which can leave a gentle pair still approaching:
-  // it would collide again at once. Part such a pair horizontally at a tiny speed instead (counted).
+  // Putting a sphere on the plate removes its vertical speed, which can leave a gentle pair still
+  // approaching: it would collide again at once. Part such a pair horizontally at a tiny speed instead
+  // (counted).
   Eigen::Vector3d va(vx_[i], vy_[i], vz_[i]), vb(vx_[j], vy_[j], vz_[j]);
   double parting = (vb - va).dot(n), nh2 = n.x() * n.x() + n.y() * n.y();
   const double tiny = 1e-6 * rest_speed_;
@@ -402,7 +411,8 @@ void EventDrivenBackend::do_leave(int i) {
   double gamma = drive_.gamma(now_);
   if (drive_.plate_acceleration(now_) <= -g_ * (1 - 1e-9) && gamma > 1) {
     resting_[i] = 0;
-    // Until the plate's acceleration returns to -g (the middle of the window is a safe bound) the gap only grows.
+    // Until the plate's acceleration returns to -g (the middle of the window is a safe bound) the gap only
+    // grows.
     plate_clear_until_[i] = now_ + std::acos(1 / gamma) / drive_.omega();
     ++count_[i];
     ++leave_events_;
@@ -418,7 +428,8 @@ void EventDrivenBackend::check_rate() {
   if (events > allowed) {
     std::ostringstream msg;
     msg << "event-driven watchdog: " << events << " events for " << n_ << " spheres in " << span
-        << " s of simulated time at t = " << now_ << " s (inelastic collapse the remedies did not stop); last events:";
+        << " s of simulated time at t = " << now_
+        << " s (inelastic collapse the remedies did not stop); last events:";
     static const char* names[] = {"none", "pair", "plate", "cell", "leave", "recheck"};
     for (size_t k = 0; k < 6; ++k) {
       const auto& r = recent_[(events_ - k) % recent_.size()];
@@ -466,7 +477,8 @@ void EventDrivenBackend::advance_to(double t) {
     now_ = te;
     ++events_;
     const Pending p = pending_[i];
-    recent_[events_ % recent_.size()] = {now_, i, p.kind == Kind::pair ? p.partner : -1, static_cast<int>(p.kind)};
+    recent_[events_ % recent_.size()] = {now_, i, p.kind == Kind::pair ? p.partner : -1,
+                                         static_cast<int>(p.kind)};
     switch (p.kind) {
       case Kind::pair:
         if (count_[p.partner] != p.partner_count) {
@@ -501,7 +513,8 @@ void EventDrivenBackend::advance_to(double t) {
   // Debug and sanitizer builds verify every advance: no overlap beyond rounding, nobody under the plate,
   // calendar in order.
   if (std::string broken = check_consistency(1e-9); !broken.empty())
-    throw IntegrityError("event-driven consistency check failed at t = " + std::to_string(now_) + " s: " + broken);
+    throw IntegrityError("event-driven consistency check failed at t = " + std::to_string(now_) +
+                         " s: " + broken);
 #endif
 }
 
@@ -552,7 +565,8 @@ std::string EventDrivenBackend::check_consistency(double tolerance) const {
         position_at(j, now_, xj, yj, zj, vzj);
         double dx = minimum_image(xj - xi, box_), dy = minimum_image(yj - yi, box_), dz = zj - zi;
         double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-        if (d < 2 * R_ * (1 - tolerance)) out << "spheres " << i << ", " << j << " overlap by " << (2 * R_ - d) / R_ << " R; ";
+        if (d < 2 * R_ * (1 - tolerance))
+          out << "spheres " << i << ", " << j << " overlap by " << (2 * R_ - d) / R_ << " R; ";
       }
   }
   return out.str();
@@ -583,10 +597,11 @@ namespace shaker {
 
 namespace {
 template <class F>
-void each_array(F&& f, std::vector<double>& t0, std::vector<double>& x, std::vector<double>& y, std::vector<double>& z,
-                std::vector<double>& vx, std::vector<double>& vy, std::vector<double>& vz, std::vector<double>& wx,
-                std::vector<double>& wy, std::vector<double>& wz, std::vector<double>& last,
-                std::vector<double>& clear, std::vector<double>& vz2, std::vector<double>& cache_time) {
+void each_array(F&& f, std::vector<double>& t0, std::vector<double>& x, std::vector<double>& y,
+                std::vector<double>& z, std::vector<double>& vx, std::vector<double>& vy,
+                std::vector<double>& vz, std::vector<double>& wx, std::vector<double>& wy,
+                std::vector<double>& wz, std::vector<double>& last, std::vector<double>& clear,
+                std::vector<double>& vz2, std::vector<double>& cache_time) {
   f("ed.t0", t0), f("ed.x", x), f("ed.y", y), f("ed.z", z), f("ed.vx", vx), f("ed.vy", vy), f("ed.vz", vz);
   f("ed.wx", wx), f("ed.wy", wy), f("ed.wz", wz), f("ed.last_collision", last), f("ed.plate_clear", clear);
   f("ed.vz2_integral", vz2), f("ed.plate_cache_time", cache_time);
@@ -598,8 +613,8 @@ void EventDrivenBackend::save(ArchiveWriter& a) const {
   a.put("ed.n", n_);
   a.put("ed.now", now_);
   each_array([&](const char* tag, std::vector<double>& v) { a.put(tag, v); }, self->t0_, self->x_, self->y_,
-             self->z_, self->vx_, self->vy_, self->vz_, self->wx_, self->wy_, self->wz_, self->last_collision_,
-             self->plate_clear_until_, self->vz2_integral_, self->plate_cache_time_);
+             self->z_, self->vx_, self->vy_, self->vz_, self->wx_, self->wy_, self->wz_,
+             self->last_collision_, self->plate_clear_until_, self->vz2_integral_, self->plate_cache_time_);
   a.put("ed.resting", resting_);
   a.put("ed.count", count_);
   a.put("ed.cell", cell_);
@@ -612,9 +627,10 @@ void EventDrivenBackend::save(ArchiveWriter& a) const {
   a.put("ed.plate_cache_epoch", plate_cache_epoch_);
   a.put("ed.next_change", next_change_);
   calendar_.save(a);
-  a.put("ed.counters", std::vector<std::uint64_t>{events_, pair_events_, plate_events_, cell_events_, leave_events_,
-                                                  recheck_events_, stale_events_, tc_elastic_, rest_entries_,
-                                                  initial_projections_, drive_changes_, min_rebounds_, rate_events_});
+  a.put("ed.counters",
+        std::vector<std::uint64_t>{events_, pair_events_, plate_events_, cell_events_, leave_events_,
+                                   recheck_events_, stale_events_, tc_elastic_, rest_entries_,
+                                   initial_projections_, drive_changes_, min_rebounds_, rate_events_});
   a.put("ed.rate_time", rate_time_);
   a.put("ed.recent", recent_);
 }
@@ -643,10 +659,10 @@ void EventDrivenBackend::load(ArchiveReader& a) {
   a.get("ed.plate_cache_epoch", plate_cache_epoch_);
   a.get("ed.next_change", next_change_);
   const size_t N = n_;
-  if (resting_.size() != N || count_.size() != N || cell_.size() != N || next_.size() != N || prev_.size() != N ||
-      pending_.size() != N || plate_cache_kind_.size() != N || plate_cache_count_.size() != N ||
-      plate_cache_epoch_.size() != N || head_.size() != static_cast<size_t>(grid_.cell_count()) ||
-      next_change_ > changes_.size())
+  if (resting_.size() != N || count_.size() != N || cell_.size() != N || next_.size() != N ||
+      prev_.size() != N || pending_.size() != N || plate_cache_kind_.size() != N ||
+      plate_cache_count_.size() != N || plate_cache_epoch_.size() != N ||
+      head_.size() != static_cast<size_t>(grid_.cell_count()) || next_change_ > changes_.size())
     a.fail("event-driven fields disagree with the scene");
   for (int i = 0; i < n_; ++i)
     if (cell_[i] < 0 || cell_[i] >= grid_.cell_count() || next_[i] < -1 || next_[i] >= n_ || prev_[i] < -1 ||

@@ -1,20 +1,22 @@
 #pragma once
 // Exact event-driven dynamics of inelastic hard spheres on the vibrated plate.
 //
-// Motion between events (free flight: linear horizontally, a parabola vertically, constant spin; or resting on
-// the plate: z = z_p(t) + R) owns all root finding; what happens at an event is in collision_rules; the calendar
-// (event_calendar) knows no physics. Each particle carries its own time t0 and is brought to the present only
-// when an event or a sample touches it. One pending event per particle; an event with a partner is stale when
-// the partner's collision counter moved on since the prediction.
+// Motion between events (free flight: linear horizontally, a parabola vertically, constant spin; or resting
+// on the plate: z = z_p(t) + R) owns all root finding; what happens at an event is in collision_rules; the
+// calendar (event_calendar) knows no physics. Each particle carries its own time t0 and is brought to the
+// present only when an event or a sample touches it. One pending event per particle; an event with a partner
+// is stale when the partner's collision counter moved on since the prediction.
 //
 // Remedies for inelastic collapse (counted in counters()):
 //  - TC model: a pair collision within t_c of either sphere's previous collision is elastic (e = 1, smooth),
 //    t_c = tc_model, by default the soft law's pair contact duration.
-//  - Resting: a sphere whose rebound speed relative to the plate is below rest_speed (by default g t_c,wall / 2,
+//  - Resting: a sphere whose rebound speed relative to the plate is below rest_speed (by default g t_c,wall /
+//  2,
 //    the speed whose flight is no longer than a soft contact) moves with the plate; it leaves when the plate
 //    accelerates downward faster than g, or when another sphere knocks it off. While resting its horizontal
 //    velocity and spin stay constant (the plate's tangential restitution acted at the impacts).
-//  - Minimum rebound: a sphere cannot rest on or lean against another in hard-sphere dynamics (it would collide
+//  - Minimum rebound: a sphere cannot rest on or lean against another in hard-sphere dynamics (it would
+//  collide
 //    again at once, forever); a contact off the horizontal (|n_z| > 1e-6) that would part slower than
 //    rest_speed parts at rest_speed instead (momentum conserved; a tiny energy input, counted). Horizontal
 //    contacts (between spheres resting on the plate) are untouched.

@@ -23,8 +23,10 @@ class EventCalendar {
   void set(int particle, double t) {
     double old = time_[particle];
     time_[particle] = t;
-    if (t < old) up(slot_[particle]);
-    else down(slot_[particle]);
+    if (t < old)
+      up(slot_[particle]);
+    else
+      down(slot_[particle]);
   }
   void save(ArchiveWriter& a) const {
     a.put("calendar.time", time_);
@@ -43,7 +45,8 @@ class EventCalendar {
     for (size_t k = 1; k < heap_.size(); ++k)
       if (less(heap_[k], heap_[(k - 1) / 2])) return false;
     for (size_t k = 0; k < heap_.size(); ++k)
-      if (heap_[k] < 0 || heap_[k] >= static_cast<int>(heap_.size()) || slot_[heap_[k]] != static_cast<int>(k))
+      if (heap_[k] < 0 || heap_[k] >= static_cast<int>(heap_.size()) ||
+          slot_[heap_[k]] != static_cast<int>(k))
         return false;
     return true;
   }

@@ -18,8 +18,8 @@ struct RootSearch {
 };
 
 template <class Gap>  // Gap: void(double t, double& f, double& df)
-RootSearch first_root(const Gap& gap, double t0, double t_end, double bound_second_derivative, double tolerance,
-                      int max_steps = 10000) {
+RootSearch first_root(const Gap& gap, double t0, double t_end, double bound_second_derivative,
+                      double tolerance, int max_steps = 10000) {
   double t = t0;
   for (int k = 0; k < max_steps; ++k) {
     double f, df;

@@ -83,12 +83,14 @@ ProbeResult probe_wall(const Scene& base, double vn, double vt, double dt, doubl
   st.z[0] = s.R + vn * h * (1 + onset_phase);
   st.vz[0] = -vn, st.vx[0] = vt;
   SoftSphereBackend b(s, st);
-  return run_probe(b, [&](const State& q) { return q.z[0] - s.R; }, [&](const State& q, ProbeResult& r) {
-    r.restitution = q.vz[0] / vn;
-    bool spin = s.tangential_velocity == TangentialVelocity::contact_point;
-    double slip = q.vx[0] - (spin ? s.R * q.wy[0] : 0.0);
-    r.tangential_restitution = vt != 0 ? -slip / vt : 0.0;
-  });
+  return run_probe(
+      b, [&](const State& q) { return q.z[0] - s.R; },
+      [&](const State& q, ProbeResult& r) {
+        r.restitution = q.vz[0] / vn;
+        bool spin = s.tangential_velocity == TangentialVelocity::contact_point;
+        double slip = q.vx[0] - (spin ? s.R * q.wy[0] : 0.0);
+        r.tangential_restitution = vt != 0 ? -slip / vt : 0.0;
+      });
 }
 
 }  // namespace shaker

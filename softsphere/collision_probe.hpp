@@ -16,8 +16,10 @@ struct ProbeResult {
 
 // A pair approaching at normal_speed with tangential relative speed tangential_speed (no gravity, no plate);
 // onset_phase in [0, 1) places the first contact within a step, so that errors can be maximised over phases.
-ProbeResult probe_pair(const Scene& scene, double normal_speed, double tangential_speed, double dt, double onset_phase);
+ProbeResult probe_pair(const Scene& scene, double normal_speed, double tangential_speed, double dt,
+                       double onset_phase);
 // A sphere hitting a still plate (no gravity).
-ProbeResult probe_wall(const Scene& scene, double normal_speed, double tangential_speed, double dt, double onset_phase);
+ProbeResult probe_wall(const Scene& scene, double normal_speed, double tangential_speed, double dt,
+                       double onset_phase);
 
 }  // namespace shaker

@@ -11,7 +11,8 @@
 namespace shaker {
 
 namespace {
-// An overlap deeper than this fraction of R means the time step or the stiffness is wrong for the impact speeds.
+// An overlap deeper than this fraction of R means the time step or the stiffness is wrong for the impact
+// speeds.
 constexpr double kMaxOverlapFraction = 0.5;
 }  // namespace
 
@@ -37,7 +38,9 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
     throw InputError(msg.str());
   }
   time_ = initial.time;
-  auto load = [&](std::vector<double>& dst, const Eigen::ArrayXd& src) { dst.assign(src.data(), src.data() + n_); };
+  auto load = [&](std::vector<double>& dst, const Eigen::ArrayXd& src) {
+    dst.assign(src.data(), src.data() + n_);
+  };
   load(x_, initial.x), load(y_, initial.y), load(z_, initial.z);
   load(vx_, initial.vx), load(vy_, initial.vy), load(vz_, initial.vz);
   load(wx_, initial.wx), load(wy_, initial.wy), load(wz_, initial.wz);
@@ -150,8 +153,8 @@ void SoftSphereBackend::rebuild_neighbours() {
 }
 
 namespace {
-// Gravity plus the plate's spring-dashpot and viscous friction on one sphere, branch-free so that the particle
-// loop vectorises. v*, w* are the (predicted) velocities at the time of the force.
+// Gravity plus the plate's spring-dashpot and viscous friction on one sphere, branch-free so that the
+// particle loop vectorises. v*, w* are the (predicted) velocities at the time of the force.
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
 inline void plate_and_gravity(double z, double vx, double vy, double vz, double wx, double wy, double zp,
                               double vzp, double R, double Y, double gn, double gs, double g, double& ax,
@@ -164,7 +167,8 @@ inline void plate_and_gravity(double z, double vx, double vy, double vz, double 
     double f = Y * overlap + gn * (vzp - vz);
     if constexpr (kClip) f = f > 0 ? f : 0.0;
     az += touching ? f : 0.0;
-    // Counts as double sums: the reductions GCC vectorises on this target (int and max reductions it does not).
+    // Counts as double sums: the reductions GCC vectorises on this target (int and max reductions it does
+    // not).
     touching_count += touching ? 1.0 : 0.0;
     too_deep += overlap > overlap_bound ? 1.0 : 0.0;
     if constexpr (kRotation) {
@@ -190,9 +194,9 @@ void SoftSphereBackend::forces(double t, double c) {
   for (int i = 0; i < n_; ++i) {
     plate_and_gravity<kRotation, kPlate, kClip, kSpinSlip>(
         z_[i], vx_[i] + c * ax_[cur_][i], vy_[i] + c * ay_[cur_][i], vz_[i] + c * az_[cur_][i],
-        wx_[i] + c * bx_[cur_][i], wy_[i] + c * by_[cur_][i], zp, vzp, R_, Y_, gamma_n_, gamma_s_, g_, ax_[nxt][i],
-        ay_[nxt][i], az_[nxt][i], kRotation ? bx_[nxt][i] : unused_b, kRotation ? by_[nxt][i] : unused_b, touching,
-        max_overlap_, too_deep);
+        wx_[i] + c * bx_[cur_][i], wy_[i] + c * by_[cur_][i], zp, vzp, R_, Y_, gamma_n_, gamma_s_, g_,
+        ax_[nxt][i], ay_[nxt][i], az_[nxt][i], kRotation ? bx_[nxt][i] : unused_b,
+        kRotation ? by_[nxt][i] : unused_b, touching, max_overlap_, too_deep);
     if constexpr (kRotation) bz_[nxt][i] = 0.0;
   }
   wall_contact_steps_ += static_cast<long long>(touching);
@@ -203,7 +207,8 @@ void SoftSphereBackend::forces(double t, double c) {
 void SoftSphereBackend::note_wall_overlap(double t, double zp) {
   for (int i = 0; i < n_; ++i) {
     double overlap = R_ - (z_[i] - zp);
-    if (overlap > deepest_overlap_) deepest_overlap_ = overlap, deepest_time_ = t, deepest_partner_ = -1, deepest_particle_ = i;
+    if (overlap > deepest_overlap_)
+      deepest_overlap_ = overlap, deepest_time_ = t, deepest_partner_ = -1, deepest_particle_ = i;
   }
 }
 
@@ -337,8 +342,8 @@ void SoftSphereBackend::step(double h) {
     double bxi, byi;
     plate_and_gravity<kRotation, kPlate, kClip, kSpinSlip>(
         zi, vxi + c * oax[i], vyi + c * oay[i], vzi + c * oaz[i], wxi + c * (kRotation ? obx[i] : 0.0),
-        wyi + c * (kRotation ? oby[i] : 0.0), zp, vzp, R, Y, gn, gs, g, ax[i], ay[i], az[i], bxi, byi, touching,
-        overlap_bound, too_deep);
+        wyi + c * (kRotation ? oby[i] : 0.0), zp, vzp, R, Y, gn, gs, g, ax[i], ay[i], az[i], bxi, byi,
+        touching, overlap_bound, too_deep);
     if constexpr (kRotation) bx[i] = bxi, by[i] = byi, bz[i] = 0.0;
   }
   time_ = t;
@@ -370,8 +375,10 @@ void SoftSphereBackend::check_watchdogs() {
   if (deepest_overlap_ > max_overlap_) {
     std::ostringstream msg;
     msg << "soft-sphere watchdog: overlap " << deepest_overlap_ / R_ << " R of sphere " << deepest_particle_;
-    if (deepest_partner_ >= 0) msg << " with sphere " << deepest_partner_;
-    else msg << " with the plate";
+    if (deepest_partner_ >= 0)
+      msg << " with sphere " << deepest_partner_;
+    else
+      msg << " with the plate";
     msg << " at t = " << deepest_time_ << " s exceeds " << kMaxOverlapFraction
         << " R: the impact is too fast for Y (raise Y) or the time step too long (lower dt)";
     throw IntegrityError(msg.str());
@@ -426,12 +433,26 @@ void SoftSphereBackend::save(ArchiveWriter& a) const {
   a.put("soft.time", time_);
   a.put("soft.pending_kick", pending_kick_);
   a.put("soft.steps", steps_);
-  for (auto [tag, v] : {std::pair{"soft.x", &x_}, {"soft.y", &y_}, {"soft.z", &z_}, {"soft.vx", &vx_}, {"soft.vy", &vy_},
-                        {"soft.vz", &vz_}, {"soft.wx", &wx_}, {"soft.wy", &wy_}, {"soft.wz", &wz_},
-                        {"soft.ax", &ax_[cur_]}, {"soft.ay", &ay_[cur_]}, {"soft.az", &az_[cur_]},
-                        {"soft.bx", &bx_[cur_]}, {"soft.by", &by_[cur_]}, {"soft.bz", &bz_[cur_]},
-                        {"soft.x_ref", &x_ref_}, {"soft.y_ref", &y_ref_}, {"soft.z_ref", &z_ref_},
-                        {"soft.shift_x", &shift_x_}, {"soft.shift_y", &shift_y_}})
+  for (auto [tag, v] : {std::pair{"soft.x", &x_},
+                        {"soft.y", &y_},
+                        {"soft.z", &z_},
+                        {"soft.vx", &vx_},
+                        {"soft.vy", &vy_},
+                        {"soft.vz", &vz_},
+                        {"soft.wx", &wx_},
+                        {"soft.wy", &wy_},
+                        {"soft.wz", &wz_},
+                        {"soft.ax", &ax_[cur_]},
+                        {"soft.ay", &ay_[cur_]},
+                        {"soft.az", &az_[cur_]},
+                        {"soft.bx", &bx_[cur_]},
+                        {"soft.by", &by_[cur_]},
+                        {"soft.bz", &bz_[cur_]},
+                        {"soft.x_ref", &x_ref_},
+                        {"soft.y_ref", &y_ref_},
+                        {"soft.z_ref", &z_ref_},
+                        {"soft.shift_x", &shift_x_},
+                        {"soft.shift_y", &shift_y_}})
     a.put(tag, *v);
   a.put("soft.pair_i", pair_i_);
   a.put("soft.pair_j", pair_j_);
@@ -448,21 +469,38 @@ void SoftSphereBackend::load(ArchiveReader& a) {
   a.get("soft.pending_kick", pending_kick_);
   a.get("soft.steps", steps_);
   cur_ = 0;
-  for (auto [tag, v] : {std::pair{"soft.x", &x_}, {"soft.y", &y_}, {"soft.z", &z_}, {"soft.vx", &vx_}, {"soft.vy", &vy_},
-                        {"soft.vz", &vz_}, {"soft.wx", &wx_}, {"soft.wy", &wy_}, {"soft.wz", &wz_},
-                        {"soft.ax", &ax_[0]}, {"soft.ay", &ay_[0]}, {"soft.az", &az_[0]},
-                        {"soft.bx", &bx_[0]}, {"soft.by", &by_[0]}, {"soft.bz", &bz_[0]},
-                        {"soft.x_ref", &x_ref_}, {"soft.y_ref", &y_ref_}, {"soft.z_ref", &z_ref_},
-                        {"soft.shift_x", &shift_x_}, {"soft.shift_y", &shift_y_}}) {
+  for (auto [tag, v] : {std::pair{"soft.x", &x_},
+                        {"soft.y", &y_},
+                        {"soft.z", &z_},
+                        {"soft.vx", &vx_},
+                        {"soft.vy", &vy_},
+                        {"soft.vz", &vz_},
+                        {"soft.wx", &wx_},
+                        {"soft.wy", &wy_},
+                        {"soft.wz", &wz_},
+                        {"soft.ax", &ax_[0]},
+                        {"soft.ay", &ay_[0]},
+                        {"soft.az", &az_[0]},
+                        {"soft.bx", &bx_[0]},
+                        {"soft.by", &by_[0]},
+                        {"soft.bz", &bz_[0]},
+                        {"soft.x_ref", &x_ref_},
+                        {"soft.y_ref", &y_ref_},
+                        {"soft.z_ref", &z_ref_},
+                        {"soft.shift_x", &shift_x_},
+                        {"soft.shift_y", &shift_y_}}) {
     a.get(tag, *v);
-    if (v != &shift_x_ && v != &shift_y_ && static_cast<int>(v->size()) != n_) a.fail(std::string(tag) + " has the wrong length");
+    if (v != &shift_x_ && v != &shift_y_ && static_cast<int>(v->size()) != n_)
+      a.fail(std::string(tag) + " has the wrong length");
   }
   a.get("soft.pair_i", pair_i_);
   a.get("soft.pair_j", pair_j_);
-  if (pair_i_.size() != pair_j_.size() || pair_i_.size() != shift_x_.size() || shift_x_.size() != shift_y_.size())
+  if (pair_i_.size() != pair_j_.size() || pair_i_.size() != shift_x_.size() ||
+      shift_x_.size() != shift_y_.size())
     a.fail("neighbour list fields disagree in length");
   for (size_t k = 0; k < pair_i_.size(); ++k)
-    if (pair_i_[k] < 0 || pair_i_[k] >= n_ || pair_j_[k] < 0 || pair_j_[k] >= n_) a.fail("neighbour index out of range");
+    if (pair_i_[k] < 0 || pair_i_[k] >= n_ || pair_j_[k] < 0 || pair_j_[k] >= n_)
+      a.fail("neighbour index out of range");
   std::vector<long long> c;
   a.get("soft.counters", c);
   std::vector<double> d;

@@ -11,12 +11,12 @@
 // synchronised only when a sample asks (state()). The step is shrunk slightly so that a whole number of steps
 // fits between samples: every sample time is hit exactly on a uniform step grid.
 //
-// Neighbours: a Verlet half-list with skin on the shared horizontal cell grid (3D distance), with the periodic
-// image shift of each pair stored at build time; rebuilt when any sphere has moved more than half the skin.
-// (A list on horizontal distance only, which vertical bouncing cannot invalidate, measured slower: 0.66 s
-// against 0.59 s for the bench scene, since it holds the vertically separated pairs too.)
-// The physics a scene does not use (rotation when gamma_s = 0, the plate, force clipping) is chosen once at
-// construction as a template instance; the hot loops carry no per-particle branches for it.
+// Neighbours: a Verlet half-list with skin on the shared horizontal cell grid (3D distance), with the
+// periodic image shift of each pair stored at build time; rebuilt when any sphere has moved more than half
+// the skin. (A list on horizontal distance only, which vertical bouncing cannot invalidate, measured slower:
+// 0.66 s against 0.59 s for the bench scene, since it holds the vertically separated pairs too.) The physics
+// a scene does not use (rotation when gamma_s = 0, the plate, force clipping) is chosen once at construction
+// as a template instance; the hot loops carry no per-particle branches for it.
 #include <array>
 #include <vector>
 
@@ -41,7 +41,8 @@ class SoftSphereBackend final : public Backend {
   void load(ArchiveReader& archive) override;
 
   double time_step() const { return dt_; }
-  // The step a scene gets: its dt (or t_c / dt_fraction), shrunk to fit a whole number into a sample interval.
+  // The step a scene gets: its dt (or t_c / dt_fraction), shrunk to fit a whole number into a sample
+  // interval.
   static double fitted_time_step(const Scene& scene);
   long long neighbour_pairs() const { return static_cast<long long>(pair_i_.size()); }
 
@@ -72,7 +73,7 @@ class SoftSphereBackend final : public Backend {
   // Accelerations (force / m) and angular accelerations, double-buffered: [cur_] holds a(n).
   std::array<std::vector<double>, 2> ax_, ay_, az_, bx_, by_, bz_;
   int cur_ = 0;
-  std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last list build
+  std::vector<double> x_ref_, y_ref_, z_ref_;           // positions at the last list build
   std::vector<double> sorted_x_, sorted_y_, sorted_z_;  // positions in cell order, for the list build
   std::vector<int> pair_i_, pair_j_;
   std::vector<double> shift_x_, shift_y_;

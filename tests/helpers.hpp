@@ -1,10 +1,9 @@
 #pragma once
-// Small builders shared by the tests: scenes set up in code (so that limits such as g = 0 are reachable, which
-// scene files refuse) and hand-placed states.
+// Small builders shared by the tests: scenes set up in code (so that limits such as g = 0 are reachable,
+// which scene files refuse) and hand-placed states.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <algorithm>
 
 #include "core/cell_grid.hpp"
 #include "core/scene.hpp"

@@ -1,13 +1,13 @@
 // The shaker command as a user meets it: exit statuses, one-line errors, nothing written on bad input.
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <string>
 #include <iterator>
-#include <unistd.h>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace {
 struct Result {
@@ -65,8 +65,8 @@ TEST_CASE("init writes a state that run accepts as --initial", "[cli]") {
   std::string file = temp("init.xyz"), dir = temp("fromstate");
   Result r = shell("init default --set N=64 -o " + file);
   REQUIRE(r.status == 0);
-  r = shell("run default --set N=64 --set equilibrate_cycles=1 --set average_cycles=1 --quiet --initial " + file +
-            " --out " + dir);
+  r = shell("run default --set N=64 --set equilibrate_cycles=1 --set average_cycles=1 --quiet --initial " +
+            file + " --out " + dir);
   CHECK(r.status == 0);
   CHECK(std::filesystem::exists(dir + "/summary.json"));
   // A state from another scene is refused.
@@ -78,14 +78,16 @@ TEST_CASE("init writes a state that run accepts as --initial", "[cli]") {
 TEST_CASE("laws --json has the keys scripts rely on", "[cli]") {
   Result r = shell("laws default --json");
   CHECK(r.status == 0);
-  for (const char* key : {"restitution_pair", "restitution_wall", "contact_duration_pair", "contact_duration_wall",
-                          "tangential_restitution_pair", "tangential_restitution_wall", "\"dt\""})
+  for (const char* key :
+       {"restitution_pair", "restitution_wall", "contact_duration_pair", "contact_duration_wall",
+        "tangential_restitution_pair", "tangential_restitution_wall", "\"dt\""})
     CHECK(r.output.find(key) != std::string::npos);
 }
 
 TEST_CASE("reproduce --quick on a tiny layer writes the report and the six figures", "[cli][sweep]") {
   std::string dir = temp("reproduce");
-  Result r = shell("reproduce --quick --jobs 2 --set N=64 --set equilibrate_cycles=2 --set average_cycles=3 --out " + dir);
+  Result r = shell(
+      "reproduce --quick --jobs 2 --set N=64 --set equilibrate_cycles=2 --set average_cycles=3 --out " + dir);
   INFO(r.output);
   REQUIRE(r.status == 0);
   std::ifstream md(dir + "/docs/RESULTS.md");
@@ -111,8 +113,10 @@ TEST_CASE("laws --measure integrates the law and agrees with the closed forms", 
   Result r = shell("laws default --measure --json");
   REQUIRE(r.status == 0);
   auto j = nlohmann::json::parse(r.output);
-  CHECK(j["measured_restitution_pair"].get<double>() == Approx(j["restitution_pair"].get<double>()).epsilon(0.005));
-  CHECK(j["measured_restitution_wall"].get<double>() == Approx(j["restitution_wall"].get<double>()).epsilon(0.005));
+  CHECK(j["measured_restitution_pair"].get<double>() ==
+        Approx(j["restitution_pair"].get<double>()).epsilon(0.005));
+  CHECK(j["measured_restitution_wall"].get<double>() ==
+        Approx(j["restitution_wall"].get<double>()).epsilon(0.005));
   CHECK(j["measured_contact_duration_pair"].get<double>() ==
         Approx(j["contact_duration_pair"].get<double>()).epsilon(0.01));
   CHECK(j["measured_tangential_restitution_wall"].get<double>() ==

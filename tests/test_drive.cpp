@@ -13,7 +13,8 @@ void check_derivatives(const Drive& d, double t0, double t1) {
     double t = t0 + (t1 - t0) * k / 200.0;
     double v_fd = (d.plate_height(t + h) - d.plate_height(t - h)) / (2 * h);
     double a_fd = (d.plate_height(t + h) - 2 * d.plate_height(t) + d.plate_height(t - h)) / (h * h);
-    double scale_v = d.amplitude(t) * d.omega() + 1e-12, scale_a = d.amplitude(t) * d.omega() * d.omega() + 1e-9;
+    double scale_v = d.amplitude(t) * d.omega() + 1e-12,
+           scale_a = d.amplitude(t) * d.omega() * d.omega() + 1e-9;
     INFO("t = " << t);
     CHECK(std::abs(d.plate_velocity(t) - v_fd) < 1e-6 * scale_v);
     CHECK(std::abs(d.plate_acceleration(t) - a_fd) < 2e-3 * scale_a);

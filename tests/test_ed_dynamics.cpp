@@ -63,12 +63,14 @@ TEST_CASE("a ball dropped on a still plate comes to rest in finite time and fini
   CHECK(b.counters()["remedy_rest_on_plate"] == 1);
   CHECK(q.z[0] == s.R);
   CHECK(q.vz[0] == 0);
-  // Bounces until the rebound speed falls below g t_c,wall / 2 = 4.9 mm/s: ln(4.9e-3 / (0.95 v)) / ln 0.95 of them.
+  // Bounces until the rebound speed falls below g t_c,wall / 2 = 4.9 mm/s: ln(4.9e-3 / (0.95 v)) / ln 0.95 of
+  // them.
   double expected = std::log(b.rest_speed() / (0.95 * v)) / std::log(0.95) + 1;
   CHECK(b.counters()["plate_collisions"] == Approx(expected).margin(1.5));
 }
 
-TEST_CASE("single ball on the period-one orbit: <vz^2>/2 = E_1 = (1/6)(pi g / omega)^2 to 1e-6", "[ed][paper]") {
+TEST_CASE("single ball on the period-one orbit: <vz^2>/2 = E_1 = (1/6)(pi g / omega)^2 to 1e-6",
+          "[ed][paper]") {
   Scene s = ball_scene(0.9);
   const double w = s.omega(), T = 2 * std::numbers::pi / w, e = s.e_wall, A = s.amplitude();
   // Flight of exactly one period: take-off speed g T / 2 (absolute); the plate's velocity at impact must then
@@ -130,7 +132,8 @@ TEST_CASE("above Gamma = 1 a resting ball leaves the plate when it accelerates d
   CHECK(b.state().z[0] - s.R > d.plate_height(b.time()));
 }
 
-TEST_CASE("dense hexagonal cluster resting on the plate, hit by a fast sphere: finishes, no overlap", "[ed][hard]") {
+TEST_CASE("dense hexagonal cluster resting on the plate, hit by a fast sphere: finishes, no overlap",
+          "[ed][hard]") {
   Scene s = free_scene(101, 0.7);
   s.plate = true;
   s.g = 9.8;
@@ -157,8 +160,8 @@ TEST_CASE("dense hexagonal cluster resting on the plate, hit by a fast sphere: f
 }
 
 TEST_CASE("a stack that collapses without remedies finishes with them", "[ed][hard]") {
-  // A sphere dropped on a sphere resting on a still plate (e = 0.5): hard spheres would collide infinitely often
-  // in finite time as the stack settles, since hard spheres cannot rest on one another.
+  // A sphere dropped on a sphere resting on a still plate (e = 0.5): hard spheres would collide infinitely
+  // often in finite time as the stack settles, since hard spheres cannot rest on one another.
   auto stack = [](double tc_model, double rest_speed) {
     Scene s = free_scene(2);
     s.plate = true, s.g = 9.8, s.Gamma = 0, s.e = 0.5;
@@ -176,7 +179,8 @@ TEST_CASE("a stack that collapses without remedies finishes with them", "[ed][ha
   }
   CHECK(b.counters()["events"] < 2e4);  // about 5e3 per second once settled
   CHECK(b.counters()["remedy_min_rebound"] > 0);
-  CHECK(b.state().z[1] == Approx(3 * s.R).epsilon(1e-3));  // the top sphere sits (bouncing by microns) on the other
+  CHECK(b.state().z[1] ==
+        Approx(3 * s.R).epsilon(1e-3));  // the top sphere sits (bouncing by microns) on the other
   // Without the remedies the run stops with a diagnostic instead of stalling.
   auto [s2, st2] = stack(1e-300, 1e-300);
   EventDrivenBackend collapsing(s2, st2);
@@ -194,13 +198,17 @@ TEST_CASE("event-driven: same seed gives bit-identical results", "[ed]") {
   CHECK(a == c);
 }
 
-TEST_CASE("the paper's layer through the event-driven backend keeps its books at every Gamma and protocol", "[ed]") {
+TEST_CASE("the paper's layer through the event-driven backend keeps its books at every Gamma and protocol",
+          "[ed]") {
   // No overlap, nobody under the plate, calendar in order, checked twice per cycle; includes a ramp and a
   // schedule, whose drive changes force global re-prediction.
-  for (auto overrides : std::vector<std::vector<std::string>>{
-           {"Gamma=2"}, {"Gamma=1"}, {"Gamma=0.7"}, {"Gamma=0.5"},
-           {"Gamma=1.5", "protocol=ramp", "tau=0.5", "ramp_hold_cycles=10"},
-           {"protocol=schedule", "schedule=3:10, 1:10, 0.6:20"}}) {
+  for (auto overrides :
+       std::vector<std::vector<std::string>>{{"Gamma=2"},
+                                             {"Gamma=1"},
+                                             {"Gamma=0.7"},
+                                             {"Gamma=0.5"},
+                                             {"Gamma=1.5", "protocol=ramp", "tau=0.5", "ramp_hold_cycles=10"},
+                                             {"protocol=schedule", "schedule=3:10, 1:10, 0.6:20"}}) {
     overrides.push_back("N=500");
     Scene s = default_scene(overrides);
     EventDrivenBackend b(s, initial_state(s));

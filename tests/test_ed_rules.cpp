@@ -17,12 +17,15 @@ struct Rng {
   gsl_rng* r = gsl_rng_alloc(gsl_rng_mt19937);
   ~Rng() { gsl_rng_free(r); }
   double uniform(double a, double b) { return a + (b - a) * gsl_rng_uniform(r); }
-  Eigen::Vector3d vector(double scale) { return {uniform(-scale, scale), uniform(-scale, scale), uniform(-scale, scale)}; }
+  Eigen::Vector3d vector(double scale) {
+    return {uniform(-scale, scale), uniform(-scale, scale), uniform(-scale, scale)};
+  }
 };
 constexpr double R = 0.595e-3, q = 0.4;
 }  // namespace
 
-TEST_CASE("smooth pair collision: momentum, reversed normal velocity, energy loss (1-e^2) m vn^2 / 4", "[ed][rules]") {
+TEST_CASE("smooth pair collision: momentum, reversed normal velocity, energy loss (1-e^2) m vn^2 / 4",
+          "[ed][rules]") {
   Rng rng;
   for (int k = 0; k < 1000; ++k) {
     double e = rng.uniform(0, 1);
@@ -39,7 +42,8 @@ TEST_CASE("smooth pair collision: momentum, reversed normal velocity, energy los
   }
 }
 
-TEST_CASE("rough pair collision: slip scaled by -beta, angular momentum about the contact point conserved", "[ed][rules]") {
+TEST_CASE("rough pair collision: slip scaled by -beta, angular momentum about the contact point conserved",
+          "[ed][rules]") {
   Rng rng;
   for (int k = 0; k < 1000; ++k) {
     double e = rng.uniform(0, 1), beta = rng.uniform(-1, 1);
@@ -69,9 +73,13 @@ TEST_CASE("plate collision acts in the plate's frame", "[ed][rules]") {
     double e = rng.uniform(0, 1), beta = rng.uniform(-1, 1), vp = rng.uniform(-0.2, 0.2);
     SphereVelocity s{rng.vector(0.1), rng.vector(50)};
     Eigen::Vector3d contact(0, 0, -R);
-    auto slip = [&](const SphereVelocity& p) { return Eigen::Vector3d(p.v - Eigen::Vector3d(0, 0, vp) + p.w.cross(contact)); };
+    auto slip = [&](const SphereVelocity& p) {
+      return Eigen::Vector3d(p.v - Eigen::Vector3d(0, 0, vp) + p.w.cross(contact));
+    };
     // Angular momentum about the contact point: the plate's impulse acts there.
-    auto L = [&](const SphereVelocity& p) { return Eigen::Vector3d((-contact).cross(p.v) + q * R * R * p.w); };
+    auto L = [&](const SphereVelocity& p) {
+      return Eigen::Vector3d((-contact).cross(p.v) + q * R * R * p.w);
+    };
     Eigen::Vector3d u0 = slip(s), L0 = L(s);
     collide_plate(s, vp, R, e, beta);
     Eigen::Vector3d u1 = slip(s);
@@ -143,8 +151,9 @@ TEST_CASE("touching pairs: collide now when approaching, no event when separatin
   CHECK(std::isinf(linear_contact_time(c2, 0.0, 1e-2, c2)));
 }
 
-TEST_CASE("plate contact time equals brute force over 1e5 random phases, speeds, Gamma up to 10, ramp on and off",
-          "[ed][prediction]") {
+TEST_CASE(
+    "plate contact time equals brute force over 1e5 random phases, speeds, Gamma up to 10, ramp on and off",
+    "[ed][prediction]") {
   Rng rng;
   int hits = 0;
   for (int k = 0; k < 100000; ++k) {
@@ -159,7 +168,8 @@ TEST_CASE("plate contact time equals brute force over 1e5 random phases, speeds,
     double t0 = rng.uniform(0, 0.1), zp0 = d.plate_height(t0);
     double h0 = k % 7 == 0 ? rng.uniform(0, 1e-8) : rng.uniform(0, 5e-3);  // some start touching the plate
     double z0 = zp0 + R + h0, v0 = rng.uniform(-0.3, 0.3);
-    if (k % 11 == 0) v0 = d.plate_velocity(t0) + rng.uniform(-1e-6, 1e-6);  // overtaken by the plate from below
+    if (k % 11 == 0)
+      v0 = d.plate_velocity(t0) + rng.uniform(-1e-6, 1e-6);  // overtaken by the plate from below
     auto gap = [&](double t, double& f, double& df) {
       double u = t - t0;
       f = z0 + v0 * u - 0.5 * s.g * u * u - R - d.plate_height(t);

@@ -17,26 +17,39 @@ using namespace shaker;
 
 namespace {
 std::string mutate(std::string text, std::mt19937& rng) {
-  static const std::vector<std::string> tokens = {"nan", "-inf", "inf", "1e400", "-1", "0", "1e-400", "0x1p3", "",
-                                                  "=", "==", "#", "[x]", "\n", "\r\n", "999999999999999999999",
-                                                  "N = 3", "rho = 0.95", "Gamma = 1", "A = 1", "\t", " "};
+  static const std::vector<std::string> tokens = {
+      "nan",   "-inf",       "inf",       "1e400", "-1",  "0",  "1e-400", "0x1p3",
+      "",      "=",          "==",        "#",     "[x]", "\n", "\r\n",   "999999999999999999999",
+      "N = 3", "rho = 0.95", "Gamma = 1", "A = 1", "\t",  " "};
   auto pick = [&](size_t n) { return std::uniform_int_distribution<size_t>(0, n)(rng); };
   int edits = 1 + static_cast<int>(pick(3));
   for (int e = 0; e < edits; ++e) {
     size_t at = text.empty() ? 0 : pick(text.size() - 1);
     switch (pick(6)) {
-      case 0: if (!text.empty()) text.erase(at, 1 + pick(8)); break;
-      case 1: text.insert(at, 1, static_cast<char>(pick(255))); break;
-      case 2: text.insert(at, tokens[pick(tokens.size() - 1)]); break;
-      case 3: text = text.substr(0, at); break;  // truncated
+      case 0:
+        if (!text.empty()) text.erase(at, 1 + pick(8));
+        break;
+      case 1:
+        text.insert(at, 1, static_cast<char>(pick(255)));
+        break;
+      case 2:
+        text.insert(at, tokens[pick(tokens.size() - 1)]);
+        break;
+      case 3:
+        text = text.substr(0, at);
+        break;   // truncated
       case 4: {  // duplicate a line
         size_t b = text.rfind('\n', at), end = text.find('\n', at);
         b = b == std::string::npos ? 0 : b + 1;
         text.insert(b, text.substr(b, end == std::string::npos ? std::string::npos : end - b + 1));
         break;
       }
-      case 5: for (size_t k = 0; k < 1 + pick(30); ++k) text.insert(at, 1, static_cast<char>(pick(255))); break;
-      default: if (!text.empty()) text[at] = static_cast<char>(pick(255)); break;
+      case 5:
+        for (size_t k = 0; k < 1 + pick(30); ++k) text.insert(at, 1, static_cast<char>(pick(255)));
+        break;
+      default:
+        if (!text.empty()) text[at] = static_cast<char>(pick(255));
+        break;
     }
   }
   return text;
@@ -48,7 +61,8 @@ TEST_CASE("scene reader: 3000 mutated scene files give a valid scene or a one-li
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string base = buffer.str();
-  auto path = (std::filesystem::temp_directory_path() / ("shaker_fuzz_" + std::to_string(getpid()) + ".ini")).string();
+  auto path = (std::filesystem::temp_directory_path() / ("shaker_fuzz_" + std::to_string(getpid()) + ".ini"))
+                  .string();
   std::mt19937 rng(2026);
   int accepted = 0, refused = 0;
   for (int k = 0; k < 3000; ++k) {

@@ -57,13 +57,20 @@ std::string comparable_summary(const std::string& dir) {
   std::istringstream in(read(dir + "/summary.json"));
   std::string out;
   for (std::string line; std::getline(in, line);)
-    if (line.find("wall_seconds") == std::string::npos && line.find("\"command\"") == std::string::npos) out += line + "\n";
+    if (line.find("wall_seconds") == std::string::npos && line.find("\"command\"") == std::string::npos)
+      out += line + "\n";
   return out;
 }
 
 std::vector<std::string> run_args(const std::string& backend, const std::string& dir) {
-  return {"run", "default", "--backend", backend, "--set", "N=300", "--set", "equilibrate_cycles=10",
-          "--set", "average_cycles=60", "--quiet", "--out", dir, "--checkpoint-every", "1"};
+  return {"run",       "default",
+          "--backend", backend,
+          "--set",     "N=300",
+          "--set",     "equilibrate_cycles=10",
+          "--set",     "average_cycles=60",
+          "--quiet",   "--out",
+          dir,         "--checkpoint-every",
+          "1"};
 }
 }  // namespace
 
@@ -77,10 +84,12 @@ TEST_CASE("SIGKILL at a random moment, then resume: bit-identical to the uninter
     for (int attempt = 0; attempt < 12 && resumed < 2; ++attempt) {
       std::string dir = temp(std::string("kill_") + backend + std::to_string(attempt));
       pid_t pid = spawn(run_args(backend, dir));
-      std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(20, 150)(rng)));
+      std::this_thread::sleep_for(
+          std::chrono::milliseconds(std::uniform_int_distribution<int>(20, 150)(rng)));
       kill(pid, SIGKILL);
       wait_for(pid);
-      if (fs::exists(dir + "/summary.json") || !fs::exists(dir + "/checkpoint.bin")) continue;  // too late or too early
+      if (fs::exists(dir + "/summary.json") || !fs::exists(dir + "/checkpoint.bin"))
+        continue;  // too late or too early
       // An interrupted directory is never taken for a complete one.
       CHECK_FALSE(fs::exists(dir + "/summary.json"));
       REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
@@ -97,14 +106,16 @@ TEST_CASE("SIGKILL at a random moment, then resume: bit-identical to the uninter
 
 TEST_CASE("SIGINT and SIGTERM write a checkpoint and exit cleanly, and resume finishes the run", "[resume]") {
   for (int sig : {SIGINT, SIGTERM}) {
-    std::string dir = temp("signal" + std::to_string(sig)), reference = temp("signal_ref" + std::to_string(sig));
+    std::string dir = temp("signal" + std::to_string(sig)),
+                reference = temp("signal_ref" + std::to_string(sig));
     REQUIRE(wait_for(spawn(run_args("soft", reference))) == 0);
     auto args = run_args("soft", dir);
     args.resize(args.size() - 2);  // no periodic checkpoints: the signal alone writes one
     pid_t pid = spawn(args);
-    // Signal only once the run has begun (its directory exists): earlier, the process may not yet have installed
-    // its handlers (slow start-up under the sanitizers) and would simply die.
-    for (int k = 0; k < 2000 && !fs::exists(dir); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    // Signal only once the run has begun (its directory exists): earlier, the process may not yet have
+    // installed its handlers (slow start-up under the sanitizers) and would simply die.
+    for (int k = 0; k < 2000 && !fs::exists(dir); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     kill(pid, sig);
     int status = wait_for(pid);
@@ -129,7 +140,9 @@ TEST_CASE("damaged, foreign or misplaced checkpoints are refused with status 2",
   std::string good = read(dir + "/checkpoint.bin");
   // A new run into a directory holding an unfinished one is refused.
   CHECK(wait_for(spawn(run_args("soft", dir))) == 2);
-  auto write = [&](const std::string& bytes) { std::ofstream(dir + "/checkpoint.bin", std::ios::binary) << bytes; };
+  auto write = [&](const std::string& bytes) {
+    std::ofstream(dir + "/checkpoint.bin", std::ios::binary) << bytes;
+  };
   write(good.substr(0, good.size() / 2));  // truncated
   CHECK(wait_for(spawn({"resume", dir})) == 2);
   // Another version: the format string differs (resealed, so the checksum alone would not catch it).

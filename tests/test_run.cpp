@@ -6,9 +6,8 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
-#include "core/error.hpp"
-
 #include "core/backend.hpp"
+#include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/run.hpp"
 #include "softsphere/soft_backend.hpp"
@@ -50,7 +49,8 @@ class BallisticBackend final : public Backend {
 }  // namespace
 
 TEST_CASE("run driver: samples at fixed phases and exact averages for ballistic motion", "[run]") {
-  Scene s = default_scene({"N=100", "equilibrate_cycles=2", "average_cycles=4", "samples_per_cycle=5", "plate=false"});
+  Scene s = default_scene(
+      {"N=100", "equilibrate_cycles=2", "average_cycles=4", "samples_per_cycle=5", "plate=false"});
   State st = initial_state(s);
   BallisticBackend b(s, st);
   RunOptions options;
@@ -81,7 +81,8 @@ TEST_CASE("a run directory holds a complete summary.json, CSV and final state", 
   run_scene(b, s, options);
   std::ifstream in(dir + "/summary.json");
   nlohmann::json j = nlohmann::json::parse(in);
-  for (const char* key : {"backend", "gamma", "T_H", "T_H_err", "T_V", "T_V_err", "kurtosis", "wall_seconds", "steps"})
+  for (const char* key :
+       {"backend", "gamma", "T_H", "T_H_err", "T_V", "T_V_err", "kurtosis", "wall_seconds", "steps"})
     CHECK(j.contains(key));
   CHECK(j["backend"] == "soft");
   CHECK(j["gamma"].get<double>() == Approx(2));
@@ -106,7 +107,8 @@ TEST_CASE("same scene and seed give bit-identical results", "[run][soft]") {
   CHECK(a == c);
 }
 
-TEST_CASE("the run driver's watchdogs stop a run that goes wrong, naming sphere and time", "[run][watchdog]") {
+TEST_CASE("the run driver's watchdogs stop a run that goes wrong, naming sphere and time",
+          "[run][watchdog]") {
   Scene s = default_scene({"N=50", "equilibrate_cycles=1", "average_cycles=2", "Gamma=0"});
   auto attempt = [&](std::function<void(State&)> kick) {
     State st = initial_state(s);
@@ -120,8 +122,11 @@ TEST_CASE("the run driver's watchdogs stop a run that goes wrong, naming sphere 
     run_scene(b, s, options);
   };
   CHECK_NOTHROW(attempt(nullptr));
-  CHECK_THROWS_WITH(attempt([](State& q) { q.vx[7] = NAN; }), Catch::Contains("sphere 7") && Catch::Contains("non-finite"));
-  CHECK_THROWS_WITH(attempt([](State& q) { q.vz[3] = 50.0; }), Catch::Contains("sphere 3") && Catch::Contains("m/s"));
-  CHECK_THROWS_WITH(attempt([](State& q) { q.z[9] = -0.01; }), Catch::Contains("sphere 9") && Catch::Contains("below the plate"));
+  CHECK_THROWS_WITH(attempt([](State& q) { q.vx[7] = NAN; }),
+                    Catch::Contains("sphere 7") && Catch::Contains("non-finite"));
+  CHECK_THROWS_WITH(attempt([](State& q) { q.vz[3] = 50.0; }),
+                    Catch::Contains("sphere 3") && Catch::Contains("m/s"));
+  CHECK_THROWS_WITH(attempt([](State& q) { q.z[9] = -0.01; }),
+                    Catch::Contains("sphere 9") && Catch::Contains("below the plate"));
   CHECK_THROWS_AS(attempt([](State& q) { q.z[9] = -0.01; }), IntegrityError);
 }

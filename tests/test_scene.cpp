@@ -1,9 +1,10 @@
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <unistd.h>
 
 #include "core/error.hpp"
 #include "core/scene.hpp"
@@ -100,7 +101,8 @@ TEST_CASE("every validation error names file, line, key, value and range", "[sce
   CHECK(error_of("N = 3\nN = 4\n").find("set twice") != std::string::npos);
   CHECK(error_of("[section]\n").find("sections") != std::string::npos);
   CHECK(error_of("just words\n").find("expected KEY = VALUE") != std::string::npos);
-  CHECK(error_of("protocol = wobble\n").find("allowed values: constant, ramp, schedule") != std::string::npos);
+  CHECK(error_of("protocol = wobble\n").find("allowed values: constant, ramp, schedule") !=
+        std::string::npos);
   CHECK(error_of("protocol = schedule\n").find("needs a schedule") != std::string::npos);
   CHECK(error_of("protocol = schedule\nschedule = 2:10, 1\n").find("Gamma:cycles") != std::string::npos);
   CHECK(error_of("dt = 1e-3\n").find("stability limit") != std::string::npos);

@@ -1,6 +1,7 @@
-// Two-body and few-body tests of the soft-sphere backend against the analytic contact law and conservation laws.
-#include <catch2/catch.hpp>
+// Two-body and few-body tests of the soft-sphere backend against the analytic contact law and conservation
+// laws.
 #include <Eigen/Geometry>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
 
@@ -47,8 +48,8 @@ Measured collide(Scene s, double v, double vt, double gap, double x0 = -1) {
     if (t_in >= 0 && d >= 2 * s.R) {
       t_out = (k - 1) * h + h * (2 * s.R - prev_d) / (d - prev_d);
       double vn = now.vx[0] - now.vx[1];
-      // Slip of the contact point of sphere 0 relative to 1, along y, with n = +x: u = v_rel + R (w0 + w1) x n,
-      // whose y component is + R (w0z + w1z).
+      // Slip of the contact point of sphere 0 relative to 1, along y, with n = +x: u = v_rel + R (w0 + w1) x
+      // n, whose y component is + R (w0z + w1z).
       double slip = (now.vy[0] - now.vy[1]) + s.R * (now.wz[0] + now.wz[1]);
       double vt_after = now.vy[0] - now.vy[1];
       return {-vn / v, t_out - t_in, vt != 0 ? slip / vt : 0.0, max_overlap, vt != 0 ? vt_after / vt : 0.0};
@@ -80,12 +81,14 @@ TEST_CASE("head-on pair: restitution and contact duration at the default step", 
   }
 }
 
-TEST_CASE("head-on pair: error bounded by the dashpot's switching and shrinking with the step", "[soft][law]") {
-  // The dashpot force jumps from 0 to gamma_n m v when a contact begins (and back when it ends) inside a step,
-  // so velocity Verlet is first order here: the impulse misplaced at each end is at most ~gamma_n v h per
-  // sphere, i.e. |error of e| <= 2 gamma_n h for the relative motion. Worst case over onset phases.
+TEST_CASE("head-on pair: error bounded by the dashpot's switching and shrinking with the step",
+          "[soft][law]") {
+  // The dashpot force jumps from 0 to gamma_n m v when a contact begins (and back when it ends) inside a
+  // step, so velocity Verlet is first order here: the impulse misplaced at each end is at most ~gamma_n v h
+  // per sphere, i.e. |error of e| <= 2 gamma_n h for the relative motion. Worst case over onset phases.
   Scene base = pair_scene(20);
-  const double e = restitution(base, ContactGeometry::pair), tc = contact_duration(base, ContactGeometry::pair);
+  const double e = restitution(base, ContactGeometry::pair),
+               tc = contact_duration(base, ContactGeometry::pair);
   auto worst = [&](double fraction) {
     Scene s = pair_scene(fraction);
     double err_e = 0, err_t = 0;
@@ -148,12 +151,13 @@ TEST_CASE("oblique pair: tangential restitution with rotation", "[soft][law]") {
   Scene s = free_scene(2);
   s.dt_fraction = 200;
   // Slow normal approach: the line of centres turns by ~ u_t t_c / 2R during the contact, which tilts the
-  // normal impulse into the tangential direction by a fraction ~ v_n t_c / 2R of it; at v_n = 2 mm/s that is 0.1%.
+  // normal impulse into the tangential direction by a fraction ~ v_n t_c / 2R of it; at v_n = 2 mm/s that is
+  // 0.1%.
   for (auto reading : {TangentialVelocity::contact_point, TangentialVelocity::translational}) {
     s.tangential_velocity = reading;
     Measured m = collide(s, 0.002, 0.001, 1e-7);
-    // The friction relaxes the slip it sees as exp(-k gamma_s t): k = 7 for the contact point (spin included),
-    // k = 2 for the translational velocities alone; the ratio is -beta_t.
+    // The friction relaxes the slip it sees as exp(-k gamma_s t): k = 7 for the contact point (spin
+    // included), k = 2 for the translational velocities alone; the ratio is -beta_t.
     bool spin = reading == TangentialVelocity::contact_point;
     INFO("contact-point reading " << spin);
     CHECK((spin ? m.slip_ratio : m.translational_ratio) ==

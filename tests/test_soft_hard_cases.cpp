@@ -1,4 +1,5 @@
-// Hard cases: fast impacts, dense clusters on the plate, grazing contacts, resting spheres, broken time steps.
+// Hard cases: fast impacts, dense clusters on the plate, grazing contacts, resting spheres, broken time
+// steps.
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -29,7 +30,8 @@ State head_on(const Scene& s, double v) {
 }
 }  // namespace
 
-TEST_CASE("head-on impact at 100 times the typical speed keeps the law and the spheres apart", "[soft][hard]") {
+TEST_CASE("head-on impact at 100 times the typical speed keeps the law and the spheres apart",
+          "[soft][hard]") {
   Scene s = free_scene(2);
   s.gamma_s = 0;
   // Typical impact speeds in the paper's layer are ~1 cm/s; 1 m/s overlaps by 0.38 R at the peak.
@@ -39,10 +41,12 @@ TEST_CASE("head-on impact at 100 times the typical speed keeps the law and the s
   REQUIRE(finite(st));
   CHECK((st.vx[1] - st.vx[0]) / 1.0 == Approx(restitution(s, ContactGeometry::pair)).epsilon(0.005));
   CHECK(b.counters()["deepest_overlap_over_R"] < 0.45);
-  CHECK(b.counters()["deepest_overlap_over_R"] == Approx(normal_law(s, ContactGeometry::pair).max_overlap_per_speed() * 1.0 / s.R).epsilon(0.01));
+  CHECK(b.counters()["deepest_overlap_over_R"] ==
+        Approx(normal_law(s, ContactGeometry::pair).max_overlap_per_speed() * 1.0 / s.R).epsilon(0.01));
 }
 
-TEST_CASE("an impact too fast for the stiffness stops the run with a diagnostic, not garbage", "[soft][hard]") {
+TEST_CASE("an impact too fast for the stiffness stops the run with a diagnostic, not garbage",
+          "[soft][hard]") {
   Scene s = free_scene(2);
   s.gamma_s = 0;
   SoftSphereBackend b(s, head_on(s, 3.0));  // peak overlap ~1.1 R: the spheres would pass through
@@ -51,8 +55,8 @@ TEST_CASE("an impact too fast for the stiffness stops the run with a diagnostic,
 
 TEST_CASE("an unstable time step is refused, and a blown-up integration is caught", "[soft][hard]") {
   // The scene loader refuses dt beyond the limit (test_scene). A backend given one anyway must not hand back
-  // garbage: a layer resting on the plate with a step 8x the limit (omega dt = 4.3 for the plate contact, beyond
-  // velocity Verlet's bound of 2) oscillates with growing amplitude, and the watchdog stops it.
+  // garbage: a layer resting on the plate with a step 8x the limit (omega dt = 4.3 for the plate contact,
+  // beyond velocity Verlet's bound of 2) oscillates with growing amplitude, and the watchdog stops it.
   Scene s = free_scene(100, 0.7);
   s.layout = InitialLayout::lattice;
   s.plate = true;
@@ -83,8 +87,8 @@ TEST_CASE("dense hexagonal cluster resting on the plate at Gamma just below 1", 
     lowest_gap = std::min(lowest_gap, (q.z - s.R).minCoeff() - zp);
     closest = std::min(closest, shaker::test::min_pair_distance(q));
   }
-  CHECK(lowest_gap > -0.01 * s.R);   // nobody sinks into the plate
-  CHECK(closest > 2 * s.R * 0.99);   // nobody passes through a neighbour
+  CHECK(lowest_gap > -0.01 * s.R);  // nobody sinks into the plate
+  CHECK(closest > 2 * s.R * 0.99);  // nobody passes through a neighbour
   CHECK(b.counters()["pair_contact_steps"] > 0);
 }
 
@@ -123,7 +127,9 @@ TEST_CASE("a sphere resting on the plate at Gamma = 0.95 moves with it", "[soft]
     b.advance_to(k / (20.0 * s.nu));
     const State& q = b.state();
     double gap = q.z[0] - s.R - drive.plate_height(q.time);
-    if (k > 200) worst_gap = std::max(worst_gap, std::abs(gap)), worst_dv = std::max(worst_dv, std::abs(q.vz[0] - drive.plate_velocity(q.time)));
+    if (k > 200)
+      worst_gap = std::max(worst_gap, std::abs(gap)),
+      worst_dv = std::max(worst_dv, std::abs(q.vz[0] - drive.plate_velocity(q.time)));
   }
   // The plate's acceleration never exceeds g, so the sphere never leaves it; far below the contact frequency
   // (omega << sqrt(Y)) it follows quasi-statically with overlap (g + z_p'')/Y, so the gap stays within

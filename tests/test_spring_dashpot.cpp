@@ -44,8 +44,10 @@ Contact integrate(double beta, double w0, bool clipped) {
         double mid = 0.5 * (lo + hi), ym[2] = {ylo[0], ylo[1]}, tm = lo;
         gsl_odeiv2_driver_reset(d);
         gsl_odeiv2_driver_apply(d, &tm, mid, ym);
-        if (ym[0] < 0) hi = mid;
-        else lo = mid, ylo[0] = ym[0], ylo[1] = ym[1];
+        if (ym[0] < 0)
+          hi = mid;
+        else
+          lo = mid, ylo[0] = ym[0], ylo[1] = ym[1];
       }
       gsl_odeiv2_driver_free(d);
       return {-ylo[1], lo, force_zero};
@@ -63,7 +65,8 @@ TEST_CASE("pair and wall restitution and contact duration match the ODE", "[law]
       for (auto geometry : {ContactGeometry::pair, ContactGeometry::wall}) {
         NormalLaw law = normal_law(s, geometry);
         Contact c = integrate(law.damping, law.natural_freq, clipped);
-        INFO("gamma_n " << gamma_n << " clipped " << clipped << " wall " << (geometry == ContactGeometry::wall));
+        INFO("gamma_n " << gamma_n << " clipped " << clipped << " wall "
+                        << (geometry == ContactGeometry::wall));
         CHECK(law.restitution() == Approx(c.restitution).epsilon(1e-7));
         CHECK(law.contact_duration() == Approx(c.duration).epsilon(1e-6));
         if (clipped && gamma_n > 0) CHECK(law.force_zero_time() == Approx(c.force_zero).epsilon(1e-3));
@@ -87,7 +90,8 @@ TEST_CASE("the paper's parameters do not give its stated r = 0.95", "[law]") {
 
 TEST_CASE("tangential restitution: exponential decay of the slip over the contact", "[law]") {
   Scene s;
-  double tc_pair = contact_duration(s, ContactGeometry::pair), tc_wall = contact_duration(s, ContactGeometry::wall);
+  double tc_pair = contact_duration(s, ContactGeometry::pair),
+         tc_wall = contact_duration(s, ContactGeometry::wall);
   CHECK(tangential_restitution(s, ContactGeometry::pair) == Approx(-std::exp(-7 * 100 * tc_pair)));
   CHECK(tangential_restitution(s, ContactGeometry::wall) == Approx(-std::exp(-3.5 * 100 * tc_wall)));
   s.gamma_s = 0;

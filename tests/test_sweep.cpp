@@ -16,7 +16,8 @@
 
 using namespace shaker;
 
-TEST_CASE("the Gamma_c fit recovers a known transition from noisy synthetic T_H, with calibrated errors", "[fit]") {
+TEST_CASE("the Gamma_c fit recovers a known transition from noisy synthetic T_H, with calibrated errors",
+          "[fit]") {
   gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
   const double gamma_c = 0.763, B = 1e-3;  // m^2/s^2 per unit Gamma
   std::vector<double> gammas = {6, 4, 2, 1.4, 1.2, 1.1, 1.0, 0.95, 0.9, 0.85, 0.8, 0.78, 0.74, 0.7, 0.6, 0.5};

@@ -50,7 +50,7 @@ TEST_CASE("malformed state files give one-line errors with the line number", "[x
     }
     return std::string();
   };
-  CHECK(error_of("") .find("f.xyz:1") != std::string::npos);
+  CHECK(error_of("").find("f.xyz:1") != std::string::npos);
   CHECK(error_of("abc\n").find("f.xyz:1") != std::string::npos);
   CHECK(error_of("99999999999\n").find("f.xyz:1") != std::string::npos);
   // Truncated: drop the last line.
