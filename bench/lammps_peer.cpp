@@ -2,6 +2,7 @@
 // fix wall/gran hooke ... wiggle) and in shaker's soft backend, from one warm state, alternated in one
 // invocation. Reports particle-steps per second of each, their ratio, and T_H, T_V of both with errors.
 //   shaker_bench_lammps_peer [--gammas 6,2,1] [--repeats 3] [--equilibrate 20] [--average 40] [--lmp lmp]
+//                            [--set KEY=VALUE ...]
 //
 // Mapping of the paper's law (forces per unit mass of one sphere, m = 1) to LAMMPS, whose dampings act on the
 // reduced mass m_eff (m/2 for a pair, m for a sphere on the wall):
@@ -46,7 +47,8 @@ void write_lammps(const std::string& dir, const Scene& s, const State& st, doubl
   const double density = s.m / (4.0 / 3.0 * M_PI * s.R * s.R * s.R);
   data << "shaker warm state\n\n"
        << st.size() << " atoms\n1 atom types\n\n0 " << st.box << " xlo xhi\n0 " << st.box
-       << " ylo yhi\n-0.005 0.02 zlo zhi\n\nAtoms # sphere\n\n";
+       << " ylo yhi\n-0.005 " << std::max(0.02, st.z.maxCoeff() + 0.01)
+       << " zlo zhi\n\nAtoms # sphere\n\n";
   for (int i = 0; i < st.size(); ++i)
     data << i + 1 << " 1 " << 2 * s.R << " " << density << " " << st.x[i] << " " << st.y[i] << " " << st.z[i]
          << "\n";
@@ -107,6 +109,7 @@ int main(int argc, char** argv) {
   int repeats = 3;
   double equilibrate = 20, average = 40;
   std::string lmp = "lmp";
+  std::vector<std::string> extra;  // --set KEY=VALUE for both codes (e.g. dt_fraction=200)
   for (int k = 1; k < argc; ++k) {
     auto is = [&](const char* name) { return std::strcmp(argv[k], name) == 0 && k + 1 < argc; };
     if (is("--gammas"))
@@ -119,6 +122,8 @@ int main(int argc, char** argv) {
       average = std::atof(argv[++k]);
     else if (is("--lmp"))
       lmp = argv[++k];
+    else if (is("--set"))
+      extra.push_back(argv[++k]);
     else {
       std::fprintf(stderr,
                    "usage: %s [--gammas 6,2,1] [--repeats 3] [--equilibrate 20] [--average 40] [--lmp lmp]\n",
@@ -136,9 +141,11 @@ int main(int argc, char** argv) {
       "shaker | T_V LAMMPS |\n"
       "|---|---|---|---|---|---|---|---|\n");
   for (double gamma : gammas) {
-    Scene s =
-        default_scene({"Gamma=" + std::to_string(gamma), "equilibrate_cycles=" + std::to_string(equilibrate),
-                       "average_cycles=" + std::to_string(average)});
+    std::vector<std::string> overrides = {"Gamma=" + std::to_string(gamma),
+                                          "equilibrate_cycles=" + std::to_string(equilibrate),
+                                          "average_cycles=" + std::to_string(average)};
+    overrides.insert(overrides.end(), extra.begin(), extra.end());
+    Scene s = default_scene(overrides);
     State warm;
     {
       SoftSphereBackend b(s, initial_state(s));
