@@ -84,3 +84,22 @@ TEST_CASE("the ramp protocol gives points at falling Gamma from one continuous r
   // A/A0 = 1 - t/tau: each 5-cycle window lowers Gamma by 2 * (5/70)/0.5.
   CHECK(r.points[0].gamma - r.points[1].gamma == Approx(2 * 5 / 70.0 / 0.5).epsilon(1e-6));
 }
+
+TEST_CASE("parallel sweeps give each seed exactly its serial numbers", "[sweep]") {
+  Scene s = default_scene({"N=64", "equilibrate_cycles=3", "average_cycles=4"});
+  SweepOptions o;
+  o.gammas = {2, 1, 0.7};
+  for (const char* backend : {"soft", "ed"}) {
+    SweepReport serial = sweep_seeds(backend, s, {1, 2, 3}, o, "", 1);
+    SweepReport parallel = sweep_seeds(backend, s, {1, 2, 3}, o, "", 2);
+    REQUIRE(serial.failures.empty());
+    REQUIRE(parallel.failures.empty());
+    for (size_t k = 0; k < 3; ++k)
+      for (size_t p = 0; p < o.gammas.size(); ++p) {
+        INFO(backend << " seed " << k + 1 << " point " << p);
+        CHECK(serial.results[k].points[p].run.T_H.value == parallel.results[k].points[p].run.T_H.value);
+        CHECK(serial.results[k].points[p].run.T_V.value == parallel.results[k].points[p].run.T_V.value);
+      }
+    CHECK(serial.results[0].points[0].run.T_H.value != serial.results[1].points[0].run.T_H.value);
+  }
+}
