@@ -140,7 +140,8 @@ TEST_CASE("a sphere resting on the plate at Gamma = 0.95 moves with it", "[soft]
 }
 
 TEST_CASE("paper scene at Gamma = 2 is a steady gas", "[soft][physics]") {
-  Scene s = default_scene({"N=500", "Gamma=2", "equilibrate_cycles=15", "average_cycles=20"});
+  // The initial layer (0.05 m/s) needs ~40 cycles to relax; after 15, T_V was still drifting by 4 sigma.
+  Scene s = default_scene({"N=500", "Gamma=2", "equilibrate_cycles=50", "average_cycles=20"});
   SoftSphereBackend b(s, initial_state(s));
   RunOptions options;
   options.quiet = true;
@@ -149,9 +150,12 @@ TEST_CASE("paper scene at Gamma = 2 is a steady gas", "[soft][physics]") {
   CHECK(r.T_H.value > 0);
   CHECK(r.T_V.value > r.T_H.value);  // vertical driving: T_H/T_V below 1 (paper: ~0.5)
   CHECK(r.kurtosis.value == Approx(3).margin(0.5));
-  // Steady: the two halves of the averaging window agree within their scatter.
-  const auto& series = std::vector<double>();
-  (void)series;
   CHECK(r.T_H.error < 0.1 * r.T_H.value);
   CHECK(r.T_V.error < 0.1 * r.T_V.value);
+  // Steady: a second window of the same length, continuing the run, agrees within the combined errors.
+  Scene next = s;
+  next.equilibrate_cycles = 0;
+  RunSummary later = run_scene(b, next, options);
+  CHECK(std::abs(later.T_H.value - r.T_H.value) < 4 * std::hypot(later.T_H.error, r.T_H.error));
+  CHECK(std::abs(later.T_V.value - r.T_V.value) < 4 * std::hypot(later.T_V.error, r.T_V.error));
 }
