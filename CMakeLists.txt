@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(SHAKER_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+option(SHAKER_MPI "Spread independent sweeps over MPI ranks when MPI is found" ON)
 option(SHAKER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -17,6 +18,14 @@ find_package(GSL REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Catch2 2 REQUIRED)
+if(SHAKER_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    message(STATUS "shaker: MPI ${MPI_CXX_VERSION} found; sweeps run under mpirun")
+  else()
+    message(STATUS "shaker: MPI not found (Debian: libopenmpi-dev openmpi-bin); building without it")
+  endif()
+endif()
 
 add_compile_options(-Wall -Wextra)
 # sqrt need not set errno; lets the compiler keep it inline (results are unchanged).

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,9 @@
 #include <sstream>
 
 #include "apps/parallel.hpp"
+#include "apps/sweep_jobs.hpp"
+#include "apps/world.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/run.hpp"
@@ -234,7 +238,6 @@ int command_keys(const std::vector<std::string>&) {
 
 namespace shaker {
 
-namespace {
 std::vector<double> number_list(const std::string& text, const std::string& option) {
   std::vector<double> out;
   std::stringstream ss(text);
@@ -253,7 +256,48 @@ std::vector<double> number_list(const std::string& text, const std::string& opti
   if (out.empty()) throw InputError(option + ": empty list");
   return out;
 }
-}  // namespace
+
+std::vector<long long> seed_list(const std::string& text) {
+  std::vector<long long> seeds;
+  for (double v : number_list(text, "--seeds")) {
+    if (v < 0 || v != std::floor(v) || v > 1e15)
+      throw InputError("--seeds: " + std::to_string(v) + " is not a non-negative integer");
+    seeds.push_back(static_cast<long long>(v));
+  }
+  return seeds;
+}
+
+SweepOptions sweep_options_from(const boost::program_options::variables_map& vm) {
+  SweepOptions o;
+  std::string mode = vm["mode"].as<std::string>();
+  if (mode == "ramp")
+    o.mode = SweepMode::ramp;
+  else if (mode != "quasistatic")
+    throw InputError("--mode " + mode + ": allowed values: quasistatic, ramp");
+  o.gammas = vm.count("gammas") ? number_list(vm["gammas"].as<std::string>(), "--gammas")
+                                : (vm.count("quick") ? quick_sweep_gammas() : default_sweep_gammas());
+  for (double g : o.gammas)
+    if (!(g >= 0 && g <= 100)) throw InputError("--gammas: Gamma " + std::to_string(g) + " outside [0, 100]");
+  return o;
+}
+
+void add_sweep_options(boost::program_options::options_description& desc) {
+  desc.add_options()("backend,b", po::value<std::string>()->default_value("soft"), "soft or ed")(
+      "mode", po::value<std::string>()->default_value("quasistatic"),
+      "quasistatic (each Gamma from the previous state) or ramp (the paper's A/A0 = 1 - t/tau)")(
+      "gammas", po::value<std::string>(),
+      "comma-separated Gamma schedule, descending (default: 25 points 6 .. 0.5)")(
+      "quick", "the short schedule (13 points)")(
+      "jobs,j", po::value<int>(),
+      "parallel sweeps per process (default: all cores, shared among the MPI ranks on a node)");
+}
+
+int jobs_from(const boost::program_options::variables_map& vm) {
+  int jobs = vm.count("jobs") ? vm["jobs"].as<int>() : default_threads_per_rank();
+  if (jobs < 1 || jobs > 1024)
+    throw InputError("--jobs " + std::to_string(jobs) + ": allowed range [1, 1024]");
+  return jobs;
+}
 
 BackendFactory backend_factory(const std::string& name) {
   if (name != "soft" && name != "ed")
@@ -261,73 +305,87 @@ BackendFactory backend_factory(const std::string& name) {
   return [name](const Scene& scene, const State& state) { return make_backend(name, scene, state); };
 }
 
+std::vector<SweepJob> seed_jobs(const std::string& backend, const Scene& scene,
+                                const std::vector<long long>& seeds, const SweepOptions& base,
+                                const std::string& out_dir) {
+  backend_factory(backend);  // an unknown backend fails here, before any work
+  std::vector<SweepJob> jobs;
+  for (long long seed : seeds) {
+    SweepJob job{backend + " seed " + std::to_string(seed), backend, scene, base, ""};
+    job.scene.seed = static_cast<std::uint64_t>(seed);
+    job.scene.raw["seed"] = std::to_string(seed);
+    job.dir = out_dir.empty() ? "" : out_dir + "/seed_" + std::to_string(seed);
+    job.options.out_dir = job.dir;
+    jobs.push_back(std::move(job));
+  }
+  return jobs;
+}
+
 SweepReport sweep_seeds(const std::string& backend, const Scene& scene, const std::vector<long long>& seeds,
                         const SweepOptions& base, const std::string& out_dir, int jobs) {
+  auto outcomes = run_sweep_jobs(seed_jobs(backend, scene, seeds, base, out_dir), jobs, false);
   SweepReport report;
-  report.results.resize(seeds.size());
-  std::vector<Unit> units;
-  BackendFactory make = backend_factory(backend);
-  for (size_t k = 0; k < seeds.size(); ++k) {
-    units.push_back({backend + " seed " + std::to_string(seeds[k]),
-                     [&, k] {
-                       Scene s = scene;
-                       s.seed = static_cast<std::uint64_t>(seeds[k]);
-                       s.raw["seed"] = std::to_string(seeds[k]);
-                       SweepOptions o = base;
-                       std::string dir = out_dir.empty() ? "" : out_dir + "/seed_" + std::to_string(seeds[k]);
-                       o.out_dir = dir;
-                       report.results[k] = run_sweep(make, s, initial_state(s), o);
-                       if (!dir.empty()) write_sweep(dir, backend, s, report.results[k]);
-                     },
-                     ""});
+  for (size_t k = 0; k < outcomes.size(); ++k) {
+    report.results.push_back(outcomes[k].result);
+    if (!outcomes[k].error.empty())
+      report.failures.push_back(backend + " seed " + std::to_string(seeds[k]) + ": " + outcomes[k].error);
   }
-  run_units(units, jobs);
-  for (auto& u : units)
-    if (!u.error.empty()) report.failures.push_back(u.label + ": " + u.error);
   return report;
+}
+
+void write_sweep_table(const std::string& path, const std::vector<SweepJob>& jobs,
+                       const std::vector<SweepOutcome>& outcomes, const std::vector<std::string>& keys) {
+  write_atomically(path, [&](std::ostream& out) {
+    out << "label,backend";
+    for (const auto& key : keys) out << "," << key;
+    out << ",status,Gamma_c,Gamma_c_err,slope,reduced_chi2,fit_points,window_lo,window_hi,error\n"
+        << std::setprecision(10);
+    for (size_t k = 0; k < jobs.size(); ++k) {
+      const CriticalFit& f = outcomes[k].result.fit;
+      out << jobs[k].label << "," << jobs[k].backend;
+      for (const auto& key : keys) out << "," << jobs[k].scene.raw.at(key);
+      std::string error = outcomes[k].error;
+      std::replace(error.begin(), error.end(), '"', '\'');
+      if (!error.empty())
+        out << ",failed,,,,,,,,\"" << error << "\"\n";
+      else if (!f.ok)
+        out << ",no_fit,,,,,,,,\n";
+      else
+        out << ",ok," << f.gamma_c << "," << f.gamma_c_err << "," << f.slope << "," << f.reduced_chi2 << ","
+            << f.points << "," << f.gamma_lo << "," << f.gamma_hi << ",\n";
+    }
+  });
 }
 
 int command_sweep(const std::vector<std::string>& args) {
   po::options_description desc("shaker sweep options");
   add_scene_options(desc);
-  desc.add_options()("backend,b", po::value<std::string>()->default_value("soft"), "soft or ed")(
-      "mode", po::value<std::string>()->default_value("quasistatic"),
-      "quasistatic (each Gamma from the previous state) or ramp (the paper's A/A0 = 1 - t/tau)")(
-      "gammas", po::value<std::string>(),
-      "comma-separated Gamma schedule, descending (default: 25 points 6 .. 0.5)")(
-      "quick", "the short schedule (13 points)")("seeds", po::value<std::string>()->default_value("1"),
-                                                 "comma-separated seeds, run in parallel")(
-      "jobs,j", po::value<int>()->default_value(default_jobs()), "parallel sweeps (default: all cores)")(
+  add_sweep_options(desc);
+  desc.add_options()("seeds", po::value<std::string>()->default_value("1"),
+                     "comma-separated seeds, run in parallel")(
       "out,o", po::value<std::string>()->default_value(""),
-      "directory: seed_K/sweep.csv, fit.json, point_*/");
+      "directory: sweeps.csv (one row per seed), seed_K/sweep.csv, fit.json, point_*/");
   auto p = parse(args, desc, "usage: shaker sweep SCENE [--backend soft|ed] [--seeds 1,2,3] [--out DIR]");
   if (p.help) return 0;
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
-  SweepOptions o;
-  std::string mode = p.vm["mode"].as<std::string>();
-  if (mode == "ramp")
-    o.mode = SweepMode::ramp;
-  else if (mode != "quasistatic")
-    throw InputError("--mode " + mode + ": allowed values: quasistatic, ramp");
-  o.gammas = p.vm.count("gammas") ? number_list(p.vm["gammas"].as<std::string>(), "--gammas")
-                                  : (p.vm.count("quick") ? quick_sweep_gammas() : default_sweep_gammas());
-  for (double g : o.gammas)
-    if (!(g >= 0 && g <= 100)) throw InputError("--gammas: Gamma " + std::to_string(g) + " outside [0, 100]");
-  std::vector<long long> seeds;
-  for (double v : number_list(p.vm["seeds"].as<std::string>(), "--seeds")) {
-    if (v < 0 || v != std::floor(v))
-      throw InputError("--seeds: " + std::to_string(v) + " is not a non-negative integer");
-    seeds.push_back(static_cast<long long>(v));
-  }
-  int jobs = p.vm["jobs"].as<int>();
-  if (jobs < 1) throw InputError("--jobs " + std::to_string(jobs) + ": allowed range [1, 1024]");
-  o.quiet = !(seeds.size() == 1 && isatty(STDERR_FILENO));
-  std::string backend = p.vm["backend"].as<std::string>();
-  SweepReport report = sweep_seeds(backend, scene, seeds, o, p.vm["out"].as<std::string>(), jobs);
+  SweepOptions o = sweep_options_from(p.vm);
+  std::vector<long long> seeds = seed_list(p.vm["seeds"].as<std::string>());
+  int jobs = jobs_from(p.vm);
+  o.quiet = !(seeds.size() == 1 && world::size() == 1 && isatty(STDERR_FILENO));
+  const std::string backend = p.vm["backend"].as<std::string>(), out = p.vm["out"].as<std::string>();
+  auto plan = seed_jobs(backend, scene, seeds, o, out);
+  auto outcomes = run_sweep_jobs(plan, jobs, seeds.size() > 1 && isatty(STDERR_FILENO));
+  if (world::rank() != 0) return 0;
+  if (!out.empty()) write_sweep_table(out + "/sweeps.csv", plan, outcomes, {"seed"});
   std::cout << std::setprecision(4);
+  int failures = 0;
   for (size_t k = 0; k < seeds.size(); ++k) {
-    const SweepResult& r = report.results[k];
-    if (r.points.empty()) continue;
+    const SweepResult& r = outcomes[k].result;
+    if (!outcomes[k].error.empty()) {
+      std::cerr << "shaker sweep: failed: " << plan[k].label << ": " << outcomes[k].error << "\n";
+      ++failures;
+      continue;
+    }
     std::cout << "seed " << seeds[k] << " (" << r.wall_seconds
               << " s):\n  Gamma    T_H cm2/s2      T_V cm2/s2      kappa  P0\n";
     for (const auto& pt : r.points)
@@ -341,8 +399,7 @@ int command_sweep(const std::vector<std::string>& args) {
     else
       std::cout << "  Gamma_c: no linear window found\n";
   }
-  for (const auto& f : report.failures) std::cerr << "shaker sweep: failed: " << f << "\n";
-  return report.failures.empty() ? 0 : 3;
+  return failures == 0 ? 0 : 3;
 }
 
 int command_compare(const std::vector<std::string>& args) {

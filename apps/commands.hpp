@@ -1,8 +1,10 @@
 #pragma once
+#include <boost/program_options.hpp>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "apps/sweep_jobs.hpp"
 #include "core/backend.hpp"
 #include "core/run.hpp"
 #include "core/scene.hpp"
@@ -29,6 +31,22 @@ BackendFactory backend_factory(const std::string& name);
 // Sweeps of one scene for several seeds in parallel; out_dir/seed_K/ per seed when out_dir is not empty.
 SweepReport sweep_seeds(const std::string& backend, const Scene& scene, const std::vector<long long>& seeds,
                         const SweepOptions& options, const std::string& out_dir, int jobs);
+
+// One job per seed; out_dir/seed_K/ per seed when out_dir is not empty.
+std::vector<SweepJob> seed_jobs(const std::string& backend, const Scene& scene,
+                                const std::vector<long long>& seeds, const SweepOptions& options,
+                                const std::string& out_dir);
+// The merged table: one row per job with the scene keys `keys`, its fit or why it failed.
+void write_sweep_table(const std::string& path, const std::vector<SweepJob>& jobs,
+                       const std::vector<SweepOutcome>& outcomes, const std::vector<std::string>& keys);
+int command_phase_diagram(const std::vector<std::string>& args);
+
+// Shared option handling of the sweeping subcommands (sweep, phase-diagram).
+std::vector<double> number_list(const std::string& text, const std::string& option);
+std::vector<long long> seed_list(const std::string& text);
+void add_sweep_options(boost::program_options::options_description& desc);
+SweepOptions sweep_options_from(const boost::program_options::variables_map& vm);
+int jobs_from(const boost::program_options::variables_map& vm);
 
 // The one place that knows every backend.
 std::unique_ptr<Backend> make_backend(const std::string& name, const Scene& scene, const State& initial);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "apps/commands.hpp"
+#include "apps/world.hpp"
 #include "core/error.hpp"
 #include "core/run.hpp"
 
@@ -28,21 +29,62 @@ subcommands:
   init SCENE     write the seeded initial state of a scene as extended XYZ
   laws SCENE     print the contact law's analytic restitution, contact durations and time step
   keys           list every scene key with its meaning and default
+  phase-diagram SCENE --rho LIST --nu LIST
+                 a Gamma sweep at every (rho, nu), Gamma_c there, a table and a map: the full phase diagram
   sweep SCENE    lower Gamma from 6 to 0.5 (quasi-static or the paper's ramp), fit Gamma_c; seeds in parallel
   compare SCENE  run both backends from the same initial state and print the differences with their errors
   reproduce      the paper's figures and numbers for both backends, the robustness table: docs/RESULTS.md
 
 SCENE is an INI scene file (see scenes/paper.ini) or 'default' for the built-in paper monolayer.
 Any key can be overridden with --set KEY=VALUE. Errors in input exit with status 2.
+sweep, phase-diagram and reproduce spread their independent sweeps over MPI ranks (mpirun -np K shaker ...)
+and over each process's cores (--jobs N).
 )";
 }
 
 }  // namespace
 
+namespace {
+
+int dispatch(const std::string& command, const std::vector<std::string>& rest,
+             const std::string& command_line) {
+  const bool distributed = command == "sweep" || command == "phase-diagram" || command == "reproduce";
+  const bool many = shaker::world::launched_ranks() > 1;
+  if (many && !distributed)
+    throw shaker::InputError(command +
+                             " is a single run: start it without mpirun (sweep, phase-diagram and "
+                             "reproduce are the subcommands that use MPI ranks)");
+  if (many && !shaker::world::built_with_mpi())
+    throw shaker::InputError("this shaker was built without MPI, so every rank would run the whole " +
+                             command +
+                             ": run it without mpirun (it uses --jobs cores), or install libopenmpi-dev and "
+                             "rebuild");
+  if (command == "run") return shaker::command_run(rest, command_line);
+  if (command == "init") return shaker::command_init(rest);
+  if (command == "laws") return shaker::command_laws(rest);
+  if (command == "keys") return shaker::command_keys(rest);
+  if (command == "sweep") return shaker::command_sweep(rest);
+  if (command == "phase-diagram") return shaker::command_phase_diagram(rest);
+  if (command == "resume") return shaker::command_resume(rest);
+  if (command == "compare") return shaker::command_compare(rest);
+  if (command == "reproduce") return shaker::command_reproduce(rest);
+  throw shaker::InputError("unknown subcommand '" + command + "' (shaker --help lists them)");
+}
+
+// Every rank parses the same arguments and fails the same way; one message is enough.
+std::ostream& errors() {
+  static std::ostream null(nullptr);
+  return shaker::world::rank() == 0 ? std::cerr : null;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  shaker::world::init(argc, argv);
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    print_usage();
+    if (shaker::world::rank() == 0) print_usage();
+    shaker::world::finalize();
     return args.empty() ? 2 : 0;
   }
   std::string command = args[0];
@@ -52,31 +94,27 @@ int main(int argc, char** argv) {
   // SIGINT and SIGTERM stop a run at the end of its cycle, after a checkpoint.
   std::signal(SIGINT, shaker::request_stop);
   std::signal(SIGTERM, shaker::request_stop);
+  int status = 0;
   try {
-    if (command == "run") return shaker::command_run(rest, command_line);
-    if (command == "init") return shaker::command_init(rest);
-    if (command == "laws") return shaker::command_laws(rest);
-    if (command == "keys") return shaker::command_keys(rest);
-    if (command == "sweep") return shaker::command_sweep(rest);
-    if (command == "resume") return shaker::command_resume(rest);
-    if (command == "compare") return shaker::command_compare(rest);
-    if (command == "reproduce") return shaker::command_reproduce(rest);
-    std::cerr << "shaker: unknown subcommand '" << command << "' (shaker --help lists them)\n";
-    return 2;
+    status = dispatch(command, rest, command_line);
   } catch (const shaker::InputError& err) {
-    std::cerr << "shaker: " << err.what() << "\n";
-    return 2;
+    errors() << "shaker: " << err.what() << "\n";
+    status = 2;
   } catch (const boost::program_options::error& err) {
-    std::cerr << "shaker " << command << ": " << err.what() << " (shaker " << command << " --help)\n";
-    return 2;
+    errors() << "shaker " << command << ": " << err.what() << " (shaker " << command << " --help)\n";
+    status = 2;
   } catch (const shaker::RunInterrupted& err) {
-    std::cerr << "\nshaker: " << err.what() << "\n";
-    return 128 + shaker::stop_signal();
+    errors() << "\nshaker: " << err.what() << "\n";
+    status = 128 + shaker::stop_signal();
   } catch (const shaker::IntegrityError& err) {
     std::cerr << "shaker: run stopped: " << err.what() << "\n";
-    return 3;
+    status = 3;
   } catch (const std::exception& err) {
     std::cerr << "shaker: error: " << err.what() << "\n";
-    return 1;
+    // A rank failing outside the independent units would leave the others waiting for it.
+    if (shaker::world::size() > 1) shaker::world::abort(1);
+    status = 1;
   }
+  shaker::world::finalize();
+  return status;
 }

@@ -1,0 +1,193 @@
+// shaker phase-diagram: the paper's closing proposal. A Gamma sweep at every point of a (rho, nu) grid and
+// every seed; Gamma_c at each point from the seeds' fits; a table, JSON and a gnuplot map.
+#include <unistd.h>
+
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "apps/commands.hpp"
+#include "apps/world.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace po = boost::program_options;
+
+namespace shaker {
+
+namespace {
+
+// Small enough for two cores in about an hour with the soft backend (measured: docs/RESULTS.md).
+const char* default_rho = "0.2,0.35,0.5,0.65";
+const char* default_nu = "30,50,70,100";
+// Random sequential addition jams near rho = 0.547; denser grid points start from a lattice, which the
+// Gamma = 6 gas at the top of every schedule melts long before the averaging starts.
+constexpr double rsa_limit = 0.5;
+
+std::string tag(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+struct GridPoint {
+  double rho, nu;
+  std::vector<size_t> jobs;  // indices into the plan, one per seed
+  double gamma_c = NAN, gamma_c_err = NAN;
+  int fits = 0, failed = 0;
+};
+
+// Mean over the seeds whose fit succeeded, with the standard error over seeds; with one seed, its fit error.
+void combine(GridPoint& g, const std::vector<SweepOutcome>& outcomes) {
+  std::vector<double> v, e;
+  for (size_t k : g.jobs) {
+    if (!outcomes[k].error.empty())
+      ++g.failed;
+    else if (outcomes[k].result.fit.ok)
+      v.push_back(outcomes[k].result.fit.gamma_c), e.push_back(outcomes[k].result.fit.gamma_c_err);
+  }
+  g.fits = static_cast<int>(v.size());
+  if (v.empty()) return;
+  double mean = 0, var = 0;
+  for (double x : v) mean += x / v.size();
+  for (double x : v) var += (x - mean) * (x - mean);
+  g.gamma_c = mean;
+  g.gamma_c_err = v.size() > 1 ? std::sqrt(var / (v.size() - 1) / v.size()) : e[0];
+}
+
+std::string gnuplot_map(const std::string& data, const std::string& png, const std::string& backend) {
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1300,560 font 'sans,11'\n"
+     << "set output '" << png << "'\n"
+     << "set datafile separator ','\nset datafile missing 'nan'\n"
+     << "set multiplot layout 1,2 title 'Γ_c(ρ, ν), " << backend << " backend'\n"
+     << "set xlabel 'filling fraction ρ'\nset ylabel 'plate frequency ν [Hz]'\n"
+     << "set cblabel 'Γ_c'\nset palette rgbformulae 33,13,10\nset key off\n"
+     << "set offsets 0.05, 0.05, 8, 8\n"
+     << "plot '" << data << "' skip 1 using 1:2:3 with points pt 5 ps 7 lc palette, \\\n"
+     << "     '' skip 1 using 1:2:(sprintf('%.3f\\n±%.3f', $3, $4)) with labels font 'sans,8'\n"
+     << "unset offsets\nset xlabel 'filling fraction ρ'\nset ylabel 'Γ_c'\nset key top left\n"
+     << "set offsets 0.03, 0.03, 0, 0\n"
+     << "plot for [nu in system(\"tail -n +2 '" << data << "' | cut -d, -f2 | sort -gu | tr '\\n' ' '\")] '"
+     << data << "' skip 1 using ($2 == nu ? $1 : 1/0):3:4 with yerrorlines title sprintf('ν = %s Hz', nu)\n"
+     << "unset multiplot\n";
+  return gp.str();
+}
+
+}  // namespace
+
+int command_phase_diagram(const std::vector<std::string>& args) {
+  po::options_description desc("shaker phase-diagram options");
+  desc.add_options()("help,h", "show this help")("scene", po::value<std::string>()->default_value("default"),
+                                                 "scene file, or 'default' (the paper's)")(
+      "set", po::value<std::vector<std::string>>()->composing(), "override a scene key: --set KEY=VALUE")(
+      "rho", po::value<std::string>()->default_value(default_rho),
+      "comma-separated filling fractions N pi R^2 / L^2 (N stays the scene's; above 0.5 the layer starts "
+      "from a lattice unless the scene sets layout)")(
+      "nu", po::value<std::string>()->default_value(default_nu), "comma-separated plate frequencies, Hz")(
+      "seeds", po::value<std::string>()->default_value("1,2"), "comma-separated seeds at every grid point");
+  add_sweep_options(desc);
+  desc.add_options()("out,o", po::value<std::string>()->default_value("phase-diagram"),
+                     "directory: phase_diagram.csv/.json/.png, sweeps.csv, rho_R_nu_F/seed_K/");
+  po::positional_options_description pos;
+  pos.add("scene", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(desc).positional(pos).run(), vm);
+  if (vm.count("help")) {
+    if (world::rank() == 0)
+      std::cout
+          << "usage: shaker phase-diagram SCENE [--rho LIST] [--nu LIST] [--backend soft|ed] [--seeds "
+             "LIST] [--out DIR]\n\n"
+             "A Gamma sweep at every (rho, nu) and seed; Gamma_c at each point is the mean of the seeds' "
+             "fits with\nits standard error (one seed: the fit's error). Under mpirun the sweeps are "
+             "spread over the ranks.\n\n"
+          << desc << "\n";
+    return 0;
+  }
+  po::notify(vm);
+  const std::string scene_path = vm["scene"].as<std::string>(), out = vm["out"].as<std::string>();
+  const std::string backend = vm["backend"].as<std::string>();
+  backend_factory(backend);
+  std::vector<std::string> common =
+      vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
+  SweepOptions options = sweep_options_from(vm);
+  const auto rhos = number_list(vm["rho"].as<std::string>(), "--rho");
+  const auto nus = number_list(vm["nu"].as<std::string>(), "--nu");
+  const auto seeds = seed_list(vm["seeds"].as<std::string>());
+  const int threads = jobs_from(vm);
+  if (out.empty()) throw InputError("--out: a directory is needed for the table and the map");
+  if (std::filesystem::exists(out + "/phase_diagram.csv"))
+    throw InputError("--out " + out + ": holds a phase diagram already; choose another directory");
+  const bool layout_given = scene_from_argument(scene_path, common).raw.count("layout") > 0;
+
+  // Every scene is built (and so checked) before any work starts.
+  std::vector<GridPoint> grid;
+  std::vector<SweepJob> plan;
+  for (double nu : nus)
+    for (double rho : rhos) {
+      GridPoint g{rho, nu, {}};
+      std::vector<std::string> o = common;
+      o.push_back("rho=" + tag(rho));
+      o.push_back("nu=" + tag(nu));
+      if (rho > rsa_limit && !layout_given) o.push_back("layout=lattice");
+      Scene scene = scene_from_argument(scene_path, o);
+      const std::string point = out + "/rho_" + tag(rho) + "_nu_" + tag(nu);
+      for (auto& job : seed_jobs(backend, scene, seeds, options, point)) {
+        job.label = backend + " rho " + tag(rho) + " nu " + tag(nu) + " seed " + tag(job.scene.seed);
+        g.jobs.push_back(plan.size());
+        plan.push_back(std::move(job));
+      }
+      grid.push_back(g);
+    }
+  if (world::rank() == 0)
+    std::cerr << "shaker phase-diagram: " << grid.size() << " grid points x " << seeds.size()
+              << " seeds = " << plan.size() << " sweeps on " << world::size() << " rank(s) x " << threads
+              << " thread(s)\n";
+  auto outcomes = run_sweep_jobs(plan, threads, true);
+  if (world::rank() != 0) return 0;
+
+  write_sweep_table(out + "/sweeps.csv", plan, outcomes, {"rho", "nu", "seed"});
+  nlohmann::json j = {
+      {"backend", backend}, {"scene", scene_path}, {"seeds", seeds}, {"points", nlohmann::json::array()}};
+  int failures = 0;
+  std::cout << std::setprecision(4) << "  rho      nu Hz   Gamma_c          seeds fitted\n";
+  write_atomically(out + "/phase_diagram.csv", [&](std::ostream& csv) {
+    csv << "rho,nu,Gamma_c,Gamma_c_err,seeds_fitted,seeds_failed\n" << std::setprecision(8);
+    for (auto& g : grid) {
+      combine(g, outcomes);
+      failures += g.failed;
+      csv << g.rho << "," << g.nu << "," << g.gamma_c << "," << g.gamma_c_err << "," << g.fits << ","
+          << g.failed << "\n";
+      std::cout << "  " << std::setw(6) << g.rho << "  " << std::setw(6) << g.nu << "   " << std::setw(6)
+                << g.gamma_c << " +- " << std::setw(6) << g.gamma_c_err << "   " << g.fits << "/"
+                << g.jobs.size() << "\n";
+      j["points"].push_back(
+          {{"rho", g.rho},
+           {"nu", g.nu},
+           {"gamma_c", std::isfinite(g.gamma_c) ? nlohmann::json(g.gamma_c) : nullptr},
+           {"gamma_c_err", std::isfinite(g.gamma_c_err) ? nlohmann::json(g.gamma_c_err) : nullptr},
+           {"seeds_fitted", g.fits},
+           {"seeds_failed", g.failed}});
+    }
+  });
+  write_atomically(out + "/phase_diagram.json", [&](std::ostream& f) { f << j.dump(2) << "\n"; });
+  const std::string gp = out + "/phase_diagram.gp";
+  write_atomically(gp, [&](std::ostream& f) {
+    f << gnuplot_map(out + "/phase_diagram.csv", out + "/phase_diagram.png", backend);
+  });
+  if (std::system(("gnuplot '" + gp + "' 2>'" + out + "/gnuplot.log'").c_str()) != 0)
+    std::cerr << "shaker phase-diagram: gnuplot failed or is missing (scripts/setup installs it); see " << out
+              << "/gnuplot.log\n";
+  for (size_t k = 0; k < plan.size(); ++k)
+    if (!outcomes[k].error.empty())
+      std::cerr << "shaker phase-diagram: failed: " << plan[k].label << ": " << outcomes[k].error << "\n";
+  std::cout << "wrote " << out << "/phase_diagram.csv, .json, .png and sweeps.csv\n";
+  return failures == 0 ? 0 : 3;
+}
+
+}  // namespace shaker

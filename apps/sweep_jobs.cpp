@@ -1,0 +1,151 @@
+#include "apps/sweep_jobs.hpp"
+
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+
+#include "apps/commands.hpp"
+#include "apps/parallel.hpp"
+#include "apps/world.hpp"
+#include "core/archive.hpp"
+#include "core/initial_state.hpp"
+
+namespace shaker {
+
+namespace {
+
+void put_histogram(ArchiveWriter& a, const Histogram& h) {
+  a.put("centres", h.centres);
+  a.put("density", h.density);
+}
+void get_histogram(ArchiveReader& a, Histogram& h) {
+  a.get("centres", h.centres);
+  a.get("density", h.density);
+}
+
+void put_summary(ArchiveWriter& a, const RunSummary& s) {
+  for (const Estimate* e :
+       {&s.T_H, &s.T_V, &s.kurtosis, &s.with_plate, &s.immobile, &s.hexagonal, &s.gas_vertical_energy})
+    a.put("estimate", *e);
+  for (double v : {s.single_ball_energy, s.gamma, s.max_height, s.wall_seconds, s.simulated_seconds})
+    a.put("number", v);
+  a.put("samples", s.samples);
+  put_histogram(a, s.vx_histogram);
+  put_histogram(a, s.vz_histogram);
+  a.put("counters", static_cast<std::uint64_t>(s.counters.size()));
+  for (const auto& [name, value] : s.counters) {
+    a.put("counter", name);
+    a.put("value", value);
+  }
+}
+void get_summary(ArchiveReader& a, RunSummary& s) {
+  for (Estimate* e :
+       {&s.T_H, &s.T_V, &s.kurtosis, &s.with_plate, &s.immobile, &s.hexagonal, &s.gas_vertical_energy})
+    a.get("estimate", *e);
+  for (double* v : {&s.single_ball_energy, &s.gamma, &s.max_height, &s.wall_seconds, &s.simulated_seconds})
+    a.get("number", *v);
+  a.get("samples", s.samples);
+  get_histogram(a, s.vx_histogram);
+  get_histogram(a, s.vz_histogram);
+  std::uint64_t n = 0;
+  a.get("counters", n);
+  for (std::uint64_t k = 0; k < n; ++k) {
+    std::string name;
+    double value = 0;
+    a.get("counter", name);
+    a.get("value", value);
+    s.counters[name] = value;
+  }
+}
+
+}  // namespace
+
+std::string pack(const SweepOutcome& o) {
+  ArchiveWriter a;
+  a.put("error", o.error);
+  a.put("points", static_cast<std::uint64_t>(o.result.points.size()));
+  for (const auto& p : o.result.points) {
+    a.put("gamma", p.gamma);
+    put_summary(a, p.run);
+  }
+  a.put("fit", o.result.fit);
+  a.put("wall_seconds", o.result.wall_seconds);
+  return a.bytes();
+}
+
+SweepOutcome unpack(const std::string& bytes) {
+  ArchiveReader a(bytes, "sweep result from another rank");
+  SweepOutcome o;
+  a.get("error", o.error);
+  std::uint64_t n = 0;
+  a.get("points", n);
+  o.result.points.resize(n);
+  for (auto& p : o.result.points) {
+    a.get("gamma", p.gamma);
+    get_summary(a, p.run);
+  }
+  a.get("fit", o.result.fit);
+  a.get("wall_seconds", o.result.wall_seconds);
+  if (!a.at_end()) a.fail("trailing bytes");
+  return o;
+}
+
+int default_threads_per_rank() {
+  return std::max(1, default_jobs() / std::max(1, world::local_size()));
+}
+
+std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress) {
+  const int rank = world::rank(), ranks = world::size();
+  std::vector<SweepOutcome> outcomes(jobs.size());
+  std::vector<Unit> units;
+  std::vector<size_t> mine;
+  std::mutex print;
+  const auto start = std::chrono::steady_clock::now();
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    if (static_cast<int>(k % ranks) != rank) continue;
+    mine.push_back(k);
+    units.push_back(
+        {jobs[k].label,
+         [&, k] {
+           const SweepJob& job = jobs[k];
+           outcomes[k].result =
+               run_sweep(backend_factory(job.backend), job.scene, initial_state(job.scene), job.options);
+           if (!progress) return;
+           std::lock_guard<std::mutex> lock(print);
+           double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+           const CriticalFit& fit = outcomes[k].result.fit;
+           std::cerr << "  [" << std::fixed << std::setprecision(0) << t << " s";
+           if (ranks > 1) std::cerr << ", rank " << rank;
+           std::cerr << "] " << job.label << ": ";
+           if (fit.ok)
+             std::cerr << "Gamma_c = " << std::setprecision(3) << fit.gamma_c << " +- " << fit.gamma_c_err;
+           else
+             std::cerr << "no Gamma_c fit";
+           std::cerr << " (" << std::setprecision(0) << outcomes[k].result.wall_seconds << " s)\n";
+           std::cerr.unsetf(std::ios::fixed);
+         },
+         ""});
+  }
+  run_units(units, threads);
+  for (size_t u = 0; u < units.size(); ++u) {
+    outcomes[mine[u]].error = units[u].error;
+    if (!units[u].error.empty()) outcomes[mine[u]].result = SweepResult{};
+  }
+  if (ranks > 1) {
+    // Each rank sends its jobs in increasing k and rank 0 receives in increasing k: never a deadlock.
+    if (rank != 0) {
+      for (size_t k : mine) world::send(0, static_cast<int>(k % 32768), pack(outcomes[k]));
+      return {};
+    }
+    for (size_t k = 0; k < jobs.size(); ++k)
+      if (k % ranks != 0) outcomes[k] = unpack(world::receive(static_cast<int>(k % ranks), k % 32768));
+  }
+  for (size_t k = 0; k < jobs.size(); ++k)
+    if (outcomes[k].error.empty() && !jobs[k].dir.empty())
+      write_sweep(jobs[k].dir, jobs[k].backend, jobs[k].scene, outcomes[k].result);
+  return outcomes;
+}
+
+}  // namespace shaker

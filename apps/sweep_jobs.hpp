@@ -1,0 +1,39 @@
+#pragma once
+// Independent sweeps (seeds, scene variants, grid points) spread over MPI ranks and, within a rank, over
+// threads. Each sweep is deterministic from its scene's seed, so its numbers are the same bit for bit on
+// whichever rank or thread it runs. A quasi-static schedule stays sequential inside its sweep.
+#include <string>
+#include <vector>
+
+#include "core/scene.hpp"
+#include "core/sweep.hpp"
+
+namespace shaker {
+
+struct SweepJob {
+  std::string label;    // names the job's parameters in progress lines and failure reports
+  std::string backend;  // soft | ed
+  Scene scene;
+  SweepOptions options;  // options.out_dir gets the point directories, written by the rank that runs the job
+  std::string dir;       // sweep.csv and fit.json, written by rank 0; empty: none
+};
+
+struct SweepOutcome {
+  SweepResult result;
+  std::string error;  // empty when the sweep completed
+};
+
+// Runs every job once. With MPI, job k runs on rank k mod size, on `jobs` threads per rank, and rank 0
+// gathers the results. Returns the outcomes in job order on rank 0, an empty vector on the other ranks.
+// Point directories are written where the job runs, so with several nodes the output directory must be on
+// a filesystem they share (as cluster home and scratch filesystems are).
+std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress);
+
+// Threads per rank when the user gives none: this node's cores shared among its ranks.
+int default_threads_per_rank();
+
+// Transport of a result between ranks, bit for bit.
+std::string pack(const SweepOutcome& outcome);
+SweepOutcome unpack(const std::string& bytes);
+
+}  // namespace shaker
