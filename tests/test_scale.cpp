@@ -1,0 +1,212 @@
+// Scale: --jobs and mpirun spread independent sweeps and must write exactly the serial command's output;
+// the phase-diagram command on a tiny grid; a failed unit is reported and the others survive.
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string out;
+};
+Result shell(const std::string& command) {
+  FILE* pipe = popen((command + " 2>/dev/null").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+std::string shaker(const std::string& args) {
+  return std::string(SHAKER_BINARY) + " " + args;
+}
+std::string temp(const std::string& name) {
+  auto p = fs::temp_directory_path() / ("shaker_scale_" + std::to_string(getpid()) + "_" + name);
+  fs::remove_all(p);
+  return p.string();
+}
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Wall-clock times are the only thing allowed to differ between two runs of the same work.
+void drop_wall_times(nlohmann::json& j) {
+  if (j.is_object()) {
+    j.erase("wall_seconds");
+    for (auto& [k, v] : j.items()) drop_wall_times(v);
+  } else if (j.is_array()) {
+    for (auto& v : j) drop_wall_times(v);
+  }
+}
+std::string without_column(const std::string& csv, const std::string& column) {
+  std::istringstream in(csv);
+  std::string line, out;
+  int drop = -1;
+  for (bool header = true; std::getline(in, line); header = false) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (header)
+      for (size_t k = 0; k < cells.size(); ++k)
+        if (cells[k] == column) drop = static_cast<int>(k);
+    for (size_t k = 0; k < cells.size(); ++k)
+      if (static_cast<int>(k) != drop) out += cells[k] + ",";
+    out += "\n";
+  }
+  return out;
+}
+// Every file of a run tree, relative path -> content with wall times removed.
+std::map<std::string, std::string> tree(const std::string& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    std::string rel = fs::relative(e.path(), dir).string(), text = slurp(e.path());
+    if (e.path().extension() == ".json") {
+      auto j = nlohmann::json::parse(text);
+      drop_wall_times(j);
+      text = j.dump();
+    } else if (e.path().extension() == ".csv") {
+      text = without_column(text, "wall_seconds");
+    }
+    files[rel] = text;
+  }
+  return files;
+}
+std::string without_times(const std::string& stdout_text) {
+  return std::regex_replace(stdout_text, std::regex(R"(\([0-9.e+-]+ s\))"), "(t s)");
+}
+
+void check_same_tree(const std::string& a, const std::string& b) {
+  auto ta = tree(a), tb = tree(b);
+  REQUIRE(ta.size() == tb.size());
+  for (const auto& [name, text] : ta) {
+    INFO(name);
+    REQUIRE(tb.count(name));
+    CHECK(tb[name] == text);
+  }
+}
+
+const std::string sweep_args =
+    std::string("sweep ") + SHAKER_SOURCE_DIR + "/scenes/tiny.ini --gammas 2,1,0.7 --seeds 1,2,3";
+
+}  // namespace
+
+TEST_CASE("sweep --jobs 2 writes the serial command's output, seed for seed bit for bit", "[scale]") {
+  std::string serial = temp("serial"), parallel = temp("jobs2");
+  Result a = shell(shaker(sweep_args + " --jobs 1 --out " + serial));
+  Result b = shell(shaker(sweep_args + " --jobs 2 --out " + parallel));
+  REQUIRE(a.status == 0);
+  REQUIRE(b.status == 0);
+  CHECK(without_times(a.out) == without_times(b.out));
+  CHECK(fs::exists(serial + "/sweeps.csv"));
+  CHECK(fs::exists(serial + "/seed_3/point_02_Gamma_0.700/final.xyz"));
+  check_same_tree(serial, parallel);
+  fs::remove_all(serial);
+  fs::remove_all(parallel);
+}
+
+#ifdef SHAKER_MPIEXEC
+// As root, Open MPI refuses to start without these two variables.
+const std::string mpirun =
+    std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") + SHAKER_MPIEXEC + " -np 2 ";
+
+TEST_CASE("mpirun -np 2 sweep: rank 0 writes the serial command's output", "[scale][mpi]") {
+  std::string serial = temp("mpi_serial"), ranks = temp("mpi_ranks");
+  Result a = shell(shaker(sweep_args + " --jobs 1 --out " + serial));
+  Result b = shell(mpirun + shaker(sweep_args + " --jobs 1 --out " + ranks));
+  REQUIRE(a.status == 0);
+  REQUIRE(b.status == 0);
+  CHECK(without_times(a.out) == without_times(b.out));  // printed once, by rank 0
+  check_same_tree(serial, ranks);
+  // Without a distributing subcommand, several ranks would run one simulation twice: refused.
+  CHECK(shell(mpirun + shaker("run default")).status == 2);
+  fs::remove_all(serial);
+  fs::remove_all(ranks);
+}
+
+TEST_CASE("mpirun -np 2 phase-diagram equals the serial one", "[scale][mpi]") {
+  std::string grid = std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
+                     "/scenes/tiny.ini --rho 0.3,0.45 --nu 60,80 --seeds 1 --gammas 2,1,0.8,0.6";
+  std::string serial = temp("pd_serial"), ranks = temp("pd_ranks");
+  REQUIRE(shell(shaker(grid + " --jobs 1 --out " + serial)).status == 0);
+  REQUIRE(shell(mpirun + shaker(grid + " --jobs 1 --out " + ranks)).status == 0);
+  fs::remove(serial + "/phase_diagram.png");  // the figure's bytes carry no numbers of their own
+  fs::remove(ranks + "/phase_diagram.png");
+  fs::remove(serial + "/phase_diagram.gp");  // names its own directory
+  fs::remove(ranks + "/phase_diagram.gp");
+  check_same_tree(serial, ranks);
+  fs::remove_all(serial);
+  fs::remove_all(ranks);
+}
+#endif
+
+TEST_CASE("phase-diagram on a tiny grid writes its table, JSON and map", "[scale]") {
+  std::string out = temp("pd");
+  Result r = shell(shaker(std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
+                          "/scenes/tiny.ini --rho 0.3,0.6 --nu 50,70 --seeds 1,2 --gammas 2,1.2,1,0.8,0.6 "
+                          "--out " +
+                          out));
+  REQUIRE(r.status == 0);
+  std::ifstream csv(out + "/phase_diagram.csv");
+  std::string line;
+  std::getline(csv, line);
+  CHECK(line == "rho,nu,Gamma_c,Gamma_c_err,seeds_fitted,seeds_failed");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    double rho, nu, gc, err;
+    int fitted, failed;
+    REQUIRE(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%d,%d", &rho, &nu, &gc, &err, &fitted, &failed) == 6);
+    CHECK((rho == 0.3 || rho == 0.6));
+    CHECK((nu == 50 || nu == 70));
+    // The 64-sphere layer's gas dies between Gamma = 1.2 and 0.6 at these points; its fit lands below.
+    CHECK(gc > 0.2);
+    CHECK(gc < 1.2);
+    CHECK(err > 0);
+    CHECK(fitted == 2);
+    CHECK(failed == 0);
+  }
+  CHECK(rows == 4);
+  auto j = nlohmann::json::parse(slurp(out + "/phase_diagram.json"));
+  CHECK(j["points"].size() == 4);
+  std::string png = slurp(out + "/phase_diagram.png");
+  REQUIRE(png.size() > 1000);
+  CHECK(png.substr(1, 3) == "PNG");
+  // Seeds are fitted separately: 8 sweeps.
+  std::ifstream sweeps(out + "/sweeps.csv");
+  rows = -1;
+  while (std::getline(sweeps, line)) ++rows;
+  CHECK(rows == 8);
+  // A second run into the same directory would overwrite a finished diagram: refused.
+  CHECK(shell(shaker("phase-diagram default --out " + out)).status == 2);
+  fs::remove_all(out);
+}
+
+TEST_CASE("a failing grid point is reported with its parameters and the others keep their results",
+          "[scale]") {
+  // At 5 Hz, Gamma = 6 means 6 cm amplitude: impacts too fast for Y = 1e7, the overlap watchdog stops it.
+  std::string out = temp("pd_fail");
+  Result r =
+      shell(shaker(std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
+                   "/scenes/tiny.ini --rho 0.4 --nu 5,70 --seeds 1 --gammas 6,1,0.8,0.6 --out " + out));
+  CHECK(r.status == 3);
+  std::string sweeps = slurp(out + "/sweeps.csv");
+  CHECK(sweeps.find("soft rho 0.4 nu 5 seed 1,soft,0.4,5,1,failed") != std::string::npos);
+  CHECK(sweeps.find("watchdog") != std::string::npos);
+  CHECK(sweeps.find("soft rho 0.4 nu 70 seed 1,soft,0.4,70,1,ok") != std::string::npos);
+  CHECK(fs::exists(out + "/rho_0.4_nu_70/seed_1/fit.json"));
+  CHECK(fs::exists(out + "/phase_diagram.png"));
+  fs::remove_all(out);
+}
