@@ -13,6 +13,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/parallel.hpp"
+#include "apps/world.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
@@ -172,7 +173,8 @@ int command_reproduce(const std::vector<std::string>& args) {
   po::options_description desc("shaker reproduce options");
   desc.add_options()("help,h", "show this help")(
       "quick", "short version: both backends, one seed, 13 points, 20 + 40 cycles")(
-      "jobs,j", po::value<int>()->default_value(default_jobs()), "parallel sweeps (default: all cores)")(
+      "jobs,j", po::value<int>(),
+      "parallel sweeps per process (default: all cores, shared among the MPI ranks on a node)")(
       "out,o", po::value<std::string>(), "work directory (default: reproduce, or reproduce-quick)")(
       "docs", po::value<std::string>(),
       "where RESULTS.md and figures/ go (default: docs, or OUT/docs with --quick)")(
@@ -184,8 +186,7 @@ int command_reproduce(const std::vector<std::string>& args) {
     return 0;
   }
   const bool quick = vm.count("quick") > 0;
-  const int jobs = vm["jobs"].as<int>();
-  if (jobs < 1) throw InputError("--jobs " + std::to_string(jobs) + ": allowed range [1, 1024]");
+  const int jobs = jobs_from(vm);
   const std::string out =
       vm.count("out") ? vm["out"].as<std::string>() : (quick ? "reproduce-quick" : "reproduce");
   const std::string docs = vm.count("docs") ? vm["docs"].as<std::string>() : (quick ? out + "/docs" : "docs");
@@ -233,30 +234,22 @@ int command_reproduce(const std::vector<std::string>& args) {
   // Largest first, so the pool does not end waiting on one long sweep.
   std::stable_sort(plan.begin(), plan.end(),
                    [](const Job& a, const Job& b) { return a.scene.N > b.scene.N; });
-  std::vector<Unit> units;
-  std::mutex print;
+  std::vector<SweepJob> sweeps;
+  for (const auto& job : plan)
+    sweeps.push_back({job.variant->key + " seed " + std::to_string(job.seed), job.variant->backend, job.scene,
+                      job.options, job.dir});
   auto start = std::chrono::steady_clock::now();
-  for (auto& job : plan)
-    units.push_back({job.variant->key + " seed " + std::to_string(job.seed),
-                     [&job, &print, start] {
-                       job.result = run_sweep(backend_factory(job.variant->backend), job.scene,
-                                              initial_state(job.scene), job.options);
-                       write_sweep(job.dir, job.variant->backend, job.scene, job.result);
-                       std::lock_guard<std::mutex> lock(print);
-                       double t =
-                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-                       std::cerr << "  [" << std::fixed << std::setprecision(0) << t << " s] "
-                                 << job.variant->key << " seed " << job.seed
-                                 << ": Gamma_c = " << std::setprecision(3) << job.result.fit.gamma_c << " +- "
-                                 << job.result.fit.gamma_c_err << " (" << std::setprecision(0)
-                                 << job.result.wall_seconds << " s)\n";
-                     },
-                     ""});
-  std::cerr << "shaker reproduce: " << units.size() << " sweeps on " << jobs << " threads\n";
-  run_units(units, jobs);
+  if (world::rank() == 0)
+    std::cerr << "shaker reproduce: " << sweeps.size() << " sweeps on " << world::size() << " rank(s) x "
+              << jobs << " thread(s)\n";
+  auto outcomes = run_sweep_jobs(sweeps, jobs, true);
+  if (world::rank() != 0) return 0;
   double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  for (auto& u : units)
-    if (!u.error.empty()) std::cerr << "shaker reproduce: failed: " << u.label << ": " << u.error << "\n";
+  for (size_t k = 0; k < plan.size(); ++k) {
+    plan[k].result = outcomes[k].result;
+    if (!outcomes[k].error.empty())
+      std::cerr << "shaker reproduce: failed: " << sweeps[k].label << ": " << outcomes[k].error << "\n";
+  }
 
   auto find = [&](const std::string& key, long long seed) -> const Job* {
     for (const auto& j : plan)
@@ -305,7 +298,8 @@ int command_reproduce(const std::vector<std::string>& args) {
   auto at = [&](const SweepResult& r, double gamma) { return nearest(r, gamma)->run; };
   md << "# Reproduction of Nie, Ben-Naim & Chen with both backends\n\n"
      << "Written by `shaker reproduce" << (quick ? " --quick" : "") << "` (" << std::fixed
-     << std::setprecision(0) << total << " s on " << jobs
+     << std::setprecision(0) << total << " s on "
+     << (world::size() > 1 ? std::to_string(world::size()) + " MPI ranks x " : std::string()) << jobs
      << " threads). Quasi-static sweeps over Gamma = " << (quick ? "13" : "25") << " points from 6 to "
      << (quick ? "0.6" : "0.5") << ", each from the previous state, " << paper.equilibrate_cycles
      << " cycles to equilibrate and " << paper.average_cycles
