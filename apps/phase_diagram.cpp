@@ -28,6 +28,11 @@ const char* default_nu = "30,50,70,100";
 // Random sequential addition jams near rho = 0.547; denser grid points start from a lattice, which the
 // Gamma = 6 gas at the top of every schedule melts long before the averaging starts.
 constexpr double rsa_limit = 0.5;
+// From Gamma = 2, not 6: at 30-50 Hz the Gamma = 6 gas is hot enough (plate speeds to 0.3 m/s) that
+// Y = 1e7 s^-2 contacts overlap past 0.5 R and the watchdog stops the sweep; Gamma = 2 is a gas at every
+// grid point, well above Gamma_c. Down to 0.4, since sparse layers lose their gas below 0.5.
+const char* default_gammas =
+    "2,1.7,1.4,1.2,1.1,1,0.95,0.9,0.86,0.83,0.8,0.78,0.76,0.74,0.72,0.7,0.65,0.6,0.55,0.5,0.45,0.4";
 
 std::string tag(double v) {
   std::ostringstream s;
@@ -105,7 +110,8 @@ int command_phase_diagram(const std::vector<std::string>& args) {
              "LIST] [--out DIR]\n\n"
              "A Gamma sweep at every (rho, nu) and seed; Gamma_c at each point is the mean of the seeds' "
              "fits with\nits standard error (one seed: the fit's error). Under mpirun the sweeps are "
-             "spread over the ranks.\n\n"
+             "spread over the ranks.\nDefault schedule (--gammas): "
+          << default_gammas << "\n\n"
           << desc << "\n";
     return 0;
   }
@@ -116,6 +122,7 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   std::vector<std::string> common =
       vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
   SweepOptions options = sweep_options_from(vm);
+  if (!vm.count("gammas") && !vm.count("quick")) options.gammas = number_list(default_gammas, "--gammas");
   const auto rhos = number_list(vm["rho"].as<std::string>(), "--rho");
   const auto nus = number_list(vm["nu"].as<std::string>(), "--nu");
   const auto seeds = seed_list(vm["seeds"].as<std::string>());

@@ -103,36 +103,42 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
   std::vector<size_t> mine;
   std::mutex print;
   const auto start = std::chrono::steady_clock::now();
+  // A failed sweep (watchdog, bad input) keeps its message and loses its points; the others are unaffected.
+  auto run_one = [&](size_t k) {
+    const SweepJob& job = jobs[k];
+    try {
+      outcomes[k].result =
+          run_sweep(backend_factory(job.backend), job.scene, initial_state(job.scene), job.options);
+    } catch (const std::exception& e) {
+      outcomes[k].result = SweepResult{};
+      outcomes[k].error = e.what();
+    }
+    if (!progress) return;
+    std::lock_guard<std::mutex> lock(print);
+    std::ostringstream line;
+    double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const CriticalFit& fit = outcomes[k].result.fit;
+    line << "  [" << std::fixed << std::setprecision(0) << t << " s";
+    if (ranks > 1) line << ", rank " << rank;
+    line << "] " << job.label << ": ";
+    if (!outcomes[k].error.empty())
+      line << "FAILED: " << outcomes[k].error;
+    else
+      line << (fit.ok ? "Gamma_c = " : "no Gamma_c fit") << std::setprecision(3)
+           << (fit.ok ? std::to_string(fit.gamma_c).substr(0, 5) + " +- " +
+                            std::to_string(fit.gamma_c_err).substr(0, 5)
+                      : std::string())
+           << " (" << std::setprecision(0) << outcomes[k].result.wall_seconds << " s)";
+    std::cerr << line.str() << "\n";
+  };
   for (size_t k = 0; k < jobs.size(); ++k) {
     if (static_cast<int>(k % ranks) != rank) continue;
     mine.push_back(k);
-    units.push_back(
-        {jobs[k].label,
-         [&, k] {
-           const SweepJob& job = jobs[k];
-           outcomes[k].result =
-               run_sweep(backend_factory(job.backend), job.scene, initial_state(job.scene), job.options);
-           if (!progress) return;
-           std::lock_guard<std::mutex> lock(print);
-           double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-           const CriticalFit& fit = outcomes[k].result.fit;
-           std::cerr << "  [" << std::fixed << std::setprecision(0) << t << " s";
-           if (ranks > 1) std::cerr << ", rank " << rank;
-           std::cerr << "] " << job.label << ": ";
-           if (fit.ok)
-             std::cerr << "Gamma_c = " << std::setprecision(3) << fit.gamma_c << " +- " << fit.gamma_c_err;
-           else
-             std::cerr << "no Gamma_c fit";
-           std::cerr << " (" << std::setprecision(0) << outcomes[k].result.wall_seconds << " s)\n";
-           std::cerr.unsetf(std::ios::fixed);
-         },
-         ""});
+    units.push_back({jobs[k].label, [&, k] { run_one(k); }, ""});
   }
   run_units(units, threads);
-  for (size_t u = 0; u < units.size(); ++u) {
-    outcomes[mine[u]].error = units[u].error;
-    if (!units[u].error.empty()) outcomes[mine[u]].result = SweepResult{};
-  }
+  for (size_t u = 0; u < units.size(); ++u)
+    if (!units[u].error.empty()) outcomes[mine[u]].error = units[u].error;  // thrown outside the sweep
   if (ranks > 1) {
     // Each rank sends its jobs in increasing k and rank 0 receives in increasing k: never a deadlock.
     if (rank != 0) {
