@@ -11,6 +11,7 @@ endif()
 
 option(SHAKER_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 option(SHAKER_MPI "Spread independent sweeps over MPI ranks when MPI is found" ON)
+option(SHAKER_OPENMP "One soft-sphere run on several threads (OpenMP)" ON)
 option(SHAKER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -18,6 +19,9 @@ find_package(GSL REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Catch2 2 REQUIRED)
+if(SHAKER_OPENMP)
+  find_package(OpenMP COMPONENTS CXX)
+endif()
 if(SHAKER_MPI)
   find_package(MPI COMPONENTS CXX)
   if(MPI_CXX_FOUND)
@@ -32,6 +36,9 @@ add_compile_options(-Wall -Wextra)
 add_compile_options(-fno-math-errno)
 # '#pragma omp simd' on the hot particle loops (no OpenMP runtime).
 add_compile_options(-fopenmp-simd)
+# No fused multiply-add contraction: a loop's vector body and its scalar remainder then round alike, which is
+# what makes a threaded soft-sphere run bit-identical to the serial one (threads split the loops elsewhere).
+add_compile_options(-ffp-contract=off)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 false positives: -Wmaybe-uninitialized inside its own avx512fintrin.h when inlining Eigen, and
   # -Wrestrict inside std::string concatenation at -O3 (GCC bugs 105329, 105651).

@@ -41,6 +41,16 @@ std::unique_ptr<Backend> make_backend(const std::string& name, const Scene& scen
   throw InputError("--backend " + name + ": unknown backend; allowed: soft, ed");
 }
 
+void set_threads(Backend& backend, int threads) {
+  if (threads < 1 || threads > 1024)
+    throw InputError("--threads " + std::to_string(threads) + ": allowed range [1, 1024]");
+  if (auto* soft = dynamic_cast<SoftSphereBackend*>(&backend))
+    soft->set_threads(threads);
+  else if (threads > 1)
+    throw InputError("--threads " + std::to_string(threads) + ": the " + backend.name() +
+                     " backend runs serially (run many of them: shaker sweep --seeds, --jobs, mpirun)");
+}
+
 namespace {
 
 struct Parsed {
@@ -93,12 +103,15 @@ int command_run(const std::vector<std::string>& args, const std::string& command
       "snapshot-every", po::value<double>()->default_value(0), "write a snapshot every this many cycles")(
       "checkpoint-every", po::value<double>()->default_value(0),
       "write DIR/checkpoint.bin every this many cycles (SIGINT/SIGTERM always checkpoint); resume with "
-      "shaker resume DIR")("json", "print summary as JSON on stdout")("quiet,q", "no progress line");
+      "shaker resume DIR")("threads,t", po::value<int>()->default_value(1),
+                           "threads for this one run (soft backend; the numbers do not depend on it)")(
+      "json", "print summary as JSON on stdout")("quiet,q", "no progress line");
   auto p = parse(args, desc, "usage: shaker run SCENE [--backend soft] [--set KEY=VALUE ...] [--out DIR]");
   if (p.help) return 0;
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
   State initial = initial_from(p.vm, scene);
   auto backend = make_backend(p.vm["backend"].as<std::string>(), scene, initial);
+  set_threads(*backend, p.vm["threads"].as<int>());
   RunOptions options;
   options.out_dir = p.vm["out"].as<std::string>();
   options.quiet = p.vm.count("quiet") > 0;
@@ -453,6 +466,8 @@ int command_resume(const std::vector<std::string>& args) {
   po::options_description desc("shaker resume options");
   desc.add_options()("help,h", "show this help")("dir", po::value<std::string>(),
                                                  "run directory with checkpoint.bin")(
+      "threads,t", po::value<int>()->default_value(1),
+      "threads for this one run (soft backend; the numbers do not depend on it)")(
       "json", "print summary as JSON on stdout")("quiet,q", "no progress line");
   po::positional_options_description pos;
   pos.add("dir", 1);
@@ -475,6 +490,7 @@ int command_resume(const std::vector<std::string>& args) {
   CheckpointHeader header = read_checkpoint_header(archive);
   Scene scene = default_scene(header.scene_overrides);
   auto backend = make_backend(header.backend, scene, initial_state(scene));
+  set_threads(*backend, vm["threads"].as<int>());
   RunOptions options = header.options;
   options.out_dir = dir;
   options.quiet = vm.count("quiet") > 0;

@@ -50,6 +50,8 @@ int jobs_from(const boost::program_options::variables_map& vm);
 
 // The one place that knows every backend.
 std::unique_ptr<Backend> make_backend(const std::string& name, const Scene& scene, const State& initial);
+// --threads: the soft backend shares one run among threads; the event-driven one refuses more than one.
+void set_threads(Backend& backend, int threads);
 Scene scene_from_argument(const std::string& path, const std::vector<std::string>& overrides);
 
 }  // namespace shaker

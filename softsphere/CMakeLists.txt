@@ -1,2 +1,5 @@
 add_library(shaker_softsphere collision_probe.cpp soft_backend.cpp)
 target_link_libraries(shaker_softsphere PUBLIC shaker_core)
+if(SHAKER_OPENMP AND OpenMP_CXX_FOUND)
+  target_link_libraries(shaker_softsphere PUBLIC OpenMP::OpenMP_CXX)
+endif()

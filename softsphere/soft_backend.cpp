@@ -8,6 +8,10 @@
 #include "core/error.hpp"
 #include "core/spring_dashpot.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace shaker {
 
 namespace {
@@ -45,6 +49,7 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
   load(vx_, initial.vx), load(vy_, initial.vy), load(vz_, initial.vz);
   load(wx_, initial.wx), load(wy_, initial.wy), load(wz_, initial.wz);
   sorted_x_.assign(n_, 0.0), sorted_y_.assign(n_, 0.0), sorted_z_.assign(n_, 0.0);
+  x_ref_.assign(n_, 0.0), y_ref_.assign(n_, 0.0), z_ref_.assign(n_, 0.0);
   for (auto* a : {&ax_, &ay_, &az_, &bx_, &by_, &bz_})
     for (auto& buffer : *a) buffer.assign(n_, 0.0);
   sync_.resize(n_);
@@ -90,54 +95,69 @@ double SoftSphereBackend::fitted_time_step(const Scene& scene) {
 }
 
 void SoftSphereBackend::rebuild_neighbours() {
+  const int threads = threads_;
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
   for (int i = 0; i < n_; ++i) {
     x_[i] = wrap_periodic(x_[i], box_);
     y_[i] = wrap_periodic(y_[i], box_);
+    x_ref_[i] = x_[i], y_ref_[i] = y_[i], z_ref_[i] = z_[i];
   }
-  x_ref_ = x_, y_ref_ = y_, z_ref_ = z_;
   grid_.bin(x_.data(), y_.data(), n_);
-  pair_i_.clear(), pair_j_.clear(), shift_x_.clear(), shift_y_.clear();
   const double rc2 = cutoff_ * cutoff_;
   const std::vector<int>& order = grid_.order();
   // Positions gathered in cell order, so that the searches below run over contiguous memory.
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
   for (int k = 0; k < n_; ++k) {
     int i = order[k];
     sorted_x_[k] = x_[i], sorted_y_[k] = y_[i], sorted_z_[k] = z_[i];
   }
-  auto add = [&](int a, int b, double sx, double sy) {
+  auto add = [&](PairPiece& out, int a, int b, double sx, double sy) {
     int i = order[a], j = order[b];
     if (i > j) std::swap(i, j), sx = -sx, sy = -sy;  // fixed orientation keeps the force sums reproducible
-    pair_i_.push_back(i), pair_j_.push_back(j), shift_x_.push_back(sx), shift_y_.push_back(sy);
+    out.i.push_back(i), out.j.push_back(j), out.sx.push_back(sx), out.sy.push_back(sy);
   };
-  auto search = [&](int a_begin, int a_end, int b_begin, int b_end, double sx, double sy, bool same) {
+  auto search = [&](PairPiece& out, int a_begin, int a_end, int b_begin, int b_end, double sx, double sy,
+                    bool same) {
     for (int a = a_begin; a < a_end; ++a) {
       const double xa = sorted_x_[a] - sx, ya = sorted_y_[a] - sy, za = sorted_z_[a];
       for (int b = same ? a + 1 : b_begin; b < b_end; ++b) {
         double rx = sorted_x_[b] - xa, ry = sorted_y_[b] - ya, rz = sorted_z_[b] - za;
-        if (rx * rx + ry * ry + rz * rz < rc2) add(a, b, sx, sy);
+        if (rx * rx + ry * ry + rz * rz < rc2) add(out, a, b, sx, sy);
       }
     }
   };
   const int n = grid_.cells_per_side();
+  pieces_.resize(threads);
+  for (auto& piece : pieces_) piece.i.clear(), piece.j.clear(), piece.sx.clear(), piece.sy.clear();
   if (n >= 3) {
     // Half stencil: the cell itself and its E, NE, N, NW neighbours visit every close pair once. The periodic
-    // image shift is a property of the neighbouring cell, not of the pair.
+    // image shift is a property of the neighbouring cell, not of the pair. With threads, each takes a band
+    // of cell rows and the bands are joined in row order: the list is the serial one.
     static constexpr int offsets[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};
-    for (int cy = 0; cy < n; ++cy)
-      for (int cx = 0; cx < n; ++cx) {
-        const int c = cy * n + cx, begin = grid_.start(c), end = grid_.start(c + 1);
-        if (begin == end) continue;
-        search(begin, end, begin, end, 0, 0, true);
-        for (const auto& o : offsets) {
-          int ox = cx + o[0], oy = cy + o[1];
-          double sx = 0, sy = 0;
-          if (ox == n) ox = 0, sx = box_;
-          if (ox < 0) ox = n - 1, sx = -box_;
-          if (oy == n) oy = 0, sy = box_;
-          const int other = oy * n + ox;
-          search(begin, end, grid_.start(other), grid_.start(other + 1), sx, sy, false);
+#pragma omp parallel num_threads(threads) if (threads > 1)
+    {
+#ifdef _OPENMP
+      const int t = threads > 1 ? omp_get_thread_num() : 0, bands = threads > 1 ? omp_get_num_threads() : 1;
+#else
+      const int t = 0, bands = 1;
+#endif
+      PairPiece& out = pieces_[t];
+      for (int cy = n * t / bands; cy < n * (t + 1) / bands; ++cy)
+        for (int cx = 0; cx < n; ++cx) {
+          const int c = cy * n + cx, begin = grid_.start(c), end = grid_.start(c + 1);
+          if (begin == end) continue;
+          search(out, begin, end, begin, end, 0, 0, true);
+          for (const auto& o : offsets) {
+            int ox = cx + o[0], oy = cy + o[1];
+            double sx = 0, sy = 0;
+            if (ox == n) ox = 0, sx = box_;
+            if (ox < 0) ox = n - 1, sx = -box_;
+            if (oy == n) oy = 0, sy = box_;
+            const int other = oy * n + ox;
+            search(out, begin, end, grid_.start(other), grid_.start(other + 1), sx, sy, false);
+          }
         }
-      }
+    }
   } else {
     // Two cells per side (the constructor refuses fewer): compare all pairs with the minimum image.
     for (int a = 0; a < n_; ++a)
@@ -146,10 +166,49 @@ void SoftSphereBackend::rebuild_neighbours() {
         double sx = -box_ * std::round(rx / box_), sy = -box_ * std::round(ry / box_);
         rx += sx, ry += sy;
         double rz = sorted_z_[b] - sorted_z_[a];
-        if (rx * rx + ry * ry + rz * rz < rc2) add(a, b, sx, sy);
+        if (rx * rx + ry * ry + rz * rz < rc2) add(pieces_[0], a, b, sx, sy);
       }
   }
+  if (threads == 1) {
+    std::swap(pair_i_, pieces_[0].i), std::swap(pair_j_, pieces_[0].j);
+    std::swap(shift_x_, pieces_[0].sx), std::swap(shift_y_, pieces_[0].sy);
+  } else {
+    pair_i_.clear(), pair_j_.clear(), shift_x_.clear(), shift_y_.clear();
+    for (const auto& piece : pieces_) {
+      pair_i_.insert(pair_i_.end(), piece.i.begin(), piece.i.end());
+      pair_j_.insert(pair_j_.end(), piece.j.begin(), piece.j.end());
+      shift_x_.insert(shift_x_.end(), piece.sx.begin(), piece.sx.end());
+      shift_y_.insert(shift_y_.end(), piece.sy.begin(), piece.sy.end());
+    }
+    build_incidence();
+  }
   ++rebuilds_;
+}
+
+void SoftSphereBackend::build_incidence() {
+  // For each sphere, the pairs it belongs to, in ascending list order (the order the serial loop adds them).
+  const int pairs = static_cast<int>(pair_i_.size());
+  incident_start_.assign(n_ + 1, 0);
+  for (int p = 0; p < pairs; ++p) ++incident_start_[pair_i_[p] + 1], ++incident_start_[pair_j_[p] + 1];
+  for (int i = 0; i < n_; ++i) incident_start_[i + 1] += incident_start_[i];
+  incident_pair_.resize(2 * static_cast<size_t>(pairs));
+  std::vector<int>& fill = pieces_[0].i;  // scratch, reused
+  fill.assign(incident_start_.begin(), incident_start_.end() - 1);
+  for (int p = 0; p < pairs; ++p)
+    incident_pair_[fill[pair_i_[p]]++] = p, incident_pair_[fill[pair_j_[p]]++] = p;
+  for (auto* v : {&pfx_, &pfy_, &pfz_, &ptx_, &pty_, &ptz_}) v->resize(pairs);
+  touching_.resize(pairs);
+}
+
+void SoftSphereBackend::set_threads(int threads) {
+  if (threads < 1 || threads > 1024)
+    throw InputError("--threads " + std::to_string(threads) + ": allowed range [1, 1024]");
+#ifndef _OPENMP
+  threads = 1;  // built without OpenMP: one thread, the same numbers
+#endif
+  threads_ = threads;
+  pieces_.resize(threads_);
+  if (threads_ > 1) build_incidence();
 }
 
 namespace {
@@ -212,77 +271,114 @@ void SoftSphereBackend::note_wall_overlap(double t, double zp) {
   }
 }
 
+namespace {
+
+// What one pair's force needs: positions, half-step velocities and the previous accelerations (for the
+// predicted velocity v + c a), and the list.
+struct PairInputs {
+  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
+  const double *oax, *oay, *oaz, *obx, *oby, *obz;
+  const int *pair_i, *pair_j;
+  const double *shift_x, *shift_y;
+  double R, Y, gn, gs, c;
+};
+
+// The contact force on i (on j it is the opposite) and the angular acceleration both spheres get; false when
+// the pair does not touch. The serial and the threaded loops both call this, so their numbers are the same.
+template <bool kRotation, bool kClip, bool kSpinSlip>
+inline bool pair_contact(const PairInputs& in, int p, double& fx, double& fy, double& fz, double& tx,
+                         double& ty, double& tz, double& overlap) {
+  const int i = in.pair_i[p], j = in.pair_j[p];
+  const double R = in.R, c = in.c;
+  double rx = in.x[j] + in.shift_x[p] - in.x[i], ry = in.y[j] + in.shift_y[p] - in.y[i],
+         rz = in.z[j] - in.z[i];
+  double d2 = rx * rx + ry * ry + rz * rz;
+  if (d2 >= 4 * R * R) return false;
+  double d = std::sqrt(d2), inv = 1.0 / d;
+  double nx = rx * inv, ny = ry * inv, nz = rz * inv;  // from i to j
+  overlap = 2 * R - d;
+  // Velocity of i relative to j, predicted at t.
+  double ux = (in.vx[i] + c * in.oax[i]) - (in.vx[j] + c * in.oax[j]);
+  double uy = (in.vy[i] + c * in.oay[i]) - (in.vy[j] + c * in.oay[j]);
+  double uz = (in.vz[i] + c * in.oaz[i]) - (in.vz[j] + c * in.oaz[j]);
+  double approach = ux * nx + uy * ny + uz * nz;
+  double fn = in.Y * overlap + in.gn * approach;  // along -n on i
+  if constexpr (kClip) fn = fn > 0 ? fn : 0.0;
+  fx = -fn * nx, fy = -fn * ny, fz = -fn * nz;
+  tx = ty = tz = 0;
+  if constexpr (kRotation) {
+    // Lever arm d/2 from each centre to the contact point (R minus half the overlap): with it the torques
+    // conserve angular momentum exactly; with R they would not, by overlap x F_t.
+    const double lever = 0.5 * d;
+    double sx = ux, sy = uy, sz = uz;
+    if constexpr (kSpinSlip) {
+      // + lever (w_i + w_j) x n: the slip of the contact point
+      double ox = in.wx[i] + c * in.obx[i] + in.wx[j] + c * in.obx[j];
+      double oy = in.wy[i] + c * in.oby[i] + in.wy[j] + c * in.oby[j];
+      double oz = in.wz[i] + c * in.obz[i] + in.wz[j] + c * in.obz[j];
+      sx += lever * (oy * nz - oz * ny);
+      sy += lever * (oz * nx - ox * nz);
+      sz += lever * (ox * ny - oy * nx);
+    }
+    double sn = sx * nx + sy * ny + sz * nz;
+    double ftx = -in.gs * (sx - sn * nx), fty = -in.gs * (sy - sn * ny), ftz = -in.gs * (sz - sn * nz);
+    fx += ftx, fy += fty, fz += ftz;
+    // Both spheres get the torque (lever n) x F_t(i) / I.
+    const double gain = 2.5 / (R * R) * lever;
+    tx = gain * (ny * ftz - nz * fty);
+    ty = gain * (nz * ftx - nx * ftz);
+    tz = gain * (nx * fty - ny * ftx);
+  }
+  return true;
+}
+
+}  // namespace
+
 template <bool kRotation, bool kClip, bool kSpinSlip>
 void SoftSphereBackend::pair_forces(double t, double c) {
+  if (threads_ > 1) return pair_forces_threaded<kRotation, kClip, kSpinSlip>(t, c);
   // Adds pair contacts from the Verlet list to buffer 1 - cur_, with velocities predicted as v + c a_old.
   // Few pairs touch per step, so a plain scalar loop.
   const int nxt = 1 - cur_;
-  const double* __restrict oax = ax_[cur_].data();
-  const double* __restrict oay = ay_[cur_].data();
-  const double* __restrict oaz = az_[cur_].data();
-  const double* __restrict obx = bx_[cur_].data();
-  const double* __restrict oby = by_[cur_].data();
-  const double* __restrict obz = bz_[cur_].data();
+  const PairInputs in{x_.data(),
+                      y_.data(),
+                      z_.data(),
+                      vx_.data(),
+                      vy_.data(),
+                      vz_.data(),
+                      wx_.data(),
+                      wy_.data(),
+                      wz_.data(),
+                      ax_[cur_].data(),
+                      ay_[cur_].data(),
+                      az_[cur_].data(),
+                      bx_[cur_].data(),
+                      by_[cur_].data(),
+                      bz_[cur_].data(),
+                      pair_i_.data(),
+                      pair_j_.data(),
+                      shift_x_.data(),
+                      shift_y_.data(),
+                      R_,
+                      Y_,
+                      gamma_n_,
+                      gamma_s_,
+                      c};
   double* __restrict ax = ax_[nxt].data();
   double* __restrict ay = ay_[nxt].data();
   double* __restrict az = az_[nxt].data();
   double* __restrict bx = bx_[nxt].data();
   double* __restrict by = by_[nxt].data();
   double* __restrict bz = bz_[nxt].data();
-  const double* __restrict x = x_.data();
-  const double* __restrict y = y_.data();
-  const double* __restrict z = z_.data();
-  const double* __restrict vx = vx_.data();
-  const double* __restrict vy = vy_.data();
-  const double* __restrict vz = vz_.data();
-  const double* __restrict wx = wx_.data();
-  const double* __restrict wy = wy_.data();
-  const double* __restrict wz = wz_.data();
-  const double R = R_, Y = Y_, gn = gamma_n_, gs = gamma_s_;
-  const double spin_per_torque = 2.5 / (R * R);  // m / I
   const int pairs = static_cast<int>(pair_i_.size());
-  const double contact2 = 4 * R * R;
   for (int p = 0; p < pairs; ++p) {
+    double fx, fy, fz, tx, ty, tz, overlap;
+    if (!pair_contact<kRotation, kClip, kSpinSlip>(in, p, fx, fy, fz, tx, ty, tz, overlap)) continue;
     const int i = pair_i_[p], j = pair_j_[p];
-    double rx = x[j] + shift_x_[p] - x[i], ry = y[j] + shift_y_[p] - y[i], rz = z[j] - z[i];
-    double d2 = rx * rx + ry * ry + rz * rz;
-    if (d2 >= contact2) continue;
     ++pair_contact_steps_;
-    double d = std::sqrt(d2), inv = 1.0 / d;
-    double nx = rx * inv, ny = ry * inv, nz = rz * inv;  // from i to j
-    double overlap = 2 * R - d;
     if (overlap > deepest_overlap_)
       deepest_overlap_ = overlap, deepest_particle_ = i, deepest_partner_ = j, deepest_time_ = t;
-    // Velocity of i relative to j, predicted at t.
-    double ux = (vx[i] + c * oax[i]) - (vx[j] + c * oax[j]);
-    double uy = (vy[i] + c * oay[i]) - (vy[j] + c * oay[j]);
-    double uz = (vz[i] + c * oaz[i]) - (vz[j] + c * oaz[j]);
-    double approach = ux * nx + uy * ny + uz * nz;
-    double fn = Y * overlap + gn * approach;  // along -n on i
-    if constexpr (kClip) fn = fn > 0 ? fn : 0.0;
-    double fx = -fn * nx, fy = -fn * ny, fz = -fn * nz;
     if constexpr (kRotation) {
-      // Lever arm d/2 from each centre to the contact point (R minus half the overlap): with it the torques
-      // conserve angular momentum exactly; with R they would not, by overlap x F_t.
-      const double lever = 0.5 * d;
-      double sx = ux, sy = uy, sz = uz;
-      if constexpr (kSpinSlip) {
-        // + lever (w_i + w_j) x n: the slip of the contact point
-        double ox = wx[i] + c * obx[i] + wx[j] + c * obx[j];
-        double oy = wy[i] + c * oby[i] + wy[j] + c * oby[j];
-        double oz = wz[i] + c * obz[i] + wz[j] + c * obz[j];
-        sx += lever * (oy * nz - oz * ny);
-        sy += lever * (oz * nx - ox * nz);
-        sz += lever * (ox * ny - oy * nx);
-      }
-      double sn = sx * nx + sy * ny + sz * nz;
-      double ftx = -gs * (sx - sn * nx), fty = -gs * (sy - sn * ny), ftz = -gs * (sz - sn * nz);
-      fx += ftx, fy += fty, fz += ftz;
-      // Both spheres get the torque (lever n) x F_t(i) / I.
-      const double gain = spin_per_torque * lever;
-      double tx = gain * (ny * ftz - nz * fty);
-      double ty = gain * (nz * ftx - nx * ftz);
-      double tz = gain * (nx * fty - ny * ftx);
       bx[i] += tx, by[i] += ty, bz[i] += tz;
       bx[j] += tx, by[j] += ty, bz[j] += tz;
     }
@@ -291,12 +387,101 @@ void SoftSphereBackend::pair_forces(double t, double c) {
   }
 }
 
+template <bool kRotation, bool kClip, bool kSpinSlip>
+void SoftSphereBackend::pair_forces_threaded(double t, double c) {
+  // Two passes: every pair's contribution (pairs shared among threads), then every sphere's sum over its
+  // pairs in ascending list order, which is exactly the order of the serial loop's additions.
+  const int nxt = 1 - cur_;
+  const PairInputs in{x_.data(),
+                      y_.data(),
+                      z_.data(),
+                      vx_.data(),
+                      vy_.data(),
+                      vz_.data(),
+                      wx_.data(),
+                      wy_.data(),
+                      wz_.data(),
+                      ax_[cur_].data(),
+                      ay_[cur_].data(),
+                      az_[cur_].data(),
+                      bx_[cur_].data(),
+                      by_[cur_].data(),
+                      bz_[cur_].data(),
+                      pair_i_.data(),
+                      pair_j_.data(),
+                      shift_x_.data(),
+                      shift_y_.data(),
+                      R_,
+                      Y_,
+                      gamma_n_,
+                      gamma_s_,
+                      c};
+  const int pairs = static_cast<int>(pair_i_.size()), threads = threads_;
+  double* __restrict pfx = pfx_.data();
+  double* __restrict pfy = pfy_.data();
+  double* __restrict pfz = pfz_.data();
+  double* __restrict ptx = ptx_.data();
+  double* __restrict pty = pty_.data();
+  double* __restrict ptz = ptz_.data();
+  unsigned char* __restrict touching = touching_.data();
+  long long contacts = 0;
+  // The deepest overlap: the serial loop keeps the first pair with the largest one.
+  double deepest = deepest_overlap_;
+  int deepest_pair = -1;
+#pragma omp parallel num_threads(threads) reduction(+ : contacts)
+  {
+    double my_deepest = deepest;
+    int my_pair = -1;
+#pragma omp for schedule(static) nowait
+    for (int p = 0; p < pairs; ++p) {
+      double overlap = 0;
+      bool touch = pair_contact<kRotation, kClip, kSpinSlip>(in, p, pfx[p], pfy[p], pfz[p], ptx[p], pty[p],
+                                                             ptz[p], overlap);
+      touching[p] = touch;
+      if (!touch) continue;
+      ++contacts;
+      if (overlap > my_deepest) my_deepest = overlap, my_pair = p;
+    }
+#pragma omp critical(shaker_deepest)
+    if (my_pair >= 0 &&
+        (my_deepest > deepest || (my_deepest == deepest && (deepest_pair < 0 || my_pair < deepest_pair))))
+      deepest = my_deepest, deepest_pair = my_pair;
+  }
+  pair_contact_steps_ += contacts;
+  if (deepest_pair >= 0)
+    deepest_overlap_ = deepest, deepest_particle_ = pair_i_[deepest_pair],
+    deepest_partner_ = pair_j_[deepest_pair], deepest_time_ = t;
+  double* __restrict ax = ax_[nxt].data();
+  double* __restrict ay = ay_[nxt].data();
+  double* __restrict az = az_[nxt].data();
+  double* __restrict bx = bx_[nxt].data();
+  double* __restrict by = by_[nxt].data();
+  double* __restrict bz = bz_[nxt].data();
+  const int* __restrict start = incident_start_.data();
+  const int* __restrict incident = incident_pair_.data();
+  const int* __restrict first = pair_i_.data();
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int q = 0; q < n_; ++q) {
+    double fx = ax[q], fy = ay[q], fz = az[q], tx = 0, ty = 0, tz = 0;
+    if constexpr (kRotation) tx = bx[q], ty = by[q], tz = bz[q];
+    for (int k = start[q]; k < start[q + 1]; ++k) {
+      const int p = incident[k];
+      if (!touching[p]) continue;
+      if (first[p] == q)
+        fx += pfx[p], fy += pfy[p], fz += pfz[p];
+      else
+        fx -= pfx[p], fy -= pfy[p], fz -= pfz[p];
+      if constexpr (kRotation) tx += ptx[p], ty += pty[p], tz += ptz[p];
+    }
+    ax[q] = fx, ay[q] = fy, az[q] = fz;
+    if constexpr (kRotation) bx[q] = tx, by[q] = ty, bz[q] = tz;
+  }
+}
+
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
-void SoftSphereBackend::step(double h) {
-  // One fused pass: kick, drift, displacement since the list build, gravity and the plate at t + h.
-  const double kick = pending_kick_ + 0.5 * h, c = 0.5 * h;
-  const double t = time_ + h;
-  const double zp = kPlate ? drive_.plate_height(t) : 0.0, vzp = kPlate ? drive_.plate_velocity(t) : 0.0;
+void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, double c, double zp,
+                                    double vzp, double& moved_far, double& too_deep, double& touching) {
+  // Kick, drift, displacement since the list build, gravity and the plate, for spheres [begin, end).
   const int nxt = 1 - cur_;
   const double* __restrict oax = ax_[cur_].data();
   const double* __restrict oay = ay_[cur_].data();
@@ -324,16 +509,15 @@ void SoftSphereBackend::step(double h) {
   const double* __restrict zr = z_ref_.data();
   const double R = R_, Y = Y_, gn = gamma_n_, gs = gamma_s_, g = g_;
   const double half_skin2 = half_skin2_, overlap_bound = max_overlap_;
-  double moved_far = 0, too_deep = 0, touching = 0;
-  const int n = n_;
-#pragma omp simd reduction(+ : moved_far, too_deep, touching)
-  for (int i = 0; i < n; ++i) {
+  double moved = 0, deep = 0, touch = 0;
+#pragma omp simd reduction(+ : moved, deep, touch)
+  for (int i = begin; i < end; ++i) {
     double vxi = vx[i] + kick * oax[i], vyi = vy[i] + kick * oay[i], vzi = vz[i] + kick * oaz[i];
     double xi = x[i] + h * vxi, yi = y[i] + h * vyi, zi = z[i] + h * vzi;
     vx[i] = vxi, vy[i] = vyi, vz[i] = vzi, x[i] = xi, y[i] = yi, z[i] = zi;
     double dx = xi - xr[i], dy = yi - yr[i], dz = zi - zr[i];
     double d2 = dx * dx + dy * dy + dz * dz;
-    moved_far += d2 > half_skin2 ? 1.0 : 0.0;
+    moved += d2 > half_skin2 ? 1.0 : 0.0;
     double wxi = 0, wyi = 0;
     if constexpr (kRotation) {
       wxi = wx[i] + kick * obx[i], wyi = wy[i] + kick * oby[i];
@@ -342,9 +526,41 @@ void SoftSphereBackend::step(double h) {
     double bxi, byi;
     plate_and_gravity<kRotation, kPlate, kClip, kSpinSlip>(
         zi, vxi + c * oax[i], vyi + c * oay[i], vzi + c * oaz[i], wxi + c * (kRotation ? obx[i] : 0.0),
-        wyi + c * (kRotation ? oby[i] : 0.0), zp, vzp, R, Y, gn, gs, g, ax[i], ay[i], az[i], bxi, byi,
-        touching, overlap_bound, too_deep);
+        wyi + c * (kRotation ? oby[i] : 0.0), zp, vzp, R, Y, gn, gs, g, ax[i], ay[i], az[i], bxi, byi, touch,
+        overlap_bound, deep);
     if constexpr (kRotation) bx[i] = bxi, by[i] = byi, bz[i] = 0.0;
+  }
+  moved_far += moved, too_deep += deep, touching += touch;
+}
+
+template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+void SoftSphereBackend::step(double h) {
+  // One fused pass: kick, drift, displacement since the list build, gravity and the plate at t + h.
+  const double kick = pending_kick_ + 0.5 * h, c = 0.5 * h;
+  const double t = time_ + h;
+  const double zp = kPlate ? drive_.plate_height(t) : 0.0, vzp = kPlate ? drive_.plate_velocity(t) : 0.0;
+  const int nxt = 1 - cur_;
+  // Counts as double sums: exact for whole numbers, so a threaded sum equals the serial one.
+  double moved_far = 0, too_deep = 0, touching = 0;
+  const int n = n_, threads = threads_;
+  if (threads == 1) {
+    drift_range<kRotation, kPlate, kClip, kSpinSlip>(0, n, h, kick, c, zp, vzp, moved_far, too_deep,
+                                                     touching);
+  } else {
+#pragma omp parallel num_threads(threads) reduction(+ : moved_far, too_deep, touching)
+    {
+#ifdef _OPENMP
+      const int part = omp_get_thread_num(), parts = omp_get_num_threads();
+#else
+      const int part = 0, parts = 1;
+#endif
+      // Blocks of whole cache lines, so no two threads write one line.
+      const int begin = static_cast<int>((static_cast<long long>(n) * part / parts) & ~7LL);
+      const int end =
+          part + 1 == parts ? n : static_cast<int>((static_cast<long long>(n) * (part + 1) / parts) & ~7LL);
+      drift_range<kRotation, kPlate, kClip, kSpinSlip>(begin, end, h, kick, c, zp, vzp, moved_far, too_deep,
+                                                       touching);
+    }
   }
   time_ = t;
   wall_contact_steps_ += static_cast<long long>(touching);

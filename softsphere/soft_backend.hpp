@@ -45,14 +45,25 @@ class SoftSphereBackend final : public Backend {
   // interval.
   static double fitted_time_step(const Scene& scene);
   long long neighbour_pairs() const { return static_cast<long long>(pair_i_.size()); }
+  // Threads for one run (OpenMP). Any count gives bit-identical trajectories: each sphere's forces are
+  // summed in the serial order (pair by pair along the list), the list is built in the serial order, and the
+  // only reductions are counts. Worth it from about N = 10^4; below that the step is too short to share.
+  void set_threads(int threads);
+  int threads() const { return threads_; }
 
  private:
   template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
   void step(double h);
   template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+  void drift_range(int begin, int end, double h, double kick, double c, double zp, double vzp,
+                   double& moved_far, double& too_deep, double& touching);
+  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
   void forces(double t, double predictor);
   template <bool kRotation, bool kClip, bool kSpinSlip>
   void pair_forces(double t, double predictor);
+  template <bool kRotation, bool kClip, bool kSpinSlip>
+  void pair_forces_threaded(double t, double predictor);
+  void build_incidence();
   void note_wall_overlap(double t, double plate_height);
   void rebuild_neighbours();
   void check_watchdogs();
@@ -82,6 +93,18 @@ class SoftSphereBackend final : public Backend {
   double deepest_overlap_ = 0;
   int deepest_particle_ = -1, deepest_partner_ = -1;
   double deepest_time_ = 0;
+
+  // Threads: each pair's contribution, then per sphere the sum over its pairs in list order (incidence
+  // lists in CSR form, pair indices ascending); per-thread pieces of the list during a rebuild.
+  int threads_ = 1;
+  std::vector<int> incident_start_, incident_pair_;
+  std::vector<double> pfx_, pfy_, pfz_, ptx_, pty_, ptz_;
+  std::vector<unsigned char> touching_;
+  struct PairPiece {
+    std::vector<int> i, j;
+    std::vector<double> sx, sy;
+  };
+  std::vector<PairPiece> pieces_;
 
   State sync_;
   double sync_time_ = -1;
