@@ -48,7 +48,8 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
   load(x_, initial.x), load(y_, initial.y), load(z_, initial.z);
   load(vx_, initial.vx), load(vy_, initial.vy), load(vz_, initial.vz);
   load(wx_, initial.wx), load(wy_, initial.wy), load(wz_, initial.wz);
-  sorted_x_.assign(n_, 0.0), sorted_y_.assign(n_, 0.0), sorted_z_.assign(n_, 0.0);
+  id_.resize(n_);
+  for (int i = 0; i < n_; ++i) id_[i] = i;
   x_ref_.assign(n_, 0.0), y_ref_.assign(n_, 0.0), z_ref_.assign(n_, 0.0);
   for (auto* a : {&ax_, &ay_, &az_, &bx_, &by_, &bz_})
     for (auto& buffer : *a) buffer.assign(n_, 0.0);
@@ -100,28 +101,22 @@ void SoftSphereBackend::rebuild_neighbours() {
   for (int i = 0; i < n_; ++i) {
     x_[i] = wrap_periodic(x_[i], box_);
     y_[i] = wrap_periodic(y_[i], box_);
-    x_ref_[i] = x_[i], y_ref_[i] = y_[i], z_ref_[i] = z_[i];
   }
   grid_.bin(x_.data(), y_.data(), n_);
-  const double rc2 = cutoff_ * cutoff_;
-  const std::vector<int>& order = grid_.order();
-  // Positions gathered in cell order, so that the searches below run over contiguous memory.
+  reorder_by_cell();
 #pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
-  for (int k = 0; k < n_; ++k) {
-    int i = order[k];
-    sorted_x_[k] = x_[i], sorted_y_[k] = y_[i], sorted_z_[k] = z_[i];
-  }
-  auto add = [&](PairPiece& out, int a, int b, double sx, double sy) {
-    int i = order[a], j = order[b];
+  for (int i = 0; i < n_; ++i) x_ref_[i] = x_[i], y_ref_[i] = y_[i], z_ref_[i] = z_[i];
+  const double rc2 = cutoff_ * cutoff_;
+  auto add = [&](PairPiece& out, int i, int j, double sx, double sy) {
     if (i > j) std::swap(i, j), sx = -sx, sy = -sy;  // fixed orientation keeps the force sums reproducible
     out.i.push_back(i), out.j.push_back(j), out.sx.push_back(sx), out.sy.push_back(sy);
   };
   auto search = [&](PairPiece& out, int a_begin, int a_end, int b_begin, int b_end, double sx, double sy,
                     bool same) {
     for (int a = a_begin; a < a_end; ++a) {
-      const double xa = sorted_x_[a] - sx, ya = sorted_y_[a] - sy, za = sorted_z_[a];
+      const double xa = x_[a] - sx, ya = y_[a] - sy, za = z_[a];
       for (int b = same ? a + 1 : b_begin; b < b_end; ++b) {
-        double rx = sorted_x_[b] - xa, ry = sorted_y_[b] - ya, rz = sorted_z_[b] - za;
+        double rx = x_[b] - xa, ry = y_[b] - ya, rz = z_[b] - za;
         if (rx * rx + ry * ry + rz * rz < rc2) add(out, a, b, sx, sy);
       }
     }
@@ -162,10 +157,10 @@ void SoftSphereBackend::rebuild_neighbours() {
     // Two cells per side (the constructor refuses fewer): compare all pairs with the minimum image.
     for (int a = 0; a < n_; ++a)
       for (int b = a + 1; b < n_; ++b) {
-        double rx = sorted_x_[b] - sorted_x_[a], ry = sorted_y_[b] - sorted_y_[a];
+        double rx = x_[b] - x_[a], ry = y_[b] - y_[a];
         double sx = -box_ * std::round(rx / box_), sy = -box_ * std::round(ry / box_);
         rx += sx, ry += sy;
-        double rz = sorted_z_[b] - sorted_z_[a];
+        double rz = z_[b] - z_[a];
         if (rx * rx + ry * ry + rz * rz < rc2) add(pieces_[0], a, b, sx, sy);
       }
   }
@@ -183,6 +178,33 @@ void SoftSphereBackend::rebuild_neighbours() {
     build_incidence();
   }
   ++rebuilds_;
+}
+
+void SoftSphereBackend::reorder_by_cell() {
+  // Spheres are stored in cell order (rows of cells, then the grid's order within a cell): neighbours sit
+  // close in memory, so the pair loop and the per-sphere sums stay in cache for any N. id_ remembers who is
+  // who; state() and every message use the original numbering.
+  const std::vector<int>& order = grid_.order();
+  std::vector<double*> arrays = {x_.data(),  y_.data(),  z_.data(),  vx_.data(), vy_.data(),
+                                 vz_.data(), wx_.data(), wy_.data(), wz_.data()};
+  for (auto* a : {&ax_, &ay_, &az_, &bx_, &by_, &bz_})
+    for (auto& buffer : *a) arrays.push_back(buffer.data());
+  const int count = static_cast<int>(arrays.size()), threads = threads_;
+  reorder_scratch_.resize(static_cast<size_t>(threads) * n_);
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (int k = 0; k < count; ++k) {
+#ifdef _OPENMP
+    double* scratch = reorder_scratch_.data() + static_cast<size_t>(omp_get_thread_num()) * n_;
+#else
+    double* scratch = reorder_scratch_.data();
+#endif
+    double* a = arrays[k];
+    for (int slot = 0; slot < n_; ++slot) scratch[slot] = a[order[slot]];
+    std::copy(scratch, scratch + n_, a);
+  }
+  id_scratch_.resize(n_);
+  for (int slot = 0; slot < n_; ++slot) id_scratch_[slot] = id_[order[slot]];
+  std::swap(id_, id_scratch_);
 }
 
 void SoftSphereBackend::build_incidence() {
@@ -267,7 +289,7 @@ void SoftSphereBackend::note_wall_overlap(double t, double zp) {
   for (int i = 0; i < n_; ++i) {
     double overlap = R_ - (z_[i] - zp);
     if (overlap > deepest_overlap_)
-      deepest_overlap_ = overlap, deepest_time_ = t, deepest_partner_ = -1, deepest_particle_ = i;
+      deepest_overlap_ = overlap, deepest_time_ = t, deepest_partner_ = -1, deepest_particle_ = id_[i];
   }
 }
 
@@ -377,7 +399,7 @@ void SoftSphereBackend::pair_forces(double t, double c) {
     const int i = pair_i_[p], j = pair_j_[p];
     ++pair_contact_steps_;
     if (overlap > deepest_overlap_)
-      deepest_overlap_ = overlap, deepest_particle_ = i, deepest_partner_ = j, deepest_time_ = t;
+      deepest_overlap_ = overlap, deepest_particle_ = id_[i], deepest_partner_ = id_[j], deepest_time_ = t;
     if constexpr (kRotation) {
       bx[i] += tx, by[i] += ty, bz[i] += tz;
       bx[j] += tx, by[j] += ty, bz[j] += tz;
@@ -449,8 +471,8 @@ void SoftSphereBackend::pair_forces_threaded(double t, double c) {
   }
   pair_contact_steps_ += contacts;
   if (deepest_pair >= 0)
-    deepest_overlap_ = deepest, deepest_particle_ = pair_i_[deepest_pair],
-    deepest_partner_ = pair_j_[deepest_pair], deepest_time_ = t;
+    deepest_overlap_ = deepest, deepest_particle_ = id_[pair_i_[deepest_pair]],
+    deepest_partner_ = id_[pair_j_[deepest_pair]], deepest_time_ = t;
   double* __restrict ax = ax_[nxt].data();
   double* __restrict ay = ay_[nxt].data();
   double* __restrict az = az_[nxt].data();
@@ -602,7 +624,8 @@ void SoftSphereBackend::check_watchdogs() {
   for (int i = 0; i < n_; ++i)
     if (!std::isfinite(x_[i] + y_[i] + z_[i] + vx_[i] + vy_[i] + vz_[i] + wx_[i] + wy_[i] + wz_[i])) {
       std::ostringstream msg;
-      msg << "soft-sphere watchdog: sphere " << i << " has a non-finite position or velocity at t = " << time_
+      msg << "soft-sphere watchdog: sphere " << id_[i]
+          << " has a non-finite position or velocity at t = " << time_
           << " s; the time step is unstable for this scene (lower dt)";
       throw IntegrityError(msg.str());
     }
@@ -614,16 +637,17 @@ const State& SoftSphereBackend::state() {
   const auto& ax = ax_[cur_];
   const auto& ay = ay_[cur_];
   const auto& az = az_[cur_];
-  for (int i = 0; i < n_; ++i) {
-    sync_.x[i] = wrap_periodic(x_[i], box_);
-    sync_.y[i] = wrap_periodic(y_[i], box_);
-    sync_.z[i] = z_[i];
-    sync_.vx[i] = vx_[i] + c * ax[i];
-    sync_.vy[i] = vy_[i] + c * ay[i];
-    sync_.vz[i] = vz_[i] + c * az[i];
-    sync_.wx[i] = wx_[i] + c * bx_[cur_][i];
-    sync_.wy[i] = wy_[i] + c * by_[cur_][i];
-    sync_.wz[i] = wz_[i] + c * bz_[cur_][i];
+  for (int k = 0; k < n_; ++k) {  // back to the original numbering
+    const int i = id_[k];
+    sync_.x[i] = wrap_periodic(x_[k], box_);
+    sync_.y[i] = wrap_periodic(y_[k], box_);
+    sync_.z[i] = z_[k];
+    sync_.vx[i] = vx_[k] + c * ax[k];
+    sync_.vy[i] = vy_[k] + c * ay[k];
+    sync_.vz[i] = vz_[k] + c * az[k];
+    sync_.wx[i] = wx_[k] + c * bx_[cur_][k];
+    sync_.wy[i] = wy_[k] + c * by_[cur_][k];
+    sync_.wz[i] = wz_[k] + c * bz_[cur_][k];
   }
   sync_.time = time_;
   sync_time_ = time_;
@@ -670,6 +694,7 @@ void SoftSphereBackend::save(ArchiveWriter& a) const {
                         {"soft.shift_x", &shift_x_},
                         {"soft.shift_y", &shift_y_}})
     a.put(tag, *v);
+  a.put("soft.id", id_);
   a.put("soft.pair_i", pair_i_);
   a.put("soft.pair_j", pair_j_);
   a.put("soft.counters", std::vector<long long>{rebuilds_, pair_contact_steps_, wall_contact_steps_});
@@ -709,6 +734,15 @@ void SoftSphereBackend::load(ArchiveReader& a) {
     if (v != &shift_x_ && v != &shift_y_ && static_cast<int>(v->size()) != n_)
       a.fail(std::string(tag) + " has the wrong length");
   }
+  a.get("soft.id", id_);
+  if (static_cast<int>(id_.size()) != n_) a.fail("soft.id has the wrong length");
+  {
+    std::vector<char> seen(n_, 0);
+    for (int i : id_) {
+      if (i < 0 || i >= n_ || seen[i]) a.fail("soft.id is not a permutation");
+      seen[i] = 1;
+    }
+  }
   a.get("soft.pair_i", pair_i_);
   a.get("soft.pair_j", pair_j_);
   if (pair_i_.size() != pair_j_.size() || pair_i_.size() != shift_x_.size() ||
@@ -727,6 +761,7 @@ void SoftSphereBackend::load(ArchiveReader& a) {
   rebuilds_ = c[0], pair_contact_steps_ = c[1], wall_contact_steps_ = c[2];
   deepest_overlap_ = d[0], deepest_time_ = d[1], deepest_particle_ = ids[0], deepest_partner_ = ids[1];
   for (auto* buffer : {&ax_[1], &ay_[1], &az_[1], &bx_[1], &by_[1], &bz_[1]}) buffer->assign(n_, 0.0);
+  if (threads_ > 1) build_incidence();
   sync_time_ = -1;
 }
 

@@ -64,6 +64,7 @@ class SoftSphereBackend final : public Backend {
   template <bool kRotation, bool kClip, bool kSpinSlip>
   void pair_forces_threaded(double t, double predictor);
   void build_incidence();
+  void reorder_by_cell();
   void note_wall_overlap(double t, double plate_height);
   void rebuild_neighbours();
   void check_watchdogs();
@@ -84,8 +85,9 @@ class SoftSphereBackend final : public Backend {
   // Accelerations (force / m) and angular accelerations, double-buffered: [cur_] holds a(n).
   std::array<std::vector<double>, 2> ax_, ay_, az_, bx_, by_, bz_;
   int cur_ = 0;
-  std::vector<double> x_ref_, y_ref_, z_ref_;           // positions at the last list build
-  std::vector<double> sorted_x_, sorted_y_, sorted_z_;  // positions in cell order, for the list build
+  std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last list build
+  std::vector<int> id_, id_scratch_;           // original number of the sphere in each slot
+  std::vector<double> reorder_scratch_;
   std::vector<int> pair_i_, pair_j_;
   std::vector<double> shift_x_, shift_y_;
   double cutoff_, half_skin2_;
