@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "| N | threads | median particle-steps/s | per core | speed-up over 1 thread | min | max | "
-      "memory | bytes per sphere |\n|---|---|---|---|---|---|---|---|---|\n");
+      "steps per list rebuild | memory | bytes per sphere |\n|---|---|---|---|---|---|---|---|---|---|\n");
   std::FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
   if (csv) std::fprintf(csv, "N,threads,particle_steps_per_second,speedup,bytes_per_sphere\n");
   for (double N : Ns) {
@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
     b.set_threads(static_cast<int>(*std::max_element(thread_counts.begin(), thread_counts.end())));
     b.advance_to(b.time() + warmup / scene.nu);
     std::vector<std::vector<double>> rates(thread_counts.size());
+    const double steps0 = b.counters()["steps"], rebuilds0 = b.counters()["neighbour_rebuilds"];
     for (int r = 0; r < repeats; ++r)
       for (size_t k = 0; k < thread_counts.size(); ++k) {
         b.set_threads(static_cast<int>(thread_counts[k]));
@@ -98,12 +99,15 @@ int main(int argc, char** argv) {
         rates[k].push_back((b.counters()["steps"] - s0) * N / seconds);
       }
     const double base = median(rates[0]);
+    const double steps_per_rebuild =
+        (b.counters()["steps"] - steps0) / std::max(1.0, b.counters()["neighbour_rebuilds"] - rebuilds0);
     for (size_t k = 0; k < thread_counts.size(); ++k) {
       double m = median(rates[k]);
-      std::printf("| %.0f | %.0f | %.3g | %.3g | %.2f | %.3g | %.3g | %.0f MiB | %.0f |\n", N,
+      std::printf("| %.0f | %.0f | %.3g | %.3g | %.2f | %.3g | %.3g | %.1f | %.0f MiB | %.0f |\n", N,
                   thread_counts[k], m, m / thread_counts[k], m / base,
                   *std::min_element(rates[k].begin(), rates[k].end()),
-                  *std::max_element(rates[k].begin(), rates[k].end()), memory, memory * (1 << 20) / N);
+                  *std::max_element(rates[k].begin(), rates[k].end()), steps_per_rebuild, memory,
+                  memory * (1 << 20) / N);
       if (csv)
         std::fprintf(csv, "%.0f,%.0f,%.6g,%.4f,%.1f\n", N, thread_counts[k], m, m / base,
                      memory * (1 << 20) / N);
