@@ -123,7 +123,9 @@ void SoftSphereBackend::rebuild_neighbours() {
   };
   const int n = grid_.cells_per_side();
   pieces_.resize(threads);
-  for (auto& piece : pieces_) piece.i.clear(), piece.j.clear(), piece.sx.clear(), piece.sy.clear();
+  for (auto& piece : pieces_)
+    piece.i.clear(), piece.j.clear(), piece.sx.clear(), piece.sy.clear(), piece.row_start.clear();
+  row_pairs_.clear(), row_slots_.clear();
   if (n >= 3) {
     // Half stencil: the cell itself and its E, NE, N, NW neighbours visit every close pair once. The periodic
     // image shift is a property of the neighbouring cell, not of the pair. With threads, each takes a band
@@ -137,7 +139,8 @@ void SoftSphereBackend::rebuild_neighbours() {
       const int t = 0, bands = 1;
 #endif
       PairPiece& out = pieces_[t];
-      for (int cy = n * t / bands; cy < n * (t + 1) / bands; ++cy)
+      for (int cy = n * t / bands; cy < n * (t + 1) / bands; ++cy) {
+        out.row_start.push_back(static_cast<int>(out.i.size()));
         for (int cx = 0; cx < n; ++cx) {
           const int c = cy * n + cx, begin = grid_.start(c), end = grid_.start(c + 1);
           if (begin == end) continue;
@@ -152,7 +155,16 @@ void SoftSphereBackend::rebuild_neighbours() {
             search(out, begin, end, grid_.start(other), grid_.start(other + 1), sx, sy, false);
           }
         }
+      }
     }
+    // Where each row of cells begins, in the list and in the slots: the bands of the threaded force loop.
+    int offset = 0;
+    for (const auto& piece : pieces_) {
+      for (int start : piece.row_start) row_pairs_.push_back(offset + start);
+      offset += static_cast<int>(piece.i.size());
+    }
+    row_pairs_.push_back(offset);
+    for (int row = 0; row <= n; ++row) row_slots_.push_back(grid_.start(row * n));
   } else {
     // Two cells per side (the constructor refuses fewer): compare all pairs with the minimum image.
     for (int a = 0; a < n_; ++a)
@@ -175,8 +187,8 @@ void SoftSphereBackend::rebuild_neighbours() {
       shift_x_.insert(shift_x_.end(), piece.sx.begin(), piece.sx.end());
       shift_y_.insert(shift_y_.end(), piece.sy.begin(), piece.sy.end());
     }
-    build_incidence();
   }
+  if (threads > 1) prepare_bands();
   ++rebuilds_;
 }
 
@@ -207,19 +219,27 @@ void SoftSphereBackend::reorder_by_cell() {
   std::swap(id_, id_scratch_);
 }
 
-void SoftSphereBackend::build_incidence() {
-  // For each sphere, the pairs it belongs to, in ascending list order (the order the serial loop adds them).
-  const int pairs = static_cast<int>(pair_i_.size());
-  incident_start_.assign(n_ + 1, 0);
-  for (int p = 0; p < pairs; ++p) ++incident_start_[pair_i_[p] + 1], ++incident_start_[pair_j_[p] + 1];
-  for (int i = 0; i < n_; ++i) incident_start_[i + 1] += incident_start_[i];
-  incident_pair_.resize(2 * static_cast<size_t>(pairs));
-  std::vector<int>& fill = pieces_[0].i;  // scratch, reused
-  fill.assign(incident_start_.begin(), incident_start_.end() - 1);
-  for (int p = 0; p < pairs; ++p)
-    incident_pair_[fill[pair_i_[p]]++] = p, incident_pair_[fill[pair_j_[p]]++] = p;
-  for (auto* v : {&pfx_, &pfy_, &pfz_, &ptx_, &pty_, &ptz_}) v->resize(pairs);
-  touching_.resize(pairs);
+void SoftSphereBackend::prepare_bands() {
+  // Thread t owns the spheres of a band of cell rows and the list's pairs generated from that band. It also
+  // needs the other bands' pairs that reach one of its spheres: those from before its own (ascending) and
+  // after (the periodic wrap), so that every sphere sees its pairs in the list order.
+  const int rows = static_cast<int>(row_pairs_.size()) - 1, threads = threads_;
+  bands_.resize(threads);
+  if (rows < 3) return;  // all-pairs list: the serial loop is used
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int t = 0; t < threads; ++t) {
+    Band& band = bands_[t];
+    const int row_lo = rows * t / threads, row_hi = rows * (t + 1) / threads;
+    band.slot_begin = row_slots_[row_lo], band.slot_end = row_slots_[row_hi];
+    band.pair_begin = row_pairs_[row_lo], band.pair_end = row_pairs_[row_hi];
+    band.before.clear(), band.after.clear();
+    auto mine = [&](int slot) { return slot >= band.slot_begin && slot < band.slot_end; };
+    const int pairs = static_cast<int>(pair_i_.size());
+    for (int p = 0; p < band.pair_begin; ++p)
+      if (mine(pair_i_[p]) || mine(pair_j_[p])) band.before.push_back(p);
+    for (int p = band.pair_end; p < pairs; ++p)
+      if (mine(pair_i_[p]) || mine(pair_j_[p])) band.after.push_back(p);
+  }
 }
 
 void SoftSphereBackend::set_threads(int threads) {
@@ -230,7 +250,7 @@ void SoftSphereBackend::set_threads(int threads) {
 #endif
   threads_ = threads;
   pieces_.resize(threads_);
-  if (threads_ > 1) build_incidence();
+  if (threads_ > 1) prepare_bands();
 }
 
 namespace {
@@ -358,7 +378,7 @@ inline bool pair_contact(const PairInputs& in, int p, double& fx, double& fy, do
 
 template <bool kRotation, bool kClip, bool kSpinSlip>
 void SoftSphereBackend::pair_forces(double t, double c) {
-  if (threads_ > 1) return pair_forces_threaded<kRotation, kClip, kSpinSlip>(t, c);
+  if (threads_ > 1 && row_pairs_.size() > 3) return pair_forces_threaded<kRotation, kClip, kSpinSlip>(t, c);
   // Adds pair contacts from the Verlet list to buffer 1 - cur_, with velocities predicted as v + c a_old.
   // Few pairs touch per step, so a plain scalar loop.
   const int nxt = 1 - cur_;
@@ -411,8 +431,9 @@ void SoftSphereBackend::pair_forces(double t, double c) {
 
 template <bool kRotation, bool kClip, bool kSpinSlip>
 void SoftSphereBackend::pair_forces_threaded(double t, double c) {
-  // Two passes: every pair's contribution (pairs shared among threads), then every sphere's sum over its
-  // pairs in ascending list order, which is exactly the order of the serial loop's additions.
+  // Each thread adds forces to its own band of spheres only, visiting their pairs in ascending list order:
+  // the additions to every sphere are the serial loop's, in the serial order. A pair that straddles two
+  // bands is evaluated by both (a few per cent of the list) and counted by the band that generated it.
   const int nxt = 1 - cur_;
   const PairInputs in{x_.data(),
                       y_.data(),
@@ -438,32 +459,47 @@ void SoftSphereBackend::pair_forces_threaded(double t, double c) {
                       gamma_n_,
                       gamma_s_,
                       c};
-  const int pairs = static_cast<int>(pair_i_.size()), threads = threads_;
-  double* __restrict pfx = pfx_.data();
-  double* __restrict pfy = pfy_.data();
-  double* __restrict pfz = pfz_.data();
-  double* __restrict ptx = ptx_.data();
-  double* __restrict pty = pty_.data();
-  double* __restrict ptz = ptz_.data();
-  unsigned char* __restrict touching = touching_.data();
+  double* __restrict ax = ax_[nxt].data();
+  double* __restrict ay = ay_[nxt].data();
+  double* __restrict az = az_[nxt].data();
+  double* __restrict bx = bx_[nxt].data();
+  double* __restrict by = by_[nxt].data();
+  double* __restrict bz = bz_[nxt].data();
+  const int threads = threads_;
   long long contacts = 0;
   // The deepest overlap: the serial loop keeps the first pair with the largest one.
   double deepest = deepest_overlap_;
   int deepest_pair = -1;
 #pragma omp parallel num_threads(threads) reduction(+ : contacts)
   {
+#ifdef _OPENMP
+    const Band& band = bands_[omp_get_thread_num()];
+#else
+    const Band& band = bands_[0];
+#endif
+    const int lo = band.slot_begin, hi = band.slot_end;
     double my_deepest = deepest;
     int my_pair = -1;
-#pragma omp for schedule(static) nowait
-    for (int p = 0; p < pairs; ++p) {
-      double overlap = 0;
-      bool touch = pair_contact<kRotation, kClip, kSpinSlip>(in, p, pfx[p], pfy[p], pfz[p], ptx[p], pty[p],
-                                                             ptz[p], overlap);
-      touching[p] = touch;
-      if (!touch) continue;
-      ++contacts;
-      if (overlap > my_deepest) my_deepest = overlap, my_pair = p;
-    }
+    auto visit = [&](int p, bool own) {
+      double fx, fy, fz, tx, ty, tz, overlap;
+      if (!pair_contact<kRotation, kClip, kSpinSlip>(in, p, fx, fy, fz, tx, ty, tz, overlap)) return;
+      const int i = in.pair_i[p], j = in.pair_j[p];
+      if (own) {
+        ++contacts;
+        if (overlap > my_deepest) my_deepest = overlap, my_pair = p;
+      }
+      if (i >= lo && i < hi) {
+        if constexpr (kRotation) bx[i] += tx, by[i] += ty, bz[i] += tz;
+        ax[i] += fx, ay[i] += fy, az[i] += fz;
+      }
+      if (j >= lo && j < hi) {
+        if constexpr (kRotation) bx[j] += tx, by[j] += ty, bz[j] += tz;
+        ax[j] -= fx, ay[j] -= fy, az[j] -= fz;
+      }
+    };
+    for (int p : band.before) visit(p, false);
+    for (int p = band.pair_begin; p < band.pair_end; ++p) visit(p, true);
+    for (int p : band.after) visit(p, false);
 #pragma omp critical(shaker_deepest)
     if (my_pair >= 0 &&
         (my_deepest > deepest || (my_deepest == deepest && (deepest_pair < 0 || my_pair < deepest_pair))))
@@ -473,31 +509,6 @@ void SoftSphereBackend::pair_forces_threaded(double t, double c) {
   if (deepest_pair >= 0)
     deepest_overlap_ = deepest, deepest_particle_ = id_[pair_i_[deepest_pair]],
     deepest_partner_ = id_[pair_j_[deepest_pair]], deepest_time_ = t;
-  double* __restrict ax = ax_[nxt].data();
-  double* __restrict ay = ay_[nxt].data();
-  double* __restrict az = az_[nxt].data();
-  double* __restrict bx = bx_[nxt].data();
-  double* __restrict by = by_[nxt].data();
-  double* __restrict bz = bz_[nxt].data();
-  const int* __restrict start = incident_start_.data();
-  const int* __restrict incident = incident_pair_.data();
-  const int* __restrict first = pair_i_.data();
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (int q = 0; q < n_; ++q) {
-    double fx = ax[q], fy = ay[q], fz = az[q], tx = 0, ty = 0, tz = 0;
-    if constexpr (kRotation) tx = bx[q], ty = by[q], tz = bz[q];
-    for (int k = start[q]; k < start[q + 1]; ++k) {
-      const int p = incident[k];
-      if (!touching[p]) continue;
-      if (first[p] == q)
-        fx += pfx[p], fy += pfy[p], fz += pfz[p];
-      else
-        fx -= pfx[p], fy -= pfy[p], fz -= pfz[p];
-      if constexpr (kRotation) tx += ptx[p], ty += pty[p], tz += ptz[p];
-    }
-    ax[q] = fx, ay[q] = fy, az[q] = fz;
-    if constexpr (kRotation) bx[q] = tx, by[q] = ty, bz[q] = tz;
-  }
 }
 
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
@@ -695,6 +706,8 @@ void SoftSphereBackend::save(ArchiveWriter& a) const {
                         {"soft.shift_y", &shift_y_}})
     a.put(tag, *v);
   a.put("soft.id", id_);
+  a.put("soft.row_pairs", row_pairs_);
+  a.put("soft.row_slots", row_slots_);
   a.put("soft.pair_i", pair_i_);
   a.put("soft.pair_j", pair_j_);
   a.put("soft.counters", std::vector<long long>{rebuilds_, pair_contact_steps_, wall_contact_steps_});
@@ -743,6 +756,8 @@ void SoftSphereBackend::load(ArchiveReader& a) {
       seen[i] = 1;
     }
   }
+  a.get("soft.row_pairs", row_pairs_);
+  a.get("soft.row_slots", row_slots_);
   a.get("soft.pair_i", pair_i_);
   a.get("soft.pair_j", pair_j_);
   if (pair_i_.size() != pair_j_.size() || pair_i_.size() != shift_x_.size() ||
@@ -751,6 +766,11 @@ void SoftSphereBackend::load(ArchiveReader& a) {
   for (size_t k = 0; k < pair_i_.size(); ++k)
     if (pair_i_[k] < 0 || pair_i_[k] >= n_ || pair_j_[k] < 0 || pair_j_[k] >= n_)
       a.fail("neighbour index out of range");
+  if (row_pairs_.size() != row_slots_.size()) a.fail("row fields disagree in length");
+  for (size_t r = 0; r < row_pairs_.size(); ++r)
+    if (row_pairs_[r] < (r ? row_pairs_[r - 1] : 0) || row_pairs_[r] > static_cast<int>(pair_i_.size()) ||
+        row_slots_[r] < (r ? row_slots_[r - 1] : 0) || row_slots_[r] > n_)
+      a.fail("row fields out of order or range");
   std::vector<long long> c;
   a.get("soft.counters", c);
   std::vector<double> d;
@@ -761,7 +781,7 @@ void SoftSphereBackend::load(ArchiveReader& a) {
   rebuilds_ = c[0], pair_contact_steps_ = c[1], wall_contact_steps_ = c[2];
   deepest_overlap_ = d[0], deepest_time_ = d[1], deepest_particle_ = ids[0], deepest_partner_ = ids[1];
   for (auto* buffer : {&ax_[1], &ay_[1], &az_[1], &bx_[1], &by_[1], &bz_[1]}) buffer->assign(n_, 0.0);
-  if (threads_ > 1) build_incidence();
+  if (threads_ > 1) prepare_bands();
   sync_time_ = -1;
 }
 

@@ -63,7 +63,7 @@ class SoftSphereBackend final : public Backend {
   void pair_forces(double t, double predictor);
   template <bool kRotation, bool kClip, bool kSpinSlip>
   void pair_forces_threaded(double t, double predictor);
-  void build_incidence();
+  void prepare_bands();
   void reorder_by_cell();
   void note_wall_overlap(double t, double plate_height);
   void rebuild_neighbours();
@@ -96,14 +96,17 @@ class SoftSphereBackend final : public Backend {
   int deepest_particle_ = -1, deepest_partner_ = -1;
   double deepest_time_ = 0;
 
-  // Threads: each pair's contribution, then per sphere the sum over its pairs in list order (incidence
-  // lists in CSR form, pair indices ascending); per-thread pieces of the list during a rebuild.
+  // Threads: thread t owns a band of cell rows (its spheres' slots and the pairs generated there) and
+  // visits the other bands' pairs that reach its spheres; per-thread pieces of the list during a rebuild.
   int threads_ = 1;
-  std::vector<int> incident_start_, incident_pair_;
-  std::vector<double> pfx_, pfy_, pfz_, ptx_, pty_, ptz_;
-  std::vector<unsigned char> touching_;
+  std::vector<int> row_pairs_, row_slots_;  // where each cell row starts in the list and in the slots
+  struct Band {
+    int slot_begin = 0, slot_end = 0, pair_begin = 0, pair_end = 0;
+    std::vector<int> before, after;  // pairs of other bands with a sphere here, before and after the own
+  };
+  std::vector<Band> bands_;
   struct PairPiece {
-    std::vector<int> i, j;
+    std::vector<int> i, j, row_start;
     std::vector<double> sx, sy;
   };
   std::vector<PairPiece> pieces_;

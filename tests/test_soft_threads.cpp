@@ -54,7 +54,9 @@ TEST_CASE("threaded soft-sphere runs are the serial run bit for bit", "[soft][th
   for (const Case& c : {Case{"gas, Gamma = 2", {"Gamma=2"}},
                         Case{"clusters, Gamma = 0.6", {"Gamma=0.6", "rho=0.6", "layout=lattice"}},
                         Case{"no rotation, clipped", {"Gamma=1", "gamma_s=0", "clip_normal_force=true"}},
-                        Case{"translational slip", {"Gamma=1", "tangential_velocity=translational"}}}) {
+                        Case{"translational slip", {"Gamma=1", "tangential_velocity=translational"}},
+                        // 7 cell rows: bands of 2-3 rows, pairs reaching across bands and the periodic edge
+                        Case{"small box", {"N=40", "Gamma=1"}}}) {
     INFO(c.name);
     std::vector<std::string> o = {"N=3000", "samples_per_cycle=4"};
     o.insert(o.end(), c.overrides.begin(), c.overrides.end());
