@@ -38,7 +38,10 @@ add_compile_options(-fno-math-errno)
 add_compile_options(-fopenmp-simd)
 # No fused multiply-add contraction: a loop's vector body and its scalar remainder then round alike, which is
 # what makes a threaded soft-sphere run bit-identical to the serial one (threads split the loops elsewhere).
-add_compile_options(-ffp-contract=off)
+option(SHAKER_EXACT_THREADS "No FMA contraction, so thread counts give bit-identical soft-sphere runs" ON)
+if(SHAKER_EXACT_THREADS)
+  add_compile_options(-ffp-contract=off)
+endif()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 false positives: -Wmaybe-uninitialized inside its own avx512fintrin.h when inlining Eigen, and
   # -Wrestrict inside std::string concatenation at -O3 (GCC bugs 105329, 105651).

@@ -125,9 +125,10 @@ int main(int argc, char** argv) {
         g,
         "set terminal pngcairo size 900,600 font 'Sans,12'\nset output '%s/bench_large_run.png'\n"
         "set datafile separator ','\nset logscale x\nset xlabel 'N'\n"
-        "set ylabel 'particle-steps per second'\nset key bottom left\n"
+        "set ylabel 'particle-steps per second'\nset key top right\n"
         "set title 'One soft-sphere run on threads, paper density, Gamma = 2'\n"
-        "plot for [t in '%s'] '%s' skip 1 u ($2 == t ? $1 : 1/0):3 w lp pt 7 t sprintf('%%s thread(s)', t)\n",
+        "plot for [t in '%s'] sprintf(\"< awk -F, '$2 == %%s' %s\", t) u 1:3 w lp pt 7 lw 2 t sprintf('%%s "
+        "thread(s)', t)\n",
         plot_dir.c_str(),
         [&] {
           std::string list;

@@ -4,6 +4,6 @@ set datafile separator ','
 set logscale x
 set xlabel 'N'
 set ylabel 'particle-steps per second'
-set key bottom left
+set key top right
 set title 'One soft-sphere run on threads, paper density, Gamma = 2'
-plot for [t in '1 2 '] 'bench/results/large_run.csv' skip 1 u ($2 == t ? $1 : 1/0):3 w lp pt 7 t sprintf('%s thread(s)', t)
+plot for [t in '1 2 '] sprintf("< awk -F, '$2 == %s' bench/results/large_run.csv", t) u 1:3 w lp pt 7 lw 2 t sprintf('%s thread(s)', t)
