@@ -98,7 +98,11 @@ int command_phase_diagram(const std::vector<std::string>& args) {
       "seeds", po::value<std::string>()->default_value("1,2"), "comma-separated seeds at every grid point");
   add_sweep_options(desc);
   desc.add_options()("out,o", po::value<std::string>()->default_value("phase-diagram"),
-                     "directory: phase_diagram.csv/.json/.png, sweeps.csv, rho_R_nu_F/seed_K/");
+                     "directory: phase_diagram.csv/.json/.png, sweeps.csv, rho_R_nu_F/seed_K/")(
+      "part", po::value<std::string>(),
+      "K/P: run only the sweeps k with k mod P = K (K from 0), for a job array; then --collect")(
+      "collect",
+      "run nothing: read the finished sweeps' fit.json files under --out, write the table and map");
   po::positional_options_description pos;
   pos.add("scene", 1);
   po::variables_map vm;
@@ -128,7 +132,19 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   const auto seeds = seed_list(vm["seeds"].as<std::string>());
   const int threads = jobs_from(vm);
   if (out.empty()) throw InputError("--out: a directory is needed for the table and the map");
-  if (std::filesystem::exists(out + "/phase_diagram.csv"))
+  Part part;
+  if (vm.count("part")) {
+    const std::string text = vm["part"].as<std::string>();
+    char slash = 0;
+    std::istringstream in(text);
+    if (!(in >> part.index >> slash >> part.count) || slash != '/' || !in.eof() || part.index < 0 ||
+        part.count < 1 || part.index >= part.count || part.count > 1000000)
+      throw InputError("--part " + text + ": expected K/P with 0 <= K < P (e.g. $SLURM_ARRAY_TASK_ID/16)");
+    if (world::size() > 1) throw InputError("--part: a job-array task runs without mpirun");
+  }
+  const bool collect = vm.count("collect") > 0;
+  if (collect && part.count) throw InputError("--collect and --part: collect once, after every part");
+  if (!collect && !part.count && std::filesystem::exists(out + "/phase_diagram.csv"))
     throw InputError("--out " + out + ": holds a phase diagram already; choose another directory");
   const bool layout_given = scene_from_argument(scene_path, common).raw.count("layout") > 0;
 
@@ -151,12 +167,27 @@ int command_phase_diagram(const std::vector<std::string>& args) {
       }
       grid.push_back(g);
     }
-  if (world::rank() == 0)
-    std::cerr << "shaker phase-diagram: " << grid.size() << " grid points x " << seeds.size()
-              << " seeds = " << plan.size() << " sweeps on " << world::size() << " rank(s) x " << threads
-              << " thread(s)\n";
-  auto outcomes = run_sweep_jobs(plan, threads, true);
+  std::vector<SweepOutcome> outcomes;
+  if (collect) {
+    for (const auto& job : plan) outcomes.push_back(read_finished_sweep(job));
+  } else {
+    if (world::rank() == 0)
+      std::cerr << "shaker phase-diagram: " << grid.size() << " grid points x " << seeds.size()
+                << " seeds = " << plan.size() << " sweeps on "
+                << (part.count ? "part " + tag(part.index) + " of " + tag(part.count)
+                               : tag(world::size()) + " rank(s)")
+                << " x " << threads << " thread(s)\n";
+    outcomes = run_sweep_jobs(plan, threads, true, part);
+  }
   if (world::rank() != 0) return 0;
+  if (part.count) {
+    int ran = 0, failed = 0;
+    for (size_t k = 0; k < plan.size(); ++k)
+      if (static_cast<int>(k % part.count) == part.index) ++ran, failed += !outcomes[k].error.empty();
+    std::cout << "part " << part.index << "/" << part.count << ": " << ran << " sweeps, " << failed
+              << " failed; when every part has run: shaker phase-diagram (same options) --collect\n";
+    return failed ? 3 : 0;
+  }
 
   write_sweep_table(out + "/sweeps.csv", plan, outcomes, {"rho", "nu", "seed"});
   nlohmann::json j = {

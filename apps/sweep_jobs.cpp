@@ -1,15 +1,18 @@
 #include "apps/sweep_jobs.hpp"
 
 #include <chrono>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "apps/commands.hpp"
 #include "apps/parallel.hpp"
 #include "apps/world.hpp"
 #include "core/archive.hpp"
+#include "core/error.hpp"
 #include "core/initial_state.hpp"
 
 namespace shaker {
@@ -75,6 +78,32 @@ std::string pack(const SweepOutcome& o) {
   return a.bytes();
 }
 
+SweepOutcome read_finished_sweep(const SweepJob& job) {
+  SweepOutcome o;
+  const std::string path = job.dir + "/fit.json";
+  std::ifstream in(path);
+  if (!in) {
+    o.error = "no " + path + ": the part that runs it has not finished, or it failed (see that part's log)";
+    return o;
+  }
+  try {
+    auto j = nlohmann::json::parse(in);
+    CriticalFit& f = o.result.fit;
+    f.ok = j.at("fit_ok").get<bool>();
+    f.points = j.at("fit_points").get<int>();
+    if (f.ok) {
+      f.gamma_c = j.at("gamma_c").get<double>(), f.gamma_c_err = j.at("gamma_c_err").get<double>();
+      f.slope = j.at("slope").get<double>(), f.slope_err = j.at("slope_err").get<double>();
+      f.reduced_chi2 = j.at("reduced_chi2").get<double>();
+      f.gamma_lo = j.at("window").at(0).get<double>(), f.gamma_hi = j.at("window").at(1).get<double>();
+    }
+    o.result.wall_seconds = j.at("wall_seconds").get<double>();
+  } catch (const std::exception& e) {
+    throw InputError(path + ": not a fit.json of shaker (" + std::string(e.what()) + ")");
+  }
+  return o;
+}
+
 SweepOutcome unpack(const std::string& bytes) {
   ArchiveReader a(bytes, "sweep result from another rank");
   SweepOutcome o;
@@ -96,8 +125,10 @@ int default_threads_per_rank() {
   return std::max(1, default_jobs() / std::max(1, world::local_size()));
 }
 
-std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress) {
-  const int rank = world::rank(), ranks = world::size();
+std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress,
+                                         Part part) {
+  const bool split = part.count > 0;  // a job-array task: this process is one "rank" of part.count, alone
+  const int rank = split ? part.index : world::rank(), ranks = split ? part.count : world::size();
   std::vector<SweepOutcome> outcomes(jobs.size());
   std::vector<Unit> units;
   std::vector<size_t> mine;
@@ -139,6 +170,14 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
   run_units(units, threads);
   for (size_t u = 0; u < units.size(); ++u)
     if (!units[u].error.empty()) outcomes[mine[u]].error = units[u].error;  // thrown outside the sweep
+  if (split) {
+    for (size_t k = 0; k < jobs.size(); ++k)
+      if (static_cast<int>(k % ranks) != rank)
+        outcomes[k].error = "run by another part";
+      else if (outcomes[k].error.empty() && !jobs[k].dir.empty())
+        write_sweep(jobs[k].dir, jobs[k].backend, jobs[k].scene, outcomes[k].result);
+    return outcomes;
+  }
   if (ranks > 1) {
     // Each rank sends its jobs in increasing k and rank 0 receives in increasing k: never a deadlock.
     if (rank != 0) {

@@ -27,7 +27,15 @@ struct SweepOutcome {
 // gathers the results. Returns the outcomes in job order on rank 0, an empty vector on the other ranks.
 // Point directories are written where the job runs, so with several nodes the output directory must be on
 // a filesystem they share (as cluster home and scratch filesystems are).
-std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress);
+// part {K, P}: a job-array task runs the jobs k with k mod P = K, as rank K of P would, with no MPI; it
+// writes those jobs' files and returns the others as "run by another part".
+struct Part {
+  int index = 0, count = 0;  // count 0: not split
+};
+std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress,
+                                         Part part = {});
+// The fit of a job that a part finished, from its dir/fit.json (points are not re-read); an error if absent.
+SweepOutcome read_finished_sweep(const SweepJob& job);
 
 // Threads per rank when the user gives none: this node's cores shared among its ranks.
 int default_threads_per_rank();

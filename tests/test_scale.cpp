@@ -210,3 +210,25 @@ TEST_CASE("a failing grid point is reported with its parameters and the others k
   CHECK(fs::exists(out + "/phase_diagram.png"));
   fs::remove_all(out);
 }
+
+TEST_CASE("a job array's parts and --collect give the single command's phase diagram", "[scale]") {
+  const std::string grid = std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
+                           "/scenes/tiny.ini --rho 0.3,0.45 --nu 60,80 --seeds 1,2 --gammas 2,1,0.8,0.6";
+  std::string whole = temp("array_whole"), parts = temp("array_parts");
+  REQUIRE(shell(shaker(grid + " --jobs 1 --out " + whole)).status == 0);
+  for (int k = 0; k < 3; ++k)
+    REQUIRE(shell(shaker(grid + " --part " + std::to_string(k) + "/3 --jobs 1 --out " + parts)).status == 0);
+  CHECK_FALSE(fs::exists(parts + "/phase_diagram.csv"));  // parts write their sweeps only
+  REQUIRE(shell(shaker(grid + " --collect --out " + parts)).status == 0);
+  CHECK(slurp(whole + "/phase_diagram.csv") == slurp(parts + "/phase_diagram.csv"));
+  CHECK(slurp(whole + "/sweeps.csv") == slurp(parts + "/sweeps.csv"));
+  // A part that has not run leaves its sweeps missing: collected as failures, named, exit 3.
+  fs::remove_all(parts + "/rho_0.3_nu_80/seed_2");
+  Result r = shell(shaker(grid + " --collect --out " + parts));
+  CHECK(r.status == 3);
+  CHECK(slurp(parts + "/sweeps.csv").find("soft rho 0.3 nu 80 seed 2,soft,0.3,80,2,failed") !=
+        std::string::npos);
+  CHECK(shell(shaker(grid + " --part 3/3 --out " + parts)).status == 2);
+  fs::remove_all(whole);
+  fs::remove_all(parts);
+}
