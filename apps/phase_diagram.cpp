@@ -2,6 +2,7 @@
 // every seed; Gamma_c at each point from the seeds' fits; a table, JSON and a gnuplot map.
 #include <unistd.h>
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdlib>
@@ -193,25 +194,33 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   write_sweep_table(out + "/sweeps.csv", plan, outcomes, {"rho", "nu", "seed"});
   nlohmann::json j = {
       {"backend", backend}, {"scene", scene_path}, {"seeds", seeds}, {"points", nlohmann::json::array()}};
-  int failures = 0;
+  int failures = 0, extrapolated = 0;
+  // A Gamma_c below the schedule's last point is the linear law's intercept where the gas had not yet
+  // vanished: flagged, since only a longer schedule (--gammas) can confirm it.
+  double lowest =
+      options.gammas.empty() ? 0 : *std::min_element(options.gammas.begin(), options.gammas.end());
+  if (options.mode == SweepMode::ramp) lowest = options.gamma_min;
   std::cout << std::setprecision(4) << "  rho      nu Hz   Gamma_c          seeds fitted\n";
   write_atomically(out + "/phase_diagram.csv", [&](std::ostream& csv) {
-    csv << "rho,nu,Gamma_c,Gamma_c_err,seeds_fitted,seeds_failed\n" << std::setprecision(8);
+    csv << "rho,nu,Gamma_c,Gamma_c_err,seeds_fitted,seeds_failed,below_schedule\n" << std::setprecision(8);
     for (auto& g : grid) {
       combine(g, outcomes);
       failures += g.failed;
+      const bool below = std::isfinite(g.gamma_c) && g.gamma_c < lowest;
+      extrapolated += below;
       csv << g.rho << "," << g.nu << "," << g.gamma_c << "," << g.gamma_c_err << "," << g.fits << ","
-          << g.failed << "\n";
+          << g.failed << "," << below << "\n";
       std::cout << "  " << std::setw(6) << g.rho << "  " << std::setw(6) << g.nu << "   " << std::setw(6)
                 << g.gamma_c << " +- " << std::setw(6) << g.gamma_c_err << "   " << g.fits << "/"
-                << g.jobs.size() << "\n";
+                << g.jobs.size() << (below ? "   below the schedule's last Gamma: extrapolated" : "") << "\n";
       j["points"].push_back(
           {{"rho", g.rho},
            {"nu", g.nu},
            {"gamma_c", std::isfinite(g.gamma_c) ? nlohmann::json(g.gamma_c) : nullptr},
            {"gamma_c_err", std::isfinite(g.gamma_c_err) ? nlohmann::json(g.gamma_c_err) : nullptr},
            {"seeds_fitted", g.fits},
-           {"seeds_failed", g.failed}});
+           {"seeds_failed", g.failed},
+           {"below_schedule", below}});
     }
   });
   write_atomically(out + "/phase_diagram.json", [&](std::ostream& f) { f << j.dump(2) << "\n"; });
@@ -225,6 +234,9 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   for (size_t k = 0; k < plan.size(); ++k)
     if (!outcomes[k].error.empty())
       std::cerr << "shaker phase-diagram: failed: " << plan[k].label << ": " << outcomes[k].error << "\n";
+  if (extrapolated)
+    std::cout << extrapolated << " point(s) have Gamma_c below " << lowest
+              << ", where the gas had not vanished: extend --gammas to confirm them\n";
   std::cout << "wrote " << out << "/phase_diagram.csv, .json, .png and sweeps.csv\n";
   return failures == 0 ? 0 : 3;
 }

@@ -162,13 +162,15 @@ TEST_CASE("phase-diagram on a tiny grid writes its table, JSON and map", "[scale
   std::ifstream csv(out + "/phase_diagram.csv");
   std::string line;
   std::getline(csv, line);
-  CHECK(line == "rho,nu,Gamma_c,Gamma_c_err,seeds_fitted,seeds_failed");
+  CHECK(line == "rho,nu,Gamma_c,Gamma_c_err,seeds_fitted,seeds_failed,below_schedule");
   int rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
     double rho, nu, gc, err;
-    int fitted, failed;
-    REQUIRE(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%d,%d", &rho, &nu, &gc, &err, &fitted, &failed) == 6);
+    int fitted, failed, below;
+    REQUIRE(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%d,%d,%d", &rho, &nu, &gc, &err, &fitted, &failed,
+                        &below) == 7);
+    CHECK(below == (gc < 0.6 ? 1 : 0));  // flagged when the intercept lies below the last Gamma swept
     CHECK((rho == 0.3 || rho == 0.6));
     CHECK((nu == 50 || nu == 70));
     // The 64-sphere layer's gas dies between Gamma = 1.2 and 0.6 at these points; its fit lands below.
