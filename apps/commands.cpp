@@ -233,6 +233,10 @@ int command_laws(const std::vector<std::string>& args) {
                     ? "contact point (v + R w x n)"
                     : "translational only (paper's text)")
             << "\n";
+  std::cout << "  tangential lever arm: "
+            << (s.lever_arm == LeverArm::contact ? "to the contact point (d/2; z - z_p on the plate)"
+                                                 : "the radius R (as LAMMPS)")
+            << "\n";
   if (p.vm.count("measure"))
     std::cout << "  measured at this step: pair restitution " << pair_probe.restitution << ", contact "
               << pair_probe.contact_duration << " s; plate restitution " << wall_probe.restitution

@@ -49,7 +49,9 @@ struct GridPoint {
   int fits = 0, failed = 0;
 };
 
-// Mean over the seeds whose fit succeeded, with the standard error over seeds; with one seed, its fit error.
+// Mean over the seeds whose fit succeeded. Its error is the larger of the standard error over the seeds and
+// the fits' own errors combined (sqrt(sum sigma_k^2) / n): with two or three seeds the scatter alone can be
+// small by accident.
 void combine(GridPoint& g, const std::vector<SweepOutcome>& outcomes) {
   std::vector<double> v, e;
   for (size_t k : g.jobs) {
@@ -60,11 +62,13 @@ void combine(GridPoint& g, const std::vector<SweepOutcome>& outcomes) {
   }
   g.fits = static_cast<int>(v.size());
   if (v.empty()) return;
-  double mean = 0, var = 0;
-  for (double x : v) mean += x / v.size();
-  for (double x : v) var += (x - mean) * (x - mean);
+  const double n = static_cast<double>(v.size());
+  double mean = 0, scatter = 0, fits = 0;
+  for (double x : v) mean += x / n;
+  for (double x : v) scatter += (x - mean) * (x - mean);
+  for (double s : e) fits += s * s;
   g.gamma_c = mean;
-  g.gamma_c_err = v.size() > 1 ? std::sqrt(var / (v.size() - 1) / v.size()) : e[0];
+  g.gamma_c_err = std::max(v.size() > 1 ? std::sqrt(scatter / (n - 1) / n) : 0.0, std::sqrt(fits) / n);
 }
 
 std::string gnuplot_map(const std::string& data, const std::string& png, const std::string& backend) {
@@ -115,8 +119,9 @@ int command_phase_diagram(const std::vector<std::string>& args) {
           << "usage: shaker phase-diagram SCENE [--rho LIST] [--nu LIST] [--backend soft|ed] [--seeds "
              "LIST] [--out DIR]\n\n"
              "A Gamma sweep at every (rho, nu) and seed; Gamma_c at each point is the mean of the seeds' "
-             "fits with\nits standard error (one seed: the fit's error). Under mpirun the sweeps are "
-             "spread over the ranks.\nDefault schedule (--gammas): "
+             "fits, with\nthe larger of the standard error over seeds and the fits' combined errors. Under "
+             "mpirun the sweeps\nare spread over the ranks; with --part K/P and --collect, over a job array.\n"
+             "Default schedule (--gammas): "
           << default_gammas << "\n\n"
           << desc << "\n";
     return 0;

@@ -37,6 +37,7 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
       {"restitution_target", "if set, choose gamma_n so the pair restitution equals this, (0,1]"},
       {"clip_normal_force", "true: normal force never attractive; false: the paper's law as written (false)"},
       {"tangential_velocity", "contact_point (spin included, default) or translational (paper's text)"},
+      {"lever_arm", "tangential lever: contact (d/2, z - z_p; default) or radius (R, as LAMMPS)"},
       {"plate", "true: vibrated plate at the bottom (true)"},
       {"nu", "plate frequency, Hz (70)"},
       {"Gamma", "dimensionless acceleration A omega^2 / g (2); give Gamma or A"},
@@ -196,6 +197,7 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   set.choice("tangential_velocity", s.tangential_velocity,
              {{"contact_point", TangentialVelocity::contact_point},
               {"translational", TangentialVelocity::translational}});
+  set.choice("lever_arm", s.lever_arm, {{"contact", LeverArm::contact}, {"radius", LeverArm::radius}});
   set.boolean("plate", s.plate);
   set.positive("nu", s.nu);
   if (raw.count("Gamma") && raw.count("A"))

@@ -9,6 +9,9 @@ namespace shaker {
 
 enum class DriveProtocol { constant, ramp, schedule };
 enum class TangentialVelocity { contact_point, translational };
+// Lever arm of the tangential force (slip and torque): to the contact point (d/2 for a pair, z - z_p on the
+// plate; exact angular momentum) or the sphere radius R (LAMMPS gran/hooke and wall/gran).
+enum class LeverArm { contact, radius };
 enum class InitialLayout { random, lattice };
 enum class EdMatch { none, soft };
 
@@ -29,6 +32,7 @@ struct Scene {
   double restitution_target = 0;   // if > 0, gamma_n is chosen so that the pair restitution equals it
   bool clip_normal_force = false;  // false: the paper's law as written (may turn attractive)
   TangentialVelocity tangential_velocity = TangentialVelocity::contact_point;
+  LeverArm lever_arm = LeverArm::contact;
   bool plate = true;  // false: no plate (free gas tests)
 
   // Drive.

@@ -30,6 +30,7 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
       Y_(scene.Y),
       gamma_n_(scene.gamma_n),
       gamma_s_(scene.gamma_s),
+      lever_radius_(scene.lever_arm == LeverArm::radius),
       max_overlap_(kMaxOverlapFraction * scene.R),
       grid_(initial.box, 2 * scene.R + scene.skin * scene.R) {
   dt_ = fitted_time_step(scene);
@@ -260,7 +261,7 @@ template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
 inline void plate_and_gravity(double z, double vx, double vy, double vz, double wx, double wy, double zp,
                               double vzp, double R, double Y, double gn, double gs, double g, double& ax,
                               double& ay, double& az, double& bx, double& by, double& touching_count,
-                              double overlap_bound, double& too_deep) {
+                              double overlap_bound, double& too_deep, double lever_base, double lever_scale) {
   ax = 0, ay = 0, az = -g, bx = 0, by = 0;
   if constexpr (kPlate) {
     double overlap = R - (z - zp);
@@ -273,7 +274,9 @@ inline void plate_and_gravity(double z, double vx, double vy, double vz, double 
     touching_count += touching ? 1.0 : 0.0;
     too_deep += overlap > overlap_bound ? 1.0 : 0.0;
     if constexpr (kRotation) {
-      const double lever = z - zp;  // centre to the contact point on the plate
+      // Centre to the contact point on the plate (scale 1, base 0) or R (scale 0, base R): exact either way,
+      // and branch-free so that the loop still vectorises.
+      const double lever = lever_base + lever_scale * (z - zp);
       double ux = vx, uy = vy;
       if constexpr (kSpinSlip) ux -= lever * wy, uy += lever * wx;
       double ftx = touching ? -gs * ux : 0.0, fty = touching ? -gs * uy : 0.0;
@@ -297,7 +300,8 @@ void SoftSphereBackend::forces(double t, double c) {
         z_[i], vx_[i] + c * ax_[cur_][i], vy_[i] + c * ay_[cur_][i], vz_[i] + c * az_[cur_][i],
         wx_[i] + c * bx_[cur_][i], wy_[i] + c * by_[cur_][i], zp, vzp, R_, Y_, gamma_n_, gamma_s_, g_,
         ax_[nxt][i], ay_[nxt][i], az_[nxt][i], kRotation ? bx_[nxt][i] : unused_b,
-        kRotation ? by_[nxt][i] : unused_b, touching, max_overlap_, too_deep);
+        kRotation ? by_[nxt][i] : unused_b, touching, max_overlap_, too_deep, lever_radius_ ? R_ : 0.0,
+        lever_radius_ ? 0.0 : 1.0);
     if constexpr (kRotation) bz_[nxt][i] = 0.0;
   }
   wall_contact_steps_ += static_cast<long long>(touching);
@@ -313,8 +317,6 @@ void SoftSphereBackend::note_wall_overlap(double t, double zp) {
   }
 }
 
-namespace {
-
 // What one pair's force needs: positions, half-step velocities and the previous accelerations (for the
 // predicted velocity v + c a), and the list.
 struct PairInputs {
@@ -323,7 +325,10 @@ struct PairInputs {
   const int *pair_i, *pair_j;
   const double *shift_x, *shift_y;
   double R, Y, gn, gs, c;
+  double lever_base, lever_scale;  // lever = base + scale d/2: (0, 1) to the contact point, (R, 0) radius
 };
+
+namespace {
 
 // The contact force on i (on j it is the opposite) and the angular acceleration both spheres get; false when
 // the pair does not touch. The serial and the threaded loops both call this, so their numbers are the same.
@@ -351,7 +356,7 @@ inline bool pair_contact(const PairInputs& in, int p, double& fx, double& fy, do
   if constexpr (kRotation) {
     // Lever arm d/2 from each centre to the contact point (R minus half the overlap): with it the torques
     // conserve angular momentum exactly; with R they would not, by overlap x F_t.
-    const double lever = 0.5 * d;
+    const double lever = in.lever_base + in.lever_scale * (0.5 * d);
     double sx = ux, sy = uy, sz = uz;
     if constexpr (kSpinSlip) {
       // + lever (w_i + w_j) x n: the slip of the contact point
@@ -376,36 +381,42 @@ inline bool pair_contact(const PairInputs& in, int p, double& fx, double& fy, do
 
 }  // namespace
 
+PairInputs SoftSphereBackend::pair_inputs(double c) const {
+  return {x_.data(),
+          y_.data(),
+          z_.data(),
+          vx_.data(),
+          vy_.data(),
+          vz_.data(),
+          wx_.data(),
+          wy_.data(),
+          wz_.data(),
+          ax_[cur_].data(),
+          ay_[cur_].data(),
+          az_[cur_].data(),
+          bx_[cur_].data(),
+          by_[cur_].data(),
+          bz_[cur_].data(),
+          pair_i_.data(),
+          pair_j_.data(),
+          shift_x_.data(),
+          shift_y_.data(),
+          R_,
+          Y_,
+          gamma_n_,
+          gamma_s_,
+          c,
+          lever_radius_ ? R_ : 0.0,
+          lever_radius_ ? 0.0 : 1.0};
+}
+
 template <bool kRotation, bool kClip, bool kSpinSlip>
 void SoftSphereBackend::pair_forces(double t, double c) {
   if (threads_ > 1 && row_pairs_.size() > 3) return pair_forces_threaded<kRotation, kClip, kSpinSlip>(t, c);
   // Adds pair contacts from the Verlet list to buffer 1 - cur_, with velocities predicted as v + c a_old.
   // Few pairs touch per step, so a plain scalar loop.
   const int nxt = 1 - cur_;
-  const PairInputs in{x_.data(),
-                      y_.data(),
-                      z_.data(),
-                      vx_.data(),
-                      vy_.data(),
-                      vz_.data(),
-                      wx_.data(),
-                      wy_.data(),
-                      wz_.data(),
-                      ax_[cur_].data(),
-                      ay_[cur_].data(),
-                      az_[cur_].data(),
-                      bx_[cur_].data(),
-                      by_[cur_].data(),
-                      bz_[cur_].data(),
-                      pair_i_.data(),
-                      pair_j_.data(),
-                      shift_x_.data(),
-                      shift_y_.data(),
-                      R_,
-                      Y_,
-                      gamma_n_,
-                      gamma_s_,
-                      c};
+  const PairInputs in = pair_inputs(c);
   double* __restrict ax = ax_[nxt].data();
   double* __restrict ay = ay_[nxt].data();
   double* __restrict az = az_[nxt].data();
@@ -435,30 +446,7 @@ void SoftSphereBackend::pair_forces_threaded(double t, double c) {
   // the additions to every sphere are the serial loop's, in the serial order. A pair that straddles two
   // bands is evaluated by both (a few per cent of the list) and counted by the band that generated it.
   const int nxt = 1 - cur_;
-  const PairInputs in{x_.data(),
-                      y_.data(),
-                      z_.data(),
-                      vx_.data(),
-                      vy_.data(),
-                      vz_.data(),
-                      wx_.data(),
-                      wy_.data(),
-                      wz_.data(),
-                      ax_[cur_].data(),
-                      ay_[cur_].data(),
-                      az_[cur_].data(),
-                      bx_[cur_].data(),
-                      by_[cur_].data(),
-                      bz_[cur_].data(),
-                      pair_i_.data(),
-                      pair_j_.data(),
-                      shift_x_.data(),
-                      shift_y_.data(),
-                      R_,
-                      Y_,
-                      gamma_n_,
-                      gamma_s_,
-                      c};
+  const PairInputs in = pair_inputs(c);
   double* __restrict ax = ax_[nxt].data();
   double* __restrict ay = ay_[nxt].data();
   double* __restrict az = az_[nxt].data();
@@ -542,6 +530,7 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
   const double* __restrict zr = z_ref_.data();
   const double R = R_, Y = Y_, gn = gamma_n_, gs = gamma_s_, g = g_;
   const double half_skin2 = half_skin2_, overlap_bound = max_overlap_;
+  const double lever_base = lever_radius_ ? R_ : 0.0, lever_scale = lever_radius_ ? 0.0 : 1.0;
   double moved = 0, deep = 0, touch = 0;
 #pragma omp simd reduction(+ : moved, deep, touch)
   for (int i = begin; i < end; ++i) {
@@ -560,7 +549,7 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
     plate_and_gravity<kRotation, kPlate, kClip, kSpinSlip>(
         zi, vxi + c * oax[i], vyi + c * oay[i], vzi + c * oaz[i], wxi + c * (kRotation ? obx[i] : 0.0),
         wyi + c * (kRotation ? oby[i] : 0.0), zp, vzp, R, Y, gn, gs, g, ax[i], ay[i], az[i], bxi, byi, touch,
-        overlap_bound, deep);
+        overlap_bound, deep, lever_base, lever_scale);
     if constexpr (kRotation) bx[i] = bxi, by[i] = byi, bz[i] = 0.0;
   }
   moved_far += moved, too_deep += deep, touching += touch;

@@ -27,6 +27,8 @@
 
 namespace shaker {
 
+struct PairInputs;
+
 class SoftSphereBackend final : public Backend {
  public:
   SoftSphereBackend(const Scene& scene, const State& initial);
@@ -64,6 +66,7 @@ class SoftSphereBackend final : public Backend {
   template <bool kRotation, bool kClip, bool kSpinSlip>
   void pair_forces_threaded(double t, double predictor);
   void prepare_bands();
+  PairInputs pair_inputs(double predictor) const;
   void reorder_by_cell();
   void note_wall_overlap(double t, double plate_height);
   void rebuild_neighbours();
@@ -75,7 +78,9 @@ class SoftSphereBackend final : public Backend {
   Scene scene_;
   Drive drive_;
   int n_;
-  double box_, R_, g_, Y_, gamma_n_, gamma_s_, max_overlap_;
+  double box_, R_, g_, Y_, gamma_n_, gamma_s_;
+  bool lever_radius_;  // LeverArm::radius: R instead of the distance to the contact point
+  double max_overlap_;
   CellGrid grid_;
   double dt_, time_ = 0, pending_kick_ = 0;
   long long steps_ = 0;

@@ -217,6 +217,37 @@ TEST_CASE("oblique pair conserves momentum and angular momentum about the contac
   CHECK((P1 - P0).norm() < 1e-12 * P0.norm());
 }
 
+TEST_CASE("lever_arm = radius (LAMMPS' reading) spins a pair R / (d/2) times faster and breaks L", "[soft]") {
+  // Two spheres overlapping to d = 1.9 R, sliding past each other, no spin: over the first steps the slip is
+  // the same for both readings, so the spin gained scales with the lever.
+  auto spin_after = [](const std::string& lever, int steps, double& dL) {
+    Scene s = free_scene(2);
+    s.lever_arm = lever == "radius" ? LeverArm::radius : LeverArm::contact;
+    State st = empty_state(s);
+    const double c = 0.5 * st.box;
+    st.x[0] = c - 0.95 * s.R, st.x[1] = c + 0.95 * s.R, st.y[0] = st.y[1] = c, st.z[0] = st.z[1] = 10 * s.R;
+    st.vy[0] = 0.05, st.vy[1] = -0.05;
+    SoftSphereBackend b(s, st);
+    b.advance_to(b.time() + steps * b.time_step());
+    const State& q = b.state();
+    const double I = 0.4 * s.m * s.R * s.R;
+    auto Lz = [&](const State& z) {
+      double L = 0;
+      for (int i = 0; i < 2; ++i) L += s.m * ((z.x[i] - c) * z.vy[i] - (z.y[i] - c) * z.vx[i]) + I * z.wz[i];
+      return L;
+    };
+    dL = std::abs(Lz(q) - Lz(st)) / std::abs(Lz(st));
+    return q.wz[0];
+  };
+  double dL_contact, dL_radius;
+  const double w_contact = spin_after("contact", 2, dL_contact),
+               w_radius = spin_after("radius", 2, dL_radius);
+  REQUIRE(w_contact != 0);
+  CHECK(w_radius / w_contact == Approx(1 / 0.95).epsilon(1e-3));
+  CHECK(dL_contact < 1e-12);
+  CHECK(dL_radius > 1e-6);  // the torque's lever is not the force's: angular momentum drifts
+}
+
 TEST_CASE("a collision across the periodic edge equals the same collision in the middle", "[soft]") {
   Scene s = free_scene(2);
   s.gamma_s = 100;
