@@ -411,9 +411,11 @@ PairInputs SoftSphereBackend::pair_inputs(double c) const {
 }
 
 template <bool kRotation, bool kClip, bool kSpinSlip>
-void SoftSphereBackend::pair_forces(double t, double c) {
-  if (threads_ > 1 && row_pairs_.size() > 3) return pair_forces_threaded<kRotation, kClip, kSpinSlip>(t, c);
-  // Adds pair contacts from the Verlet list to buffer 1 - cur_, with velocities predicted as v + c a_old.
+void SoftSphereBackend::band_forces(const Band& band, double c, long long& contacts, double& deepest,
+                                    int& deepest_pair) {
+  // Adds the contacts of the band's pairs to its own spheres (buffer 1 - cur_, velocities predicted as
+  // v + c a_old), visiting them in ascending list order: the other bands' pairs reaching in from before, its
+  // own, those from after. With threads each band is one thread's; on one thread the band is everything.
   // Few pairs touch per step, so a plain scalar loop.
   const int nxt = 1 - cur_;
   const PairInputs in = pair_inputs(c);
@@ -423,75 +425,57 @@ void SoftSphereBackend::pair_forces(double t, double c) {
   double* __restrict bx = bx_[nxt].data();
   double* __restrict by = by_[nxt].data();
   double* __restrict bz = bz_[nxt].data();
-  const int pairs = static_cast<int>(pair_i_.size());
-  for (int p = 0; p < pairs; ++p) {
+  const int lo = band.slot_begin, hi = band.slot_end;
+  auto visit = [&](int p, bool own) {
     double fx, fy, fz, tx, ty, tz, overlap;
-    if (!pair_contact<kRotation, kClip, kSpinSlip>(in, p, fx, fy, fz, tx, ty, tz, overlap)) continue;
-    const int i = pair_i_[p], j = pair_j_[p];
-    ++pair_contact_steps_;
-    if (overlap > deepest_overlap_)
-      deepest_overlap_ = overlap, deepest_particle_ = id_[i], deepest_partner_ = id_[j], deepest_time_ = t;
-    if constexpr (kRotation) {
-      bx[i] += tx, by[i] += ty, bz[i] += tz;
-      bx[j] += tx, by[j] += ty, bz[j] += tz;
+    if (!pair_contact<kRotation, kClip, kSpinSlip>(in, p, fx, fy, fz, tx, ty, tz, overlap)) return;
+    const int i = in.pair_i[p], j = in.pair_j[p];
+    if (own) {
+      ++contacts;
+      if (overlap > deepest) deepest = overlap, deepest_pair = p;  // the first of the deepest, as in order
     }
-    ax[i] += fx, ay[i] += fy, az[i] += fz;
-    ax[j] -= fx, ay[j] -= fy, az[j] -= fz;
-  }
+    if (i >= lo && i < hi) {
+      if constexpr (kRotation) bx[i] += tx, by[i] += ty, bz[i] += tz;
+      ax[i] += fx, ay[i] += fy, az[i] += fz;
+    }
+    if (j >= lo && j < hi) {
+      if constexpr (kRotation) bx[j] += tx, by[j] += ty, bz[j] += tz;
+      ax[j] -= fx, ay[j] -= fy, az[j] -= fz;
+    }
+  };
+  for (int p : band.before) visit(p, false);
+  for (int p = band.pair_begin; p < band.pair_end; ++p) visit(p, true);
+  for (int p : band.after) visit(p, false);
 }
 
 template <bool kRotation, bool kClip, bool kSpinSlip>
-void SoftSphereBackend::pair_forces_threaded(double t, double c) {
-  // Each thread adds forces to its own band of spheres only, visiting their pairs in ascending list order:
-  // the additions to every sphere are the serial loop's, in the serial order. A pair that straddles two
-  // bands is evaluated by both (a few per cent of the list) and counted by the band that generated it.
-  const int nxt = 1 - cur_;
-  const PairInputs in = pair_inputs(c);
-  double* __restrict ax = ax_[nxt].data();
-  double* __restrict ay = ay_[nxt].data();
-  double* __restrict az = az_[nxt].data();
-  double* __restrict bx = bx_[nxt].data();
-  double* __restrict by = by_[nxt].data();
-  double* __restrict bz = bz_[nxt].data();
-  const int threads = threads_;
+void SoftSphereBackend::pair_forces(double t, double c) {
+  // Each thread adds forces to its own band of spheres only, so every sphere gets the serial additions in
+  // the serial order; a pair that straddles two bands is evaluated by both (a few per cent of the list) and
+  // counted by the band that generated it.
   long long contacts = 0;
-  // The deepest overlap: the serial loop keeps the first pair with the largest one.
   double deepest = deepest_overlap_;
   int deepest_pair = -1;
+  const int threads = threads_;
+  if (threads == 1 || row_pairs_.size() <= 3) {
+    whole_.slot_end = n_, whole_.pair_end = static_cast<int>(pair_i_.size());
+    band_forces<kRotation, kClip, kSpinSlip>(whole_, c, contacts, deepest, deepest_pair);
+  } else {
 #pragma omp parallel num_threads(threads) reduction(+ : contacts)
-  {
+    {
 #ifdef _OPENMP
-    const Band& band = bands_[omp_get_thread_num()];
+      const Band& band = bands_[omp_get_thread_num()];
 #else
-    const Band& band = bands_[0];
+      const Band& band = bands_[0];
 #endif
-    const int lo = band.slot_begin, hi = band.slot_end;
-    double my_deepest = deepest;
-    int my_pair = -1;
-    auto visit = [&](int p, bool own) {
-      double fx, fy, fz, tx, ty, tz, overlap;
-      if (!pair_contact<kRotation, kClip, kSpinSlip>(in, p, fx, fy, fz, tx, ty, tz, overlap)) return;
-      const int i = in.pair_i[p], j = in.pair_j[p];
-      if (own) {
-        ++contacts;
-        if (overlap > my_deepest) my_deepest = overlap, my_pair = p;
-      }
-      if (i >= lo && i < hi) {
-        if constexpr (kRotation) bx[i] += tx, by[i] += ty, bz[i] += tz;
-        ax[i] += fx, ay[i] += fy, az[i] += fz;
-      }
-      if (j >= lo && j < hi) {
-        if constexpr (kRotation) bx[j] += tx, by[j] += ty, bz[j] += tz;
-        ax[j] -= fx, ay[j] -= fy, az[j] -= fz;
-      }
-    };
-    for (int p : band.before) visit(p, false);
-    for (int p = band.pair_begin; p < band.pair_end; ++p) visit(p, true);
-    for (int p : band.after) visit(p, false);
+      double my_deepest = deepest_overlap_;
+      int my_pair = -1;
+      band_forces<kRotation, kClip, kSpinSlip>(band, c, contacts, my_deepest, my_pair);
 #pragma omp critical(shaker_deepest)
-    if (my_pair >= 0 &&
-        (my_deepest > deepest || (my_deepest == deepest && (deepest_pair < 0 || my_pair < deepest_pair))))
-      deepest = my_deepest, deepest_pair = my_pair;
+      if (my_pair >= 0 &&
+          (my_deepest > deepest || (my_deepest == deepest && (deepest_pair < 0 || my_pair < deepest_pair))))
+        deepest = my_deepest, deepest_pair = my_pair;
+    }
   }
   pair_contact_steps_ += contacts;
   if (deepest_pair >= 0)

@@ -63,8 +63,10 @@ class SoftSphereBackend final : public Backend {
   void forces(double t, double predictor);
   template <bool kRotation, bool kClip, bool kSpinSlip>
   void pair_forces(double t, double predictor);
+  struct Band;
   template <bool kRotation, bool kClip, bool kSpinSlip>
-  void pair_forces_threaded(double t, double predictor);
+  void band_forces(const Band& band, double predictor, long long& contacts, double& deepest,
+                   int& deepest_pair);
   void prepare_bands();
   PairInputs pair_inputs(double predictor) const;
   void reorder_by_cell();
@@ -110,6 +112,7 @@ class SoftSphereBackend final : public Backend {
     std::vector<int> before, after;  // pairs of other bands with a sphere here, before and after the own
   };
   std::vector<Band> bands_;
+  Band whole_;  // one thread: every sphere and every pair
   struct PairPiece {
     std::vector<int> i, j, row_start;
     std::vector<double> sx, sy;
