@@ -49,26 +49,16 @@ struct GridPoint {
   int fits = 0, failed = 0;
 };
 
-// Mean over the seeds whose fit succeeded. Its error is the larger of the standard error over the seeds and
-// the fits' own errors combined (sqrt(sum sigma_k^2) / n): with two or three seeds the scatter alone can be
-// small by accident.
 void combine(GridPoint& g, const std::vector<SweepOutcome>& outcomes) {
-  std::vector<double> v, e;
+  std::vector<CriticalFit> fits;
   for (size_t k : g.jobs) {
     if (!outcomes[k].error.empty())
       ++g.failed;
-    else if (outcomes[k].result.fit.ok)
-      v.push_back(outcomes[k].result.fit.gamma_c), e.push_back(outcomes[k].result.fit.gamma_c_err);
+    else
+      fits.push_back(outcomes[k].result.fit);
   }
-  g.fits = static_cast<int>(v.size());
-  if (v.empty()) return;
-  const double n = static_cast<double>(v.size());
-  double mean = 0, scatter = 0, fits = 0;
-  for (double x : v) mean += x / n;
-  for (double x : v) scatter += (x - mean) * (x - mean);
-  for (double s : e) fits += s * s;
-  g.gamma_c = mean;
-  g.gamma_c_err = std::max(v.size() > 1 ? std::sqrt(scatter / (n - 1) / n) : 0.0, std::sqrt(fits) / n);
+  CombinedFit c = combine_fits(fits);
+  g.gamma_c = c.gamma_c, g.gamma_c_err = c.gamma_c_err, g.fits = c.fits;
 }
 
 std::string gnuplot_map(const std::string& data, const std::string& png, const std::string& backend) {
@@ -120,7 +110,8 @@ int command_phase_diagram(const std::vector<std::string>& args) {
              "LIST] [--out DIR]\n\n"
              "A Gamma sweep at every (rho, nu) and seed; Gamma_c at each point is the mean of the seeds' "
              "fits, with\nthe larger of the standard error over seeds and the fits' combined errors. Under "
-             "mpirun the sweeps\nare spread over the ranks; with --part K/P and --collect, over a job array.\n"
+             "mpirun the sweeps\nare spread over the ranks; with --part K/P and --collect, over a job "
+             "array.\n"
              "Default schedule (--gammas): "
           << default_gammas << "\n\n"
           << desc << "\n";

@@ -350,22 +350,22 @@ int command_reproduce(const std::vector<std::string>& args) {
      << " and plate restitution " << fmt(restitution(soft_law, ContactGeometry::wall))
      << ", not its stated 0.95 (`shaker laws default`).\n\n";
   if (!quick) {
-    md << "## Robustness of Gamma_c\n\nEach row: 3 seeds; mean ± standard error over seeds, and each seed's "
+    md << "## Robustness of Gamma_c\n\nEach row: 3 seeds; their mean ± the larger of the standard error over "
+          "seeds and "
+          "the fits' combined errors, and each seed's "
           "fit.\n\n"
        << "| variant | Gamma_c | per seed |\n|---|---|---|\n";
     for (const auto& v : all_variants) {
-      std::vector<double> values;
+      std::vector<CriticalFit> fits;
       std::string per;
       for (long long seed : seeds)
         if (const Job* j = find(v.key, seed); j && j->result.fit.ok) {
-          values.push_back(j->result.fit.gamma_c);
+          fits.push_back(j->result.fit);
           per += (per.empty() ? "" : ", ") + pm(j->result.fit.gamma_c, j->result.fit.gamma_c_err);
         }
-      double mean = 0, var = 0;
-      for (double x : values) mean += x / values.size();
-      for (double x : values) var += (x - mean) * (x - mean) / std::max<size_t>(1, values.size() - 1);
-      md << "| " << v.title << " | " << (values.empty() ? "—" : pm(mean, std::sqrt(var / values.size())))
-         << " | " << per << " |\n";
+      CombinedFit c = combine_fits(fits);
+      md << "| " << v.title << " | " << (c.fits == 0 ? "—" : pm(c.gamma_c, c.gamma_c_err)) << " | " << per
+         << " |\n";
     }
     md << "\n";
   }

@@ -23,4 +23,13 @@ CriticalFit fit_critical_point(const std::vector<double>& gamma, const std::vect
                                const std::vector<double>& t_h_err, double gamma_max = 1.2,
                                double floor_fraction = 0.05);
 
+// Gamma_c over seeds: the mean of the successful fits, with the larger of the standard error over the seeds
+// and the fits' own errors combined (sqrt(sum sigma_k^2) / n) - with two or three seeds the scatter alone can
+// be small by accident. Returns {NaN, NaN} when no fit succeeded; with one fit, that fit.
+struct CombinedFit {
+  double gamma_c, gamma_c_err;
+  int fits;
+};
+CombinedFit combine_fits(const std::vector<CriticalFit>& fits);
+
 }  // namespace shaker

@@ -103,3 +103,25 @@ TEST_CASE("parallel sweeps give each seed exactly its serial numbers", "[sweep]"
     CHECK(serial.results[0].points[0].run.T_H.value != serial.results[1].points[0].run.T_H.value);
   }
 }
+
+TEST_CASE("Gamma_c over seeds: the scatter or the fits' own errors, whichever is larger", "[sweep][fit]") {
+  auto fit = [](double g, double e, bool ok = true) {
+    CriticalFit f;
+    f.gamma_c = g, f.gamma_c_err = e, f.ok = ok;
+    return f;
+  };
+  // Two seeds that agree by accident: the fits' errors, sqrt(0.01^2 + 0.01^2) / 2.
+  CombinedFit same = combine_fits({fit(0.9, 0.01), fit(0.9, 0.01)});
+  CHECK(same.gamma_c == Approx(0.9));
+  CHECK(same.gamma_c_err == Approx(std::sqrt(2e-4) / 2));
+  // Seeds far apart: the standard error of the mean, |a - b| / 2 for two.
+  CombinedFit apart = combine_fits({fit(0.8, 0.001), fit(1.0, 0.001)});
+  CHECK(apart.gamma_c == Approx(0.9));
+  CHECK(apart.gamma_c_err == Approx(0.1));
+  // Failed fits do not count; none at all gives NaN.
+  CombinedFit one = combine_fits({fit(0.7, 0.02), fit(5, 1, false)});
+  CHECK(one.fits == 1);
+  CHECK(one.gamma_c == 0.7);
+  CHECK(one.gamma_c_err == 0.02);
+  CHECK(std::isnan(combine_fits({fit(1, 1, false)}).gamma_c));
+}
