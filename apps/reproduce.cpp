@@ -305,7 +305,8 @@ int command_reproduce(const std::vector<std::string>& args) {
      << " cycles to equilibrate and " << paper.average_cycles
      << " averaged, N = 2000, rho = 0.463, the paper's parameters; the event-driven backend with the paper's "
         "stated "
-        "e = 0.95. Errors are block-averaging errors (one sweep) or the standard error over seeds.\n\n";
+        "e = 0.95. Errors are block-averaging errors (one sweep) or, over seeds, the larger of the standard "
+        "error and the fits' combined errors.\n\n";
   md << std::setprecision(6);
   md.unsetf(std::ios::fixed);
   const auto& fs_ = soft->result.fit;
