@@ -11,7 +11,9 @@
 namespace shaker::world {
 
 namespace {
+#ifdef SHAKER_MPI
 bool active = false;
+#endif
 int world_rank = 0, world_size = 1, node_size = 1;
 }  // namespace
 
