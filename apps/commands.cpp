@@ -382,7 +382,8 @@ int command_sweep(const std::vector<std::string>& args) {
                      "comma-separated seeds, run in parallel")(
       "out,o", po::value<std::string>()->default_value(""),
       "directory: sweeps.csv (one row per seed), seed_K/sweep.csv, fit.json, point_*/");
-  auto p = parse(args, desc, "usage: shaker sweep SCENE [--backend soft|ed] [--seeds 1,2,3] [--out DIR]");
+  auto p = parse(args, desc, "usage: shaker sweep SCENE [--backend soft|ed] [--seeds 1,2,3] [--out DIR]\n"
+                 "       mpirun -np K shaker sweep ... spreads the seeds over K ranks");
   if (p.help) return 0;
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
   SweepOptions o = sweep_options_from(p.vm);
