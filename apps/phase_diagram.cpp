@@ -72,7 +72,7 @@ std::string gnuplot_map(const std::string& data, const std::string& png, const s
      << "set offsets 0.05, 0.05, 8, 8\n"
      << "plot '" << data << "' skip 1 using 1:2:3 with points pt 5 ps 7 lc palette, \\\n"
      << "     '' skip 1 using 1:2:(sprintf('%.3f\\n±%.3f', $3, $4)) with labels font 'sans,8'\n"
-     << "unset offsets\nset xlabel 'filling fraction ρ'\nset ylabel 'Γ_c'\nset key top left\n"
+     << "unset offsets\nset xlabel 'filling fraction ρ'\nset ylabel 'Γ_c'\nset key outside right top\n"
      << "set offsets 0.03, 0.03, 0, 0\n"
      << "plot for [nu in system(\"tail -n +2 '" << data << "' | cut -d, -f2 | sort -gu | tr '\\n' ' '\")] '"
      << data << "' skip 1 using ($2 == nu ? $1 : 1/0):3:4 with yerrorlines title sprintf('ν = %s Hz', nu)\n"
