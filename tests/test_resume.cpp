@@ -92,7 +92,9 @@ TEST_CASE("SIGKILL at a random moment, then resume: bit-identical to the uninter
         continue;  // too late or too early
       // An interrupted directory is never taken for a complete one.
       CHECK_FALSE(fs::exists(dir + "/summary.json"));
-      REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
+      // The first soft resume runs on two threads: the numbers must not notice.
+      const std::string threads = std::string(backend) == "soft" && resumed == 0 ? "2" : "1";
+      REQUIRE(wait_for(spawn({"resume", dir, "--quiet", "--threads", threads})) == 0);
       CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
       CHECK(read(dir + "/observables.csv") == read(reference + "/observables.csv"));
       CHECK(read(dir + "/histograms.csv") == read(reference + "/histograms.csv"));
