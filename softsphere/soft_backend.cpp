@@ -30,7 +30,8 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
       Y_(scene.Y),
       gamma_n_(scene.gamma_n),
       gamma_s_(scene.gamma_s),
-      lever_radius_(scene.lever_arm == LeverArm::radius),
+      lever_base_(scene.lever_arm == LeverArm::radius ? scene.R : 0.0),
+      lever_scale_(scene.lever_arm == LeverArm::radius ? 0.0 : 1.0),
       max_overlap_(kMaxOverlapFraction * scene.R),
       grid_(initial.box, 2 * scene.R + scene.skin * scene.R) {
   dt_ = fitted_time_step(scene);
@@ -226,7 +227,7 @@ void SoftSphereBackend::prepare_bands() {
   // after (the periodic wrap), so that every sphere sees its pairs in the list order.
   const int rows = static_cast<int>(row_pairs_.size()) - 1, threads = threads_;
   bands_.resize(threads);
-  if (rows < 3) return;  // all-pairs list: the serial loop is used
+  if (!banded()) return;  // all-pairs list: one band holds everything
 #pragma omp parallel for num_threads(threads) schedule(static, 1)
   for (int t = 0; t < threads; ++t) {
     Band& band = bands_[t];
@@ -300,8 +301,7 @@ void SoftSphereBackend::forces(double t, double c) {
         z_[i], vx_[i] + c * ax_[cur_][i], vy_[i] + c * ay_[cur_][i], vz_[i] + c * az_[cur_][i],
         wx_[i] + c * bx_[cur_][i], wy_[i] + c * by_[cur_][i], zp, vzp, R_, Y_, gamma_n_, gamma_s_, g_,
         ax_[nxt][i], ay_[nxt][i], az_[nxt][i], kRotation ? bx_[nxt][i] : unused_b,
-        kRotation ? by_[nxt][i] : unused_b, touching, max_overlap_, too_deep, lever_radius_ ? R_ : 0.0,
-        lever_radius_ ? 0.0 : 1.0);
+        kRotation ? by_[nxt][i] : unused_b, touching, max_overlap_, too_deep, lever_base_, lever_scale_);
     if constexpr (kRotation) bz_[nxt][i] = 0.0;
   }
   wall_contact_steps_ += static_cast<long long>(touching);
@@ -355,7 +355,8 @@ inline bool pair_contact(const PairInputs& in, int p, double& fx, double& fy, do
   tx = ty = tz = 0;
   if constexpr (kRotation) {
     // Lever arm d/2 from each centre to the contact point (R minus half the overlap): with it the torques
-    // conserve angular momentum exactly; with R they would not, by overlap x F_t.
+    // conserve angular momentum exactly; with R (lever_arm = radius, LAMMPS' choice) they do not, by
+    // overlap x F_t.
     const double lever = in.lever_base + in.lever_scale * (0.5 * d);
     double sx = ux, sy = uy, sz = uz;
     if constexpr (kSpinSlip) {
@@ -406,8 +407,8 @@ PairInputs SoftSphereBackend::pair_inputs(double c) const {
           gamma_n_,
           gamma_s_,
           c,
-          lever_radius_ ? R_ : 0.0,
-          lever_radius_ ? 0.0 : 1.0};
+          lever_base_,
+          lever_scale_};
 }
 
 template <bool kRotation, bool kClip, bool kSpinSlip>
@@ -457,7 +458,7 @@ void SoftSphereBackend::pair_forces(double t, double c) {
   double deepest = deepest_overlap_;
   int deepest_pair = -1;
   const int threads = threads_;
-  if (threads == 1 || row_pairs_.size() <= 3) {
+  if (!banded()) {
     whole_.slot_end = n_, whole_.pair_end = static_cast<int>(pair_i_.size());
     band_forces<kRotation, kClip, kSpinSlip>(whole_, c, contacts, deepest, deepest_pair);
   } else {
@@ -514,7 +515,7 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
   const double* __restrict zr = z_ref_.data();
   const double R = R_, Y = Y_, gn = gamma_n_, gs = gamma_s_, g = g_;
   const double half_skin2 = half_skin2_, overlap_bound = max_overlap_;
-  const double lever_base = lever_radius_ ? R_ : 0.0, lever_scale = lever_radius_ ? 0.0 : 1.0;
+  const double lever_base = lever_base_, lever_scale = lever_scale_;
   double moved = 0, deep = 0, touch = 0;
 #pragma omp simd reduction(+ : moved, deep, touch)
   for (int i = begin; i < end; ++i) {
@@ -657,27 +658,7 @@ void SoftSphereBackend::save(ArchiveWriter& a) const {
   a.put("soft.time", time_);
   a.put("soft.pending_kick", pending_kick_);
   a.put("soft.steps", steps_);
-  for (auto [tag, v] : {std::pair{"soft.x", &x_},
-                        {"soft.y", &y_},
-                        {"soft.z", &z_},
-                        {"soft.vx", &vx_},
-                        {"soft.vy", &vy_},
-                        {"soft.vz", &vz_},
-                        {"soft.wx", &wx_},
-                        {"soft.wy", &wy_},
-                        {"soft.wz", &wz_},
-                        {"soft.ax", &ax_[cur_]},
-                        {"soft.ay", &ay_[cur_]},
-                        {"soft.az", &az_[cur_]},
-                        {"soft.bx", &bx_[cur_]},
-                        {"soft.by", &by_[cur_]},
-                        {"soft.bz", &bz_[cur_]},
-                        {"soft.x_ref", &x_ref_},
-                        {"soft.y_ref", &y_ref_},
-                        {"soft.z_ref", &z_ref_},
-                        {"soft.shift_x", &shift_x_},
-                        {"soft.shift_y", &shift_y_}})
-    a.put(tag, *v);
+  for (auto [tag, v] : archived_arrays(*this, cur_)) a.put(tag, *v);
   a.put("soft.id", id_);
   a.put("soft.row_pairs", row_pairs_);
   a.put("soft.row_slots", row_slots_);
@@ -696,26 +677,7 @@ void SoftSphereBackend::load(ArchiveReader& a) {
   a.get("soft.pending_kick", pending_kick_);
   a.get("soft.steps", steps_);
   cur_ = 0;
-  for (auto [tag, v] : {std::pair{"soft.x", &x_},
-                        {"soft.y", &y_},
-                        {"soft.z", &z_},
-                        {"soft.vx", &vx_},
-                        {"soft.vy", &vy_},
-                        {"soft.vz", &vz_},
-                        {"soft.wx", &wx_},
-                        {"soft.wy", &wy_},
-                        {"soft.wz", &wz_},
-                        {"soft.ax", &ax_[0]},
-                        {"soft.ay", &ay_[0]},
-                        {"soft.az", &az_[0]},
-                        {"soft.bx", &bx_[0]},
-                        {"soft.by", &by_[0]},
-                        {"soft.bz", &bz_[0]},
-                        {"soft.x_ref", &x_ref_},
-                        {"soft.y_ref", &y_ref_},
-                        {"soft.z_ref", &z_ref_},
-                        {"soft.shift_x", &shift_x_},
-                        {"soft.shift_y", &shift_y_}}) {
+  for (auto [tag, v] : archived_arrays(*this, 0)) {
     a.get(tag, *v);
     if (v != &shift_x_ && v != &shift_y_ && static_cast<int>(v->size()) != n_)
       a.fail(std::string(tag) + " has the wrong length");

@@ -18,6 +18,7 @@
 // a scene does not use (rotation when gamma_s = 0, the plate, force clipping) is chosen once at construction
 // as a template instance; the hot loops carry no per-particle branches for it.
 #include <array>
+#include <utility>
 #include <vector>
 
 #include "core/backend.hpp"
@@ -69,6 +70,33 @@ class SoftSphereBackend final : public Backend {
                    int& deepest_pair);
   void prepare_bands();
   PairInputs pair_inputs(double predictor) const;
+  // Threads split the force loop by bands of cell rows; an all-pairs list (under 3 cell rows) is one band.
+  bool banded() const { return threads_ > 1 && row_pairs_.size() > 3; }
+  // The per-sphere arrays a checkpoint holds, in its order, accelerations from `buffer` (const for save).
+  template <class Self>
+  static auto archived_arrays(Self& b, int buffer) {
+    using Array = decltype(&b.x_);
+    return std::vector<std::pair<const char*, Array>>{{"soft.x", &b.x_},
+                                                      {"soft.y", &b.y_},
+                                                      {"soft.z", &b.z_},
+                                                      {"soft.vx", &b.vx_},
+                                                      {"soft.vy", &b.vy_},
+                                                      {"soft.vz", &b.vz_},
+                                                      {"soft.wx", &b.wx_},
+                                                      {"soft.wy", &b.wy_},
+                                                      {"soft.wz", &b.wz_},
+                                                      {"soft.ax", &b.ax_[buffer]},
+                                                      {"soft.ay", &b.ay_[buffer]},
+                                                      {"soft.az", &b.az_[buffer]},
+                                                      {"soft.bx", &b.bx_[buffer]},
+                                                      {"soft.by", &b.by_[buffer]},
+                                                      {"soft.bz", &b.bz_[buffer]},
+                                                      {"soft.x_ref", &b.x_ref_},
+                                                      {"soft.y_ref", &b.y_ref_},
+                                                      {"soft.z_ref", &b.z_ref_},
+                                                      {"soft.shift_x", &b.shift_x_},
+                                                      {"soft.shift_y", &b.shift_y_}};
+  }
   void reorder_by_cell();
   void note_wall_overlap(double t, double plate_height);
   void rebuild_neighbours();
@@ -81,7 +109,9 @@ class SoftSphereBackend final : public Backend {
   Drive drive_;
   int n_;
   double box_, R_, g_, Y_, gamma_n_, gamma_s_;
-  bool lever_radius_;  // LeverArm::radius: R instead of the distance to the contact point
+  // Tangential lever = base + scale * (distance to the contact point): (0, 1) or, for LeverArm::radius,
+  // (R, 0); exact either way and branch-free in the vectorised loop.
+  double lever_base_, lever_scale_;
   double max_overlap_;
   CellGrid grid_;
   double dt_, time_ = 0, pending_kick_ = 0;
