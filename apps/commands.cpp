@@ -51,20 +51,13 @@ void set_threads(Backend& backend, int threads) {
                      " backend runs serially (run many of them: shaker sweep --seeds, --jobs, mpirun)");
 }
 
-namespace {
-
-struct Parsed {
-  po::variables_map vm;
-  bool help = false;
-};
-
 Parsed parse(const std::vector<std::string>& args, po::options_description& desc, const std::string& usage) {
   po::positional_options_description pos;
   pos.add("scene", 1);
   Parsed p;
   po::store(po::command_line_parser(args).options(desc).positional(pos).run(), p.vm);
   if (p.vm.count("help")) {
-    std::cout << usage << "\n" << desc << "\n";
+    if (world::rank() == 0) std::cout << usage << "\n" << desc << "\n";
     p.help = true;
     return p;
   }
@@ -78,6 +71,12 @@ void add_scene_options(po::options_description& desc) {
       "set", po::value<std::vector<std::string>>()->composing(), "override a scene key: --set KEY=VALUE");
 }
 
+std::vector<std::string> overrides_of(const po::variables_map& vm) {
+  return vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
+}
+
+namespace {
+
 // --initial FILE (checked against the scene), or the seeded layer.
 State initial_from(const po::variables_map& vm, const Scene& scene) {
   if (!vm.count("initial")) return initial_state(scene);
@@ -85,10 +84,6 @@ State initial_from(const po::variables_map& vm, const Scene& scene) {
   State initial = read_xyz_file(file);
   validate_state(initial, scene, file);
   return initial;
-}
-
-std::vector<std::string> overrides_of(const po::variables_map& vm) {
-  return vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
 }
 
 }  // namespace
@@ -382,7 +377,8 @@ int command_sweep(const std::vector<std::string>& args) {
                      "comma-separated seeds, run in parallel")(
       "out,o", po::value<std::string>()->default_value(""),
       "directory: sweeps.csv (one row per seed), seed_K/sweep.csv, fit.json, point_*/");
-  auto p = parse(args, desc, "usage: shaker sweep SCENE [--backend soft|ed] [--seeds 1,2,3] [--out DIR]\n"
+  auto p = parse(args, desc,
+                 "usage: shaker sweep SCENE [--backend soft|ed] [--seeds 1,2,3] [--out DIR]\n"
                  "       mpirun -np K shaker sweep ... spreads the seeds over K ranks");
   if (p.help) return 0;
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));

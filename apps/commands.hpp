@@ -41,7 +41,17 @@ void write_sweep_table(const std::string& path, const std::vector<SweepJob>& job
                        const std::vector<SweepOutcome>& outcomes, const std::vector<std::string>& keys);
 int command_phase_diagram(const std::vector<std::string>& args);
 
-// Shared option handling of the sweeping subcommands (sweep, phase-diagram).
+// Shared option handling: SCENE, --help and --set for every subcommand that takes a scene; parse() takes
+// SCENE as the positional argument and prints usage and options (on rank 0) for --help.
+struct Parsed {
+  boost::program_options::variables_map vm;
+  bool help = false;
+};
+void add_scene_options(boost::program_options::options_description& desc);
+Parsed parse(const std::vector<std::string>& args, boost::program_options::options_description& desc,
+             const std::string& usage);
+std::vector<std::string> overrides_of(const boost::program_options::variables_map& vm);
+// The sweeping subcommands (sweep, phase-diagram).
 std::vector<double> number_list(const std::string& text, const std::string& option);
 std::vector<long long> seed_list(const std::string& text);
 void add_sweep_options(boost::program_options::options_description& desc);

@@ -84,12 +84,10 @@ std::string gnuplot_map(const std::string& data, const std::string& png, const s
 
 int command_phase_diagram(const std::vector<std::string>& args) {
   po::options_description desc("shaker phase-diagram options");
-  desc.add_options()("help,h", "show this help")("scene", po::value<std::string>()->default_value("default"),
-                                                 "scene file, or 'default' (the paper's)")(
-      "set", po::value<std::vector<std::string>>()->composing(), "override a scene key: --set KEY=VALUE")(
-      "rho", po::value<std::string>()->default_value(default_rho),
-      "comma-separated filling fractions N pi R^2 / L^2 (N stays the scene's; above 0.5 the layer starts "
-      "from a lattice unless the scene sets layout)")(
+  add_scene_options(desc);
+  desc.add_options()("rho", po::value<std::string>()->default_value(default_rho),
+                     "comma-separated filling fractions N pi R^2 / L^2 (N stays the scene's; above 0.5 the "
+                     "layer starts from a lattice unless the scene sets layout)")(
       "nu", po::value<std::string>()->default_value(default_nu), "comma-separated plate frequencies, Hz")(
       "seeds", po::value<std::string>()->default_value("1,2"), "comma-separated seeds at every grid point");
   add_sweep_options(desc);
@@ -99,30 +97,21 @@ int command_phase_diagram(const std::vector<std::string>& args) {
       "K/P: run only the sweeps k with k mod P = K (K from 0), for a job array; then --collect")(
       "collect",
       "run nothing: read the finished sweeps' fit.json files under --out, write the table and map");
-  po::positional_options_description pos;
-  pos.add("scene", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(desc).positional(pos).run(), vm);
-  if (vm.count("help")) {
-    if (world::rank() == 0)
-      std::cout
-          << "usage: shaker phase-diagram SCENE [--rho LIST] [--nu LIST] [--backend soft|ed] [--seeds "
-             "LIST] [--out DIR]\n\n"
-             "A Gamma sweep at every (rho, nu) and seed; Gamma_c at each point is the mean of the seeds' "
-             "fits, with\nthe larger of the standard error over seeds and the fits' combined errors. Under "
-             "mpirun the sweeps\nare spread over the ranks; with --part K/P and --collect, over a job "
-             "array.\n"
-             "Default schedule (--gammas): "
-          << default_gammas << "\n\n"
-          << desc << "\n";
-    return 0;
-  }
-  po::notify(vm);
+  auto parsed =
+      parse(args, desc,
+            "usage: shaker phase-diagram SCENE [--rho LIST] [--nu LIST] [--backend soft|ed] [--seeds "
+            "LIST] [--out DIR]\n\n"
+            "A Gamma sweep at every (rho, nu) and seed; Gamma_c at each point is the mean of the "
+            "seeds' fits, with\nthe larger of the standard error over seeds and the fits' combined "
+            "errors. Under mpirun the sweeps\nare spread over the ranks; with --part K/P and "
+            "--collect, over a job array.\nDefault schedule (--gammas): " +
+                std::string(default_gammas) + "\n");
+  if (parsed.help) return 0;
+  const po::variables_map& vm = parsed.vm;
   const std::string scene_path = vm["scene"].as<std::string>(), out = vm["out"].as<std::string>();
   const std::string backend = vm["backend"].as<std::string>();
   backend_factory(backend);
-  std::vector<std::string> common =
-      vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
+  std::vector<std::string> common = overrides_of(vm);
   SweepOptions options = sweep_options_from(vm);
   if (!vm.count("gammas") && !vm.count("quick")) options.gammas = number_list(default_gammas, "--gammas");
   const auto rhos = number_list(vm["rho"].as<std::string>(), "--rho");

@@ -190,8 +190,7 @@ int command_reproduce(const std::vector<std::string>& args) {
   const std::string out =
       vm.count("out") ? vm["out"].as<std::string>() : (quick ? "reproduce-quick" : "reproduce");
   const std::string docs = vm.count("docs") ? vm["docs"].as<std::string>() : (quick ? out + "/docs" : "docs");
-  std::vector<std::string> common =
-      vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
+  std::vector<std::string> common = overrides_of(vm);
   const std::vector<std::string> cycles =
       quick ? std::vector<std::string>{"equilibrate_cycles=20", "average_cycles=40"}
             : std::vector<std::string>{"equilibrate_cycles=50", "average_cycles=100"};
