@@ -1,4 +1,5 @@
-add_library(shaker_softsphere collision_probe.cpp soft_backend.cpp)
+add_library(shaker_softsphere collision_probe.cpp soft_backend.cpp soft_checkpoint.cpp thread_bands.cpp
+                              verlet_list.cpp)
 target_link_libraries(shaker_softsphere PUBLIC shaker_core)
 if(SHAKER_OPENMP AND OpenMP_CXX_FOUND)
   target_link_libraries(shaker_softsphere PUBLIC OpenMP::OpenMP_CXX)

@@ -11,12 +11,11 @@
 // synchronised only when a sample asks (state()). The step is shrunk slightly so that a whole number of steps
 // fits between samples: every sample time is hit exactly on a uniform step grid.
 //
-// Neighbours: a Verlet half-list with skin on the shared horizontal cell grid (3D distance), with the
-// periodic image shift of each pair stored at build time; rebuilt when any sphere has moved more than half
-// the skin. (A list on horizontal distance only, which vertical bouncing cannot invalidate, measured slower:
-// 0.66 s against 0.59 s for the bench scene, since it holds the vertically separated pairs too.) The physics
-// a scene does not use (rotation when gamma_s = 0, the plate, force clipping) is chosen once at construction
-// as a template instance; the hot loops carry no per-particle branches for it.
+// Where the pieces live: the contact law in contact_force.hpp, the neighbour list in verlet_list, the
+// threads' share of the pair loop in thread_bands, checkpoints in soft_checkpoint.cpp. The list is rebuilt
+// when any sphere has moved more than half the skin. The physics a scene does not use (rotation when
+// gamma_s = 0, the plate, force clipping, spin in the slip) is chosen once at construction as a template
+// instance; the hot loops carry no per-particle branches for it.
 #include <array>
 #include <utility>
 #include <vector>
@@ -25,10 +24,11 @@
 #include "core/cell_grid.hpp"
 #include "core/drive.hpp"
 #include "core/scene.hpp"
+#include "softsphere/contact_force.hpp"
+#include "softsphere/thread_bands.hpp"
+#include "softsphere/verlet_list.hpp"
 
 namespace shaker {
-
-struct PairInputs;
 
 class SoftSphereBackend final : public Backend {
  public:
@@ -47,7 +47,7 @@ class SoftSphereBackend final : public Backend {
   // The step a scene gets: its dt (or t_c / dt_fraction), shrunk to fit a whole number into a sample
   // interval.
   static double fitted_time_step(const Scene& scene);
-  long long neighbour_pairs() const { return static_cast<long long>(pair_i_.size()); }
+  long long neighbour_pairs() const { return list_.size(); }
   // Threads for one run (OpenMP). Any count gives bit-identical trajectories: each sphere's forces are
   // summed in the serial order (pair by pair along the list), the list is built in the serial order, and the
   // only reductions are counts. Worth it from about N = 10^4; below that the step is too short to share.
@@ -64,14 +64,12 @@ class SoftSphereBackend final : public Backend {
   void forces(double t, double predictor);
   template <bool kRotation, bool kClip, bool kSpinSlip>
   void pair_forces(double t, double predictor);
-  struct Band;
   template <bool kRotation, bool kClip, bool kSpinSlip>
-  void band_forces(const Band& band, double predictor, long long& contacts, double& deepest,
+  void band_forces(const ThreadBand& band, double predictor, long long& contacts, double& deepest,
                    int& deepest_pair);
   void prepare_bands();
-  PairInputs pair_inputs(double predictor) const;
   // Threads split the force loop by bands of cell rows; an all-pairs list (under 3 cell rows) is one band.
-  bool banded() const { return threads_ > 1 && row_pairs_.size() > 3; }
+  bool banded() const { return threads_ > 1 && list_.row_pairs.size() > 3; }
   // The per-sphere arrays a checkpoint holds, in its order, accelerations from `buffer` (const for save).
   template <class Self>
   static auto archived_arrays(Self& b, int buffer) {
@@ -88,30 +86,37 @@ class SoftSphereBackend final : public Backend {
                                                       {"soft.ax", &b.ax_[buffer]},
                                                       {"soft.ay", &b.ay_[buffer]},
                                                       {"soft.az", &b.az_[buffer]},
-                                                      {"soft.bx", &b.bx_[buffer]},
-                                                      {"soft.by", &b.by_[buffer]},
-                                                      {"soft.bz", &b.bz_[buffer]},
+                                                      {"soft.bx", &b.alpha_x_[buffer]},
+                                                      {"soft.by", &b.alpha_y_[buffer]},
+                                                      {"soft.bz", &b.alpha_z_[buffer]},
                                                       {"soft.x_ref", &b.x_ref_},
                                                       {"soft.y_ref", &b.y_ref_},
                                                       {"soft.z_ref", &b.z_ref_},
-                                                      {"soft.shift_x", &b.shift_x_},
-                                                      {"soft.shift_y", &b.shift_y_}};
+                                                      {"soft.shift_x", &b.list_.shift_x},
+                                                      {"soft.shift_y", &b.list_.shift_y}};
   }
   void reorder_by_cell();
   void note_wall_overlap(double t, double plate_height);
   void rebuild_neighbours();
   void check_watchdogs();
 
-  using StepFn = void (SoftSphereBackend::*)(double);
-  StepFn step_fn_ = nullptr;
+  // The scene's template instance: the time step and the full force evaluation (for a(0)).
+  struct Kernels {
+    void (SoftSphereBackend::*step)(double);
+    void (SoftSphereBackend::*forces)(double, double);
+  };
+  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+  static constexpr Kernels kernels() {
+    return {&SoftSphereBackend::step<kRotation, kPlate, kClip, kSpinSlip>,
+            &SoftSphereBackend::forces<kRotation, kPlate, kClip, kSpinSlip>};
+  }
+  Kernels kernels_{};
 
   Scene scene_;
   Drive drive_;
   int n_;
-  double box_, R_, g_, Y_, gamma_n_, gamma_s_;
-  // Tangential lever = base + scale * (distance to the contact point): (0, 1) or, for LeverArm::radius,
-  // (R, 0); exact either way and branch-free in the vectorised loop.
-  double lever_base_, lever_scale_;
+  double box_, R_, g_;
+  ContactParameters law_;
   double max_overlap_;
   CellGrid grid_;
   double dt_, time_ = 0, pending_kick_ = 0;
@@ -120,34 +125,21 @@ class SoftSphereBackend final : public Backend {
   // Structure of arrays; velocities are half-step velocities while pending_kick_ > 0.
   std::vector<double> x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_;
   // Accelerations (force / m) and angular accelerations, double-buffered: [cur_] holds a(n).
-  std::array<std::vector<double>, 2> ax_, ay_, az_, bx_, by_, bz_;
+  std::array<std::vector<double>, 2> ax_, ay_, az_, alpha_x_, alpha_y_, alpha_z_;
   int cur_ = 0;
   std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last list build
   std::vector<int> id_, id_scratch_;           // original number of the sphere in each slot
   std::vector<double> reorder_scratch_;
-  std::vector<int> pair_i_, pair_j_;
-  std::vector<double> shift_x_, shift_y_;
+  VerletList list_;
   double cutoff_, half_skin2_;
   long long rebuilds_ = 0, pair_contact_steps_ = 0, wall_contact_steps_ = 0;
   double deepest_overlap_ = 0;
   int deepest_particle_ = -1, deepest_partner_ = -1;
   double deepest_time_ = 0;
 
-  // Threads: thread t owns a band of cell rows (its spheres' slots and the pairs generated there) and
-  // visits the other bands' pairs that reach its spheres; per-thread pieces of the list during a rebuild.
   int threads_ = 1;
-  std::vector<int> row_pairs_, row_slots_;  // where each cell row starts in the list and in the slots
-  struct Band {
-    int slot_begin = 0, slot_end = 0, pair_begin = 0, pair_end = 0;
-    std::vector<int> before, after;  // pairs of other bands with a sphere here, before and after the own
-  };
-  std::vector<Band> bands_;
-  Band whole_;  // one thread: every sphere and every pair
-  struct PairPiece {
-    std::vector<int> i, j, row_start;
-    std::vector<double> sx, sy;
-  };
-  std::vector<PairPiece> pieces_;
+  std::vector<ThreadBand> bands_;
+  ThreadBand whole_list_;  // one thread: every sphere and every pair
 
   State sync_;
   double sync_time_ = -1;

@@ -1,0 +1,80 @@
+// The soft backend's checkpoint: every array and counter the next step reads, bit for bit, and the
+// neighbour list in its order (the force sums follow it), each field tagged and checked on load.
+#include <string>
+#include <vector>
+
+#include "core/archive.hpp"
+#include "softsphere/soft_backend.hpp"
+
+namespace shaker {
+
+void SoftSphereBackend::save(ArchiveWriter& a) const {
+  a.put("soft.n", n_);
+  a.put("soft.time", time_);
+  a.put("soft.pending_kick", pending_kick_);
+  a.put("soft.steps", steps_);
+  for (auto [tag, v] : archived_arrays(*this, cur_)) a.put(tag, *v);
+  a.put("soft.id", id_);
+  a.put("soft.row_pairs", list_.row_pairs);
+  a.put("soft.row_slots", list_.row_slots);
+  a.put("soft.pair_i", list_.pair_i);
+  a.put("soft.pair_j", list_.pair_j);
+  a.put("soft.counters", std::vector<long long>{rebuilds_, pair_contact_steps_, wall_contact_steps_});
+  a.put("soft.deepest", std::vector<double>{deepest_overlap_, deepest_time_});
+  a.put("soft.deepest_ids", std::vector<int>{deepest_particle_, deepest_partner_});
+}
+
+void SoftSphereBackend::load(ArchiveReader& a) {
+  int n = 0;
+  a.get("soft.n", n);
+  if (n != n_) a.fail("sphere count differs from the scene's");
+  a.get("soft.time", time_);
+  a.get("soft.pending_kick", pending_kick_);
+  a.get("soft.steps", steps_);
+  cur_ = 0;
+  for (auto [tag, v] : archived_arrays(*this, 0)) {
+    a.get(tag, *v);
+    if (v != &list_.shift_x && v != &list_.shift_y && static_cast<int>(v->size()) != n_)
+      a.fail(std::string(tag) + " has the wrong length");
+  }
+  a.get("soft.id", id_);
+  if (static_cast<int>(id_.size()) != n_) a.fail("soft.id has the wrong length");
+  {
+    std::vector<char> seen(n_, 0);
+    for (int i : id_) {
+      if (i < 0 || i >= n_ || seen[i]) a.fail("soft.id is not a permutation");
+      seen[i] = 1;
+    }
+  }
+  VerletList& l = list_;
+  a.get("soft.row_pairs", l.row_pairs);
+  a.get("soft.row_slots", l.row_slots);
+  a.get("soft.pair_i", l.pair_i);
+  a.get("soft.pair_j", l.pair_j);
+  if (l.pair_i.size() != l.pair_j.size() || l.pair_i.size() != l.shift_x.size() ||
+      l.shift_x.size() != l.shift_y.size())
+    a.fail("neighbour list fields disagree in length");
+  for (size_t k = 0; k < l.pair_i.size(); ++k)
+    if (l.pair_i[k] < 0 || l.pair_i[k] >= n_ || l.pair_j[k] < 0 || l.pair_j[k] >= n_)
+      a.fail("neighbour index out of range");
+  if (l.row_pairs.size() != l.row_slots.size()) a.fail("row fields disagree in length");
+  for (size_t r = 0; r < l.row_pairs.size(); ++r)
+    if (l.row_pairs[r] < (r ? l.row_pairs[r - 1] : 0) || l.row_pairs[r] > static_cast<int>(l.pair_i.size()) ||
+        l.row_slots[r] < (r ? l.row_slots[r - 1] : 0) || l.row_slots[r] > n_)
+      a.fail("row fields out of order or range");
+  std::vector<long long> c;
+  a.get("soft.counters", c);
+  std::vector<double> d;
+  a.get("soft.deepest", d);
+  std::vector<int> ids;
+  a.get("soft.deepest_ids", ids);
+  if (c.size() != 3 || d.size() != 2 || ids.size() != 2) a.fail("counter fields have the wrong length");
+  rebuilds_ = c[0], pair_contact_steps_ = c[1], wall_contact_steps_ = c[2];
+  deepest_overlap_ = d[0], deepest_time_ = d[1], deepest_particle_ = ids[0], deepest_partner_ = ids[1];
+  for (auto* buffer : {&ax_[1], &ay_[1], &az_[1], &alpha_x_[1], &alpha_y_[1], &alpha_z_[1]})
+    buffer->assign(n_, 0.0);
+  if (threads_ > 1) prepare_bands();
+  sync_time_ = -1;
+}
+
+}  // namespace shaker

@@ -1,0 +1,97 @@
+#include "softsphere/verlet_list.hpp"
+
+#include <cmath>
+#include <utility>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace shaker {
+
+void VerletList::build(const double* x, const double* y, const double* z, int count, const CellGrid& grid,
+                       double box, double cutoff, int threads) {
+  const double rc2 = cutoff * cutoff;
+  auto add = [&](Piece& out, int i, int j, double sx, double sy) {
+    if (i > j) std::swap(i, j), sx = -sx, sy = -sy;  // fixed orientation keeps the force sums reproducible
+    out.i.push_back(i), out.j.push_back(j), out.sx.push_back(sx), out.sy.push_back(sy);
+  };
+  auto search = [&](Piece& out, int a_begin, int a_end, int b_begin, int b_end, double sx, double sy,
+                    bool same) {
+    for (int a = a_begin; a < a_end; ++a) {
+      const double xa = x[a] - sx, ya = y[a] - sy, za = z[a];
+      for (int b = same ? a + 1 : b_begin; b < b_end; ++b) {
+        double rx = x[b] - xa, ry = y[b] - ya, rz = z[b] - za;
+        if (rx * rx + ry * ry + rz * rz < rc2) add(out, a, b, sx, sy);
+      }
+    }
+  };
+  const int n = grid.cells_per_side();
+  pieces_.resize(threads);
+  for (auto& piece : pieces_)
+    piece.i.clear(), piece.j.clear(), piece.sx.clear(), piece.sy.clear(), piece.row_start.clear();
+  row_pairs.clear(), row_slots.clear();
+  if (n >= 3) {
+    // Half stencil: the cell itself and its E, NE, N, NW neighbours visit every close pair once. The periodic
+    // image shift is a property of the neighbouring cell, not of the pair. With threads, each takes a band
+    // of cell rows and the bands are joined in row order: the list is the serial one.
+    static constexpr int offsets[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};
+#pragma omp parallel num_threads(threads) if (threads > 1)
+    {
+#ifdef _OPENMP
+      const int t = threads > 1 ? omp_get_thread_num() : 0, bands = threads > 1 ? omp_get_num_threads() : 1;
+#else
+      const int t = 0, bands = 1;
+#endif
+      Piece& out = pieces_[t];
+      for (int cy = n * t / bands; cy < n * (t + 1) / bands; ++cy) {
+        out.row_start.push_back(static_cast<int>(out.i.size()));
+        for (int cx = 0; cx < n; ++cx) {
+          const int c = cy * n + cx, begin = grid.start(c), end = grid.start(c + 1);
+          if (begin == end) continue;
+          search(out, begin, end, begin, end, 0, 0, true);
+          for (const auto& o : offsets) {
+            int ox = cx + o[0], oy = cy + o[1];
+            double sx = 0, sy = 0;
+            if (ox == n) ox = 0, sx = box;
+            if (ox < 0) ox = n - 1, sx = -box;
+            if (oy == n) oy = 0, sy = box;
+            const int other = oy * n + ox;
+            search(out, begin, end, grid.start(other), grid.start(other + 1), sx, sy, false);
+          }
+        }
+      }
+    }
+    int offset = 0;
+    for (const auto& piece : pieces_) {
+      for (int start : piece.row_start) row_pairs.push_back(offset + start);
+      offset += static_cast<int>(piece.i.size());
+    }
+    row_pairs.push_back(offset);
+    for (int row = 0; row <= n; ++row) row_slots.push_back(grid.start(row * n));
+  } else {
+    // Two cells per side (the backend refuses fewer): compare all pairs with the minimum image.
+    for (int a = 0; a < count; ++a)
+      for (int b = a + 1; b < count; ++b) {
+        double rx = x[b] - x[a], ry = y[b] - y[a];
+        double sx = -box * std::round(rx / box), sy = -box * std::round(ry / box);
+        rx += sx, ry += sy;
+        double rz = z[b] - z[a];
+        if (rx * rx + ry * ry + rz * rz < rc2) add(pieces_[0], a, b, sx, sy);
+      }
+  }
+  if (threads == 1) {
+    std::swap(pair_i, pieces_[0].i), std::swap(pair_j, pieces_[0].j);
+    std::swap(shift_x, pieces_[0].sx), std::swap(shift_y, pieces_[0].sy);
+  } else {
+    pair_i.clear(), pair_j.clear(), shift_x.clear(), shift_y.clear();
+    for (const auto& piece : pieces_) {
+      pair_i.insert(pair_i.end(), piece.i.begin(), piece.i.end());
+      pair_j.insert(pair_j.end(), piece.j.begin(), piece.j.end());
+      shift_x.insert(shift_x.end(), piece.sx.begin(), piece.sx.end());
+      shift_y.insert(shift_y.end(), piece.sy.begin(), piece.sy.end());
+    }
+  }
+}
+
+}  // namespace shaker
