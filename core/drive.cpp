@@ -86,4 +86,33 @@ double Drive::max_plate_acceleration() const {
   return a_max * omega_ * omega_ + 2 * rate * omega_;
 }
 
+double Drive::next_departure(double t) const {
+  constexpr double kTwoPi = 2 * 3.14159265358979323846;
+  double gamma = this->gamma(t);
+  if (gamma <= 1) return INFINITY;
+  double w = omega_, phi_c = std::acos(1 / gamma);
+  double phase = std::fmod(w * t, kTwoPi);
+  if (phase > kTwoPi - phi_c || phase < phi_c) return t;
+  return t + (kTwoPi - phi_c - phase) / w;
+}
+
+double Drive::departure_half_window(double t) const {
+  return std::acos(1 / gamma(t)) / omega_;
+}
+
+double Drive::plate_speed_square_integral(double a, double b) const {
+  if (b <= a) return 0.0;
+  if (protocol_ != DriveProtocol::ramp) {
+    double A = amplitude(0.5 * (a + b)), w = omega_;
+    return A * A * w * w * (0.5 * (b - a) - (std::sin(2 * w * b) - std::sin(2 * w * a)) / (4 * w));
+  }
+  int pieces = 2 * static_cast<int>(std::ceil((b - a) / (period() / 64))) + 2;
+  double h = (b - a) / pieces, sum = 0;
+  for (int k = 0; k <= pieces; ++k) {
+    double v = plate_velocity(a + k * h);
+    sum += v * v * (k == 0 || k == pieces ? 1 : (k % 2 ? 4 : 2));
+  }
+  return sum * h / 3;
+}
+
 }  // namespace shaker

@@ -30,6 +30,15 @@ class Drive {
   double max_plate_acceleration() const;
   // Times where A(t) or its slope changes (schedule steps, ramp start and end), ascending.
   const std::vector<double>& change_times() const { return changes_; }
+  // A sphere resting on the plate leaves it when the plate accelerates downward faster than g: for
+  // A cos(omega t) the phases where cos(omega t) > 1/Gamma. The earliest such time from t on (t itself when
+  // inside the window), +inf when Gamma(t) <= 1.
+  double next_departure(double t) const;
+  // The time from the middle of that window to its end (until the acceleration returns to -g), s.
+  double departure_half_window(double t) const;
+  // Integral of the plate velocity squared over [a, b], m^2/s (a resting sphere's share of the vz^2
+  // integral): closed form at constant amplitude, Simpson's rule on the ramp.
+  double plate_speed_square_integral(double a, double b) const;
   // End of the whole protocol for a schedule (sum of its steps), else 0.
   double schedule_end() const { return schedule_end_; }
 

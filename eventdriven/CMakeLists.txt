@@ -1,2 +1,2 @@
-add_library(shaker_eventdriven collision_rules.cpp ed_backend.cpp)
+add_library(shaker_eventdriven collision_rules.cpp ed_backend.cpp plate_prediction.cpp)
 target_link_libraries(shaker_eventdriven PUBLIC shaker_core)

@@ -3,24 +3,20 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "core/spring_dashpot.hpp"
+#include "eventdriven/collapse_remedies.hpp"
 #include "eventdriven/collision_rules.hpp"
 #include "eventdriven/first_root.hpp"
 #include "eventdriven/pair_prediction.hpp"
+#include "eventdriven/plate_prediction.hpp"
 
 namespace shaker {
 
 namespace {
 constexpr double kInf = INFINITY;
-constexpr double kTwoPi = 2 * std::numbers::pi;
-// |n_z| beyond which a gentle pair contact gets the minimum rebound: any tilt lets gravity or the plate close
-// a slowly parting pair again within nanoseconds (seen at n_z = 0.05), so only truly horizontal contacts are
-// spared.
-constexpr double kLeaningContact = 1e-6;
 }  // namespace
 
 EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
@@ -39,9 +35,8 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
   } else {
     e_ = scene.e, e_wall_ = scene.e_wall, beta_ = scene.beta, beta_wall_ = scene.beta_wall;
   }
-  tc_ = scene.tc_model > 0 ? scene.tc_model : contact_duration(scene, ContactGeometry::pair);
-  rest_speed_ =
-      scene.rest_speed > 0 ? scene.rest_speed : 0.5 * g_ * contact_duration(scene, ContactGeometry::wall);
+  tc_ = tc_window(scene);
+  rest_speed_ = shaker::rest_speed(scene);
   max_accel_ = g_ + (scene.plate ? drive_.max_plate_acceleration() : 0.0);
   now_ = start_time_ = rate_time_ = initial.time;
 
@@ -75,8 +70,7 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
     // A state handed over from the soft backend may carry its small plate overlaps: lift them onto the plate.
     double zp = drive_.plate_height(now_), vp = drive_.plate_velocity(now_);
     if (z_[i] - R_ < zp) z_[i] = zp + R_, ++initial_projections_;
-    if (z_[i] - R_ - zp < 1e-9 * R_ && std::abs(vz_[i] - vp) < rest_speed_ &&
-        drive_.plate_acceleration(now_) >= -g_)
+    if (rests_on_plate(z_[i] - R_ - zp, R_, vz_[i] - vp, drive_.plate_acceleration(now_), g_, rest_speed_))
       resting_[i] = 1, vz_[i] = vp, z_[i] = zp + R_;
   }
   for (double t : drive_.change_times())
@@ -115,32 +109,13 @@ void EventDrivenBackend::position_at(int i, double t, double& x, double& y, doub
   }
 }
 
-namespace {
-// Integral of the plate's velocity squared over [a, b] (a resting sphere's share of the vz^2 integral).
-double plate_speed_square_integral(const Drive& d, double a, double b, bool ramp) {
-  if (b <= a) return 0.0;
-  if (!ramp) {
-    double A = d.amplitude(0.5 * (a + b)), w = d.omega();
-    return A * A * w * w * (0.5 * (b - a) - (std::sin(2 * w * b) - std::sin(2 * w * a)) / (4 * w));
-  }
-  int pieces = 2 * static_cast<int>(std::ceil((b - a) / (d.period() / 64))) + 2;
-  double h = (b - a) / pieces, sum = 0;
-  for (int k = 0; k <= pieces; ++k) {
-    double v = d.plate_velocity(a + k * h);
-    sum += v * v * (k == 0 || k == pieces ? 1 : (k % 2 ? 4 : 2));
-  }
-  return sum * h / 3;
-}
-}  // namespace
-
 void EventDrivenBackend::update(int i, double t) {
   double s = t - t0_[i];
   if (s == 0) return;
   x_[i] += vx_[i] * s;
   y_[i] += vy_[i] * s;
   if (resting_[i]) {
-    vz2_integral_[i] +=
-        plate_speed_square_integral(drive_, t0_[i], t, scene_.protocol == DriveProtocol::ramp);
+    vz2_integral_[i] += drive_.plate_speed_square_integral(t0_[i], t);
     z_[i] = drive_.plate_height(t) + R_;
     vz_[i] = drive_.plate_velocity(t);
   } else {
@@ -155,49 +130,16 @@ void EventDrivenBackend::update(int i, double t) {
 double EventDrivenBackend::plate_event(int i, Kind& kind) const {
   kind = Kind::none;
   if (!scene_.plate) return kInf;
-  double horizon = next_change_ < changes_.size() ? changes_[next_change_] : kInf;
   if (resting_[i]) {
-    // Leaves when z_p'' < -g: cos(omega t) > 1/Gamma, a window of phases (-phi_c, phi_c) each cycle.
-    double gamma = drive_.gamma(now_);
-    if (gamma <= 1) return kInf;
-    double w = drive_.omega(), phi_c = std::acos(1 / gamma);
-    double phase = std::fmod(w * now_, kTwoPi);
-    if (phase > kTwoPi - phi_c || phase < phi_c) {
-      kind = Kind::leave;
-      return now_;
-    }
-    kind = Kind::leave;
-    return now_ + (kTwoPi - phi_c - phase) / w;
+    double t = drive_.next_departure(now_);
+    if (t < kInf) kind = Kind::leave;
+    return t;
   }
-  const double tol = 1e-9 * R_;
-  const double z0 = z_[i], v0 = vz_[i], t0 = t0_[i];
-  auto gap = [&](double t, double& f, double& df) {
-    double s = t - t0, zp, vp;
-    drive_.plate_motion(t, zp, vp);
-    f = z0 + (v0 - 0.5 * g_ * s) * s - R_ - zp;
-    df = v0 - g_ * s - vp;
-  };
-  double start = std::max(now_, plate_clear_until_[i]);
-  // The plate never rises above its largest amplitude: skip the flight above that height in closed form.
-  double above = z0 + (v0 - 0.5 * g_ * (now_ - t0)) * (now_ - t0) - R_ - drive_.max_amplitude();
-  if (above > 0) {
-    double v = v0 - g_ * (now_ - t0);
-    start = std::max(start, now_ + (v + std::sqrt(v * v + 2 * g_ * above)) / g_ * (1 - 1e-12));
-  }
-  if (start >= horizon) return kInf;
-  double f, df;
-  gap(start, f, df);
-  if (f <= tol) {
-    if (df <= 0) {
-      kind = Kind::plate;
-      return start;  // touching and approaching (or tangent): collide now
-    }
-    start += df / max_accel_;  // f(start + s) >= df s - M s^2/2 > 0 for s <= df / M
-  }
-  RootSearch r = first_root(gap, start, horizon, max_accel_, tol);
-  if (!r.found) return kInf;
-  kind = Kind::plate;
-  return r.time;
+  double horizon = next_change_ < changes_.size() ? changes_[next_change_] : kInf;
+  double t = next_plate_impact({drive_, z_[i], vz_[i], t0_[i], g_, R_}, now_, plate_clear_until_[i], horizon,
+                               max_accel_);
+  if (t < kInf) kind = Kind::plate;
+  return t;
 }
 
 double EventDrivenBackend::pair_event(int i, int j, double horizon) const {
@@ -319,17 +261,14 @@ void EventDrivenBackend::do_pair(int i, int j) {
   n.x() = minimum_image(n.x(), box_), n.y() = minimum_image(n.y(), box_);
   n.normalize();
   double e = e_, beta = beta_;
-  if (now_ - last_collision_[i] < tc_ || now_ - last_collision_[j] < tc_) e = 1, beta = -1, ++tc_elastic_;
+  if (tc_elastic(now_, last_collision_[i], last_collision_[j], tc_)) e = 1, beta = -1, ++tc_elastic_;
   SphereVelocity a{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
   SphereVelocity b{{vx_[j], vy_[j], vz_[j]}, {wx_[j], wy_[j], wz_[j]}};
   collide_pair(a, b, n, R_, e, beta);
-  // A sphere leaning on or supported by another (any contact off the horizontal) cannot stay
-  // in contact in hard-sphere dynamics: gravity and the plate would make the pair collide again at once,
-  // forever. Such gentle contacts part at rest_speed along n (momentum conserved); horizontal contacts, as
-  // inside clusters resting on the plate, are untouched.
-  double separating = (b.v - a.v).dot(n);
-  if (std::abs(n.z()) > kLeaningContact && separating < rest_speed_) {
-    Eigen::Vector3d kick = 0.5 * (rest_speed_ - separating) * n;
+  // A sphere leaning on or supported by another cannot stay in contact in hard-sphere dynamics: gravity
+  // and the plate would make the pair collide again at once, forever.
+  if (double boost = min_rebound_boost(n.z(), (b.v - a.v).dot(n), rest_speed_); boost > 0) {
+    Eigen::Vector3d kick = 0.5 * boost * n;
     a.v -= kick, b.v += kick;
     ++min_rebounds_;
   }
@@ -343,10 +282,9 @@ void EventDrivenBackend::do_pair(int i, int j) {
     // rests (as after a slow plate impact); otherwise it flies, or hits the plate again at once. Without this
     // a sphere wedged between a neighbour and the plate trades zero-time collisions with both forever.
     double zp = drive_.plate_height(now_), vp = drive_.plate_velocity(now_);
-    bool can_rest = drive_.plate_acceleration(now_) >= -g_;
+    double plate_acceleration = drive_.plate_acceleration(now_);
     for (int k : {i, j}) {
-      bool touching = z_[k] - R_ - zp <= 1e-9 * R_;
-      if (can_rest && touching && std::abs(vz_[k] - vp) < rest_speed_) {
+      if (rests_on_plate(z_[k] - R_ - zp, R_, vz_[k] - vp, plate_acceleration, g_, rest_speed_)) {
         if (!resting_[k]) ++rest_entries_;
         resting_[k] = 1, vz_[k] = vp, z_[k] = zp + R_;
       } else {
@@ -361,7 +299,7 @@ void EventDrivenBackend::do_pair(int i, int j) {
   // (counted).
   Eigen::Vector3d va(vx_[i], vy_[i], vz_[i]), vb(vx_[j], vy_[j], vz_[j]);
   double parting = (vb - va).dot(n), nh2 = n.x() * n.x() + n.y() * n.y();
-  const double tiny = 1e-6 * rest_speed_;
+  const double tiny = kHorizontalPartingFraction * rest_speed_;
   if (parting < tiny && nh2 > 0) {
     double k = 0.5 * (tiny - parting) / nh2;
     vx_[i] -= k * n.x(), vy_[i] -= k * n.y(), vx_[j] += k * n.x(), vy_[j] += k * n.y();
@@ -382,7 +320,7 @@ void EventDrivenBackend::do_plate(int i) {
   SphereVelocity s{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
   collide_plate(s, vp, R_, e_wall_, beta_wall_);
   vx_[i] = s.v.x(), vy_[i] = s.v.y(), vz_[i] = s.v.z(), wx_[i] = s.w.x(), wy_[i] = s.w.y(), wz_[i] = s.w.z();
-  if (vz_[i] - vp < rest_speed_ && drive_.plate_acceleration(now_) >= -g_) {
+  if (rests_after_impact(vz_[i] - vp, drive_.plate_acceleration(now_), g_, rest_speed_)) {
     resting_[i] = 1, vz_[i] = vp, z_[i] = drive_.plate_height(now_) + R_;
     ++rest_entries_;
   }
@@ -413,7 +351,7 @@ void EventDrivenBackend::do_leave(int i) {
     resting_[i] = 0;
     // Until the plate's acceleration returns to -g (the middle of the window is a safe bound) the gap only
     // grows.
-    plate_clear_until_[i] = now_ + std::acos(1 / gamma) / drive_.omega();
+    plate_clear_until_[i] = now_ + drive_.departure_half_window(now_);
     ++count_[i];
     ++leave_events_;
   }
@@ -538,7 +476,7 @@ double EventDrivenBackend::vertical_square_velocity_integral() const {
     total += vz2_integral_[i];
     double s = now_ - t0_[i];
     if (resting_[i]) {
-      total += plate_speed_square_integral(drive_, t0_[i], now_, scene_.protocol == DriveProtocol::ramp);
+      total += drive_.plate_speed_square_integral(t0_[i], now_);
     } else {
       double v = vz_[i];
       total += v * v * s - v * g_ * s * s + g_ * g_ * s * s * s / 3;

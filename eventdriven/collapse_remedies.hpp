@@ -1,0 +1,59 @@
+#pragma once
+// The event-driven backend's remedies for inelastic collapse, as pure functions of what the event sees.
+// Hard spheres with e < 1 can collide infinitely often in finite time (a sphere settling on the plate, a
+// triplet closing in); each rule below stops one way of doing so, and ed_backend counts every use in
+// summary.json. docs (README, "Hard spheres") argue the thresholds.
+#include <cmath>
+
+#include "core/scene.hpp"
+#include "core/spring_dashpot.hpp"
+
+namespace shaker {
+
+// |n_z| beyond which a gentle pair contact gets the minimum rebound: any tilt lets gravity or the plate close
+// a slowly parting pair again within nanoseconds (seen at n_z = 0.05), so only truly horizontal contacts are
+// spared.
+constexpr double kLeaningContact = 1e-6;
+// A sphere whose centre is within this fraction of R of the resting height counts as touching the plate.
+constexpr double kPlateTouchFraction = 1e-9;
+
+// TC model: the window after a pair collision within which the next one is elastic and smooth; by default
+// the soft law's pair contact duration (a hard collision cannot resolve a sphere's contacts closer than
+// that).
+inline double tc_window(const Scene& s) {
+  return s.tc_model > 0 ? s.tc_model : contact_duration(s, ContactGeometry::pair);
+}
+inline bool tc_elastic(double now, double last_collision_i, double last_collision_j, double tc) {
+  return now - last_collision_i < tc || now - last_collision_j < tc;
+}
+
+// Rest on the plate: below this rebound speed relative to the plate a sphere moves with it. By default
+// g t_c,wall / 2, the speed whose flight lasts no longer than a soft contact with the plate.
+inline double rest_speed(const Scene& s) {
+  return s.rest_speed > 0 ? s.rest_speed : 0.5 * s.g * contact_duration(s, ContactGeometry::wall);
+}
+// A sphere rests when it touches the plate, moves with it to within rest_speed, and the plate does not
+// accelerate downward faster than gravity (it would fall behind at once).
+// gap = z - R - z_p.
+inline bool rests_on_plate(double gap, double R, double speed_relative_to_plate, double plate_acceleration,
+                           double g, double rest_speed) {
+  return plate_acceleration >= -g && gap <= kPlateTouchFraction * R &&
+         std::abs(speed_relative_to_plate) < rest_speed;
+}
+// After a plate impact the sphere is on the plate and moving away from it (e_wall >= 0), so only the speed
+// and the plate's acceleration decide.
+inline bool rests_after_impact(double rebound_speed, double plate_acceleration, double g, double rest_speed) {
+  return rebound_speed < rest_speed && plate_acceleration >= -g;
+}
+
+// Minimum rebound: a contact off the horizontal that would part slower than rest_speed parts at rest_speed.
+// Returns the speed to add to the parting speed along n (shared equally, momentum conserved), or 0.
+inline double min_rebound_boost(double n_z, double parting_speed, double rest_speed) {
+  return std::abs(n_z) > kLeaningContact && parting_speed < rest_speed ? rest_speed - parting_speed : 0.0;
+}
+
+// Horizontal parting: putting a sphere on the plate removes its vertical speed and can leave a gentle pair
+// still approaching; it parts horizontally at this tiny fraction of rest_speed instead.
+constexpr double kHorizontalPartingFraction = 1e-6;
+
+}  // namespace shaker

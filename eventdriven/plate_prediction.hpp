@@ -1,0 +1,28 @@
+#pragma once
+// When a sphere in flight next meets the plate: the gap between its parabola and the plate's motion, and the
+// search for the gap's first root (first_root.hpp), which never misses one. The drive's waveform is known
+// only through core/drive, so a new waveform needs a new Drive, not a change here.
+#include "core/drive.hpp"
+
+namespace shaker {
+
+// Gap between the bottom of a sphere in free flight and the plate, and its rate, at time t: the sphere was at
+// height z0 with vertical velocity v0 at its own time t0.
+struct FlightPlateGap {
+  const Drive& drive;
+  double z0, v0, t0, g, R;
+
+  void operator()(double t, double& f, double& df) const {
+    double s = t - t0, zp, vp;
+    drive.plate_motion(t, zp, vp);
+    f = z0 + (v0 - 0.5 * g * s) * s - R - zp;
+    df = v0 - g * s - vp;
+  }
+};
+
+// The earliest impact of the flight on the plate in [max(now, not_before), horizon), or +inf.
+// max_gap_acceleration bounds |f''| (g plus the plate's largest acceleration); contacts resolve to 1e-9 R.
+double next_plate_impact(const FlightPlateGap& gap, double now, double not_before, double horizon,
+                         double max_gap_acceleration);
+
+}  // namespace shaker
