@@ -33,19 +33,14 @@ inline double rest_speed(const Scene& s) {
   return s.rest_speed > 0 ? s.rest_speed : 0.5 * s.g * contact_duration(s, ContactGeometry::wall);
 }
 // A sphere rests when it touches the plate, moves with it to within rest_speed, and the plate does not
-// accelerate downward faster than gravity (it would fall behind at once).
+// accelerate downward faster than gravity (it would fall behind at once). One test for the three ways in:
+// the initial state, a plate impact, and a gentle pair collision that leaves a sphere on the plate.
 // gap = z - R - z_p.
 inline bool rests_on_plate(double gap, double R, double speed_relative_to_plate, double plate_acceleration,
                            double g, double rest_speed) {
   return plate_acceleration >= -g && gap <= kPlateTouchFraction * R &&
          std::abs(speed_relative_to_plate) < rest_speed;
 }
-// After a plate impact the sphere is on the plate and moving away from it (e_wall >= 0), so only the speed
-// and the plate's acceleration decide.
-inline bool rests_after_impact(double rebound_speed, double plate_acceleration, double g, double rest_speed) {
-  return rebound_speed < rest_speed && plate_acceleration >= -g;
-}
-
 // Minimum rebound: a contact off the horizontal that would part slower than rest_speed parts at rest_speed.
 // Returns the speed to add to the parting speed along n (shared equally, momentum conserved), or 0.
 inline double min_rebound_boost(double n_z, double parting_speed, double rest_speed) {

@@ -320,7 +320,8 @@ void EventDrivenBackend::do_plate(int i) {
   SphereVelocity s{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
   collide_plate(s, vp, R_, e_wall_, beta_wall_);
   vx_[i] = s.v.x(), vy_[i] = s.v.y(), vz_[i] = s.v.z(), wx_[i] = s.w.x(), wy_[i] = s.w.y(), wz_[i] = s.w.z();
-  if (rests_after_impact(vz_[i] - vp, drive_.plate_acceleration(now_), g_, rest_speed_)) {
+  if (rests_on_plate(z_[i] - R_ - drive_.plate_height(now_), R_, vz_[i] - vp, drive_.plate_acceleration(now_),
+                     g_, rest_speed_)) {
     resting_[i] = 1, vz_[i] = vp, z_[i] = drive_.plate_height(now_) + R_;
     ++rest_entries_;
   }
