@@ -1,35 +1,24 @@
 #pragma once
 // Exact event-driven dynamics of inelastic hard spheres on the vibrated plate.
 //
-// Motion between events (free flight: linear horizontally, a parabola vertically, constant spin; or resting
-// on the plate: z = z_p(t) + R) owns all root finding; what happens at an event is in collision_rules; the
-// calendar (event_calendar) knows no physics. Each particle carries its own time t0 and is brought to the
-// present only when an event or a sample touches it. One pending event per particle; an event with a partner
-// is stale when the partner's collision counter moved on since the prediction.
-//
-// Remedies for inelastic collapse (counted in counters()):
-//  - TC model: a pair collision within t_c of either sphere's previous collision is elastic (e = 1, smooth),
-//    t_c = tc_model, by default the soft law's pair contact duration.
-//  - Resting: a sphere whose rebound speed relative to the plate is below rest_speed (by default g t_c,wall /
-//  2,
-//    the speed whose flight is no longer than a soft contact) moves with the plate; it leaves when the plate
-//    accelerates downward faster than g, or when another sphere knocks it off. While resting its horizontal
-//    velocity and spin stay constant (the plate's tangential restitution acted at the impacts).
-//  - Minimum rebound: a sphere cannot rest on or lean against another in hard-sphere dynamics (it would
-//  collide
-//    again at once, forever); a contact off the horizontal (|n_z| > 1e-6) that would part slower than
-//    rest_speed parts at rest_speed instead (momentum conserved; a tiny energy input, counted). Horizontal
-//    contacts (between spheres resting on the plate) are untouched.
-//  - A run that still collapses (more than max_events_per_particle_second events per sphere per second) stops
-//    with IntegrityError.
+// The rooms: how a sphere moves between events (trajectory.hpp), when a pair meets (pair_prediction.hpp)
+// and when a sphere meets the plate (plate_prediction), what a collision does (collision_rules), the
+// remedies for inelastic collapse (collapse_remedies.hpp), who is near whom (cell_lists.hpp), the calendar
+// (event_calendar.hpp, no physics), checkpoints (ed_checkpoint.cpp) and watchdogs (ed_watchdogs.cpp). This
+// class keeps prediction and the event loop. Each sphere carries its own time t0 and is brought to the
+// present only when an event or a sample touches it. One pending event per sphere; an event with a partner
+// is stale when the partner's collision count moved on since the prediction. A run that still collapses
+// (more than max_events_per_particle_second events per sphere per second) stops with IntegrityError.
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/backend.hpp"
 #include "core/cell_grid.hpp"
 #include "core/drive.hpp"
 #include "core/scene.hpp"
+#include "eventdriven/cell_lists.hpp"
 #include "eventdriven/event_calendar.hpp"
 
 namespace shaker {
@@ -51,13 +40,13 @@ class EventDrivenBackend final : public Backend {
   double vertical_square_velocity_integral() const;
   // Overlaps beyond tolerance, particles below the plate, calendar order: empty when all is well.
   std::string check_consistency(double overlap_tolerance) const;
-  double pair_restitution() const { return e_; }
-  double wall_restitution() const { return e_wall_; }
   double rest_speed() const { return rest_speed_; }
   static constexpr double max_events_per_particle_second = 1e6;
 
  private:
-  enum class Kind : std::uint8_t { none, pair, plate, cell, leave, recheck };
+  // search_horizon: pairs of a resting and a flying sphere are searched only a quarter period ahead; at this
+  // event the sphere predicts again.
+  enum class Kind : std::uint8_t { none, pair, plate, cell, leave, search_horizon };
   struct Pending {
     Kind kind = Kind::none;
     std::int8_t direction = 0;  // cell crossing: 0 +x, 1 -x, 2 +y, 3 -y
@@ -74,8 +63,6 @@ class EventDrivenBackend final : public Backend {
   void do_plate(int i);
   void do_cell(int i, int direction);
   void do_leave(int i);
-  void link(int i, int cell);
-  void unlink(int i);
   void predict_all();
   void check_rate();
 
@@ -90,8 +77,8 @@ class EventDrivenBackend final : public Backend {
   std::vector<double> t0_, x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_, last_collision_, plate_clear_until_;
   std::vector<double> vz2_integral_;
   std::vector<std::uint8_t> resting_;
-  std::vector<std::uint64_t> count_;
-  std::vector<int> cell_, head_, next_, prev_;
+  std::vector<std::uint64_t> collisions_;  // per sphere: its collisions so far (a partner's staleness test)
+  CellLists cells_;
   std::vector<Pending> pending_;
   // Plate (or leave) event of each sphere's current trajectory, reused across cell crossings.
   std::vector<double> plate_cache_time_;
@@ -102,10 +89,30 @@ class EventDrivenBackend final : public Backend {
   std::vector<double> changes_;
   size_t next_change_ = 0;
 
-  std::uint64_t events_ = 0, pair_events_ = 0, plate_events_ = 0, cell_events_ = 0, leave_events_ = 0,
-                recheck_events_ = 0, stale_events_ = 0, tc_elastic_ = 0, rest_entries_ = 0,
-                initial_projections_ = 0, drive_changes_ = 0, min_rebounds_ = 0;
-  std::uint64_t rate_events_ = 0;
+  // What happened, by the names summary.json gives them; the checkpoint stores them in this order.
+  struct EventCounts {
+    std::uint64_t events = 0, pair_collisions = 0, plate_collisions = 0, cell_crossings = 0,
+                  plate_departures = 0, rechecks = 0, stale_events = 0, remedy_tc_elastic = 0,
+                  remedy_rest_on_plate = 0, initial_plate_projections = 0, drive_changes = 0,
+                  remedy_min_rebound = 0;
+    using Field = std::uint64_t EventCounts::*;
+    static constexpr std::array<std::pair<const char*, Field>, 12> fields{{
+        {"events", &EventCounts::events},
+        {"pair_collisions", &EventCounts::pair_collisions},
+        {"plate_collisions", &EventCounts::plate_collisions},
+        {"cell_crossings", &EventCounts::cell_crossings},
+        {"plate_departures", &EventCounts::plate_departures},
+        {"rechecks", &EventCounts::rechecks},
+        {"stale_events", &EventCounts::stale_events},
+        {"remedy_tc_elastic", &EventCounts::remedy_tc_elastic},
+        {"remedy_rest_on_plate", &EventCounts::remedy_rest_on_plate},
+        {"initial_plate_projections", &EventCounts::initial_plate_projections},
+        {"drive_changes", &EventCounts::drive_changes},
+        {"remedy_min_rebound", &EventCounts::remedy_min_rebound},
+    }};
+  };
+  EventCounts counts_;
+  std::uint64_t rate_events_ = 0;  // events at rate_time_, for the collapse watchdog
   double rate_time_ = 0;
 
   struct RecentEvent {

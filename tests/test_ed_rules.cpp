@@ -9,6 +9,7 @@
 #include "eventdriven/collision_rules.hpp"
 #include "eventdriven/first_root.hpp"
 #include "eventdriven/pair_prediction.hpp"
+#include "eventdriven/plate_prediction.hpp"
 
 using namespace shaker;
 
@@ -170,15 +171,11 @@ TEST_CASE(
     double z0 = zp0 + R + h0, v0 = rng.uniform(-0.3, 0.3);
     if (k % 11 == 0)
       v0 = d.plate_velocity(t0) + rng.uniform(-1e-6, 1e-6);  // overtaken by the plate from below
-    auto gap = [&](double t, double& f, double& df) {
-      double u = t - t0;
-      f = z0 + v0 * u - 0.5 * s.g * u * u - R - d.plate_height(t);
-      df = v0 - s.g * u - d.plate_velocity(t);
-    };
+    // The backend's gap function is searched; the brute force uses an independent transcription of it.
+    const FlightPlateGap gap{d, z0, v0, t0, s.g, R};
     auto f = [&](double t) {
-      double a, b;
-      gap(t, a, b);
-      return a;
+      double u = t - t0;
+      return z0 + v0 * u - 0.5 * s.g * u * u - R - d.plate_height(t);
     };
     // The backend limits each search to the next drive change (a kink of the ramp), where it predicts anew.
     double horizon = t0 + 1 / s.nu, tol = 1e-9 * R;

@@ -1,0 +1,97 @@
+// The event-driven backend's checkpoint: every sphere's local time and trajectory, the cell lists in their
+// order, the pending events, the calendar heap, the plate-event caches and the counters, bit for bit, each
+// field tagged and checked on load.
+#include <string>
+#include <vector>
+
+#include "core/archive.hpp"
+#include "eventdriven/ed_backend.hpp"
+
+namespace shaker {
+
+namespace {
+template <class F>
+void each_array(F&& f, std::vector<double>& t0, std::vector<double>& x, std::vector<double>& y,
+                std::vector<double>& z, std::vector<double>& vx, std::vector<double>& vy,
+                std::vector<double>& vz, std::vector<double>& wx, std::vector<double>& wy,
+                std::vector<double>& wz, std::vector<double>& last, std::vector<double>& clear,
+                std::vector<double>& vz2, std::vector<double>& cache_time) {
+  f("ed.t0", t0), f("ed.x", x), f("ed.y", y), f("ed.z", z), f("ed.vx", vx), f("ed.vy", vy), f("ed.vz", vz);
+  f("ed.wx", wx), f("ed.wy", wy), f("ed.wz", wz), f("ed.last_collision", last), f("ed.plate_clear", clear);
+  f("ed.vz2_integral", vz2), f("ed.plate_cache_time", cache_time);
+}
+}  // namespace
+
+void EventDrivenBackend::save(ArchiveWriter& a) const {
+  auto* self = const_cast<EventDrivenBackend*>(this);  // each_array serves save and load; save only reads
+  a.put("ed.n", n_);
+  a.put("ed.now", now_);
+  each_array([&](const char* tag, std::vector<double>& v) { a.put(tag, v); }, self->t0_, self->x_, self->y_,
+             self->z_, self->vx_, self->vy_, self->vz_, self->wx_, self->wy_, self->wz_,
+             self->last_collision_, self->plate_clear_until_, self->vz2_integral_, self->plate_cache_time_);
+  a.put("ed.resting", resting_);
+  a.put("ed.count", collisions_);
+  a.put("ed.cell", cells_.cell);
+  a.put("ed.head", cells_.head);
+  a.put("ed.next", cells_.next);
+  a.put("ed.prev", cells_.prev);
+  a.put("ed.pending", pending_);
+  a.put("ed.plate_cache_kind", plate_cache_kind_);
+  a.put("ed.plate_cache_count", plate_cache_count_);
+  a.put("ed.plate_cache_epoch", plate_cache_epoch_);
+  a.put("ed.next_change", next_change_);
+  calendar_.save(a);
+  std::vector<std::uint64_t> counts;
+  for (const auto& [name, field] : EventCounts::fields) counts.push_back(counts_.*field);
+  counts.push_back(rate_events_);
+  a.put("ed.counters", counts);
+  a.put("ed.rate_time", rate_time_);
+  a.put("ed.recent", recent_);
+}
+
+void EventDrivenBackend::load(ArchiveReader& a) {
+  int n = 0;
+  a.get("ed.n", n);
+  if (n != n_) a.fail("sphere count differs from the scene's");
+  a.get("ed.now", now_);
+  each_array(
+      [&](const char* tag, std::vector<double>& v) {
+        a.get(tag, v);
+        if (static_cast<int>(v.size()) != n_) a.fail(std::string(tag) + " has the wrong length");
+      },
+      t0_, x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_, last_collision_, plate_clear_until_, vz2_integral_,
+      plate_cache_time_);
+  a.get("ed.resting", resting_);
+  a.get("ed.count", collisions_);
+  a.get("ed.cell", cells_.cell);
+  a.get("ed.head", cells_.head);
+  a.get("ed.next", cells_.next);
+  a.get("ed.prev", cells_.prev);
+  a.get("ed.pending", pending_);
+  a.get("ed.plate_cache_kind", plate_cache_kind_);
+  a.get("ed.plate_cache_count", plate_cache_count_);
+  a.get("ed.plate_cache_epoch", plate_cache_epoch_);
+  a.get("ed.next_change", next_change_);
+  const size_t N = n_;
+  const CellLists& l = cells_;
+  if (resting_.size() != N || collisions_.size() != N || l.cell.size() != N || l.next.size() != N ||
+      l.prev.size() != N || pending_.size() != N || plate_cache_kind_.size() != N ||
+      plate_cache_count_.size() != N || plate_cache_epoch_.size() != N ||
+      l.head.size() != static_cast<size_t>(grid_.cell_count()) || next_change_ > changes_.size())
+    a.fail("event-driven fields disagree with the scene");
+  for (int i = 0; i < n_; ++i)
+    if (l.cell[i] < 0 || l.cell[i] >= grid_.cell_count() || l.next[i] < -1 || l.next[i] >= n_ ||
+        l.prev[i] < -1 || l.prev[i] >= n_ || pending_[i].partner < -1 || pending_[i].partner >= n_)
+      a.fail("event-driven indices out of range");
+  calendar_.load(a);
+  std::vector<std::uint64_t> c;
+  a.get("ed.counters", c);
+  if (c.size() != EventCounts::fields.size() + 1) a.fail("counter field has the wrong length");
+  for (size_t k = 0; k < EventCounts::fields.size(); ++k) counts_.*EventCounts::fields[k].second = c[k];
+  rate_events_ = c.back();
+  a.get("ed.rate_time", rate_time_);
+  a.get("ed.recent", recent_);
+  sync_time_ = -1;
+}
+
+}  // namespace shaker
