@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/run.hpp"
+#include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
 #include "core/sweep.hpp"
 #include "core/xyz_io.hpp"
@@ -131,10 +132,9 @@ int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, co
                bool json) {
   Backend* backend = &backend_ref;
   if (json) {
-    nlohmann::json j = {{"backend", backend->name()},   {"gamma", r.gamma},
-                        {"T_H", r.T_H.value},           {"T_H_err", r.T_H.error},
-                        {"T_V", r.T_V.value},           {"T_V_err", r.T_V.error},
-                        {"kurtosis", r.kurtosis.value}, {"wall_seconds", r.wall_seconds}};
+    nlohmann::json j = {{"backend", backend->name()}, {"samples", r.samples}};
+    for (const RunField& f : run_fields())
+      if (f.json) j[f.json] = f.value(r);
     for (auto& [k, v] : r.counters) j[k] = v;
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -144,8 +144,8 @@ int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, co
             << scene.average_cycles << " cycles averaged after " << scene.equilibrate_cycles << ")\n";
   std::cout << "T_H = " << r.T_H.value * 1e4 << " +- " << r.T_H.error * 1e4 << " cm^2/s^2\n";
   std::cout << "T_V = " << r.T_V.value * 1e4 << " +- " << r.T_V.error * 1e4 << " cm^2/s^2\n";
-  std::cout << "T_H/T_V = " << (r.T_V.value > 0 ? r.T_H.value / r.T_V.value : 0)
-            << "   kurtosis = " << r.kurtosis.value << " +- " << r.kurtosis.error << "\n";
+  std::cout << "T_H/T_V = " << temperature_ratio(r) << "   kurtosis = " << r.kurtosis.value << " +- "
+            << r.kurtosis.error << "\n";
   auto work = r.counters.at(backend->work_unit());
   std::cout << "wall " << r.wall_seconds << " s, " << work << " " << backend->work_unit() << ", "
             << work * (backend->work_unit() == "steps" ? scene.N : 1) / r.wall_seconds

@@ -17,6 +17,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
 #include "core/xyz_io.hpp"
 
@@ -69,8 +70,8 @@ void write_plot_data(const std::string& dir, const std::string& tag, const Sweep
   for (const auto& p : r.points)
     sweep << p.gamma << " " << p.run.T_H.value * 1e4 << " " << p.run.T_H.error * 1e4 << " "
           << p.run.T_V.value * 1e4 << " " << p.run.T_V.error * 1e4 << " " << p.run.kurtosis.value << " "
-          << p.run.kurtosis.error << " " << (p.run.T_V.value > 0 ? p.run.T_H.value / p.run.T_V.value : 0)
-          << " " << p.run.with_plate.value << " " << p.run.with_plate.error << "\n";
+          << p.run.kurtosis.error << " " << temperature_ratio(p.run) << " " << p.run.with_plate.value << " "
+          << p.run.with_plate.error << "\n";
   write_text(dir + "/" + tag + "_sweep.dat", sweep.str());
   auto histogram = [&](const Histogram& h, const std::string& name) {
     std::ostringstream out;
@@ -316,9 +317,9 @@ int command_reproduce(const std::vector<std::string>& args) {
              e08 = at(ed->result, 0.8);
   RunSummary s06 = at(soft->result, 0.6), e06 = at(ed->result, 0.6), s1 = at(soft->result, 1.0),
              e1 = at(ed->result, 1.0);
-  auto ratio = [](const RunSummary& r) { return r.T_V.value > 0 ? r.T_H.value / r.T_V.value : 0.0; };
+  auto ratio = temperature_ratio;
   auto ratio_err = [](const RunSummary& r) {
-    double q = r.T_H.value / r.T_V.value;
+    double q = temperature_ratio(r);
     return q * std::hypot(r.T_H.error / r.T_H.value, r.T_V.error / r.T_V.value);
   };
   md << "| quantity | paper | soft-sphere | event-driven |\n|---|---|---|---|\n";

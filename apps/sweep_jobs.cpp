@@ -1,6 +1,7 @@
 #include "apps/sweep_jobs.hpp"
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -14,6 +15,7 @@
 #include "core/archive.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/run_fields.hpp"
 
 namespace shaker {
 
@@ -29,11 +31,8 @@ void get_histogram(ArchiveReader& a, Histogram& h) {
 }
 
 void put_summary(ArchiveWriter& a, const RunSummary& s) {
-  for (const Estimate* e :
-       {&s.T_H, &s.T_V, &s.kurtosis, &s.with_plate, &s.immobile, &s.hexagonal, &s.gas_vertical_energy})
-    a.put("estimate", *e);
-  for (double v : {s.single_ball_energy, s.gamma, s.max_height, s.wall_seconds, s.simulated_seconds})
-    a.put("number", v);
+  for (const RunField& f : run_fields())
+    if (f.storage) a.put("field", *f.storage(const_cast<RunSummary&>(s)));
   a.put("samples", s.samples);
   put_histogram(a, s.vx_histogram);
   put_histogram(a, s.vz_histogram);
@@ -44,11 +43,8 @@ void put_summary(ArchiveWriter& a, const RunSummary& s) {
   }
 }
 void get_summary(ArchiveReader& a, RunSummary& s) {
-  for (Estimate* e :
-       {&s.T_H, &s.T_V, &s.kurtosis, &s.with_plate, &s.immobile, &s.hexagonal, &s.gas_vertical_energy})
-    a.get("estimate", *e);
-  for (double* v : {&s.single_ball_energy, &s.gamma, &s.max_height, &s.wall_seconds, &s.simulated_seconds})
-    a.get("number", *v);
+  for (const RunField& f : run_fields())
+    if (f.storage) a.get("field", *f.storage(s));
   a.get("samples", s.samples);
   get_histogram(a, s.vx_histogram);
   get_histogram(a, s.vz_histogram);
@@ -81,26 +77,11 @@ std::string pack(const SweepOutcome& o) {
 SweepOutcome read_finished_sweep(const SweepJob& job) {
   SweepOutcome o;
   const std::string path = job.dir + "/fit.json";
-  std::ifstream in(path);
-  if (!in) {
+  if (!std::filesystem::exists(path)) {
     o.error = "no " + path + ": the part that runs it has not finished, or it failed (see that part's log)";
     return o;
   }
-  try {
-    auto j = nlohmann::json::parse(in);
-    CriticalFit& f = o.result.fit;
-    f.ok = j.at("fit_ok").get<bool>();
-    f.points = j.at("fit_points").get<int>();
-    if (f.ok) {
-      f.gamma_c = j.at("gamma_c").get<double>(), f.gamma_c_err = j.at("gamma_c_err").get<double>();
-      f.slope = j.at("slope").get<double>(), f.slope_err = j.at("slope_err").get<double>();
-      f.reduced_chi2 = j.at("reduced_chi2").get<double>();
-      f.gamma_lo = j.at("window").at(0).get<double>(), f.gamma_hi = j.at("window").at(1).get<double>();
-    }
-    o.result.wall_seconds = j.at("wall_seconds").get<double>();
-  } catch (const std::exception& e) {
-    throw InputError(path + ": not a fit.json of shaker (" + std::string(e.what()) + ")");
-  }
+  o.result = read_fit_json(path);
   return o;
 }
 

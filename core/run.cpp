@@ -13,6 +13,7 @@
 #include "core/atomic_file.hpp"
 #include "core/drive.hpp"
 #include "core/progress.hpp"
+#include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
 #include "core/xyz_io.hpp"
 
@@ -55,25 +56,8 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
 
   nlohmann::json j;
   j["backend"] = backend.name();
-  j["gamma"] = r.gamma;
-  j["T_H"] = r.T_H.value;
-  j["T_H_err"] = r.T_H.error;
-  j["T_V"] = r.T_V.value;
-  j["T_V_err"] = r.T_V.error;
-  j["T_H_over_T_V"] = r.T_V.value > 0 ? r.T_H.value / r.T_V.value : 0.0;
-  j["kurtosis"] = r.kurtosis.value;
-  j["kurtosis_err"] = r.kurtosis.error;
-  j["max_height_m"] = r.max_height;
-  j["P0_with_plate"] = r.with_plate.value;
-  j["P0_with_plate_err"] = r.with_plate.error;
-  j["gas_fraction"] = 1 - r.with_plate.value;
-  j["immobile_fraction"] = r.immobile.value;
-  j["hexagonal_fraction"] = r.hexagonal.value;
-  j["gas_vertical_energy"] = r.gas_vertical_energy.value;
-  j["gas_vertical_energy_err"] = r.gas_vertical_energy.error;
-  j["E1"] = r.single_ball_energy;
-  j["wall_seconds"] = r.wall_seconds;
-  j["simulated_seconds"] = r.simulated_seconds;
+  for (const RunField& f : run_fields())
+    if (f.json) j[f.json] = f.value(r);
   j["samples"] = r.samples;
   for (auto& [k, v] : r.counters) j[k] = v;
   j["counters"] = r.counters;

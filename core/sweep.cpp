@@ -4,12 +4,15 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
 #include "core/drive.hpp"
+#include "core/error.hpp"
+#include "core/run_fields.hpp"
 
 namespace shaker {
 
@@ -95,20 +98,8 @@ void write_sweep(const std::string& dir, const std::string& backend, const Scene
                  const SweepResult& r) {
   std::filesystem::create_directories(dir);
   write_atomically(dir + "/sweep.csv", [&](std::ostream& out) {
-    out << "Gamma,T_H,T_H_err,T_V,T_V_err,T_H_over_T_V,kurtosis,kurtosis_err,P0_with_plate,P0_err,gas_"
-           "fraction,"
-           "immobile_fraction,hexagonal_fraction,gas_vertical_energy,gas_vertical_energy_err,E1,max_height_m,"
-           "wall_seconds\n"
-        << std::setprecision(8);
-    for (const auto& p : r.points) {
-      const RunSummary& s = p.run;
-      out << p.gamma << "," << s.T_H.value << "," << s.T_H.error << "," << s.T_V.value << "," << s.T_V.error
-          << "," << (s.T_V.value > 0 ? s.T_H.value / s.T_V.value : 0) << "," << s.kurtosis.value << ","
-          << s.kurtosis.error << "," << s.with_plate.value << "," << s.with_plate.error << ","
-          << 1 - s.with_plate.value << "," << s.immobile.value << "," << s.hexagonal.value << ","
-          << s.gas_vertical_energy.value << "," << s.gas_vertical_energy.error << "," << s.single_ball_energy
-          << "," << s.max_height << "," << s.wall_seconds << "\n";
-    }
+    out << sweep_csv_header();
+    for (const auto& p : r.points) out << sweep_csv_row(p.gamma, p.run);
   });
   nlohmann::json j = {{"backend", backend},
                       {"N", scene.N},
@@ -124,6 +115,28 @@ void write_sweep(const std::string& dir, const std::string& backend, const Scene
                       {"wall_seconds", r.wall_seconds},
                       {"scene", scene.raw}};
   write_atomically(dir + "/fit.json", [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+}
+
+SweepResult read_fit_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot read " + path);
+  SweepResult r;
+  try {
+    auto j = nlohmann::json::parse(in);
+    CriticalFit& f = r.fit;
+    f.ok = j.at("fit_ok").get<bool>();
+    f.points = j.at("fit_points").get<int>();
+    if (f.ok) {
+      f.gamma_c = j.at("gamma_c").get<double>(), f.gamma_c_err = j.at("gamma_c_err").get<double>();
+      f.slope = j.at("slope").get<double>(), f.slope_err = j.at("slope_err").get<double>();
+      f.reduced_chi2 = j.at("reduced_chi2").get<double>();
+      f.gamma_lo = j.at("window").at(0).get<double>(), f.gamma_hi = j.at("window").at(1).get<double>();
+    }
+    r.wall_seconds = j.at("wall_seconds").get<double>();
+  } catch (const std::exception& e) {
+    throw InputError(path + ": not a fit.json of shaker (" + std::string(e.what()) + ")");
+  }
+  return r;
 }
 
 }  // namespace shaker

@@ -52,5 +52,8 @@ SweepResult run_sweep(const BackendFactory& make, const Scene& scene, const Stat
 // sweep.csv (one row per point) and fit.json into dir.
 void write_sweep(const std::string& dir, const std::string& backend, const Scene& scene,
                  const SweepResult& r);
+// The fit and wall time back from a fit.json that write_sweep wrote (points are not stored there); throws
+// InputError naming the file when it is not one.
+SweepResult read_fit_json(const std::string& path);
 
 }  // namespace shaker

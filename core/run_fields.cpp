@@ -1,0 +1,66 @@
+#include "core/run_fields.hpp"
+
+#include <sstream>
+
+namespace shaker {
+
+namespace {
+// A field stored in RunSummary (value and storage from one member expression).
+#define SHAKER_STORED(json, csv, member)                                                             \
+  RunField {                                                                                         \
+    json, csv, [](const RunSummary& r) { return r.member; }, [](RunSummary& r) { return &r.member; } \
+  }
+#define SHAKER_DERIVED(json, csv, expression)                          \
+  RunField {                                                           \
+    json, csv, [](const RunSummary& r) { return expression; }, nullptr \
+  }
+}  // namespace
+
+const std::vector<RunField>& run_fields() {
+  static const std::vector<RunField> fields = {
+      SHAKER_STORED("T_H", "T_H", T_H.value),
+      SHAKER_STORED("T_H_err", "T_H_err", T_H.error),
+      SHAKER_STORED("T_V", "T_V", T_V.value),
+      SHAKER_STORED("T_V_err", "T_V_err", T_V.error),
+      SHAKER_DERIVED("T_H_over_T_V", "T_H_over_T_V", temperature_ratio(r)),
+      SHAKER_STORED("kurtosis", "kurtosis", kurtosis.value),
+      SHAKER_STORED("kurtosis_err", "kurtosis_err", kurtosis.error),
+      SHAKER_STORED("P0_with_plate", "P0_with_plate", with_plate.value),
+      SHAKER_STORED("P0_with_plate_err", "P0_err", with_plate.error),
+      SHAKER_DERIVED("gas_fraction", "gas_fraction", 1 - r.with_plate.value),
+      SHAKER_STORED("immobile_fraction", "immobile_fraction", immobile.value),
+      SHAKER_STORED("hexagonal_fraction", "hexagonal_fraction", hexagonal.value),
+      SHAKER_STORED("gas_vertical_energy", "gas_vertical_energy", gas_vertical_energy.value),
+      SHAKER_STORED("gas_vertical_energy_err", "gas_vertical_energy_err", gas_vertical_energy.error),
+      SHAKER_STORED("E1", "E1", single_ball_energy),
+      SHAKER_STORED("max_height_m", "max_height_m", max_height),
+      SHAKER_STORED("wall_seconds", "wall_seconds", wall_seconds),
+      SHAKER_STORED("gamma", nullptr, gamma),
+      SHAKER_STORED("simulated_seconds", nullptr, simulated_seconds),
+      SHAKER_STORED(nullptr, nullptr, immobile.error),
+      SHAKER_STORED(nullptr, nullptr, hexagonal.error),
+  };
+  return fields;
+}
+
+#undef SHAKER_STORED
+#undef SHAKER_DERIVED
+
+std::string sweep_csv_header() {
+  std::string header = "Gamma";
+  for (const RunField& f : run_fields())
+    if (f.csv) header += std::string(",") + f.csv;
+  return header + "\n";
+}
+
+std::string sweep_csv_row(double gamma, const RunSummary& r) {
+  std::ostringstream out;
+  out.precision(8);
+  out << gamma;
+  for (const RunField& f : run_fields())
+    if (f.csv) out << "," << f.value(r);
+  out << "\n";
+  return out.str();
+}
+
+}  // namespace shaker

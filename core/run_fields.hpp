@@ -1,0 +1,32 @@
+#pragma once
+// Every scalar a run reports, declared once: its key in summary.json, its column in sweep.csv, and the
+// number it stores. summary.json, sweep.csv and the MPI pack of a sweep's results are all written from this
+// list, so a new observable is one entry here (plus where it is measured, in run.cpp).
+#include <string>
+#include <vector>
+
+#include "core/run.hpp"
+
+namespace shaker {
+
+// T_H / T_V (0 when T_V is 0), the anisotropy every report quotes.
+inline double temperature_ratio(const RunSummary& r) {
+  return r.T_V.value > 0 ? r.T_H.value / r.T_V.value : 0.0;
+}
+
+struct RunField {
+  const char* json;  // key in summary.json, or nullptr
+  const char* csv;   // column of sweep.csv, or nullptr
+  double (*value)(const RunSummary&);
+  // The stored number behind the field, or nullptr when it is derived from others (not packed).
+  double* (*storage)(RunSummary&);
+};
+
+// In sweep.csv's column order; fields with no column follow.
+const std::vector<RunField>& run_fields();
+
+// sweep.csv: Gamma (the point's), then every field with a column.
+std::string sweep_csv_header();
+std::string sweep_csv_row(double gamma, const RunSummary& r);
+
+}  // namespace shaker
