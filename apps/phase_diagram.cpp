@@ -12,7 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "apps/backend_registry.hpp"
+#include "apps/cli_options.hpp"
 #include "apps/commands.hpp"
+#include "apps/sweep_jobs.hpp"
 #include "apps/world.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"

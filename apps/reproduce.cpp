@@ -11,8 +11,11 @@
 #include <map>
 #include <sstream>
 
+#include "apps/backend_registry.hpp"
+#include "apps/cli_options.hpp"
 #include "apps/commands.hpp"
 #include "apps/parallel.hpp"
+#include "apps/sweep_jobs.hpp"
 #include "apps/world.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"

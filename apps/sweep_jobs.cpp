@@ -1,5 +1,6 @@
 #include "apps/sweep_jobs.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -9,10 +10,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "apps/commands.hpp"
+#include "apps/backend_registry.hpp"
 #include "apps/parallel.hpp"
 #include "apps/world.hpp"
 #include "core/archive.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/run_fields.hpp"
@@ -172,6 +174,58 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
     if (outcomes[k].error.empty() && !jobs[k].dir.empty())
       write_sweep(jobs[k].dir, jobs[k].backend, jobs[k].scene, outcomes[k].result);
   return outcomes;
+}
+
+std::vector<SweepJob> seed_jobs(const std::string& backend, const Scene& scene,
+                                const std::vector<long long>& seeds, const SweepOptions& base,
+                                const std::string& out_dir) {
+  backend_factory(backend);  // an unknown backend fails here, before any work
+  std::vector<SweepJob> jobs;
+  for (long long seed : seeds) {
+    SweepJob job{backend + " seed " + std::to_string(seed), backend, scene, base, ""};
+    job.scene.seed = static_cast<std::uint64_t>(seed);
+    job.scene.raw["seed"] = std::to_string(seed);
+    job.dir = out_dir.empty() ? "" : out_dir + "/seed_" + std::to_string(seed);
+    job.options.out_dir = job.dir;
+    jobs.push_back(std::move(job));
+  }
+  return jobs;
+}
+
+SweepReport sweep_seeds(const std::string& backend, const Scene& scene, const std::vector<long long>& seeds,
+                        const SweepOptions& base, const std::string& out_dir, int jobs) {
+  auto outcomes = run_sweep_jobs(seed_jobs(backend, scene, seeds, base, out_dir), jobs, false);
+  SweepReport report;
+  for (size_t k = 0; k < outcomes.size(); ++k) {
+    report.results.push_back(outcomes[k].result);
+    if (!outcomes[k].error.empty())
+      report.failures.push_back(backend + " seed " + std::to_string(seeds[k]) + ": " + outcomes[k].error);
+  }
+  return report;
+}
+
+void write_sweep_table(const std::string& path, const std::vector<SweepJob>& jobs,
+                       const std::vector<SweepOutcome>& outcomes, const std::vector<std::string>& keys) {
+  write_atomically(path, [&](std::ostream& out) {
+    out << "label,backend";
+    for (const auto& key : keys) out << "," << key;
+    out << ",status,Gamma_c,Gamma_c_err,slope,reduced_chi2,fit_points,window_lo,window_hi,error\n"
+        << std::setprecision(10);
+    for (size_t k = 0; k < jobs.size(); ++k) {
+      const CriticalFit& f = outcomes[k].result.fit;
+      out << jobs[k].label << "," << jobs[k].backend;
+      for (const auto& key : keys) out << "," << jobs[k].scene.raw.at(key);
+      std::string error = outcomes[k].error;
+      std::replace(error.begin(), error.end(), '"', '\'');
+      if (!error.empty())
+        out << ",failed,,,,,,,,\"" << error << "\"\n";
+      else if (!f.ok)
+        out << ",no_fit,,,,,,,,\n";
+      else
+        out << ",ok," << f.gamma_c << "," << f.gamma_c_err << "," << f.slope << "," << f.reduced_chi2 << ","
+            << f.points << "," << f.gamma_lo << "," << f.gamma_hi << ",\n";
+    }
+  });
 }
 
 }  // namespace shaker

@@ -40,6 +40,21 @@ SweepOutcome read_finished_sweep(const SweepJob& job);
 // Threads per rank when the user gives none: this node's cores shared among its ranks.
 int default_threads_per_rank();
 
+// One job per seed; out_dir/seed_K/ per seed when out_dir is not empty.
+std::vector<SweepJob> seed_jobs(const std::string& backend, const Scene& scene,
+                                const std::vector<long long>& seeds, const SweepOptions& options,
+                                const std::string& out_dir);
+// Sweeps of one scene for several seeds in parallel; out_dir/seed_K/ per seed when out_dir is not empty.
+struct SweepReport {
+  std::vector<SweepResult> results;  // one per seed, in order; empty points where a seed failed
+  std::vector<std::string> failures;
+};
+SweepReport sweep_seeds(const std::string& backend, const Scene& scene, const std::vector<long long>& seeds,
+                        const SweepOptions& options, const std::string& out_dir, int jobs);
+// The merged table: one row per job with the scene keys `keys`, its fit or why it failed.
+void write_sweep_table(const std::string& path, const std::vector<SweepJob>& jobs,
+                       const std::vector<SweepOutcome>& outcomes, const std::vector<std::string>& keys);
+
 // Transport of a result between ranks, bit for bit.
 std::string pack(const SweepOutcome& outcome);
 SweepOutcome unpack(const std::string& bytes);

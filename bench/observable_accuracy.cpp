@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "apps/commands.hpp"
+#include "apps/backend_registry.hpp"
 #include "bench/bench_args.hpp"
 #include "core/initial_state.hpp"
 #include "core/run.hpp"

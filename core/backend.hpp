@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/archive.hpp"
+#include "core/error.hpp"
 #include "core/state.hpp"
 
 namespace shaker {
@@ -28,6 +29,20 @@ class Backend {
   // construction from the same scene and replaces all of it, so a resumed run continues identically.
   virtual void save(ArchiveWriter& archive) const = 0;
   virtual void load(ArchiveReader& archive) = 0;
+  // Threads for this one run; a backend that can share a run overrides this (any count must give the same
+  // numbers). The default runs serially and refuses more than one thread.
+  virtual void set_threads(int threads) {
+    check_thread_count(threads);
+    if (threads > 1)
+      throw InputError("--threads " + std::to_string(threads) + ": the " + name() +
+                       " backend runs serially (run many of them: shaker sweep --seeds, --jobs, mpirun)");
+  }
+
+ protected:
+  static void check_thread_count(int threads) {
+    if (threads < 1 || threads > 1024)
+      throw InputError("--threads " + std::to_string(threads) + ": allowed range [1, 1024]");
+  }
 };
 
 }  // namespace shaker

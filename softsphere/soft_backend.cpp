@@ -131,8 +131,7 @@ void SoftSphereBackend::prepare_bands() {
 }
 
 void SoftSphereBackend::set_threads(int threads) {
-  if (threads < 1 || threads > 1024)
-    throw InputError("--threads " + std::to_string(threads) + ": allowed range [1, 1024]");
+  check_thread_count(threads);
 #ifndef _OPENMP
   threads = 1;  // built without OpenMP: one thread, the same numbers
 #endif

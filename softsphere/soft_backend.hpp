@@ -51,7 +51,7 @@ class SoftSphereBackend final : public Backend {
   // Threads for one run (OpenMP). Any count gives bit-identical trajectories: each sphere's forces are
   // summed in the serial order (pair by pair along the list), the list is built in the serial order, and the
   // only reductions are counts. Worth it from about N = 10^4; below that the step is too short to share.
-  void set_threads(int threads);
+  void set_threads(int threads) override;
   int threads() const { return threads_; }
 
  private:

@@ -9,7 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "apps/commands.hpp"
+#include "apps/backend_registry.hpp"
+#include "apps/sweep_jobs.hpp"
 #include "core/fit.hpp"
 #include "core/initial_state.hpp"
 #include "core/sweep.hpp"

@@ -1,0 +1,17 @@
+#pragma once
+// The one place that knows every backend: its name on the command line and how to build it.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/backend.hpp"
+#include "core/scene.hpp"
+#include "core/sweep.hpp"
+
+namespace shaker {
+
+std::unique_ptr<Backend> make_backend(const std::string& name, const Scene& scene, const State& initial);
+// The same as a factory for sweeps; refuses an unknown name at once.
+BackendFactory backend_factory(const std::string& name);
+
+}  // namespace shaker

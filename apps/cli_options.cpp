@@ -1,0 +1,113 @@
+#include "apps/cli_options.hpp"
+
+#include <iostream>
+
+#include "apps/sweep_jobs.hpp"
+#include "apps/world.hpp"
+#include "core/error.hpp"
+#include "core/initial_state.hpp"
+#include "core/xyz_io.hpp"
+
+namespace po = boost::program_options;
+
+namespace shaker {
+
+Scene scene_from_argument(const std::string& path, const std::vector<std::string>& overrides) {
+  if (path == "default") return default_scene(overrides);
+  return load_scene(path, overrides);
+}
+
+Parsed parse(const std::vector<std::string>& args, po::options_description& desc, const std::string& usage) {
+  po::positional_options_description pos;
+  pos.add("scene", 1);
+  Parsed p;
+  po::store(po::command_line_parser(args).options(desc).positional(pos).run(), p.vm);
+  if (p.vm.count("help")) {
+    if (world::rank() == 0) std::cout << usage << "\n" << desc << "\n";
+    p.help = true;
+    return p;
+  }
+  po::notify(p.vm);
+  return p;
+}
+
+void add_scene_options(po::options_description& desc) {
+  desc.add_options()("help,h", "show this help")("scene", po::value<std::string>()->default_value("default"),
+                                                 "scene file, or 'default' (the paper's)")(
+      "set", po::value<std::vector<std::string>>()->composing(), "override a scene key: --set KEY=VALUE");
+}
+
+std::vector<std::string> overrides_of(const po::variables_map& vm) {
+  return vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
+}
+
+State initial_from(const po::variables_map& vm, const Scene& scene) {
+  if (!vm.count("initial")) return initial_state(scene);
+  std::string file = vm["initial"].as<std::string>();
+  State initial = read_xyz_file(file);
+  validate_state(initial, scene, file);
+  return initial;
+}
+
+std::vector<double> number_list(const std::string& text, const std::string& option) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      double v = std::stod(item, &used);
+      if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
+      out.push_back(v);
+    } catch (const std::exception&) {
+      throw InputError(option + " " + text + ": '" + item +
+                       "' is not a number (expected a comma-separated list)");
+    }
+  }
+  if (out.empty()) throw InputError(option + ": empty list");
+  return out;
+}
+
+std::vector<long long> seed_list(const std::string& text) {
+  std::vector<long long> seeds;
+  for (double v : number_list(text, "--seeds")) {
+    if (v < 0 || v != std::floor(v) || v > 1e15)
+      throw InputError("--seeds: " + std::to_string(v) + " is not a non-negative integer");
+    seeds.push_back(static_cast<long long>(v));
+  }
+  return seeds;
+}
+
+SweepOptions sweep_options_from(const boost::program_options::variables_map& vm) {
+  SweepOptions o;
+  std::string mode = vm["mode"].as<std::string>();
+  if (mode == "ramp")
+    o.mode = SweepMode::ramp;
+  else if (mode != "quasistatic")
+    throw InputError("--mode " + mode + ": allowed values: quasistatic, ramp");
+  o.gammas = vm.count("gammas") ? number_list(vm["gammas"].as<std::string>(), "--gammas")
+                                : (vm.count("quick") ? quick_sweep_gammas() : default_sweep_gammas());
+  for (double g : o.gammas)
+    if (!(g >= 0 && g <= 100)) throw InputError("--gammas: Gamma " + std::to_string(g) + " outside [0, 100]");
+  return o;
+}
+
+void add_sweep_options(boost::program_options::options_description& desc) {
+  desc.add_options()("backend,b", po::value<std::string>()->default_value("soft"), "soft or ed")(
+      "mode", po::value<std::string>()->default_value("quasistatic"),
+      "quasistatic (each Gamma from the previous state) or ramp (the paper's A/A0 = 1 - t/tau)")(
+      "gammas", po::value<std::string>(),
+      "comma-separated Gamma schedule, descending (default: 25 points 6 .. 0.5)")(
+      "quick", "the short schedule (13 points)")(
+      "jobs,j", po::value<int>(),
+      "parallel sweeps per process (default: all cores, shared among the MPI ranks on a node)");
+}
+
+int jobs_from(const boost::program_options::variables_map& vm) {
+  int jobs = vm.count("jobs") ? vm["jobs"].as<int>() : default_threads_per_rank();
+  if (jobs < 1 || jobs > 1024)
+    throw InputError("--jobs " + std::to_string(jobs) + ": allowed range [1, 1024]");
+  return jobs;
+}
+
+}  // namespace shaker

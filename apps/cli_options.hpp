@@ -1,0 +1,33 @@
+#pragma once
+// Option handling shared by the subcommands: SCENE, --help and --set for every one that takes a scene
+// (parse() takes SCENE as the positional argument and prints usage and options, on rank 0, for --help), and
+// the options of the sweeping ones (sweep, phase-diagram).
+#include <boost/program_options.hpp>
+#include <string>
+#include <vector>
+
+#include "core/scene.hpp"
+#include "core/state.hpp"
+#include "core/sweep.hpp"
+
+namespace shaker {
+
+struct Parsed {
+  boost::program_options::variables_map vm;
+  bool help = false;
+};
+void add_scene_options(boost::program_options::options_description& desc);
+Parsed parse(const std::vector<std::string>& args, boost::program_options::options_description& desc,
+             const std::string& usage);
+std::vector<std::string> overrides_of(const boost::program_options::variables_map& vm);
+Scene scene_from_argument(const std::string& path, const std::vector<std::string>& overrides);
+// --initial FILE (checked against the scene), or the seeded layer.
+State initial_from(const boost::program_options::variables_map& vm, const Scene& scene);
+
+std::vector<double> number_list(const std::string& text, const std::string& option);
+std::vector<long long> seed_list(const std::string& text);
+void add_sweep_options(boost::program_options::options_description& desc);
+SweepOptions sweep_options_from(const boost::program_options::variables_map& vm);
+int jobs_from(const boost::program_options::variables_map& vm);
+
+}  // namespace shaker

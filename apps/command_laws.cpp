@@ -1,0 +1,95 @@
+// shaker laws and shaker keys: what a scene's contact law gives, and every scene key.
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "apps/cli_options.hpp"
+#include "apps/commands.hpp"
+#include "core/spring_dashpot.hpp"
+#include "softsphere/collision_probe.hpp"
+#include "softsphere/soft_backend.hpp"
+
+namespace po = boost::program_options;
+
+namespace shaker {
+
+int command_laws(const std::vector<std::string>& args) {
+  po::options_description desc("shaker laws options");
+  add_scene_options(desc);
+  desc.add_options()("json", "print JSON for scripts")(
+      "measure",
+      "also integrate a head-on pair collision and an oblique plate impact at the scene's time step");
+  auto p = parse(args, desc, "usage: shaker laws SCENE [--json] [--measure] [--set KEY=VALUE ...]");
+  if (p.help) return 0;
+  Scene s = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
+  NormalLaw pair = normal_law(s, ContactGeometry::pair), wall = normal_law(s, ContactGeometry::wall);
+  double dt = SoftSphereBackend::fitted_time_step(s);
+  nlohmann::json j = {
+      {"restitution_pair", pair.restitution()},
+      {"restitution_wall", wall.restitution()},
+      {"contact_duration_pair", pair.contact_duration()},
+      {"contact_duration_wall", wall.contact_duration()},
+      {"force_zero_time_pair", pair.force_zero_time()},
+      {"force_zero_time_wall", wall.force_zero_time()},
+      {"tangential_restitution_pair", tangential_restitution(s, ContactGeometry::pair)},
+      {"tangential_restitution_wall", tangential_restitution(s, ContactGeometry::wall)},
+      {"gamma_n", s.gamma_n},
+      {"gamma_n_for_restitution_0.95", gamma_n_for_restitution(s, 0.95)},
+      {"clip_normal_force", s.clip_normal_force},
+      {"dt", dt},
+      {"dt_stability_limit", stable_time_step_limit(s)},
+      {"max_overlap_per_impact_speed_pair", pair.max_overlap_per_speed()},
+  };
+  ProbeResult pair_probe, wall_probe;
+  if (p.vm.count("measure")) {
+    pair_probe = probe_pair(s, 0.1, 0.0, dt, 0.5);
+    wall_probe = probe_wall(s, 0.05, 0.02, dt, 0.5);
+    j["measured_restitution_pair"] = pair_probe.restitution;
+    j["measured_contact_duration_pair"] = pair_probe.contact_duration;
+    j["measured_restitution_wall"] = wall_probe.restitution;
+    j["measured_contact_duration_wall"] = wall_probe.contact_duration;
+    j["measured_tangential_restitution_wall"] = wall_probe.tangential_restitution;
+  }
+  if (p.vm.count("json")) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << std::setprecision(6);
+  std::cout << "linear spring-dashpot, Y = " << s.Y << " s^-2, gamma_n = " << s.gamma_n
+            << " s^-1, gamma_s = " << s.gamma_s << " s^-1, "
+            << (s.clip_normal_force ? "normal force clipped at zero (never attractive)"
+                                    : "normal force as written (turns attractive before separation)")
+            << "\n";
+  std::cout << "  pair (reduced mass m/2):  restitution " << pair.restitution() << ", contact "
+            << pair.contact_duration() << " s, tangential restitution "
+            << tangential_restitution(s, ContactGeometry::pair) << "\n";
+  std::cout << "  sphere on the plate:      restitution " << wall.restitution() << ", contact "
+            << wall.contact_duration() << " s, tangential restitution "
+            << tangential_restitution(s, ContactGeometry::wall) << "\n";
+  std::cout << "  gamma_n giving pair restitution 0.95: " << gamma_n_for_restitution(s, 0.95) << " s^-1\n";
+  std::cout << "  time step " << dt << " s (t_c/" << pair.contact_duration() / dt << "; stable below "
+            << stable_time_step_limit(s) << " s)\n";
+  std::cout << "  tangential slip reading: "
+            << (s.tangential_velocity == TangentialVelocity::contact_point
+                    ? "contact point (v + R w x n)"
+                    : "translational only (paper's text)")
+            << "\n";
+  std::cout << "  tangential lever arm: "
+            << (s.lever_arm == LeverArm::contact ? "to the contact point (d/2; z - z_p on the plate)"
+                                                 : "the radius R (as LAMMPS)")
+            << "\n";
+  if (p.vm.count("measure"))
+    std::cout << "  measured at this step: pair restitution " << pair_probe.restitution << ", contact "
+              << pair_probe.contact_duration << " s; plate restitution " << wall_probe.restitution
+              << ", contact " << wall_probe.contact_duration << " s, tangential "
+              << wall_probe.tangential_restitution << "\n";
+  return 0;
+}
+
+int command_keys(const std::vector<std::string>&) {
+  for (auto& [key, help] : scene_keys())
+    std::cout << std::left << std::setw(20) << key << " " << help << "\n";
+  return 0;
+}
+
+}  // namespace shaker

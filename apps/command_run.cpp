@@ -1,0 +1,121 @@
+// shaker run and shaker resume: one scene, to a run directory.
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "apps/backend_registry.hpp"
+#include "apps/cli_options.hpp"
+#include "apps/commands.hpp"
+#include "core/archive.hpp"
+#include "core/error.hpp"
+#include "core/initial_state.hpp"
+#include "core/run_fields.hpp"
+
+namespace po = boost::program_options;
+
+namespace shaker {
+
+int command_run(const std::vector<std::string>& args, const std::string& command_line) {
+  po::options_description desc("shaker run options");
+  add_scene_options(desc);
+  desc.add_options()("backend,b", po::value<std::string>()->default_value("soft"),
+                     "dynamics: soft (soft-sphere MD) or ed (event-driven hard spheres)")(
+      "initial", po::value<std::string>(), "start from this extended-XYZ state instead of the seeded layer")(
+      "out,o", po::value<std::string>()->default_value(""), "run directory to write (empty: print only)")(
+      "snapshot-every", po::value<double>()->default_value(0), "write a snapshot every this many cycles")(
+      "checkpoint-every", po::value<double>()->default_value(0),
+      "write DIR/checkpoint.bin every this many cycles (SIGINT/SIGTERM always checkpoint); resume with "
+      "shaker resume DIR")("threads,t", po::value<int>()->default_value(1),
+                           "threads for this one run (soft backend; the numbers do not depend on it)")(
+      "json", "print summary as JSON on stdout")("quiet,q", "no progress line");
+  auto p = parse(args, desc, "usage: shaker run SCENE [--backend soft] [--set KEY=VALUE ...] [--out DIR]");
+  if (p.help) return 0;
+  Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
+  State initial = initial_from(p.vm, scene);
+  auto backend = make_backend(p.vm["backend"].as<std::string>(), scene, initial);
+  backend->set_threads(p.vm["threads"].as<int>());
+  RunOptions options;
+  options.out_dir = p.vm["out"].as<std::string>();
+  options.quiet = p.vm.count("quiet") > 0;
+  options.snapshot_every_cycles = p.vm["snapshot-every"].as<double>();
+  options.checkpoint_every_cycles = p.vm["checkpoint-every"].as<double>();
+  if (!(options.checkpoint_every_cycles >= 0) || !(options.snapshot_every_cycles >= 0))
+    throw InputError("--checkpoint-every and --snapshot-every must be >= 0 cycles");
+  if (options.checkpoint_every_cycles > 0 && options.out_dir.empty())
+    throw InputError("--checkpoint-every needs --out DIR");
+  options.command_line = command_line;
+  if (!options.out_dir.empty() && std::filesystem::exists(options.out_dir + "/summary.json"))
+    throw InputError("--out " + options.out_dir + ": holds a complete run already; choose another directory");
+  if (!options.out_dir.empty() && std::filesystem::exists(options.out_dir + "/checkpoint.bin"))
+    throw InputError("--out " + options.out_dir +
+                     ": holds an unfinished run; continue it with shaker resume " + options.out_dir +
+                     " or choose another directory");
+  RunSummary r = run_scene(*backend, scene, options);
+  return report_run(r, *backend, scene, options, p.vm.count("json") > 0);
+}
+
+int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, const RunOptions& options,
+               bool json) {
+  Backend* backend = &backend_ref;
+  if (json) {
+    nlohmann::json j = {{"backend", backend->name()}, {"samples", r.samples}};
+    for (const RunField& f : run_fields())
+      if (f.json) j[f.json] = f.value(r);
+    for (auto& [k, v] : r.counters) j[k] = v;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << std::setprecision(4);
+  std::cout << "backend " << backend->name() << "  N = " << scene.N << "  Gamma = " << r.gamma << "  ("
+            << scene.average_cycles << " cycles averaged after " << scene.equilibrate_cycles << ")\n";
+  std::cout << "T_H = " << r.T_H.value * 1e4 << " +- " << r.T_H.error * 1e4 << " cm^2/s^2\n";
+  std::cout << "T_V = " << r.T_V.value * 1e4 << " +- " << r.T_V.error * 1e4 << " cm^2/s^2\n";
+  std::cout << "T_H/T_V = " << temperature_ratio(r) << "   kurtosis = " << r.kurtosis.value << " +- "
+            << r.kurtosis.error << "\n";
+  auto work = r.counters.at(backend->work_unit());
+  std::cout << "wall " << r.wall_seconds << " s, " << work << " " << backend->work_unit() << ", "
+            << work * (backend->work_unit() == "steps" ? scene.N : 1) / r.wall_seconds
+            << (backend->work_unit() == "steps" ? " particle-steps/s" : " events/s") << "\n";
+  if (!options.out_dir.empty()) std::cout << "wrote " << options.out_dir << "/summary.json\n";
+  return 0;
+}
+
+int command_resume(const std::vector<std::string>& args) {
+  po::options_description desc("shaker resume options");
+  desc.add_options()("help,h", "show this help")("dir", po::value<std::string>(),
+                                                 "run directory with checkpoint.bin")(
+      "threads,t", po::value<int>()->default_value(1),
+      "threads for this one run (soft backend; the numbers do not depend on it)")(
+      "json", "print summary as JSON on stdout")("quiet,q", "no progress line");
+  po::positional_options_description pos;
+  pos.add("dir", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(desc).positional(pos).run(), vm);
+  if (vm.count("help")) {
+    std::cout << "usage: shaker resume DIR\n" << desc << "\n";
+    return 0;
+  }
+  if (!vm.count("dir")) throw InputError("resume: give the run directory (shaker resume DIR)");
+  std::string dir = vm["dir"].as<std::string>();
+  std::string path = dir + "/checkpoint.bin";
+  if (std::filesystem::exists(dir + "/summary.json") && !std::filesystem::exists(path))
+    throw InputError(dir + ": the run is complete; nothing to resume");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open checkpoint");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  ArchiveReader archive(unseal(buffer.str(), path), path);
+  CheckpointHeader header = read_checkpoint_header(archive);
+  Scene scene = default_scene(header.scene_overrides);
+  auto backend = make_backend(header.backend, scene, initial_state(scene));
+  backend->set_threads(vm["threads"].as<int>());
+  RunOptions options = header.options;
+  options.out_dir = dir;
+  options.quiet = vm.count("quiet") > 0;
+  RunSummary r = resume_scene(*backend, scene, options, archive);
+  return report_run(r, *backend, scene, options, vm.count("json") > 0);
+}
+
+}  // namespace shaker

@@ -1,0 +1,65 @@
+// shaker sweep: Gamma sweeps of one scene over seeds.
+#include <unistd.h>
+
+#include <iomanip>
+#include <iostream>
+
+#include "apps/backend_registry.hpp"
+#include "apps/cli_options.hpp"
+#include "apps/commands.hpp"
+#include "apps/sweep_jobs.hpp"
+#include "apps/world.hpp"
+#include "core/error.hpp"
+
+namespace po = boost::program_options;
+
+namespace shaker {
+
+int command_sweep(const std::vector<std::string>& args) {
+  po::options_description desc("shaker sweep options");
+  add_scene_options(desc);
+  add_sweep_options(desc);
+  desc.add_options()("seeds", po::value<std::string>()->default_value("1"),
+                     "comma-separated seeds, run in parallel")(
+      "out,o", po::value<std::string>()->default_value(""),
+      "directory: sweeps.csv (one row per seed), seed_K/sweep.csv, fit.json, point_*/");
+  auto p = parse(args, desc,
+                 "usage: shaker sweep SCENE [--backend soft|ed] [--seeds 1,2,3] [--out DIR]\n"
+                 "       mpirun -np K shaker sweep ... spreads the seeds over K ranks");
+  if (p.help) return 0;
+  Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
+  SweepOptions o = sweep_options_from(p.vm);
+  std::vector<long long> seeds = seed_list(p.vm["seeds"].as<std::string>());
+  int jobs = jobs_from(p.vm);
+  o.quiet = !(seeds.size() == 1 && world::size() == 1 && isatty(STDERR_FILENO));
+  const std::string backend = p.vm["backend"].as<std::string>(), out = p.vm["out"].as<std::string>();
+  auto plan = seed_jobs(backend, scene, seeds, o, out);
+  auto outcomes = run_sweep_jobs(plan, jobs, seeds.size() > 1 && isatty(STDERR_FILENO));
+  if (world::rank() != 0) return 0;
+  if (!out.empty()) write_sweep_table(out + "/sweeps.csv", plan, outcomes, {"seed"});
+  std::cout << std::setprecision(4);
+  int failures = 0;
+  for (size_t k = 0; k < seeds.size(); ++k) {
+    const SweepResult& r = outcomes[k].result;
+    if (!outcomes[k].error.empty()) {
+      std::cerr << "shaker sweep: failed: " << plan[k].label << ": " << outcomes[k].error << "\n";
+      ++failures;
+      continue;
+    }
+    std::cout << "seed " << seeds[k] << " (" << r.wall_seconds
+              << " s):\n  Gamma    T_H cm2/s2      T_V cm2/s2      kappa  P0\n";
+    for (const auto& pt : r.points)
+      std::cout << "  " << std::setw(5) << pt.gamma << "  " << std::setw(8) << pt.run.T_H.value * 1e4
+                << " +- " << std::setw(6) << pt.run.T_H.error * 1e4 << "  " << std::setw(8)
+                << pt.run.T_V.value * 1e4 << " +- " << std::setw(6) << pt.run.T_V.error * 1e4 << "  "
+                << std::setw(5) << pt.run.kurtosis.value << "  " << pt.run.with_plate.value << "\n";
+    if (r.fit.ok)
+      std::cout << "  Gamma_c = " << r.fit.gamma_c << " +- " << r.fit.gamma_c_err << " (fit of "
+                << r.fit.points << " points, Gamma " << r.fit.gamma_lo << " .. " << r.fit.gamma_hi << ")\n";
+    else
+      std::cout << "  Gamma_c: no linear window found\n";
+  }
+  return failures == 0 ? 0 : 3;
+}
+
+}  // namespace shaker
