@@ -15,6 +15,7 @@
 #include "apps/backend_registry.hpp"
 #include "apps/cli_options.hpp"
 #include "apps/commands.hpp"
+#include "apps/figure_templates.hpp"
 #include "apps/sweep_jobs.hpp"
 #include "apps/world.hpp"
 #include "core/atomic_file.hpp"
@@ -65,22 +66,7 @@ void combine(GridPoint& g, const std::vector<SweepOutcome>& outcomes) {
 }
 
 std::string gnuplot_map(const std::string& data, const std::string& png, const std::string& backend) {
-  std::ostringstream gp;
-  gp << "set terminal pngcairo size 1300,560 font 'sans,11'\n"
-     << "set output '" << png << "'\n"
-     << "set datafile separator ','\nset datafile missing 'nan'\n"
-     << "set multiplot layout 1,2 title 'Γ_c(ρ, ν), " << backend << " backend'\n"
-     << "set xlabel 'filling fraction ρ'\nset ylabel 'plate frequency ν [Hz]'\n"
-     << "set cblabel 'Γ_c'\nset palette rgbformulae 33,13,10\nset key off\n"
-     << "set offsets 0.05, 0.05, 8, 8\n"
-     << "plot '" << data << "' skip 1 using 1:2:3 with points pt 5 ps 7 lc palette, \\\n"
-     << "     '' skip 1 using 1:2:(sprintf('%.3f\\n±%.3f', $3, $4)) with labels font 'sans,8'\n"
-     << "unset offsets\nset xlabel 'filling fraction ρ'\nset ylabel 'Γ_c'\nset key outside right top\n"
-     << "set offsets 0.03, 0.03, 0, 0\n"
-     << "plot for [nu in system(\"tail -n +2 '" << data << "' | cut -d, -f2 | sort -gu | tr '\\n' ' '\")] '"
-     << data << "' skip 1 using ($2 == nu ? $1 : 1/0):3:4 with yerrorlines title sprintf('ν = %s Hz', nu)\n"
-     << "unset multiplot\n";
-  return gp.str();
+  return figure_script("phase_diagram.gp", {{"data", data}, {"png", png}, {"backend", backend}});
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "apps/backend_registry.hpp"
 #include "apps/cli_options.hpp"
 #include "apps/commands.hpp"
+#include "apps/figure_templates.hpp"
 #include "apps/parallel.hpp"
 #include "apps/sweep_jobs.hpp"
 #include "apps/world.hpp"
@@ -87,71 +88,38 @@ void write_plot_data(const std::string& dir, const std::string& tag, const Sweep
   if (auto* p = nearest(r, 0.6)) histogram(p->run.vz_histogram, "vz_G0.6");
 }
 
-std::string gnuplot_script(const std::string& data, const std::string& figures, const std::string& soft_title,
-                           const std::string& ed_title, const CriticalFit& fs, const CriticalFit& fe) {
-  std::ostringstream g;
-  g << "set terminal pngcairo size 900,650 font 'Sans,12'\nset key top left\n"
-    << "S = '" << data << "/soft'\nE = '" << data << "/ed'\n";
-  g << "reset\nset key top left\nset output '" << figures
-    << "/fig2_temperatures.png'\nset logscale y\nset xlabel 'Gamma'\n"
-    << "set ylabel 'temperature [cm^2/s^2]'\nset title 'Fig. 2: T_H and T_V against Gamma'\n"
-    << "plot S.'_sweep.dat' u 1:2:3 w yerrorlines t 'T_H " << soft_title
-    << "', S.'_sweep.dat' u 1:4:5 w yerrorlines t 'T_V " << soft_title
-    << "', E.'_sweep.dat' u 1:2:3 w yerrorlines t 'T_H " << ed_title
-    << "', E.'_sweep.dat' u 1:4:5 w yerrorlines t 'T_V " << ed_title << "'\nunset logscale y\n";
-  g << "reset\nset key top left\nset output '" << figures << "/fig3_critical.png'\nset xlabel 'Gamma'\n"
-    << "set multiplot layout 1,2 title 'Fig. 3: T_H near Gamma_c with the fit T_H = B (Gamma - Gamma_c)'\n"
-    << "set xrange [0.5:1.3]\nset yrange [0:*]\nset ylabel 'T_H [cm^2/s^2]'\nset samples 400\n"
-    << "fs(x) = (x > " << fs.gamma_c << " && x < " << fs.gamma_hi << ") ? " << fs.slope * 1e4 << " * (x - "
-    << fs.gamma_c << ") : 1/0\nfe(x) = (x > " << fe.gamma_c << " && x < " << fe.gamma_hi << ") ? "
-    << fe.slope * 1e4 << " * (x - " << fe.gamma_c << ") : 1/0\n"
-    << "set title '" << soft_title
-    << "'\nplot S.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 7 t 'T_H', "
-    << "fs(x) lw 2 t 'fit, Gamma_c = " << fmt(fs.gamma_c) << "'\n"
-    << "set title '" << ed_title
-    << "'\nplot E.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 5 t 'T_H', "
-    << "fe(x) lw 2 t 'fit, Gamma_c = " << fmt(fe.gamma_c) << "'\nunset multiplot\n";
-  g << "reset\nset key top left\nset output '" << figures
-    << "/fig4_vx_distribution.png'\nset logscale y\nset yrange [1e-5:2]\n"
-    << "set xrange [-6:6]\nset xlabel 'v_x / v_{rms}'\nset ylabel 'P(v_x / v_{rms})'\n"
-    << "set title 'Fig. 4: horizontal velocity distribution; inset kurtosis against T_H/T_V'\n"
-    << "set multiplot\nplot S.'_vx_G6.dat' w l lw 2 t 'soft Gamma = 6', S.'_vx_G0.8.dat' w l lw 2 t 'soft "
-       "Gamma = 0.8', "
-    << "E.'_vx_G6.dat' w l dt 2 lw 2 t 'ed Gamma = 6', E.'_vx_G0.8.dat' w l dt 2 lw 2 t 'ed Gamma = 0.8', "
-    << "exp(-x*x/2)/sqrt(2*pi) lc rgb 'black' t 'Gaussian'\n"
-    << "set origin 0.58,0.12\nset size 0.38,0.38\nunset logscale y\nset autoscale\nunset title\nset xlabel "
-       "'T_H/T_V'\n"
-    << "set ylabel 'kappa'\nset key off\nplot S.'_sweep.dat' u 8:6 w p pt 7, E.'_sweep.dat' u 8:6 w p pt 5\n"
-    << "unset multiplot\nset origin 0,0\nset size 1,1\nset key top left\n";
-  g << "reset\nset key top left\nset output '" << figures
-    << "/fig5_vz_distribution.png'\nset autoscale\nset logscale y\nset xlabel 'v_z [m/s]'\n"
-    << "set ylabel 'P(v_z)'\nset title 'Fig. 5: vertical velocity distribution at Gamma = 0.6 "
-       "(cluster-gas)'\n"
-    << "plot S.'_vz_G0.6.dat' w l lw 2 t 'soft', E.'_vz_G0.6.dat' w l lw 2 t 'ed'\nunset logscale y\n";
-  g << "reset\nset key top right\nset output '" << figures
-    << "/fig6_P0.png'\nset autoscale\nset yrange [0:1]\nset xlabel 'Gamma'\n"
-    << "set ylabel 'P_0'\nset title 'Fig. 6: fraction P_0 moving with the plate'\n"
-    << "plot S.'_sweep.dat' u 1:9:10 w yerrorlines t 'soft', E.'_sweep.dat' u 1:9:10 w yerrorlines t 'ed'\n";
-  return g.str();
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
 }
 
-std::string positions_script(const std::string& prefix, const std::string& figures, const std::string& tag,
+// Figures 2-6 from the templates in scripts/figures, with the two main sweeps' fits filled in.
+std::string gnuplot_script(const std::string& data, const std::string& figures, const CriticalFit& fs,
+                           const CriticalFit& fe) {
+  std::map<std::string, std::string> values = {{"data", data},
+                                               {"figures", figures},
+                                               {"soft_gamma_c", number(fs.gamma_c)},
+                                               {"soft_gamma_hi", number(fs.gamma_hi)},
+                                               {"soft_slope_cm2_s2", number(fs.slope * 1e4)},
+                                               {"soft_gamma_c_3", fmt(fs.gamma_c)},
+                                               {"ed_gamma_c", number(fe.gamma_c)},
+                                               {"ed_gamma_hi", number(fe.gamma_hi)},
+                                               {"ed_slope_cm2_s2", number(fe.slope * 1e4)},
+                                               {"ed_gamma_c_3", fmt(fe.gamma_c)}};
+  std::string script = figure_script("reproduce_header.gp", values);
+  for (const char* name : {"fig2_temperatures.gp", "fig3_critical.gp", "fig4_vx_distribution.gp",
+                           "fig5_vz_distribution.gp", "fig6_P0.gp"})
+    script += figure_script(name, values);
+  return script;
+}
+
+// Fig. 1: instantaneous and accumulated positions at Gamma = 1.0 and 0.6.
+std::string positions_script(const std::string& data, const std::string& figures, const std::string& tag,
                              double box, double cycles) {
-  // Fig. 1: instantaneous and accumulated positions at Gamma = 1.0 and 0.6.
-  std::ostringstream g;
-  g << "reset\nset terminal pngcairo size 1000,1000 font 'Sans,11'\nset output '" << figures
-    << "/fig1_positions_" << tag << ".png'\nset multiplot layout 2,2 title 'Fig. 1 (" << tag
-    << "): positions, instantaneous (left) and over " << cycles
-    << " cycles (right)'\nset size ratio -1\nunset key\nset xrange [0:" << box << "]\nset yrange [0:" << box
-    << "]\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset datafile separator whitespace\n";
-  for (const char* gamma : {"1.000", "0.600"}) {
-    std::string point = prefix + "_point_" + gamma;
-    g << "set title 'Gamma = " << gamma << "'\nplot '" << point << ".xyz' every ::2 u 2:3 w p pt 7 ps 0.35\n";
-    g << "set datafile separator ','\nplot '" << point
-      << ".csv' every ::1 u 2:3 w d\nset datafile separator whitespace\n";
-  }
-  g << "unset multiplot\n";
-  return g.str();
+  return figure_script(
+      "fig1_positions.gp",
+      {{"data", data}, {"figures", figures}, {"tag", tag}, {"box", number(box)}, {"cycles", number(cycles)}});
 }
 
 // Copies the Fig. 1 inputs of a sweep (final state and traced positions at 1.0 and 0.6) to flat names.
@@ -271,12 +239,10 @@ int command_reproduce(const std::vector<std::string>& args) {
   write_plot_data(data, "ed", ed->result);
   collect_positions(soft->dir, data, "soft");
   collect_positions(ed->dir, data, "ed");
-  write_text(
-      data + "/figures.gp",
-      gnuplot_script(data, figures, "soft", "ed", soft->result.fit, ed->result.fit) +
-          positions_script(data + "/soft", figures, "soft", soft->scene.box_side(),
-                           soft->scene.average_cycles) +
-          positions_script(data + "/ed", figures, "ed", ed->scene.box_side(), ed->scene.average_cycles));
+  write_text(data + "/figures.gp",
+             gnuplot_script(data, figures, soft->result.fit, ed->result.fit) +
+                 positions_script(data, figures, "soft", soft->scene.box_side(), soft->scene.average_cycles) +
+                 positions_script(data, figures, "ed", ed->scene.box_side(), ed->scene.average_cycles));
   bool plotted = std::system(("gnuplot '" + data + "/figures.gp' 2>" + data + "/gnuplot.log").c_str()) == 0;
   if (!plotted)
     std::cerr << "shaker reproduce: gnuplot failed or is missing (scripts/setup installs it); see " << data
