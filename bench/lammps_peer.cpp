@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "apps/backend_registry.hpp"
-#include "bench/bench_args.hpp"
+#include "bench/bench_common.hpp"
 #include "core/initial_state.hpp"
 #include "core/observers.hpp"
 #include "core/run.hpp"
@@ -36,19 +36,13 @@
 using namespace shaker;
 
 namespace {
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 void write_lammps(const std::string& dir, const Scene& s, const State& st, double dt, long steps, int every) {
   std::ofstream data(dir + "/layer.data");
   data.precision(17);
   const double density = s.m / (4.0 / 3.0 * M_PI * s.R * s.R * s.R);
   data << "shaker warm state\n\n"
        << st.size() << " atoms\n1 atom types\n\n0 " << st.box << " xlo xhi\n0 " << st.box
-       << " ylo yhi\n-0.005 " << std::max(0.02, st.z.maxCoeff() + 0.01)
-       << " zlo zhi\n\nAtoms # sphere\n\n";
+       << " ylo yhi\n-0.005 " << std::max(0.02, st.z.maxCoeff() + 0.01) << " zlo zhi\n\nAtoms # sphere\n\n";
   for (int i = 0; i < st.size(); ++i)
     data << i + 1 << " 1 " << 2 * s.R << " " << density << " " << st.x[i] << " " << st.y[i] << " " << st.z[i]
          << "\n";
@@ -176,9 +170,9 @@ int main(int argc, char** argv) {
       ratios.push_back(ours.back() / theirs.back());
     }
     std::printf("| %.1f | %.3g | %.3g | %.2f | %.4g ± %.2g | %.4g ± %.2g | %.4g ± %.2g | %.4g ± %.2g |\n",
-                gamma, median(ours), median(theirs), median(ratios), mine.T_H.value * 1e4,
-                mine.T_H.error * 1e4, peer.t_h * 1e4, peer.t_h_err * 1e4, mine.T_V.value * 1e4,
-                mine.T_V.error * 1e4, peer.t_v * 1e4, peer.t_v_err * 1e4);
+                gamma, bench::median(ours), bench::median(theirs), bench::median(ratios),
+                mine.T_H.value * 1e4, mine.T_H.error * 1e4, peer.t_h * 1e4, peer.t_h_err * 1e4,
+                mine.T_V.value * 1e4, mine.T_V.error * 1e4, peer.t_v * 1e4, peer.t_v_err * 1e4);
     std::fflush(stdout);
   }
   std::printf("(temperatures in cm^2/s^2; rates: medians of %d alternated runs on one core)\n", repeats);

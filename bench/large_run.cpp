@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/bench_args.hpp"
+#include "bench/bench_common.hpp"
 #include "core/initial_state.hpp"
 #include "core/scene.hpp"
 #include "softsphere/soft_backend.hpp"
@@ -29,11 +29,6 @@ double resident_mib() {
   long pages = 0, resident = 0;
   statm >> pages >> resident;
   return resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1 << 20);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 }  // namespace
@@ -98,11 +93,11 @@ int main(int argc, char** argv) {
         double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         rates[k].push_back((b.counters()["steps"] - s0) * N / seconds);
       }
-    const double base = median(rates[0]);
+    const double base = bench::median(rates[0]);
     const double steps_per_rebuild =
         (b.counters()["steps"] - steps0) / std::max(1.0, b.counters()["neighbour_rebuilds"] - rebuilds0);
     for (size_t k = 0; k < thread_counts.size(); ++k) {
-      double m = median(rates[k]);
+      double m = bench::median(rates[k]);
       std::printf("| %.0f | %.0f | %.3g | %.3g | %.2f | %.3g | %.3g | %.1f | %.0f MiB | %.0f |\n", N,
                   thread_counts[k], m, m / thread_counts[k], m / base,
                   *std::min_element(rates[k].begin(), rates[k].end()),

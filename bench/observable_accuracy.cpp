@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "apps/backend_registry.hpp"
-#include "bench/bench_args.hpp"
+#include "bench/bench_common.hpp"
 #include "core/initial_state.hpp"
 #include "core/run.hpp"
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "apps/backend_registry.hpp"
-#include "bench/bench_args.hpp"
+#include "bench/bench_common.hpp"
 #include "core/initial_state.hpp"
 #include "core/scene.hpp"
 #include "softsphere/soft_backend.hpp"
@@ -37,10 +37,6 @@ Sample measure(const std::string& backend, const Scene& scene, const State& warm
   return {seconds, b->counters()[b->work_unit()] - work0, cycles};
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -106,17 +102,17 @@ int main(int argc, char** argv) {
         rusage usage{};
         getrusage(RUSAGE_SELF, &usage);
         std::printf("| %s | %.0f | %.2f | %.3g %s | %.3g | %.3g | %s | %.0f MiB |\n", name, N, gamma,
-                    median(rate), unit, *std::min_element(rate.begin(), rate.end()),
+                    bench::median(rate), unit, *std::min_element(rate.begin(), rate.end()),
                     *std::max_element(rate.begin(), rate.end()),
                     per > 0 ? (std::to_string(per) + " events").c_str() : "-", usage.ru_maxrss / 1024.0);
         std::fflush(stdout);
       };
       row("soft", soft_rate, "particle-steps/s", 0);
-      row("ed", ed_rate, "events/s", median(ed_per));
+      row("ed", ed_rate, "events/s", bench::median(ed_per));
       if (gamma == gammas.front()) {
         double steps_per_cycle = 1 / (scene.nu * SoftSphereBackend::fitted_time_step(scene));
-        soft_cost.push_back({N, N * steps_per_cycle / median(soft_rate)});
-        ed_cost.push_back({N, median(ed_per) * N / median(ed_rate)});
+        soft_cost.push_back({N, N * steps_per_cycle / bench::median(soft_rate)});
+        ed_cost.push_back({N, bench::median(ed_per) * N / bench::median(ed_rate)});
       }
     }
   // Cost growth: least-squares slope of log(seconds per cycle) against log(N).
