@@ -10,20 +10,20 @@
 
 namespace shaker {
 
-struct Unit {
+struct ThreadTask {
   std::string label;
   std::function<void()> work;
   std::string error;  // empty when it succeeded
 };
 
-inline void run_units(std::vector<Unit>& units, int jobs) {
+inline void run_on_threads(std::vector<ThreadTask>& tasks, int jobs) {
   std::atomic<size_t> next{0};
   auto worker = [&] {
-    for (size_t k; (k = next++) < units.size();) {
+    for (size_t k; (k = next++) < tasks.size();) {
       try {
-        units[k].work();
+        tasks[k].work();
       } catch (const std::exception& e) {
-        units[k].error = e.what();
+        tasks[k].error = e.what();
       }
     }
   };

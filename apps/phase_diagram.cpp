@@ -108,7 +108,7 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   const auto seeds = seed_list(vm["seeds"].as<std::string>());
   const int threads = jobs_from(vm);
   if (out.empty()) throw InputError("--out: a directory is needed for the table and the map");
-  Part part;
+  JobArrayPart part;
   if (vm.count("part")) {
     const std::string text = vm["part"].as<std::string>();
     char slash = 0;

@@ -37,7 +37,7 @@ struct Variant {
   double max_gamma = 100;  // schedule starts at the first point not above this
 };
 
-struct Job {
+struct VariantSweep {
   const Variant* variant;
   long long seed;
   Scene scene;
@@ -187,14 +187,15 @@ int command_reproduce(const std::vector<std::string>& args) {
       {"ed_N8000", "event-driven, N = 8000 (from Gamma = 2)", "ed", {"N=8000"}, 2},
   };
   std::vector<long long> seeds = quick ? std::vector<long long>{1} : std::vector<long long>{1, 2, 3};
-  std::vector<Job> plan;
+  std::vector<VariantSweep> plan;
   for (const auto& v : all_variants) {
     if (quick && v.key != "soft" && v.key != "ed") continue;
     for (long long seed : seeds) {
       std::vector<std::string> o = common;
       o.insert(o.end(), v.overrides.begin(), v.overrides.end());
       o.push_back("seed=" + std::to_string(seed));
-      Job job{&v, seed, default_scene(o), {}, out + "/" + v.key + "/seed_" + std::to_string(seed), {}};
+      VariantSweep job{&v, seed, default_scene(o), {}, out + "/" + v.key + "/seed_" + std::to_string(seed),
+                       {}};
       for (double g : quick ? quick_sweep_gammas() : default_sweep_gammas())
         if (g <= v.max_gamma) job.options.gammas.push_back(g);
       if (seed == 1 && (v.key == "soft" || v.key == "ed")) job.options.trace_gammas = {1.0, 0.6};
@@ -204,7 +205,7 @@ int command_reproduce(const std::vector<std::string>& args) {
   }
   // Largest first, so the pool does not end waiting on one long sweep.
   std::stable_sort(plan.begin(), plan.end(),
-                   [](const Job& a, const Job& b) { return a.scene.N > b.scene.N; });
+                   [](const VariantSweep& a, const VariantSweep& b) { return a.scene.N > b.scene.N; });
   std::vector<SweepJob> sweeps;
   for (const auto& job : plan)
     sweeps.push_back({job.variant->key + " seed " + std::to_string(job.seed), job.variant->backend, job.scene,
@@ -222,13 +223,13 @@ int command_reproduce(const std::vector<std::string>& args) {
       std::cerr << "shaker reproduce: failed: " << sweeps[k].label << ": " << outcomes[k].error << "\n";
   }
 
-  auto find = [&](const std::string& key, long long seed) -> const Job* {
+  auto find = [&](const std::string& key, long long seed) -> const VariantSweep* {
     for (const auto& j : plan)
       if (j.variant->key == key && j.seed == seed && !j.result.points.empty()) return &j;
     return nullptr;
   };
-  const Job* soft = find("soft", 1);
-  const Job* ed = find("ed", 1);
+  const VariantSweep* soft = find("soft", 1);
+  const VariantSweep* ed = find("ed", 1);
   if (!soft || !ed) throw std::runtime_error("the main sweeps failed; see above");
 
   namespace fs = std::filesystem;
@@ -329,7 +330,7 @@ int command_reproduce(const std::vector<std::string>& args) {
       std::vector<CriticalFit> fits;
       std::string per;
       for (long long seed : seeds)
-        if (const Job* j = find(v.key, seed); j && j->result.fit.ok) {
+        if (const VariantSweep* j = find(v.key, seed); j && j->result.fit.ok) {
           fits.push_back(j->result.fit);
           per += (per.empty() ? "" : ", ") + pm(j->result.fit.gamma_c, j->result.fit.gamma_c_err);
         }

@@ -109,11 +109,11 @@ int default_threads_per_rank() {
 }
 
 std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress,
-                                         Part part) {
+                                         JobArrayPart part) {
   const bool split = part.count > 0;  // a job-array task: this process is one "rank" of part.count, alone
   const int rank = split ? part.index : world::rank(), ranks = split ? part.count : world::size();
   std::vector<SweepOutcome> outcomes(jobs.size());
-  std::vector<Unit> units;
+  std::vector<ThreadTask> units;
   std::vector<size_t> mine;
   std::mutex print;
   const auto start = std::chrono::steady_clock::now();
@@ -150,7 +150,7 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
     mine.push_back(k);
     units.push_back({jobs[k].label, [&, k] { run_one(k); }, ""});
   }
-  run_units(units, threads);
+  run_on_threads(units, threads);
   for (size_t u = 0; u < units.size(); ++u)
     if (!units[u].error.empty()) outcomes[mine[u]].error = units[u].error;  // thrown outside the sweep
   if (split) {

@@ -29,11 +29,11 @@ struct SweepOutcome {
 // a filesystem they share (as cluster home and scratch filesystems are).
 // part {K, P}: a job-array task runs the jobs k with k mod P = K, as rank K of P would, with no MPI; it
 // writes those jobs' files and returns the others as "run by another part".
-struct Part {
+struct JobArrayPart {
   int index = 0, count = 0;  // count 0: not split
 };
 std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress,
-                                         Part part = {});
+                                         JobArrayPart part = {});
 // The fit of a job that a part finished, from its dir/fit.json (points are not re-read); an error if absent.
 SweepOutcome read_finished_sweep(const SweepJob& job);
 

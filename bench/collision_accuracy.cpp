@@ -53,8 +53,8 @@ int main(int argc, char** argv) {
       double e_err = 0, t_err = 0, b_err = 0, cpu = 0;
       for (double phase : phases) {
         auto start = std::chrono::steady_clock::now();
-        // Slow normal approach for the oblique cases, so that the line of centres barely turns (see the
-        // tests).
+        // Slow normal approach for the oblique cases, so that the line of centres barely turns
+        // (see the tests).
         ProbeResult r = which == 0   ? probe_pair(scene, 0.1, 0.0, dt, phase)
                         : which == 1 ? probe_pair(scene, 0.002, 0.001, dt, phase)
                                      : probe_wall(scene, 0.05, 0.02, dt, phase);

@@ -10,8 +10,8 @@ namespace shaker {
 // layout = lattice: N sites drawn at random from a triangular lattice with spacing >= 2R, for dense layers.
 State initial_state(const Scene& scene);
 
-// Checks a state against a scene (count, box, radius, no overlap, nothing below the plate). Throws
-// InputError.
+// Checks a state against a scene (count, box, radius, no overlap, nothing below the
+// plate). Throws InputError.
 void validate_state(const State& state, const Scene& scene, const std::string& name);
 
 }  // namespace shaker

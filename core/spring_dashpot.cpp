@@ -30,7 +30,7 @@ double NormalLaw::restitution() const {
   double wd = damped_freq();
   double t = force_zero_time();
   if (!clipped) return std::exp(-damping * t);
-  // e = -delta'(t_f) / v0 with delta'(t)/v0 = exp(-beta t) (cos wd t - beta/wd sin wd t).
+  // e = -delta'(t_f) / v0 with delta'(t)/v0 = exp(-b t) (cos wd t - b/wd sin wd t).
   return -std::exp(-damping * t) * (std::cos(wd * t) - damping / wd * std::sin(wd * t));
 }
 
@@ -38,7 +38,7 @@ double NormalLaw::contact_duration() const {
   double wd = damped_freq();
   double t = force_zero_time();
   if (!clipped) return t;
-  // delta(t)/v0 = exp(-beta t) sin(wd t)/wd; after t_f the spheres coast apart at speed e v0.
+  // delta(t)/v0 = exp(-b t) sin(wd t)/wd; after t_f the spheres coast apart at speed e v0.
   double overlap = std::exp(-damping * t) * std::sin(wd * t) / wd;
   return t + overlap / restitution();
 }

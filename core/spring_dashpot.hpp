@@ -4,12 +4,12 @@
 // `match = soft` takes its restitution from here.
 //
 // Overlap delta of a pair (reduced mass m/2, forces Y m delta and gamma_n m d(delta)/dt on each sphere):
-//     delta'' + 2 beta delta' + w0^2 delta = 0,  pair: beta = gamma_n,   w0^2 = 2 Y
-//                                               wall: beta = gamma_n/2, w0^2 = Y
+//     delta'' + 2 b delta' + w0^2 delta = 0,  pair: b = gamma_n,   w0^2 = 2 Y
+//                                               wall: b = gamma_n/2, w0^2 = Y
 // Unclipped (the paper's law as written) the contact ends when delta returns to 0:
-//     t_c = pi / wd,  wd = sqrt(w0^2 - beta^2),  e = exp(-beta t_c).
+//     t_c = pi / wd,  wd = sqrt(w0^2 - b^2),  e = exp(-b t_c).
 // Clipped (normal force never attractive) the force vanishes first at
-//     wd t_f = pi - atan2(2 beta wd, w0^2 - 2 beta^2), and then e = exp(-beta t_f) (cos wd t_f - beta/wd sin
+//     wd t_f = pi - atan2(2 b wd, w0^2 - 2 b^2), and then e = exp(-b t_f) (cos wd t_f - b/wd sin
 //     wd t_f)
 // after which the spheres separate at constant speed while still overlapping.
 // Tangential viscous force F = -gamma_s m u on the contact-point slip u (spin included):
@@ -24,7 +24,7 @@ namespace shaker {
 enum class ContactGeometry { pair, wall };
 
 struct NormalLaw {
-  double damping;       // beta, s^-1
+  double damping;       // b, s^-1
   double natural_freq;  // w0, rad/s
   bool clipped;
   double damped_freq() const;            // wd, rad/s; throws InputError when overdamped

@@ -10,16 +10,15 @@
 
 namespace shaker {
 
-// |n_z| beyond which a gentle pair contact gets the minimum rebound: any tilt lets gravity or the plate close
-// a slowly parting pair again within nanoseconds (seen at n_z = 0.05), so only truly horizontal contacts are
-// spared.
+// |n_z| beyond which a gentle pair contact gets the minimum rebound: any tilt lets gravity or the plate
+// close a slowly parting pair again within nanoseconds (seen at n_z = 0.05), so only truly horizontal
+// contacts are spared.
 constexpr double kLeaningContact = 1e-6;
 // A sphere whose centre is within this fraction of R of the resting height counts as touching the plate.
 constexpr double kPlateTouchFraction = 1e-9;
 
-// TC model: the window after a pair collision within which the next one is elastic and smooth; by default
-// the soft law's pair contact duration (a hard collision cannot resolve a sphere's contacts closer than
-// that).
+// TC model: the window after a pair collision within which the next one is elastic and smooth; by default the
+// soft law's pair contact duration (a hard collision cannot resolve a sphere's contacts closer than that).
 inline double tc_window(const Scene& s) {
   return s.tc_model > 0 ? s.tc_model : contact_duration(s, ContactGeometry::pair);
 }

@@ -273,9 +273,9 @@ void EventDrivenBackend::do_pair(int i, int j) {
   } else {
     resting_[i] = resting_[j] = 0;
   }
-  // Putting a sphere on the plate removes its vertical speed, which can leave a gentle pair still
-  // approaching: it would collide again at once. Part such a pair horizontally at a tiny speed instead
-  // (counted).
+  // Putting a sphere on the plate removes its vertical speed, which can leave a gentle pair
+  // still approaching: it would collide again at once. Part such a pair horizontally at a tiny
+  // speed instead (counted).
   Eigen::Vector3d va(vx_[i], vy_[i], vz_[i]), vb(vx_[j], vy_[j], vz_[j]);
   double parting = (vb - va).dot(n), nh2 = n.x() * n.x() + n.y() * n.y();
   const double tiny = kHorizontalPartingFraction * rest_speed_;
@@ -329,8 +329,8 @@ void EventDrivenBackend::do_leave(int i) {
   double gamma = drive_.gamma(now_);
   if (drive_.plate_acceleration(now_) <= -g_ * (1 - 1e-9) && gamma > 1) {
     resting_[i] = 0;
-    // Until the plate's acceleration returns to -g (the middle of the window is a safe bound) the gap only
-    // grows.
+    // Until the plate's acceleration returns to -g (the middle of the window is a safe bound) the
+    // gap only grows.
     plate_clear_until_[i] = now_ + drive_.departure_half_window(now_);
     ++collisions_[i];
     ++counts_.plate_departures;

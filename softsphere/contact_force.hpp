@@ -5,9 +5,9 @@
 // time); the loops in soft_backend.cpp gather positions and predicted velocities and hand them here, so the
 // law never sees an array, the neighbour list or the integrator.
 //
-// Template flags are the physics a scene switches off (rotation when gamma_s = 0, clipping of the attractive
-// end of a contact, spin in the slip); they are compile-time so that the hot loops carry no branches for
-// them.
+// Template flags are the physics a scene switches off (rotation when gamma_s = 0, clipping of the
+// attractive end of a contact, spin in the slip); they are compile-time so that the hot loops carry no
+// branches for them.
 #include <cmath>
 
 #include "core/scene.hpp"

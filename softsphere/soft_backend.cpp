@@ -15,8 +15,8 @@
 namespace shaker {
 
 namespace {
-// An overlap deeper than this fraction of R means the time step or the stiffness is wrong for the impact
-// speeds.
+// An overlap deeper than this fraction of R means the time step or the stiffness is wrong for
+// the impact speeds.
 constexpr double kMaxOverlapFraction = 0.5;
 }  // namespace
 
@@ -163,7 +163,7 @@ struct GravityAndPlate {
 }  // namespace
 
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
-void SoftSphereBackend::forces(double t, double c) {
+void SoftSphereBackend::forces(double t, double predictor) {
   // Full force evaluation at the present positions (used once, for a(0)); the time steps fuse the plate part
   // into the drift loop instead.
   const int nxt = 1 - cur_;
@@ -171,15 +171,16 @@ void SoftSphereBackend::forces(double t, double c) {
   const GravityAndPlate<kRotation, kPlate, kClip, kSpinSlip> external{{law_}, g_, zp, vzp, max_overlap_};
   double touching = 0, too_deep = 0, unused_b = 0;
   for (int i = 0; i < n_; ++i) {
-    external(z_[i], vx_[i] + c * ax_[cur_][i], vy_[i] + c * ay_[cur_][i], vz_[i] + c * az_[cur_][i],
-             wx_[i] + c * alpha_x_[cur_][i], wy_[i] + c * alpha_y_[cur_][i], ax_[nxt][i], ay_[nxt][i],
-             az_[nxt][i], kRotation ? alpha_x_[nxt][i] : unused_b, kRotation ? alpha_y_[nxt][i] : unused_b,
-             touching, too_deep);
+    external(z_[i], vx_[i] + predictor * ax_[cur_][i], vy_[i] + predictor * ay_[cur_][i],
+             vz_[i] + predictor * az_[cur_][i], wx_[i] + predictor * alpha_x_[cur_][i],
+             wy_[i] + predictor * alpha_y_[cur_][i], ax_[nxt][i], ay_[nxt][i], az_[nxt][i],
+             kRotation ? alpha_x_[nxt][i] : unused_b, kRotation ? alpha_y_[nxt][i] : unused_b, touching,
+             too_deep);
     if constexpr (kRotation) alpha_z_[nxt][i] = 0.0;
   }
   wall_contact_steps_ += static_cast<long long>(touching);
   if (too_deep > 0) note_wall_overlap(t, zp);
-  pair_forces<kRotation, kClip, kSpinSlip>(t, c);
+  pair_forces<kRotation, kClip, kSpinSlip>(t, predictor);
 }
 
 void SoftSphereBackend::note_wall_overlap(double t, double zp) {
@@ -191,12 +192,12 @@ void SoftSphereBackend::note_wall_overlap(double t, double zp) {
 }
 
 template <bool kRotation, bool kClip, bool kSpinSlip>
-void SoftSphereBackend::band_forces(const ThreadBand& band, double c, long long& contacts, double& deepest,
-                                    int& deepest_pair) {
+void SoftSphereBackend::band_forces(const ThreadBand& band, double predictor, long long& contacts,
+                                    double& deepest, int& deepest_pair) {
   // Adds the contacts of the band's pairs to its own spheres (buffer 1 - cur_, velocities predicted as
-  // v + c a_old), visiting them in ascending list order: the other bands' pairs reaching in from before, its
-  // own, those from after. With threads each band is one thread's; on one thread the band is everything.
-  // Few pairs touch per step, so a plain scalar loop.
+  // v + predictor a_old), visiting them in ascending list order: the other bands' pairs reaching in from
+  // before, its own, those from after. With threads each band is one thread's; on one thread the band is
+  // everything. Few pairs touch per step, so a plain scalar loop.
   const int nxt = 1 - cur_;
   const PairContactLaw<kRotation, kClip, kSpinSlip> law{law_};
   const double *x = x_.data(), *y = y_.data(), *z = z_.data();
@@ -219,14 +220,14 @@ void SoftSphereBackend::band_forces(const ThreadBand& band, double c, long long&
     double d2 = rx * rx + ry * ry + rz * rz;
     if (!law.touches(d2)) return;
     // Velocity of i relative to j and the spin sum, predicted at t.
-    double ux = (vx[i] + c * oax[i]) - (vx[j] + c * oax[j]);
-    double uy = (vy[i] + c * oay[i]) - (vy[j] + c * oay[j]);
-    double uz = (vz[i] + c * oaz[i]) - (vz[j] + c * oaz[j]);
+    double ux = (vx[i] + predictor * oax[i]) - (vx[j] + predictor * oax[j]);
+    double uy = (vy[i] + predictor * oay[i]) - (vy[j] + predictor * oay[j]);
+    double uz = (vz[i] + predictor * oaz[i]) - (vz[j] + predictor * oaz[j]);
     double ox = 0, oy = 0, oz = 0;
     if constexpr (kRotation && kSpinSlip) {
-      ox = wx[i] + c * obx[i] + wx[j] + c * obx[j];
-      oy = wy[i] + c * oby[i] + wy[j] + c * oby[j];
-      oz = wz[i] + c * obz[i] + wz[j] + c * obz[j];
+      ox = wx[i] + predictor * obx[i] + wx[j] + predictor * obx[j];
+      oy = wy[i] + predictor * oby[i] + wy[j] + predictor * oby[j];
+      oz = wz[i] + predictor * obz[i] + wz[j] + predictor * obz[j];
     }
     const PairContactForce f = law(rx, ry, rz, d2, ux, uy, uz, ox, oy, oz);
     if (own) {
@@ -249,7 +250,7 @@ void SoftSphereBackend::band_forces(const ThreadBand& band, double c, long long&
 }
 
 template <bool kRotation, bool kClip, bool kSpinSlip>
-void SoftSphereBackend::pair_forces(double t, double c) {
+void SoftSphereBackend::pair_forces(double t, double predictor) {
   // Each thread adds forces to its own band of spheres only, so every sphere gets the serial additions in
   // the serial order; a pair that straddles two bands is evaluated by both (a few per cent of the list) and
   // counted by the band that generated it.
@@ -259,7 +260,7 @@ void SoftSphereBackend::pair_forces(double t, double c) {
   const int threads = threads_;
   if (!banded()) {
     whole_list_.slot_end = n_, whole_list_.pair_end = list_.size();
-    band_forces<kRotation, kClip, kSpinSlip>(whole_list_, c, contacts, deepest, deepest_pair);
+    band_forces<kRotation, kClip, kSpinSlip>(whole_list_, predictor, contacts, deepest, deepest_pair);
   } else {
 #pragma omp parallel num_threads(threads) reduction(+ : contacts)
     {
@@ -270,7 +271,7 @@ void SoftSphereBackend::pair_forces(double t, double c) {
 #endif
       double my_deepest = deepest_overlap_;
       int my_pair = -1;
-      band_forces<kRotation, kClip, kSpinSlip>(band, c, contacts, my_deepest, my_pair);
+      band_forces<kRotation, kClip, kSpinSlip>(band, predictor, contacts, my_deepest, my_pair);
 #pragma omp critical(shaker_deepest)
       if (my_pair >= 0 &&
           (my_deepest > deepest || (my_deepest == deepest && (deepest_pair < 0 || my_pair < deepest_pair))))
@@ -284,7 +285,7 @@ void SoftSphereBackend::pair_forces(double t, double c) {
 }
 
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
-void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, double c, double zp,
+void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, double predictor, double zp,
                                     double vzp, double& moved_far, double& too_deep, double& touching) {
   // Kick, drift, displacement since the list build, gravity and the plate, for spheres [begin, end).
   const int nxt = 1 - cur_;
@@ -329,8 +330,9 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
       wx[i] = wxi, wy[i] = wyi, wz[i] += kick * obz[i];
     }
     double bxi, byi;
-    external(zi, vxi + c * oax[i], vyi + c * oay[i], vzi + c * oaz[i], wxi + c * (kRotation ? obx[i] : 0.0),
-             wyi + c * (kRotation ? oby[i] : 0.0), ax[i], ay[i], az[i], bxi, byi, touch, deep);
+    external(zi, vxi + predictor * oax[i], vyi + predictor * oay[i], vzi + predictor * oaz[i],
+             wxi + predictor * (kRotation ? obx[i] : 0.0), wyi + predictor * (kRotation ? oby[i] : 0.0),
+             ax[i], ay[i], az[i], bxi, byi, touch, deep);
     if constexpr (kRotation) bx[i] = bxi, by[i] = byi, bz[i] = 0.0;
   }
   moved_far += moved, too_deep += deep, touching += touch;
@@ -339,7 +341,7 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
 void SoftSphereBackend::step(double h) {
   // One fused pass: kick, drift, displacement since the list build, gravity and the plate at t + h.
-  const double kick = pending_kick_ + 0.5 * h, c = 0.5 * h;
+  const double kick = pending_kick_ + 0.5 * h, predictor = 0.5 * h;
   const double t = time_ + h;
   const double zp = kPlate ? drive_.plate_height(t) : 0.0, vzp = kPlate ? drive_.plate_velocity(t) : 0.0;
   const int nxt = 1 - cur_;
@@ -347,7 +349,7 @@ void SoftSphereBackend::step(double h) {
   double moved_far = 0, too_deep = 0, touching = 0;
   const int n = n_, threads = threads_;
   if (threads == 1) {
-    drift_range<kRotation, kPlate, kClip, kSpinSlip>(0, n, h, kick, c, zp, vzp, moved_far, too_deep,
+    drift_range<kRotation, kPlate, kClip, kSpinSlip>(0, n, h, kick, predictor, zp, vzp, moved_far, too_deep,
                                                      touching);
   } else {
 #pragma omp parallel num_threads(threads) reduction(+ : moved_far, too_deep, touching)
@@ -361,17 +363,17 @@ void SoftSphereBackend::step(double h) {
       const int begin = static_cast<int>((static_cast<long long>(n) * part / parts) & ~7LL);
       const int end =
           part + 1 == parts ? n : static_cast<int>((static_cast<long long>(n) * (part + 1) / parts) & ~7LL);
-      drift_range<kRotation, kPlate, kClip, kSpinSlip>(begin, end, h, kick, c, zp, vzp, moved_far, too_deep,
-                                                       touching);
+      drift_range<kRotation, kPlate, kClip, kSpinSlip>(begin, end, h, kick, predictor, zp, vzp, moved_far,
+                                                       too_deep, touching);
     }
   }
   time_ = t;
   wall_contact_steps_ += static_cast<long long>(touching);
   if (too_deep > 0) note_wall_overlap(t, zp);
   if (moved_far > 0) rebuild_neighbours();
-  pair_forces<kRotation, kClip, kSpinSlip>(t, c);
+  pair_forces<kRotation, kClip, kSpinSlip>(t, predictor);
   cur_ = nxt;
-  pending_kick_ = c;
+  pending_kick_ = predictor;
   ++steps_;
 }
 
@@ -414,7 +416,7 @@ void SoftSphereBackend::check_watchdogs() {
 
 const State& SoftSphereBackend::state() {
   if (sync_time_ == time_) return sync_;
-  const double c = pending_kick_;
+  const double predictor = pending_kick_;
   const auto& ax = ax_[cur_];
   const auto& ay = ay_[cur_];
   const auto& az = az_[cur_];
@@ -423,12 +425,12 @@ const State& SoftSphereBackend::state() {
     sync_.x[i] = wrap_periodic(x_[k], box_);
     sync_.y[i] = wrap_periodic(y_[k], box_);
     sync_.z[i] = z_[k];
-    sync_.vx[i] = vx_[k] + c * ax[k];
-    sync_.vy[i] = vy_[k] + c * ay[k];
-    sync_.vz[i] = vz_[k] + c * az[k];
-    sync_.wx[i] = wx_[k] + c * alpha_x_[cur_][k];
-    sync_.wy[i] = wy_[k] + c * alpha_y_[cur_][k];
-    sync_.wz[i] = wz_[k] + c * alpha_z_[cur_][k];
+    sync_.vx[i] = vx_[k] + predictor * ax[k];
+    sync_.vy[i] = vy_[k] + predictor * ay[k];
+    sync_.vz[i] = vz_[k] + predictor * az[k];
+    sync_.wx[i] = wx_[k] + predictor * alpha_x_[cur_][k];
+    sync_.wy[i] = wy_[k] + predictor * alpha_y_[cur_][k];
+    sync_.wz[i] = wz_[k] + predictor * alpha_z_[cur_][k];
   }
   sync_.time = time_;
   sync_time_ = time_;

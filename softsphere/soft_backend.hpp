@@ -44,8 +44,8 @@ class SoftSphereBackend final : public Backend {
   void load(ArchiveReader& archive) override;
 
   double time_step() const { return dt_; }
-  // The step a scene gets: its dt (or t_c / dt_fraction), shrunk to fit a whole number into a sample
-  // interval.
+  // The step a scene gets: its dt (or t_c / dt_fraction), shrunk to fit a whole number into
+  // a sample interval.
   static double fitted_time_step(const Scene& scene);
   long long neighbour_pairs() const { return list_.size(); }
   // Threads for one run (OpenMP). Any count gives bit-identical trajectories: each sphere's forces are

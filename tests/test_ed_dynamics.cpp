@@ -63,8 +63,8 @@ TEST_CASE("a ball dropped on a still plate comes to rest in finite time and fini
   CHECK(b.counters()["remedy_rest_on_plate"] == 1);
   CHECK(q.z[0] == s.R);
   CHECK(q.vz[0] == 0);
-  // Bounces until the rebound speed falls below g t_c,wall / 2 = 4.9 mm/s: ln(4.9e-3 / (0.95 v)) / ln 0.95 of
-  // them.
+  // Bounces until the rebound speed falls below g t_c,wall / 2 = 4.9 mm/s: ln(4.9e-3 / (0.95 v)) / ln
+  // 0.95 of them.
   double expected = std::log(b.rest_speed() / (0.95 * v)) / std::log(0.95) + 1;
   CHECK(b.counters()["plate_collisions"] == Approx(expected).margin(1.5));
 }

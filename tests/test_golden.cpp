@@ -3,9 +3,9 @@
 // alone; a change meant to move numbers regenerates them (scripts/update_golden) and says why in its commit.
 //
 // What legitimately differs between two runs is normalised away before comparing: wall-clock times, the
-// command line, the build block, a CSV's wall_seconds column, and the temporary directory's name. Files over
-// 24 KiB are compared by a 64-bit FNV-1a digest and their size, so that the repository holds no megabytes of
-// coordinates.
+// command line, the build block, a CSV's wall_seconds column, and the temporary directory's name. Files
+// over 24 KiB are compared by a 64-bit FNV-1a digest and their size, so that the repository holds no
+// megabytes of coordinates.
 #include <unistd.h>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
-// Two-body and few-body tests of the soft-sphere backend against the analytic contact law and conservation
-// laws.
+// Two-body and few-body tests of the soft-sphere backend against the analytic contact law
+// and conservation laws.
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -150,9 +150,9 @@ TEST_CASE("sphere left on a still plate settles at the static overlap m g / (Y m
 TEST_CASE("oblique pair: tangential restitution with rotation", "[soft][law]") {
   Scene s = free_scene(2);
   s.dt_fraction = 200;
-  // Slow normal approach: the line of centres turns by ~ u_t t_c / 2R during the contact, which tilts the
-  // normal impulse into the tangential direction by a fraction ~ v_n t_c / 2R of it; at v_n = 2 mm/s that is
-  // 0.1%.
+  // Slow normal approach: the line of centres turns by ~ u_t t_c / 2R during the contact, which tilts
+  // the normal impulse into the tangential direction by a fraction ~ v_n t_c / 2R of it; at v_n = 2 mm/s
+  // that is 0.1%.
   for (auto reading : {TangentialVelocity::contact_point, TangentialVelocity::translational}) {
     s.tangential_velocity = reading;
     Measured m = collide(s, 0.002, 0.001, 1e-7);

@@ -1,5 +1,5 @@
-// Hard cases: fast impacts, dense clusters on the plate, grazing contacts, resting spheres, broken time
-// steps.
+// Hard cases: fast impacts, dense clusters on the plate, grazing contacts, resting spheres,
+// broken time steps.
 #include <catch2/catch.hpp>
 #include <cmath>
 
