@@ -27,7 +27,7 @@ namespace shaker {
 
 namespace {
 
-// Small enough for two cores in about an hour with the soft backend (measured: docs/RESULTS.md).
+// Small enough for two cores: 22 min 44 s with the soft backend (docs/PHASE_DIAGRAM.md).
 const char* default_rho = "0.2,0.35,0.5,0.65";
 const char* default_nu = "30,50,70,100";
 // Random sequential addition jams near rho = 0.547; denser grid points start from a lattice, which the

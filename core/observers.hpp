@@ -3,7 +3,7 @@
 // horizontal velocity components, histograms of vx / v_rms and of vz. Errors come from block averaging: the
 // sample series is cut into `blocks` equal consecutive blocks and the error is the standard deviation of the
 // block means over sqrt(blocks) (blocks of >= 1 cycle are long against the velocity correlation time of a few
-// collisions; the README says so).
+// collisions; docs/MODEL.md says so).
 #include <vector>
 
 #include "core/archive.hpp"

@@ -2,7 +2,7 @@
 // The event-driven backend's remedies for inelastic collapse, as pure functions of what the event sees.
 // Hard spheres with e < 1 can collide infinitely often in finite time (a sphere settling on the plate, a
 // triplet closing in); each rule below stops one way of doing so, and ed_backend counts every use in
-// summary.json. docs (README, "Hard spheres") argue the thresholds.
+// summary.json. docs/MODEL.md ("Hard spheres") argues the thresholds.
 #include <cmath>
 
 #include "core/scene.hpp"
