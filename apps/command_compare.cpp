@@ -8,6 +8,7 @@
 #include "apps/cli_options.hpp"
 #include "apps/commands.hpp"
 #include "core/initial_state.hpp"
+#include "core/run_fields.hpp"
 
 namespace po = boost::program_options;
 
@@ -53,6 +54,8 @@ int command_compare(const std::vector<std::string>& args) {
   row("kurtosis", r[0].kurtosis, r[1].kurtosis, 1);
   row("P0 (with plate)", r[0].with_plate, r[1].with_plate, 1);
   std::cout << "wall seconds        " << r[0].wall_seconds << "  " << r[1].wall_seconds << "\n";
+  for (const auto& run : r)
+    for (const std::string& warning : remedy_warnings(run.counters)) std::cout << warning << "\n";
   return 0;
 }
 

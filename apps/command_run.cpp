@@ -78,6 +78,7 @@ int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, co
   std::cout << "wall " << r.wall_seconds << " s, " << work << " " << backend->work_unit() << ", "
             << work * (backend->work_unit() == "steps" ? scene.N : 1) / r.wall_seconds
             << (backend->work_unit() == "steps" ? " particle-steps/s" : " events/s") << "\n";
+  for (const std::string& warning : remedy_warnings(r.counters)) std::cout << warning << "\n";
   if (!options.out_dir.empty()) std::cout << "wrote " << options.out_dir << "/summary.json\n";
   return 0;
 }

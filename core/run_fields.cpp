@@ -46,6 +46,22 @@ const std::vector<RunField>& run_fields() {
 #undef SHAKER_STORED
 #undef SHAKER_DERIVED
 
+std::vector<std::string> remedy_warnings(const Counters& counters) {
+  std::vector<std::string> lines;
+  const std::string prefix = "remedy_", suffix = "_fraction";
+  for (const auto& [name, value] : counters)
+    if (name.rfind(prefix, 0) == 0 && name.size() > suffix.size() &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0 && value > 0.01) {
+      std::ostringstream line;
+      line.precision(3);
+      line << "warning: the " << name.substr(prefix.size(), name.size() - prefix.size() - suffix.size())
+           << " remedy touched " << 100 * value
+           << "% of the collisions it could (above 1%): the result depends on it (docs/MODEL.md)";
+      lines.push_back(line.str());
+    }
+  return lines;
+}
+
 std::string sweep_csv_header() {
   std::string header = "Gamma";
   for (const RunField& f : run_fields())

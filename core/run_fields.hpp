@@ -14,6 +14,10 @@ inline double temperature_ratio(const RunSummary& r) {
   return r.T_V.value > 0 ? r.T_H.value / r.T_V.value : 0.0;
 }
 
+// One line per collapse remedy that touched more than 1% of the events it could (counters named
+// remedy_*_fraction): above that the result depends on the remedy, not only on the collision law.
+std::vector<std::string> remedy_warnings(const Counters& counters);
+
 struct RunField {
   const char* json;  // key in summary.json, or nullptr
   const char* csv;   // column of sweep.csv, or nullptr

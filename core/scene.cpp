@@ -62,7 +62,14 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
       {"beta", "event-driven pair tangential restitution, -1 smooth .. 1 (-1)"},
       {"beta_wall", "event-driven plate tangential restitution (-1)"},
       {"match", "none | soft: take the event-driven e and beta from the soft contact law (none)"},
-      {"tc_model", "event-driven TC window, s; 0 means the soft pair contact duration (0)"},
+      {"tc_model",
+       "event-driven TC window, s; 0: a thousandth of the soft pair contact duration; contact: that whole "
+       "duration (0)"},
+      {"leaning_nz",
+       "event-driven: |n_z| of a pair contact above which a gentle contact parts at rest_speed (1e-6)"},
+      {"parting_fraction",
+       "event-driven: speed at which a pair left approaching by a rest on the plate is parted, in units of "
+       "rest_speed (1e-6)"},
       {"rest_speed",
        "event-driven: rebound speed below which a sphere rests on the plate, m/s; 0: g t_c,wall/2 (0)"},
   };
@@ -237,8 +244,13 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   set.range("beta", s.beta, -1, 1);
   set.range("beta_wall", s.beta_wall, -1, 1);
   set.choice("match", s.match, {{"none", EdMatch::none}, {"soft", EdMatch::soft}});
-  set.non_negative("tc_model", s.tc_model);
+  if (raw.count("tc_model") && trim(raw.at("tc_model")) == "contact")
+    s.tc_model_contact = true;
+  else
+    set.non_negative("tc_model", s.tc_model);
   set.non_negative("rest_speed", s.rest_speed);
+  set.range("leaning_nz", s.leaning_nz, 0, 1);
+  set.range("parting_fraction", s.parting_fraction, 0, 1);
 
   if (s.box_side() < 2 * s.R) {
     std::ostringstream msg;

@@ -64,8 +64,11 @@ struct Scene {
   double beta = -1;       // pair tangential restitution (-1 smooth)
   double beta_wall = -1;  // plate tangential restitution
   EdMatch match = EdMatch::none;
-  double tc_model = 0;    // s, TC-model window; 0 means the soft pair contact duration
-  double rest_speed = 0;  // m/s, rebound speed below which a sphere rests on the plate; 0: g t_c,wall / 2
+  double tc_model = 0;            // s, TC-model window; 0: the collapse rule (collapse_remedies.hpp)
+  bool tc_model_contact = false;  // tc_model = contact: the soft pair contact duration
+  double rest_speed = 0;     // m/s, rebound speed below which a sphere rests on the plate; 0: g t_c,wall / 2
+  double leaning_nz = 1e-6;  // |n_z| above which a gentle pair contact gets the minimum rebound
+  double parting_fraction = 1e-6;  // horizontal parting speed, in units of rest_speed
 
   // Where each key was set (file:line or --set), for messages.
   std::map<std::string, std::string> origin;

@@ -10,17 +10,22 @@
 
 namespace shaker {
 
-// |n_z| beyond which a gentle pair contact gets the minimum rebound: any tilt lets gravity or the plate
-// close a slowly parting pair again within nanoseconds (seen at n_z = 0.05), so only truly horizontal
-// contacts are spared.
-constexpr double kLeaningContact = 1e-6;
 // A sphere whose centre is within this fraction of R of the resting height counts as touching the plate.
 constexpr double kPlateTouchFraction = 1e-9;
 
-// TC model: the window after a pair collision within which the next one is elastic and smooth; by default the
-// soft law's pair contact duration (a hard collision cannot resolve a sphere's contacts closer than that).
+// TC model: a pair collision within this window after either sphere's previous one is elastic and smooth.
+// A collapsing sequence (a sphere trapped between two others, or a neighbour and the plate) collides at
+// intervals that shrink geometrically, so it passes through every time scale; the window need only lie far
+// below the gas's own collision intervals (milliseconds here) to stop it and leave the gas alone. By default
+// it is a thousandth of the soft pair contact duration (0.70 us for the paper's law): in the Gamma = 2 and 1
+// gas it touches 0.03-0.06% of the pair collisions, and T_H and T_V do not move when it is divided or
+// multiplied by 10 (docs/MODEL.md). tc_model = contact takes the whole contact duration, a modelling choice
+// for match = soft.
+constexpr double kTcContactFraction = 1e-3;
 inline double tc_window(const Scene& s) {
-  return s.tc_model > 0 ? s.tc_model : contact_duration(s, ContactGeometry::pair);
+  if (s.tc_model > 0) return s.tc_model;
+  const double contact = contact_duration(s, ContactGeometry::pair);
+  return s.tc_model_contact ? contact : kTcContactFraction * contact;
 }
 inline bool tc_elastic(double now, double last_collision_i, double last_collision_j, double tc) {
   return now - last_collision_i < tc || now - last_collision_j < tc;
@@ -40,14 +45,15 @@ inline bool rests_on_plate(double gap, double R, double speed_relative_to_plate,
   return plate_acceleration >= -g && gap <= kPlateTouchFraction * R &&
          std::abs(speed_relative_to_plate) < rest_speed;
 }
-// Minimum rebound: a contact off the horizontal that would part slower than rest_speed parts at rest_speed.
-// Returns the speed to add to the parting speed along n (shared equally, momentum conserved), or 0.
-inline double min_rebound_boost(double n_z, double parting_speed, double rest_speed) {
-  return std::abs(n_z) > kLeaningContact && parting_speed < rest_speed ? rest_speed - parting_speed : 0.0;
+// Minimum rebound: a contact off the horizontal (|n_z| > leaning_nz, scene key, default 1e-6) that would
+// part slower than rest_speed parts at rest_speed. Any tilt lets gravity or the plate close a slowly parting
+// pair again within nanoseconds (seen at n_z = 0.05), so only truly horizontal contacts are spared. Returns
+// the speed to add to the parting speed along n (shared equally, momentum conserved), or 0.
+inline double min_rebound_boost(double n_z, double parting_speed, double rest_speed, double leaning_nz) {
+  return std::abs(n_z) > leaning_nz && parting_speed < rest_speed ? rest_speed - parting_speed : 0.0;
 }
 
 // Horizontal parting: putting a sphere on the plate removes its vertical speed and can leave a gentle pair
-// still approaching; it parts horizontally at this tiny fraction of rest_speed instead.
-constexpr double kHorizontalPartingFraction = 1e-6;
+// still approaching; it parts horizontally at parting_fraction (scene key, default 1e-6) of rest_speed.
 
 }  // namespace shaker

@@ -246,7 +246,8 @@ void EventDrivenBackend::do_pair(int i, int j) {
   collide_pair(a, b, n, R_, e, beta);
   // A sphere leaning on or supported by another cannot stay in contact in hard-sphere dynamics: gravity
   // and the plate would make the pair collide again at once, forever.
-  if (double boost = min_rebound_boost(n.z(), (b.v - a.v).dot(n), rest_speed_); boost > 0) {
+  if (double boost = min_rebound_boost(n.z(), (b.v - a.v).dot(n), rest_speed_, scene_.leaning_nz);
+      boost > 0) {
     Eigen::Vector3d kick = 0.5 * boost * n;
     a.v -= kick, b.v += kick;
     ++counts_.remedy_min_rebound;
@@ -278,11 +279,11 @@ void EventDrivenBackend::do_pair(int i, int j) {
   // speed instead (counted).
   Eigen::Vector3d va(vx_[i], vy_[i], vz_[i]), vb(vx_[j], vy_[j], vz_[j]);
   double parting = (vb - va).dot(n), nh2 = n.x() * n.x() + n.y() * n.y();
-  const double tiny = kHorizontalPartingFraction * rest_speed_;
+  const double tiny = scene_.parting_fraction * rest_speed_;
   if (parting < tiny && nh2 > 0) {
     double k = 0.5 * (tiny - parting) / nh2;
     vx_[i] -= k * n.x(), vy_[i] -= k * n.y(), vx_[j] += k * n.x(), vy_[j] += k * n.y();
-    ++counts_.remedy_min_rebound;
+    ++counts_.remedy_horizontal_parting;
   }
   last_collision_[i] = last_collision_[j] = now_;
   // The no-contact window after leaving the plate held only for the trajectory it was computed for.
@@ -430,6 +431,15 @@ double EventDrivenBackend::vertical_square_velocity_integral() const {
 Counters EventDrivenBackend::counters() const {
   Counters c;
   for (const auto& [name, field] : EventCounts::fields) c[name] = double(counts_.*field);
+  // Each remedy's share of the events it could touch: pair collisions (TC, minimum rebound, horizontal
+  // parting) and plate impacts (rest on the plate).
+  auto share = [](std::uint64_t used, std::uint64_t could) {
+    return could ? double(used) / double(could) : 0.0;
+  };
+  c["remedy_tc_elastic_fraction"] = share(counts_.remedy_tc_elastic, counts_.pair_collisions);
+  c["remedy_min_rebound_fraction"] = share(counts_.remedy_min_rebound, counts_.pair_collisions);
+  c["remedy_horizontal_parting_fraction"] = share(counts_.remedy_horizontal_parting, counts_.pair_collisions);
+  c["remedy_rest_on_plate_fraction"] = share(counts_.remedy_rest_on_plate, counts_.plate_collisions);
   c["restitution_pair"] = e_;
   c["restitution_wall"] = e_wall_;
   c["tc_model_s"] = tc_;

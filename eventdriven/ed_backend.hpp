@@ -94,9 +94,9 @@ class EventDrivenBackend final : public Backend {
     std::uint64_t events = 0, pair_collisions = 0, plate_collisions = 0, cell_crossings = 0,
                   plate_departures = 0, rechecks = 0, stale_events = 0, remedy_tc_elastic = 0,
                   remedy_rest_on_plate = 0, initial_plate_projections = 0, drive_changes = 0,
-                  remedy_min_rebound = 0;
+                  remedy_min_rebound = 0, remedy_horizontal_parting = 0;
     using Field = std::uint64_t EventCounts::*;
-    static constexpr std::array<std::pair<const char*, Field>, 12> fields{{
+    static constexpr std::array<std::pair<const char*, Field>, 13> fields{{
         {"events", &EventCounts::events},
         {"pair_collisions", &EventCounts::pair_collisions},
         {"plate_collisions", &EventCounts::plate_collisions},
@@ -109,6 +109,7 @@ class EventDrivenBackend final : public Backend {
         {"initial_plate_projections", &EventCounts::initial_plate_projections},
         {"drive_changes", &EventCounts::drive_changes},
         {"remedy_min_rebound", &EventCounts::remedy_min_rebound},
+        {"remedy_horizontal_parting", &EventCounts::remedy_horizontal_parting},
     }};
   };
   EventCounts counts_;

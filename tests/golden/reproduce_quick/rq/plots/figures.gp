@@ -21,11 +21,11 @@ set yrange [0:*]
 set ylabel 'T_H [cm^2/s^2]'
 set samples 400
 fs(x) = (x > 0.882953 && x < 1.1) ? 55.7895 * (x - 0.882953) : 1/0
-fe(x) = (x > 0.476001 && x < 1.1) ? 154.868 * (x - 0.476001) : 1/0
+fe(x) = (x > 0.509566 && x < 1.1) ? 147.584 * (x - 0.509566) : 1/0
 set title 'soft'
 plot S.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 7 t 'T_H', fs(x) lw 2 t 'fit, Gamma_c = 0.883'
 set title 'ed'
-plot E.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 5 t 'T_H', fe(x) lw 2 t 'fit, Gamma_c = 0.476'
+plot E.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 5 t 'T_H', fe(x) lw 2 t 'fit, Gamma_c = 0.51'
 unset multiplot
 reset
 set key top left
