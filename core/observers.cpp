@@ -38,8 +38,12 @@ VelocityObserver::VelocityObserver(int expected_samples, int histogram_bins) : b
 
 void VelocityObserver::set_ranges(const State& s, double plate_velocity) {
   // Ranges fixed at the first sample so that counts accumulate without storing velocities.
-  double vx2 = (s.vx.square().sum() + s.vy.square().sum()) / (2.0 * s.size());
-  double vz_max = std::max(s.vz.abs().maxCoeff(), std::abs(plate_velocity));
+  // Plain loops, not Eigen's reductions: those sum in an order set by the build's vector width, and the
+  // numbers would then depend on the machine.
+  double sx = 0, sy = 0, vz_max = std::abs(plate_velocity);
+  for (int i = 0; i < s.size(); ++i)
+    sx += s.vx[i] * s.vx[i], sy += s.vy[i] * s.vy[i], vz_max = std::max(vz_max, std::abs(s.vz[i]));
+  double vx2 = (sx + sy) / (2.0 * s.size());
   vx_range_ = 12 * std::sqrt(std::max(vx2, 1e-300));
   vz_range_ = 2 * std::max(vz_max, 1e-12);
 }

@@ -231,12 +231,17 @@ struct RunLoop {
         backend.advance_to(t);
         const State& s = backend.state();
         watch(s, t);
-        double h2 = (s.vx.square() + s.vy.square()).sum();
+        // Plain loops in sphere order (Eigen's reductions would make the sums depend on the vector width).
+        double h2 = 0, v2 = 0, h4 = 0;
+        for (int i = 0; i < s.size(); ++i) {
+          const double a = s.vx[i] * s.vx[i], b = s.vy[i] * s.vy[i];
+          h2 += a + b, v2 += s.vz[i] * s.vz[i], h4 += a * a + b * b;
+          zmax = std::max(zmax, s.z[i]);
+        }
         th += h2 / s.size();
-        tv += 2 * s.vz.square().sum() / s.size();
+        tv += 2 * v2 / s.size();
         s2 += h2;
-        s4 += (s.vx.square().square() + s.vy.square().square()).sum();
-        zmax = std::max(zmax, s.z.maxCoeff());
+        s4 += h4;
         if (averaging) {
           obs.sample(s, drive.plate_velocity(t));
           layer.sample(s, drive.plate_height(t), drive.plate_velocity(t), k == 0);
