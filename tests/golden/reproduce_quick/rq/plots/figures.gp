@@ -20,12 +20,12 @@ set xrange [0.5:1.3]
 set yrange [0:*]
 set ylabel 'T_H [cm^2/s^2]'
 set samples 400
-fs(x) = (x > 0.882953 && x < 1.1) ? 55.7895 * (x - 0.882953) : 1/0
-fe(x) = (x > 0.509566 && x < 1.1) ? 147.584 * (x - 0.509566) : 1/0
+fs(x) = (x > 0.874644 && x < 1.1) ? 58.6608 * (x - 0.874644) : 1/0
+fe(x) = (x > 0.509352 && x < 1.1) ? 149.403 * (x - 0.509352) : 1/0
 set title 'soft'
-plot S.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 7 t 'T_H', fs(x) lw 2 t 'fit, Gamma_c = 0.883'
+plot S.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 7 t 'T_H', fs(x) lw 2 t 'fit, Gamma_c = 0.875'
 set title 'ed'
-plot E.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 5 t 'T_H', fe(x) lw 2 t 'fit, Gamma_c = 0.51'
+plot E.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 5 t 'T_H', fe(x) lw 2 t 'fit, Gamma_c = 0.509'
 unset multiplot
 reset
 set key top left
@@ -76,8 +76,8 @@ set output 'OUT/rq/docs/figures/fig1_positions_soft.png'
 set multiplot layout 2,2 title 'Fig. 1 (soft): positions, instantaneous (left) and over 40 cycles (right)'
 set size ratio -1
 unset key
-set xrange [0:0.0693133]
-set yrange [0:0.0693133]
+set xrange [0:0.0309978]
+set yrange [0:0.0309978]
 set xlabel 'x [m]'
 set ylabel 'y [m]'
 set datafile separator whitespace
@@ -98,8 +98,8 @@ set output 'OUT/rq/docs/figures/fig1_positions_ed.png'
 set multiplot layout 2,2 title 'Fig. 1 (ed): positions, instantaneous (left) and over 40 cycles (right)'
 set size ratio -1
 unset key
-set xrange [0:0.0693133]
-set yrange [0:0.0693133]
+set xrange [0:0.0309978]
+set yrange [0:0.0309978]
 set xlabel 'x [m]'
 set ylabel 'y [m]'
 set datafile separator whitespace
