@@ -121,7 +121,9 @@ void validate_state(const State& s, const Scene& scene, const std::string& name)
   if (s.radius != scene.R) fail("sphere radius differs from the scene's R");
   Drive drive(scene);
   double floor = drive.plate_height(s.time);
-  const double tolerance = 0.05 * scene.R;  // overlap a soft contact may legitimately carry
+  // Overlap a soft contact may legitimately carry: up to the soft backend's watchdog limit. The event-driven
+  // backend separates such overlaps itself (eventdriven/overlap_projection).
+  const double tolerance = 0.5 * scene.R;
   for (int i = 0; i < s.size(); ++i)
     if (scene.plate && s.z[i] - scene.R < floor - tolerance) {
       std::ostringstream msg;
@@ -143,7 +145,8 @@ void validate_state(const State& s, const Scene& scene, const std::string& name)
         double rz = s.z[j] - s.z[i];
         if (rx * rx + ry * ry + rz * rz < min_d * min_d)
           fail("spheres " + std::to_string(i) + " and " + std::to_string(j) + " (lines " +
-               std::to_string(i + 3) + ", " + std::to_string(j + 3) + ") overlap by more than 5% of R");
+               std::to_string(i + 3) + ", " + std::to_string(j + 3) +
+               ") overlap by more than 0.5 R (the soft backend's watchdog limit)");
       }
   }
 }

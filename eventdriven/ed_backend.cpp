@@ -10,6 +10,7 @@
 #include "eventdriven/collapse_remedies.hpp"
 #include "eventdriven/collision_rules.hpp"
 #include "eventdriven/first_root.hpp"
+#include "eventdriven/overlap_projection.hpp"
 #include "eventdriven/pair_prediction.hpp"
 #include "eventdriven/plate_prediction.hpp"
 #include "eventdriven/trajectory.hpp"
@@ -63,13 +64,24 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
   sync_.resize(n_);
   sync_.box = box_, sync_.radius = R_;
 
+  for (int i = 0; i < n_; ++i) x_[i] = wrap_periodic(x_[i], box_), y_[i] = wrap_periodic(y_[i], box_);
+  // A state handed over from the soft backend carries the overlaps of its contacts: separate them first.
+  const OverlapProjection projection =
+      project_overlaps(x_, y_, z_, box_, R_, scene.plate ? drive_.plate_height(now_) : -kInf);
+  if (!projection.resolved) {
+    std::ostringstream msg;
+    msg << "initial state: the event-driven backend could not separate its overlapping spheres in "
+        << projection.sweeps << " sweeps (largest displacement " << projection.max_displacement / R_
+        << " R); start from shaker init, or from a state whose overlaps are smaller";
+    throw InputError(msg.str());
+  }
+  counts_.initial_plate_projections = projection.plate_lifts;
+  counts_.initial_pair_separations = projection.pair_pushes;
+  initial_max_displacement_ = projection.max_displacement;
   for (int i = 0; i < n_; ++i) {
-    x_[i] = wrap_periodic(x_[i], box_), y_[i] = wrap_periodic(y_[i], box_);
     cells_.link(i, grid_.cell_of(x_[i], y_[i]));
     if (!scene.plate) continue;
-    // A state handed over from the soft backend may carry its small plate overlaps: lift them onto the plate.
     double zp = drive_.plate_height(now_), vp = drive_.plate_velocity(now_);
-    if (z_[i] - R_ < zp) z_[i] = zp + R_, ++counts_.initial_plate_projections;
     if (rests_on_plate(z_[i] - R_ - zp, R_, vz_[i] - vp, drive_.plate_acceleration(now_), g_, rest_speed_))
       resting_[i] = 1, vz_[i] = vp, z_[i] = zp + R_;
   }
@@ -440,6 +452,7 @@ Counters EventDrivenBackend::counters() const {
   c["remedy_min_rebound_fraction"] = share(counts_.remedy_min_rebound, counts_.pair_collisions);
   c["remedy_horizontal_parting_fraction"] = share(counts_.remedy_horizontal_parting, counts_.pair_collisions);
   c["remedy_rest_on_plate_fraction"] = share(counts_.remedy_rest_on_plate, counts_.plate_collisions);
+  c["initial_max_displacement_over_R"] = initial_max_displacement_ / R_;
   c["restitution_pair"] = e_;
   c["restitution_wall"] = e_wall_;
   c["tc_model_s"] = tc_;

@@ -94,9 +94,9 @@ class EventDrivenBackend final : public Backend {
     std::uint64_t events = 0, pair_collisions = 0, plate_collisions = 0, cell_crossings = 0,
                   plate_departures = 0, rechecks = 0, stale_events = 0, remedy_tc_elastic = 0,
                   remedy_rest_on_plate = 0, initial_plate_projections = 0, drive_changes = 0,
-                  remedy_min_rebound = 0, remedy_horizontal_parting = 0;
+                  remedy_min_rebound = 0, remedy_horizontal_parting = 0, initial_pair_separations = 0;
     using Field = std::uint64_t EventCounts::*;
-    static constexpr std::array<std::pair<const char*, Field>, 13> fields{{
+    static constexpr std::array<std::pair<const char*, Field>, 14> fields{{
         {"events", &EventCounts::events},
         {"pair_collisions", &EventCounts::pair_collisions},
         {"plate_collisions", &EventCounts::plate_collisions},
@@ -110,10 +110,12 @@ class EventDrivenBackend final : public Backend {
         {"drive_changes", &EventCounts::drive_changes},
         {"remedy_min_rebound", &EventCounts::remedy_min_rebound},
         {"remedy_horizontal_parting", &EventCounts::remedy_horizontal_parting},
+        {"initial_pair_separations", &EventCounts::initial_pair_separations},
     }};
   };
   EventCounts counts_;
-  std::uint64_t rate_events_ = 0;  // events at rate_time_, for the collapse watchdog
+  double initial_max_displacement_ = 0;  // m, by the overlap projection of the initial state
+  std::uint64_t rate_events_ = 0;        // events at rate_time_, for the collapse watchdog
   double rate_time_ = 0;
 
   struct RecentEvent {
