@@ -24,6 +24,7 @@
 #include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
 #include "core/xyz_io.hpp"
+#include "eventdriven/collapse_remedies.hpp"
 
 namespace po = boost::program_options;
 
@@ -169,7 +170,7 @@ int command_reproduce(const std::vector<std::string>& args) {
   common.insert(common.begin(), cycles.begin(), cycles.end());
   default_scene(common);  // bad --set values fail here, before any work
 
-  static const std::vector<Variant> all_variants = {
+  std::vector<Variant> all_variants = {
       {"soft", "soft, paper gamma_n = 200", "soft", {}},
       {"ed", "event-driven, e = 0.95 smooth", "ed", {}},
       // From Gamma = 2.5: with the weaker damping the hotter gas at Gamma = 6 drives plate overlaps past 0.5
@@ -185,7 +186,33 @@ int command_reproduce(const std::vector<std::string>& args) {
       // within 30 minutes on two cores.
       {"soft_N8000", "soft, N = 8000 (from Gamma = 2)", "soft", {"N=8000"}, 2},
       {"ed_N8000", "event-driven, N = 8000 (from Gamma = 2)", "ed", {"N=8000"}, 2},
+      {"ed_tc_contact",
+       "event-driven, TC window the whole soft contact (tc_model = contact)",
+       "ed",
+       {"tc_model=contact"}},
   };
+  // Remedy sensitivity: each event-driven collapse threshold at a tenth and at ten times its default.
+  {
+    const Scene paper = default_scene();
+    struct Threshold {
+      const char* key;
+      double value;
+    };
+    for (Threshold t :
+         {Threshold{"tc_model", tc_window(paper)}, Threshold{"rest_speed", rest_speed(paper)},
+          Threshold{"leaning_nz", paper.leaning_nz}, Threshold{"parting_fraction", paper.parting_fraction}})
+      for (double factor : {0.1, 10.0}) {
+        std::ostringstream value, tag;
+        value.precision(17);
+        value << t.value * factor;
+        tag << "x" << factor;
+        all_variants.push_back(
+            {std::string("ed_") + t.key + "_" + tag.str(),
+             std::string("event-driven, ") + t.key + " " + tag.str() + " (" + value.str() + ")",
+             "ed",
+             {std::string(t.key) + "=" + value.str()}});
+      }
+  }
   std::vector<long long> seeds = quick ? std::vector<long long>{1} : std::vector<long long>{1, 2, 3};
   std::vector<VariantSweep> plan;
   for (const auto& v : all_variants) {
@@ -325,7 +352,7 @@ int command_reproduce(const std::vector<std::string>& args) {
           "seeds and "
           "the fits' combined errors, and each seed's "
           "fit.\n\n"
-       << "| variant | Gamma_c | per seed |\n|---|---|---|\n";
+       << "| variant | Gamma_c | T_H at Gamma = 2 [cm^2/s^2] | per seed |\n|---|---|---|---|\n";
     for (const auto& v : all_variants) {
       std::vector<CriticalFit> fits;
       std::string per;
@@ -335,8 +362,22 @@ int command_reproduce(const std::vector<std::string>& args) {
           per += (per.empty() ? "" : ", ") + pm(j->result.fit.gamma_c, j->result.fit.gamma_c_err);
         }
       CombinedFit c = combine_fits(fits);
-      md << "| " << v.title << " | " << (c.fits == 0 ? "—" : pm(c.gamma_c, c.gamma_c_err)) << " | " << per
-         << " |\n";
+      // T_H at Gamma = 2 over the seeds: mean and standard error.
+      std::vector<double> th2;
+      for (long long seed : seeds)
+        if (const VariantSweep* j = find(v.key, seed))
+          if (const SweepPoint* p = nearest(j->result, 2.0); p && std::abs(p->gamma - 2.0) < 1e-9)
+            th2.push_back(p->run.T_H.value * 1e4);
+      std::string t2 = "—";
+      if (!th2.empty()) {
+        double m = 0, sq = 0;
+        for (double x : th2) m += x;
+        m /= th2.size();
+        for (double x : th2) sq += (x - m) * (x - m);
+        t2 = th2.size() > 1 ? pm(m, std::sqrt(sq / (th2.size() - 1) / th2.size())) : fmt(m);
+      }
+      md << "| " << v.title << " | " << (c.fits == 0 ? "—" : pm(c.gamma_c, c.gamma_c_err)) << " | " << t2
+         << " | " << per << " |\n";
     }
     md << "\n";
   }
