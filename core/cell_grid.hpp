@@ -46,6 +46,17 @@ class CellGrid {
     return {cell_at(cx + 1, cy), cell_at(cx + 1, cy + 1), cell_at(cx, cy + 1), cell_at(cx - 1, cy + 1)};
   }
 
+  // f(j) for every particle j binned (by bin()) in the 3x3 block of cells around `cell`, cell by cell in
+  // neighbour_cells' order and within a cell in the grid's order: the one neighbour walk over binned
+  // particles.
+  template <class F>
+  void for_each_in_block(int cell, F&& f) const {
+    std::array<int, 9> cells;
+    const int count = neighbour_cells(cell, cells);
+    for (int k = 0; k < count; ++k)
+      for (int p = start_[cells[k]]; p < start_[cells[k] + 1]; ++p) f(order_[p]);
+  }
+
   // Bins wrapped positions; afterwards particles of cell c are order()[start(c) .. start(c+1)).
   void bin(const double* x, const double* y, int count);
   int start(int cell) const { return start_[cell]; }

@@ -134,21 +134,16 @@ void validate_state(const State& s, const Scene& scene, const std::string& name)
   CellGrid grid(s.box, 2 * scene.R);
   grid.bin(s.x.data(), s.y.data(), s.size());
   const double min_d = 2 * scene.R - tolerance;
-  std::array<int, 9> cells;
-  for (int i = 0; i < s.size(); ++i) {
-    int count = grid.neighbour_cells(grid.cell_of_particle()[i], cells);
-    for (int k = 0; k < count; ++k)
-      for (int p = grid.start(cells[k]); p < grid.start(cells[k] + 1); ++p) {
-        int j = grid.order()[p];
-        if (j <= i) continue;
-        double rx = minimum_image(s.x[j] - s.x[i], s.box), ry = minimum_image(s.y[j] - s.y[i], s.box);
-        double rz = s.z[j] - s.z[i];
-        if (rx * rx + ry * ry + rz * rz < min_d * min_d)
-          fail("spheres " + std::to_string(i) + " and " + std::to_string(j) + " (lines " +
-               std::to_string(i + 3) + ", " + std::to_string(j + 3) +
-               ") overlap by more than 0.5 R (the soft backend's watchdog limit)");
-      }
-  }
+  for (int i = 0; i < s.size(); ++i)
+    grid.for_each_in_block(grid.cell_of_particle()[i], [&](int j) {
+      if (j <= i) return;
+      double rx = minimum_image(s.x[j] - s.x[i], s.box), ry = minimum_image(s.y[j] - s.y[i], s.box);
+      double rz = s.z[j] - s.z[i];
+      if (rx * rx + ry * ry + rz * rz < min_d * min_d)
+        fail("spheres " + std::to_string(i) + " and " + std::to_string(j) + " (lines " +
+             std::to_string(i + 3) + ", " + std::to_string(j + 3) +
+             ") overlap by more than 0.5 R (the soft backend's watchdog limit)");
+    });
 }
 
 }  // namespace shaker

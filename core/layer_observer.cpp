@@ -31,18 +31,14 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool wit
   if (with_order) {
     grid_.bin(s.x.data(), s.y.data(), n);
     const double reach2 = 6.25 * R_ * R_;
-    std::array<int, 9> cells;
     for (int i = 0; i < n; ++i) {
       std::complex<double> psi = 0;
       int bonds = 0;
-      int count = grid_.neighbour_cells(grid_.cell_of_particle()[i], cells);
-      for (int k = 0; k < count; ++k)
-        for (int p = grid_.start(cells[k]); p < grid_.start(cells[k] + 1); ++p) {
-          int j = grid_.order()[p];
-          if (j == i) continue;
-          double dx = minimum_image(s.x[j] - s.x[i], s.box), dy = minimum_image(s.y[j] - s.y[i], s.box);
-          if (dx * dx + dy * dy < reach2) psi += std::polar(1.0, 6 * std::atan2(dy, dx)), ++bonds;
-        }
+      grid_.for_each_in_block(grid_.cell_of_particle()[i], [&](int j) {
+        if (j == i) return;
+        double dx = minimum_image(s.x[j] - s.x[i], s.box), dy = minimum_image(s.y[j] - s.y[i], s.box);
+        if (dx * dx + dy * dy < reach2) psi += std::polar(1.0, 6 * std::atan2(dy, dx)), ++bonds;
+      });
       if (bonds >= 4 && std::abs(psi) / bonds > 0.7) out.hexagonal += 1;
     }
   }

@@ -176,7 +176,7 @@ struct RunLoop {
 
   // Backend-independent watchdogs on every sample: non-finite values, a speed the drive cannot explain, a
   // sphere through the plate. The run stops with IntegrityError; the last periodic checkpoint stays in place.
-  void watch(const State& s, double t) const {
+  void check_sample(const State& s, double t) const {
     const double speed_limit =
         std::max({1.0, 100 * drive.max_amplitude() * drive.omega(), 10 * initial_speed_bound});
     const double floor = scene.plate ? drive.plate_height(t) - scene.R : -INFINITY;
@@ -230,7 +230,7 @@ struct RunLoop {
         double t = t0 + (c + static_cast<double>(k) / K) * period;
         backend.advance_to(t);
         const State& s = backend.state();
-        watch(s, t);
+        check_sample(s, t);
         // Plain loops in sphere order (Eigen's reductions would make the sums depend on the vector width).
         double h2 = 0, v2 = 0, h4 = 0;
         for (int i = 0; i < s.size(); ++i) {

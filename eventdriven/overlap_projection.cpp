@@ -19,30 +19,25 @@ OverlapProjection project_overlaps(std::vector<double>& x, std::vector<double>& 
   // trade ever smaller moves forever.
   const double contact = 2 * R * (1 + 1e-10), overlapping = 2 * R * (1 - 1e-10);
   CellGrid grid(box, 2 * R);
-  std::array<int, 9> cells;
   for (result.sweeps = 0; result.sweeps < max_sweeps; ++result.sweeps) {
     bool moved = false;
     for (int i = 0; i < n; ++i)
       if (z[i] - R < plate_height - 1e-10 * R) z[i] = plate_height + R, ++result.plate_lifts, moved = true;
     grid.bin(x.data(), y.data(), n);
-    for (int i = 0; i < n; ++i) {
-      int count = grid.neighbour_cells(grid.cell_of(x[i], y[i]), cells);
-      for (int k = 0; k < count; ++k)
-        for (int p = grid.start(cells[k]); p < grid.start(cells[k] + 1); ++p) {
-          const int j = grid.order()[p];
-          if (j <= i) continue;
-          double rx = minimum_image(x[j] - x[i], box), ry = minimum_image(y[j] - y[i], box), rz = z[j] - z[i];
-          const double d = std::sqrt(rx * rx + ry * ry + rz * rz);
-          if (d >= overlapping) continue;
-          // Coincident centres have no centre line: part them horizontally.
-          if (d == 0) rx = 1, ry = 0, rz = 0;
-          const double scale = 0.5 * (contact - d) / (d > 0 ? d : 1.0);
-          x[i] = wrap_periodic(x[i] - scale * rx, box), y[i] = wrap_periodic(y[i] - scale * ry, box);
-          x[j] = wrap_periodic(x[j] + scale * rx, box), y[j] = wrap_periodic(y[j] + scale * ry, box);
-          z[i] -= scale * rz, z[j] += scale * rz;
-          ++result.pair_pushes, moved = true;
-        }
-    }
+    for (int i = 0; i < n; ++i)
+      grid.for_each_in_block(grid.cell_of(x[i], y[i]), [&](int j) {
+        if (j <= i) return;
+        double rx = minimum_image(x[j] - x[i], box), ry = minimum_image(y[j] - y[i], box), rz = z[j] - z[i];
+        const double d = std::sqrt(rx * rx + ry * ry + rz * rz);
+        if (d >= overlapping) return;
+        // Coincident centres have no centre line: part them horizontally.
+        if (d == 0) rx = 1, ry = 0, rz = 0;
+        const double scale = 0.5 * (contact - d) / (d > 0 ? d : 1.0);
+        x[i] = wrap_periodic(x[i] - scale * rx, box), y[i] = wrap_periodic(y[i] - scale * ry, box);
+        x[j] = wrap_periodic(x[j] + scale * rx, box), y[j] = wrap_periodic(y[j] + scale * ry, box);
+        z[i] -= scale * rz, z[j] += scale * rz;
+        ++result.pair_pushes, moved = true;
+      });
     if (!moved) break;
   }
   for (int i = 0; i < n; ++i) {

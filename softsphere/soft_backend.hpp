@@ -47,7 +47,6 @@ class SoftSphereBackend final : public Backend {
   // The step a scene gets: its dt (or t_c / dt_fraction), shrunk to fit a whole number into
   // a sample interval.
   static double fitted_time_step(const Scene& scene);
-  long long neighbour_pairs() const { return list_.size(); }
   // Threads for one run (OpenMP). Any count gives bit-identical trajectories: each sphere's forces are
   // summed in the serial order (pair by pair along the list), the list is built in the serial order, and the
   // only reductions are counts. Worth it from about N = 10^4; below that the step is too short to share.
