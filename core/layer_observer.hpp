@@ -1,9 +1,9 @@
 #pragma once
 // What the paper reads off the layer below Gamma_c, per sample:
 //  - moving with the plate: a sphere touching the plate (gap below 0.05 R) whose vertical velocity differs
-//  from
-//    the plate's by less than 5% of g T / 2 (the speed scale of a ball on the period-one orbit). Its fraction
-//    is P_0 in the sense of the paper's Fig. 6 caption; 1 - P_0 is the gas fraction of the paper's text.
+//    from the plate's by less than 5% of g T / 2 (the speed scale of a ball on the period-one orbit). Its
+//    fraction is P_0 in the sense of the paper's Fig. 6 caption; 1 - P_0 is the gas fraction of the paper's
+//    text.
 //  - immobile: horizontal speed below 5% of sqrt(2 E_1), E_1 = (1/6)(pi g / omega)^2.
 //  - hexagonal: local bond order |psi_6| > 0.7 over at least 4 horizontal neighbours within 2.5 R.
 //  - the gas spheres' mean vertical kinetic energy per unit mass <vz^2>/2, to compare with E_1.
