@@ -193,14 +193,7 @@ int command_reproduce(const std::vector<std::string>& args) {
   };
   // Remedy sensitivity: each event-driven collapse threshold at a tenth and at ten times its default.
   {
-    const Scene paper = default_scene();
-    struct Threshold {
-      const char* key;
-      double value;
-    };
-    for (Threshold t :
-         {Threshold{"tc_model", tc_window(paper)}, Threshold{"rest_speed", rest_speed(paper)},
-          Threshold{"leaning_nz", paper.leaning_nz}, Threshold{"parting_fraction", paper.parting_fraction}})
+    for (const RemedyThreshold& t : remedy_thresholds(default_scene()))
       for (double factor : {0.1, 10.0}) {
         std::ostringstream value, tag;
         value.precision(17);
@@ -370,11 +363,8 @@ int command_reproduce(const std::vector<std::string>& args) {
             th2.push_back(p->run.T_H.value * 1e4);
       std::string t2 = "—";
       if (!th2.empty()) {
-        double m = 0, sq = 0;
-        for (double x : th2) m += x;
-        m /= th2.size();
-        for (double x : th2) sq += (x - m) * (x - m);
-        t2 = th2.size() > 1 ? pm(m, std::sqrt(sq / (th2.size() - 1) / th2.size())) : fmt(m);
+        const Estimate m = mean_and_standard_error(th2);
+        t2 = th2.size() > 1 ? pm(m.value, m.error) : fmt(m.value);
       }
       md << "| " << v.title << " | " << (c.fits == 0 ? "—" : pm(c.gamma_c, c.gamma_c_err)) << " | " << t2
          << " | " << per << " |\n";

@@ -15,23 +15,11 @@
 #include "apps/backend_registry.hpp"
 #include "bench/bench_common.hpp"
 #include "core/initial_state.hpp"
+#include "core/observers.hpp"
 #include "core/run.hpp"
 #include "eventdriven/collapse_remedies.hpp"
 
 using namespace shaker;
-
-namespace {
-struct Mean {
-  double value, error;  // over seeds: mean and standard error
-};
-Mean mean(const std::vector<double>& v) {
-  double m = 0, s = 0;
-  for (double x : v) m += x;
-  m /= v.size();
-  for (double x : v) s += (x - m) * (x - m);
-  return {m, v.size() > 1 ? std::sqrt(s / (v.size() - 1) / v.size()) : 0.0};
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   std::vector<double> gammas = {2, 1};
@@ -50,20 +38,12 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const Scene paper = default_scene();
-  struct Threshold {
-    const char* key;
-    double value;
-  };
-  const std::vector<Threshold> thresholds = {{"tc_model", tc_window(paper)},
-                                             {"rest_speed", rest_speed(paper)},
-                                             {"leaning_nz", paper.leaning_nz},
-                                             {"parting_fraction", paper.parting_fraction}};
+  const std::vector<RemedyThreshold> thresholds = remedy_thresholds(default_scene());
   std::printf(
       "| Gamma | threshold | factor | T_H [cm^2/s^2] | change | T_V [cm^2/s^2] | change | TC | min rebound "
       "| parting | rest |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (double gamma : gammas) {
-    Mean th0{}, tv0{};
+    Estimate th0{}, tv0{};
     auto measure = [&](const std::string& key, double value, double factor) {
       std::vector<double> th, tv, tc, mr, hp, rp;
       for (int seed = 1; seed <= seeds; ++seed) {
@@ -86,18 +66,19 @@ int main(int argc, char** argv) {
         hp.push_back(r.counters.at("remedy_horizontal_parting_fraction"));
         rp.push_back(r.counters.at("remedy_rest_on_plate_fraction"));
       }
-      Mean a = mean(th), v = mean(tv);
+      Estimate a = mean_and_standard_error(th), v = mean_and_standard_error(tv);
       if (key.empty()) th0 = a, tv0 = v;
       std::printf(
           "| %g | %s | %g | %.4g ± %.2g | %+.2f%% | %.4g ± %.2g | %+.2f%% | %.4f%% | %.4f%% | %.4f%% | "
           "%.4f%% |\n",
           gamma, key.empty() ? "defaults" : key.c_str(), factor, a.value, a.error,
           100 * (a.value / th0.value - 1), v.value, v.error, 100 * (v.value / tv0.value - 1),
-          100 * mean(tc).value, 100 * mean(mr).value, 100 * mean(hp).value, 100 * mean(rp).value);
+          100 * mean_and_standard_error(tc).value, 100 * mean_and_standard_error(mr).value,
+          100 * mean_and_standard_error(hp).value, 100 * mean_and_standard_error(rp).value);
       std::fflush(stdout);
     };
     measure("", 1, 1);
-    for (const Threshold& t : thresholds)
+    for (const RemedyThreshold& t : thresholds)
       for (double factor : {0.1, 10.0}) measure(t.key, t.value, factor);
   }
   std::printf(

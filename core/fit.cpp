@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/observers.hpp"
+
 namespace shaker {
 
 CriticalFit fit_critical_point(const std::vector<double>& gamma, const std::vector<double>& t_h,
@@ -55,12 +57,10 @@ CombinedFit combine_fits(const std::vector<CriticalFit>& fits) {
     if (f.ok) v.push_back(f.gamma_c), e.push_back(f.gamma_c_err);
   if (v.empty()) return {NAN, NAN, 0};
   const double n = static_cast<double>(v.size());
-  double mean = 0, scatter = 0, own = 0;
-  for (double x : v) mean += x / n;
-  for (double x : v) scatter += (x - mean) * (x - mean);
+  double own = 0;
   for (double s : e) own += s * s;
-  const double sem = v.size() > 1 ? std::sqrt(scatter / (n - 1) / n) : 0.0;
-  return {mean, std::max(sem, std::sqrt(own) / n), static_cast<int>(v.size())};
+  const Estimate over_seeds = mean_and_standard_error(v);
+  return {over_seeds.value, std::max(over_seeds.error, std::sqrt(own) / n), static_cast<int>(v.size())};
 }
 
 }  // namespace shaker

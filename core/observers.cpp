@@ -5,6 +5,17 @@
 
 namespace shaker {
 
+Estimate mean_and_standard_error(const std::vector<double>& values) {
+  Estimate e;
+  if (values.empty()) return e;
+  const double n = static_cast<double>(values.size());
+  double scatter = 0;
+  for (double x : values) e.value += x / n;
+  for (double x : values) scatter += (x - e.value) * (x - e.value);
+  e.error = values.size() > 1 ? std::sqrt(scatter / (n - 1) / n) : 0.0;
+  return e;
+}
+
 Estimate block_average(const std::vector<double>& series, int blocks) {
   Estimate e;
   const int n = static_cast<int>(series.size());

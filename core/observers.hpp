@@ -50,5 +50,7 @@ class VelocityObserver {
 
 // Mean and block-averaging error of a series.
 Estimate block_average(const std::vector<double>& series, int blocks);
+// Mean of independent values (seeds) and its standard error, sqrt(scatter / (n - 1) / n); 0 for one value.
+Estimate mean_and_standard_error(const std::vector<double>& values);
 
 }  // namespace shaker

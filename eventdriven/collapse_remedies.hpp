@@ -4,6 +4,7 @@
 // triplet closing in); each rule below stops one way of doing so, and ed_backend counts every use in
 // summary.json. docs/MODEL.md ("Hard spheres") argues the thresholds.
 #include <cmath>
+#include <vector>
 
 #include "core/scene.hpp"
 #include "core/spring_dashpot.hpp"
@@ -55,5 +56,18 @@ inline double min_rebound_boost(double n_z, double parting_speed, double rest_sp
 
 // Horizontal parting: putting a sphere on the plate removes its vertical speed and can leave a gentle pair
 // still approaching; it parts horizontally at parting_fraction (scene key, default 1e-6) of rest_speed.
+
+// Every threshold above as a scene key with the value a scene resolves it to: what a sensitivity study
+// varies.
+struct RemedyThreshold {
+  const char* key;
+  double value;
+};
+inline std::vector<RemedyThreshold> remedy_thresholds(const Scene& s) {
+  return {{"tc_model", tc_window(s)},
+          {"rest_speed", rest_speed(s)},
+          {"leaning_nz", s.leaning_nz},
+          {"parting_fraction", s.parting_fraction}};
+}
 
 }  // namespace shaker
