@@ -5,6 +5,13 @@
 // time); the loops in soft_backend.cpp gather positions and predicted velocities and hand them here, so the
 // law never sees an array, the neighbour list or the integrator.
 //
+// Second order through contact onset and end. The integrator applies the force at step t_k as the impulse of
+// the cell [t_k - h/2, t_k + h/2]. The dashpot and the tangential force jump when a contact opens or closes,
+// so the value at t_k is a first-order estimate of that impulse (up to a whole step of dashpot misplaced).
+// Each law therefore returns the cell average of the force with the overlap taken linear across the cell:
+// delta(t_k + s) = delta + rate s. Inside a contact that is the value at t_k (the midpoint rule); in a cell
+// the contact enters or leaves it is the exact integral of that line. half_step = 0 gives the pointwise law.
+//
 // Template flags are the physics a scene switches off (rotation when gamma_s = 0, clipping of the
 // attractive end of a contact, spin in the slip); they are compile-time so that the hot loops carry no
 // branches for them.
@@ -26,6 +33,30 @@ struct ContactParameters {
   }
 };
 
+// The cell's share of a contact with overlap `overlap` at the cell's centre, changing at `rate`: the fraction
+// of the cell in contact and the mean positive overlap. Branch-free (selects), for the vectorised plate loop.
+struct CellShare {
+  double in_contact, mean_overlap;
+};
+inline CellShare cell_share(double overlap, double rate, double half_step) {
+  const double reach = std::abs(rate) * half_step, deepest = overlap + reach;
+  const bool apart = deepest <= 0, throughout = overlap >= reach;
+  // The crossing case has reach > 0; the division is discarded by the selects otherwise.
+  const double crossing = deepest / (2 * reach + (reach > 0 ? 0.0 : 1.0));
+  const double in_contact = apart ? 0.0 : throughout ? 1.0 : crossing;
+  const double mean_overlap = apart ? 0.0 : throughout ? overlap : 0.5 * deepest * crossing;
+  return {in_contact, mean_overlap};
+}
+
+// The cell average of max(F, 0), F the normal force per unit mass: where the clip engages, the dashpot has
+// outrun the spring and F is near zero, so the relative acceleration is too and F runs linearly at Y rate
+// through the cell. A cell that also holds onset or end (slow contacts only) is clipped pointwise.
+inline double clipped_in_cell(double force, double rate, const CellShare& share, double Y, double half_step) {
+  const double positive = Y * cell_share(force / Y, rate, half_step).mean_overlap;
+  const double pointwise = force > 0 ? force : 0.0;
+  return share.in_contact == 1.0 ? positive : pointwise;
+}
+
 // Force on sphere i per unit mass (on j it is the opposite) and the angular acceleration both spheres get.
 struct PairContactForce {
   double fx, fy, fz, tx, ty, tz, overlap;
@@ -34,19 +65,29 @@ struct PairContactForce {
 template <bool kRotation, bool kClip, bool kSpinSlip>
 struct PairContactLaw {
   ContactParameters p;
+  double half_step = 0;     // h/2 of the integrator's cell, 0 for the pointwise law
+  double reach_square = 0;  // (2R + largest |rate| h/2)^2: pairs beyond it cannot touch within the cell
 
-  bool touches(double d2) const { return d2 < 4 * p.R * p.R; }
+  static PairContactLaw in_cell(const ContactParameters& p, double half_step, double reach) {
+    return {p, half_step, (2 * p.R + reach) * (2 * p.R + reach)};
+  }
+  // Pointwise law: touching pairs only.
+  static PairContactLaw pointwise(const ContactParameters& p) { return in_cell(p, 0.0, 0.0); }
 
-  // r from i to j with |r|^2 = d2 (touching); u = v_i - v_j; omega_sum = w_i + w_j (used with kSpinSlip).
+  bool may_touch(double d2) const { return d2 < reach_square; }
+
+  // r from i to j with |r|^2 = d2 (may_touch); u = v_i - v_j; omega_sum = w_i + w_j (used with kSpinSlip).
+  // All zero when the cell holds no contact.
   PairContactForce operator()(double rx, double ry, double rz, double d2, double ux, double uy, double uz,
                               double ox, double oy, double oz) const {
     PairContactForce f;
     double d = std::sqrt(d2), inv = 1.0 / d;
     double nx = rx * inv, ny = ry * inv, nz = rz * inv;
     f.overlap = 2 * p.R - d;
-    double approach = ux * nx + uy * ny + uz * nz;
-    double fn = p.Y * f.overlap + p.gamma_n * approach;  // along -n on i
-    if constexpr (kClip) fn = fn > 0 ? fn : 0.0;
+    double approach = ux * nx + uy * ny + uz * nz;  // the overlap's rate
+    const CellShare share = cell_share(f.overlap, approach, half_step);
+    double fn = p.Y * share.mean_overlap + p.gamma_n * approach * share.in_contact;  // along -n on i
+    if constexpr (kClip) fn = clipped_in_cell(fn, approach, share, p.Y, half_step);
     f.fx = -fn * nx, f.fy = -fn * ny, f.fz = -fn * nz;
     f.tx = f.ty = f.tz = 0;
     if constexpr (kRotation) {
@@ -61,8 +102,8 @@ struct PairContactLaw {
         sz += lever * (ox * ny - oy * nx);
       }
       double sn = sx * nx + sy * ny + sz * nz;
-      double ftx = -p.gamma_s * (sx - sn * nx), fty = -p.gamma_s * (sy - sn * ny),
-             ftz = -p.gamma_s * (sz - sn * nz);
+      const double gs = p.gamma_s * share.in_contact;
+      double ftx = -gs * (sx - sn * nx), fty = -gs * (sy - sn * ny), ftz = -gs * (sz - sn * nz);
       f.fx += ftx, f.fy += fty, f.fz += ftz;
       // Both spheres get the torque (lever n) x F_t(i) / I.
       const double gain = 2.5 / (p.R * p.R) * lever;
@@ -78,12 +119,13 @@ struct PairContactLaw {
 struct PlateContactForce {
   double fx, fy, fz, bx, by;
   double overlap;  // R - height; positive when touching
-  bool touching;
+  bool touching;   // overlap > 0
 };
 
 template <bool kRotation, bool kClip, bool kSpinSlip>
 struct PlateContactLaw {
   ContactParameters p;
+  double half_step = 0;  // h/2 of the integrator's cell, 0 for the pointwise law
 
   // height = z - z_p of the centre above the plate; closing = v_plate - v_z; (vx, vy) and (wx, wy) the
   // sphere's horizontal velocity and spin (the plate does not move sideways). Branch-free: the particle loop
@@ -93,15 +135,17 @@ struct PlateContactLaw {
     PlateContactForce f;
     f.overlap = p.R - height;
     f.touching = f.overlap > 0;
-    double fn = p.Y * f.overlap + p.gamma_n * closing;
-    if constexpr (kClip) fn = fn > 0 ? fn : 0.0;
-    f.fz = f.touching ? fn : 0.0;
+    const CellShare share = cell_share(f.overlap, closing, half_step);
+    double fn = p.Y * share.mean_overlap + p.gamma_n * closing * share.in_contact;
+    if constexpr (kClip) fn = clipped_in_cell(fn, closing, share, p.Y, half_step);
+    f.fz = fn;
     f.fx = 0, f.fy = 0, f.bx = 0, f.by = 0;
     if constexpr (kRotation) {
       const double lever = p.lever_base + p.lever_scale * height;
       double ux = vx, uy = vy;
       if constexpr (kSpinSlip) ux -= lever * wy, uy += lever * wx;
-      double ftx = f.touching ? -p.gamma_s * ux : 0.0, fty = f.touching ? -p.gamma_s * uy : 0.0;
+      const double gs = p.gamma_s * share.in_contact;
+      double ftx = -gs * ux, fty = -gs * uy;
       f.fx = ftx, f.fy = fty;
       const double gain = 2.5 * lever / (p.R * p.R);  // m lever / I for the torque (-lever z) x F_t
       f.bx = gain * fty, f.by = -gain * ftx;

@@ -18,6 +18,9 @@ namespace {
 // An overlap deeper than this fraction of R means the time step or the stiffness is wrong for
 // the impact speeds.
 constexpr double kMaxOverlapFraction = 0.5;
+// Share of the skin kept for the contact-onset reach |rate| h/2; a pair approaching faster than that reach
+// allows (2.6 m/s at the paper's step and skin) gets the pointwise force in its first cell.
+constexpr double kReachShareOfSkin = 0.1;
 }  // namespace
 
 SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
@@ -32,7 +35,11 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
       grid_(initial.box, 2 * scene.R + scene.skin * scene.R) {
   dt_ = fitted_time_step(scene);
   cutoff_ = 2 * R_ + scene.skin * R_;
-  half_skin2_ = 0.25 * scene.skin * R_ * scene.skin * R_;
+  // A pair is evaluated from a distance 2R + reach (the cell share of contact onset); the list stays complete
+  // for that reach while no sphere has moved (skin - reach cap) / 2.
+  reach_cap_ = kReachShareOfSkin * scene.skin * R_;
+  const double rebuild_move = 0.5 * (scene.skin * R_ - reach_cap_);
+  half_skin2_ = rebuild_move * rebuild_move;
   if (box_ < 2 * cutoff_) {
     std::ostringstream msg;
     msg << "scene: box side L = " << box_ << " m is below twice the neighbour cutoff 2R + skin = " << cutoff_
@@ -141,7 +148,7 @@ void SoftSphereBackend::set_threads(int threads) {
 
 namespace {
 // Gravity plus the plate's contact on one sphere, counting contacts and contacts too deep (as double sums:
-// the reductions GCC vectorises on this target; int and max reductions it does not). v*, w* are the
+// the reductions GCC vectorises on this target; int reductions it does not). v*, w* are the
 // (predicted) velocities at the time of the force.
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
 struct GravityAndPlate {
@@ -151,6 +158,7 @@ struct GravityAndPlate {
   void operator()(double z, double vx, double vy, double vz, double wx, double wy, double& ax, double& ay,
                   double& az, double& bx, double& by, double& touching, double& too_deep) const {
     ax = 0, ay = 0, az = -g, bx = 0, by = 0;
+    // ax .. by: the plate's cell-averaged force (contact_force.hpp) and gravity.
     if constexpr (kPlate) {
       const PlateContactForce f = plate(z - zp, vzp - vz, vx, vy, wx, wy);
       az += f.fz;
@@ -168,7 +176,8 @@ void SoftSphereBackend::forces(double t, double predictor) {
   // into the drift loop instead.
   const int nxt = 1 - cur_;
   const double zp = kPlate ? drive_.plate_height(t) : 0.0, vzp = kPlate ? drive_.plate_velocity(t) : 0.0;
-  const GravityAndPlate<kRotation, kPlate, kClip, kSpinSlip> external{{law_}, g_, zp, vzp, max_overlap_};
+  // a(0) opens no cell behind it: the pointwise law (half step 0).
+  const GravityAndPlate<kRotation, kPlate, kClip, kSpinSlip> external{{law_, 0.0}, g_, zp, vzp, max_overlap_};
   double touching = 0, too_deep = 0, unused_b = 0;
   for (int i = 0; i < n_; ++i) {
     external(z_[i], vx_[i] + predictor * ax_[cur_][i], vy_[i] + predictor * ay_[cur_][i],
@@ -180,7 +189,7 @@ void SoftSphereBackend::forces(double t, double predictor) {
   }
   wall_contact_steps_ += static_cast<long long>(touching);
   if (too_deep > 0) note_wall_overlap(t, zp);
-  pair_forces<kRotation, kClip, kSpinSlip>(t, predictor);
+  pair_forces<kRotation, kClip, kSpinSlip>(t, 0.0, 0.0, predictor);
 }
 
 void SoftSphereBackend::note_wall_overlap(double t, double zp) {
@@ -191,15 +200,20 @@ void SoftSphereBackend::note_wall_overlap(double t, double zp) {
   }
 }
 
+double SoftSphereBackend::onset_reach(double fastest_speed2, double h) const {
+  // Two spheres close at most twice the fastest speed; a hair over it absorbs the rounding of the bound.
+  return std::min(reach_cap_, (1 + 1e-9) * std::sqrt(fastest_speed2) * h);
+}
+
 template <bool kRotation, bool kClip, bool kSpinSlip>
-void SoftSphereBackend::band_forces(const ThreadBand& band, double predictor, long long& contacts,
-                                    double& deepest, int& deepest_pair) {
+void SoftSphereBackend::band_forces(const ThreadBand& band,
+                                    const PairContactLaw<kRotation, kClip, kSpinSlip>& law, double predictor,
+                                    long long& contacts, double& deepest, int& deepest_pair) {
   // Adds the contacts of the band's pairs to its own spheres (buffer 1 - cur_, velocities predicted as
   // v + predictor a_old), visiting them in ascending list order: the other bands' pairs reaching in from
   // before, its own, those from after. With threads each band is one thread's; on one thread the band is
   // everything. Few pairs touch per step, so a plain scalar loop.
   const int nxt = 1 - cur_;
-  const PairContactLaw<kRotation, kClip, kSpinSlip> law{law_};
   const double *x = x_.data(), *y = y_.data(), *z = z_.data();
   const double *vx = vx_.data(), *vy = vy_.data(), *vz = vz_.data();
   const double *wx = wx_.data(), *wy = wy_.data(), *wz = wz_.data();
@@ -218,7 +232,7 @@ void SoftSphereBackend::band_forces(const ThreadBand& band, double predictor, lo
     const int i = pair_i[p], j = pair_j[p];
     double rx = x[j] + shift_x[p] - x[i], ry = y[j] + shift_y[p] - y[i], rz = z[j] - z[i];
     double d2 = rx * rx + ry * ry + rz * rz;
-    if (!law.touches(d2)) return;
+    if (!law.may_touch(d2)) return;
     // Velocity of i relative to j and the spin sum, predicted at t.
     double ux = (vx[i] + predictor * oax[i]) - (vx[j] + predictor * oax[j]);
     double uy = (vy[i] + predictor * oay[i]) - (vy[j] + predictor * oay[j]);
@@ -230,7 +244,8 @@ void SoftSphereBackend::band_forces(const ThreadBand& band, double predictor, lo
       oz = wz[i] + predictor * obz[i] + wz[j] + predictor * obz[j];
     }
     const PairContactForce f = law(rx, ry, rz, d2, ux, uy, uz, ox, oy, oz);
-    if (own) {
+    if (f.overlap <= 0 && f.fx == 0 && f.fy == 0 && f.fz == 0) return;  // within reach, not in the cell
+    if (own && f.overlap > 0) {
       ++contacts;
       if (f.overlap > deepest)
         deepest = f.overlap, deepest_pair = p;  // the first of the deepest, as in order
@@ -250,7 +265,7 @@ void SoftSphereBackend::band_forces(const ThreadBand& band, double predictor, lo
 }
 
 template <bool kRotation, bool kClip, bool kSpinSlip>
-void SoftSphereBackend::pair_forces(double t, double predictor) {
+void SoftSphereBackend::pair_forces(double t, double half_step, double reach, double predictor) {
   // Each thread adds forces to its own band of spheres only, so every sphere gets the serial additions in
   // the serial order; a pair that straddles two bands is evaluated by both (a few per cent of the list) and
   // counted by the band that generated it.
@@ -258,9 +273,10 @@ void SoftSphereBackend::pair_forces(double t, double predictor) {
   double deepest = deepest_overlap_;
   int deepest_pair = -1;
   const int threads = threads_;
+  const auto law = PairContactLaw<kRotation, kClip, kSpinSlip>::in_cell(law_, half_step, reach);
   if (!banded()) {
     whole_list_.slot_end = n_, whole_list_.pair_end = list_.size();
-    band_forces<kRotation, kClip, kSpinSlip>(whole_list_, predictor, contacts, deepest, deepest_pair);
+    band_forces<kRotation, kClip, kSpinSlip>(whole_list_, law, predictor, contacts, deepest, deepest_pair);
   } else {
 #pragma omp parallel num_threads(threads) reduction(+ : contacts)
     {
@@ -271,7 +287,7 @@ void SoftSphereBackend::pair_forces(double t, double predictor) {
 #endif
       double my_deepest = deepest_overlap_;
       int my_pair = -1;
-      band_forces<kRotation, kClip, kSpinSlip>(band, predictor, contacts, my_deepest, my_pair);
+      band_forces<kRotation, kClip, kSpinSlip>(band, law, predictor, contacts, my_deepest, my_pair);
 #pragma omp critical(shaker_deepest)
       if (my_pair >= 0 &&
           (my_deepest > deepest || (my_deepest == deepest && (deepest_pair < 0 || my_pair < deepest_pair))))
@@ -286,7 +302,8 @@ void SoftSphereBackend::pair_forces(double t, double predictor) {
 
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
 void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, double predictor, double zp,
-                                    double vzp, double& moved_far, double& too_deep, double& touching) {
+                                    double vzp, double& moved_far, double& too_deep, double& touching,
+                                    double& fastest2) {
   // Kick, drift, displacement since the list build, gravity and the plate, for spheres [begin, end).
   const int nxt = 1 - cur_;
   const double* __restrict oax = ax_[cur_].data();
@@ -313,10 +330,11 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
   const double* __restrict xr = x_ref_.data();
   const double* __restrict yr = y_ref_.data();
   const double* __restrict zr = z_ref_.data();
-  const GravityAndPlate<kRotation, kPlate, kClip, kSpinSlip> external{{law_}, g_, zp, vzp, max_overlap_};
+  const GravityAndPlate<kRotation, kPlate, kClip, kSpinSlip> external{
+      {law_, 0.5 * h}, g_, zp, vzp, max_overlap_};
   const double half_skin2 = half_skin2_;
-  double moved = 0, deep = 0, touch = 0;
-#pragma omp simd reduction(+ : moved, deep, touch)
+  double moved = 0, deep = 0, touch = 0, fastest = 0;
+#pragma omp simd reduction(+ : moved, deep, touch) reduction(max : fastest)
   for (int i = begin; i < end; ++i) {
     double vxi = vx[i] + kick * oax[i], vyi = vy[i] + kick * oay[i], vzi = vz[i] + kick * oaz[i];
     double xi = x[i] + h * vxi, yi = y[i] + h * vyi, zi = z[i] + h * vzi;
@@ -330,12 +348,16 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
       wx[i] = wxi, wy[i] = wyi, wz[i] += kick * obz[i];
     }
     double bxi, byi;
-    external(zi, vxi + predictor * oax[i], vyi + predictor * oay[i], vzi + predictor * oaz[i],
-             wxi + predictor * (kRotation ? obx[i] : 0.0), wyi + predictor * (kRotation ? oby[i] : 0.0),
-             ax[i], ay[i], az[i], bxi, byi, touch, deep);
+    const double pvx = vxi + predictor * oax[i], pvy = vyi + predictor * oay[i],
+                 pvz = vzi + predictor * oaz[i];
+    const double speed2 = pvx * pvx + pvy * pvy + pvz * pvz;
+    fastest = fastest > speed2 ? fastest : speed2;
+    external(zi, pvx, pvy, pvz, wxi + predictor * (kRotation ? obx[i] : 0.0),
+             wyi + predictor * (kRotation ? oby[i] : 0.0), ax[i], ay[i], az[i], bxi, byi, touch, deep);
     if constexpr (kRotation) bx[i] = bxi, by[i] = byi, bz[i] = 0.0;
   }
   moved_far += moved, too_deep += deep, touching += touch;
+  fastest2 = std::max(fastest2, fastest);
 }
 
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
@@ -346,13 +368,13 @@ void SoftSphereBackend::step(double h) {
   const double zp = kPlate ? drive_.plate_height(t) : 0.0, vzp = kPlate ? drive_.plate_velocity(t) : 0.0;
   const int nxt = 1 - cur_;
   // Counts as double sums: exact for whole numbers, so a threaded sum equals the serial one.
-  double moved_far = 0, too_deep = 0, touching = 0;
+  double moved_far = 0, too_deep = 0, touching = 0, fastest2 = 0;
   const int n = n_, threads = threads_;
   if (threads == 1) {
     drift_range<kRotation, kPlate, kClip, kSpinSlip>(0, n, h, kick, predictor, zp, vzp, moved_far, too_deep,
-                                                     touching);
+                                                     touching, fastest2);
   } else {
-#pragma omp parallel num_threads(threads) reduction(+ : moved_far, too_deep, touching)
+#pragma omp parallel num_threads(threads) reduction(+ : moved_far, too_deep, touching) reduction(max : fastest2)
     {
 #ifdef _OPENMP
       const int part = omp_get_thread_num(), parts = omp_get_num_threads();
@@ -364,14 +386,14 @@ void SoftSphereBackend::step(double h) {
       const int end =
           part + 1 == parts ? n : static_cast<int>((static_cast<long long>(n) * (part + 1) / parts) & ~7LL);
       drift_range<kRotation, kPlate, kClip, kSpinSlip>(begin, end, h, kick, predictor, zp, vzp, moved_far,
-                                                       too_deep, touching);
+                                                       too_deep, touching, fastest2);
     }
   }
   time_ = t;
   wall_contact_steps_ += static_cast<long long>(touching);
   if (too_deep > 0) note_wall_overlap(t, zp);
   if (moved_far > 0) rebuild_neighbours();
-  pair_forces<kRotation, kClip, kSpinSlip>(t, predictor);
+  pair_forces<kRotation, kClip, kSpinSlip>(t, 0.5 * h, onset_reach(fastest2, h), predictor);
   cur_ = nxt;
   pending_kick_ = predictor;
   ++steps_;

@@ -8,8 +8,10 @@
 //   a(n+1)   = F(x(n+1), v(n+1/2) + h/2 a(n)) / m       (predicted v(n+1), second-order accurate)
 //   v(n+1)   = v(n+1/2) + h/2 a(n+1)
 // The last half kick is fused into the next step's first one, so velocities are stored at half steps and
-// synchronised only when a sample asks (state()). The step is shrunk slightly so that a whole number of steps
-// fits between samples: every sample time is hit exactly on a uniform step grid.
+// synchronised only when a sample asks (state()). F is the cell average of the contact forces over
+// [t(n+1) - h/2, t(n+1) + h/2] (contact_force.hpp), which keeps contact onset and end at second order. The
+// step is shrunk slightly so that a whole number of steps fits between samples: every sample time is hit
+// exactly on a uniform step grid.
 //
 // Where the pieces live: the contact law in contact_force.hpp, the neighbour list in verlet_list, the
 // threads' share of the pair loop in thread_bands, checkpoints in soft_checkpoint.cpp. The list is rebuilt
@@ -58,14 +60,18 @@ class SoftSphereBackend final : public Backend {
   void step(double h);
   template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
   void drift_range(int begin, int end, double h, double kick, double c, double zp, double vzp,
-                   double& moved_far, double& too_deep, double& touching);
+                   double& moved_far, double& too_deep, double& touching, double& fastest2);
   template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
   void forces(double t, double predictor);
   template <bool kRotation, bool kClip, bool kSpinSlip>
-  void pair_forces(double t, double predictor);
+  // Pair forces at t for the cell of half width half_step (0: pointwise), velocities predicted as
+  // v + predictor a.
+  void pair_forces(double t, double half_step, double reach, double predictor);
   template <bool kRotation, bool kClip, bool kSpinSlip>
-  void band_forces(const ThreadBand& band, double predictor, long long& contacts, double& deepest,
-                   int& deepest_pair);
+  void band_forces(const ThreadBand& band, const PairContactLaw<kRotation, kClip, kSpinSlip>& law,
+                   double predictor, long long& contacts, double& deepest, int& deepest_pair);
+  // The distance beyond touching from which a pair can enter contact within a cell of step h.
+  double onset_reach(double fastest_speed2, double h) const;
   void prepare_bands();
   // Threads split the force loop by bands of cell rows; an all-pairs list (under 3 cell rows) is one band.
   bool banded() const { return threads_ > 1 && list_.row_pairs.size() > 3; }
@@ -130,7 +136,7 @@ class SoftSphereBackend final : public Backend {
   std::vector<int> id_, id_scratch_;           // original number of the sphere in each slot
   std::vector<double> reorder_scratch_;
   VerletList list_;
-  double cutoff_, half_skin2_;
+  double cutoff_, half_skin2_, reach_cap_;
   long long rebuilds_ = 0, pair_contact_steps_ = 0, wall_contact_steps_ = 0;
   double deepest_overlap_ = 0;
   int deepest_particle_ = -1, deepest_partner_ = -1;

@@ -62,7 +62,7 @@ Scene law_scene(bool clip, TangentialVelocity slip) {
 template <bool kClip, bool kSpin>
 Outcome pair_collision(const Scene& s) {
   using V = Eigen::Matrix<double, 18, 1>;  // xi, xj, vi, vj, wi, wj
-  const PairContactLaw<true, kClip, kSpin> law{ContactParameters::of(s)};
+  const auto law = PairContactLaw<true, kClip, kSpin>::pointwise(ContactParameters::of(s));
   V y = V::Zero();
   y.segment<3>(3) << 2 * s.R, 0, 0;
   y.segment<3>(6) << 0.07, 2e-5, 0;
@@ -76,7 +76,7 @@ Outcome pair_collision(const Scene& s) {
     Eigen::Vector3d r = q.segment<3>(3) - q.segment<3>(0), u = q.segment<3>(6) - q.segment<3>(9);
     Eigen::Vector3d o = q.segment<3>(12) + q.segment<3>(15);
     double d2 = r.squaredNorm();
-    if (law.touches(d2)) {
+    if (law.may_touch(d2)) {
       PairContactForce f = law(r.x(), r.y(), r.z(), d2, u.x(), u.y(), u.z(), o.x(), o.y(), o.z());
       d.segment<3>(6) << f.fx, f.fy, f.fz;
       d.segment<3>(9) << -f.fx, -f.fy, -f.fz;
@@ -149,9 +149,9 @@ TEST_CASE("contact evaluators integrated through a collision give spring_dashpot
 TEST_CASE("pair evaluator: the paper's normal law term by term, and no force beyond contact", "[contact]") {
   Scene s;
   const ContactParameters p = ContactParameters::of(s);
-  const PairContactLaw<false, false, false> law{p};
-  CHECK_FALSE(law.touches(4 * s.R * s.R));
-  CHECK(law.touches(4 * s.R * s.R * (1 - 1e-12)));
+  const auto law = PairContactLaw<false, false, false>::pointwise(p);
+  CHECK_FALSE(law.may_touch(4 * s.R * s.R));
+  CHECK(law.may_touch(4 * s.R * s.R * (1 - 1e-12)));
   // Overlap 1 um along a tilted normal, approaching at 0.05 m/s along it.
   Eigen::Vector3d n = Eigen::Vector3d(1, 2, 2) / 3;
   double d = 2 * s.R - 1e-6;
@@ -166,7 +166,7 @@ TEST_CASE("pair evaluator: the paper's normal law term by term, and no force bey
   Eigen::Vector3d away = -1.0 * n;
   PairContactForce pull = law(r.x(), r.y(), r.z(), r.squaredNorm(), away.x(), away.y(), away.z(), 0, 0, 0);
   CHECK(pull.fx > 0);
-  const PairContactLaw<false, true, false> clipped{p};
+  const auto clipped = PairContactLaw<false, true, false>::pointwise(p);
   PairContactForce none =
       clipped(r.x(), r.y(), r.z(), r.squaredNorm(), away.x(), away.y(), away.z(), 0, 0, 0);
   CHECK(none.fx == 0);

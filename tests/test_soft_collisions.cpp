@@ -81,34 +81,6 @@ TEST_CASE("head-on pair: restitution and contact duration at the default step", 
   }
 }
 
-TEST_CASE("head-on pair: error bounded by the dashpot's switching and shrinking with the step",
-          "[soft][law]") {
-  // The dashpot force jumps from 0 to gamma_n m v when a contact begins (and back when it ends) inside a
-  // step, so velocity Verlet is first order here: the impulse misplaced at each end is at most ~gamma_n v h
-  // per sphere, i.e. |error of e| <= 2 gamma_n h for the relative motion. Worst case over onset phases.
-  Scene base = pair_scene(20);
-  const double e = restitution(base, ContactGeometry::pair),
-               tc = contact_duration(base, ContactGeometry::pair);
-  auto worst = [&](double fraction) {
-    Scene s = pair_scene(fraction);
-    double err_e = 0, err_t = 0;
-    for (int k = 0; k < 16; ++k) {
-      double gap = 0.1 * (1 + k / 16.0) * tc / fraction;  // relative speed 0.1 m/s: onsets spread over a step
-      Measured m = collide(s, 0.1, 0, gap);
-      err_e = std::max(err_e, std::abs(m.restitution - e));
-      err_t = std::max(err_t, std::abs(m.duration - tc));
-    }
-    return std::pair{err_e, err_t};
-  };
-  auto [e20, t20] = worst(20);
-  auto [e80, t80] = worst(80);
-  CHECK(e20 <= 2 * base.gamma_n * tc / 20);
-  CHECK(e80 <= 2 * base.gamma_n * tc / 80);
-  CHECK(e20 / e80 > 3);  // first order: 4 for a fourfold smaller step
-  CHECK(t80 < 0.01 * tc);
-  CHECK(t20 > t80);
-}
-
 TEST_CASE("sphere dropped on a still plate: wall restitution", "[soft][law]") {
   for (bool clipped : {false, true}) {
     Scene s = free_scene(1);

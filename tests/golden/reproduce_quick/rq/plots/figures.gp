@@ -20,7 +20,7 @@ set xrange [0.5:1.3]
 set yrange [0:*]
 set ylabel 'T_H [cm^2/s^2]'
 set samples 400
-fs(x) = (x > 0.874644 && x < 1.1) ? 58.6608 * (x - 0.874644) : 1/0
+fs(x) = (x > 0.875098 && x < 1.1) ? 56.5885 * (x - 0.875098) : 1/0
 fe(x) = (x > 0.509352 && x < 1.1) ? 149.403 * (x - 0.509352) : 1/0
 set title 'soft'
 plot S.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 7 t 'T_H', fs(x) lw 2 t 'fit, Gamma_c = 0.875'
