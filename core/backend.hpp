@@ -7,6 +7,7 @@
 #include "core/archive.hpp"
 #include "core/error.hpp"
 #include "core/state.hpp"
+#include "core/time_averages.hpp"
 
 namespace shaker {
 
@@ -21,6 +22,10 @@ class Backend {
   virtual double time() const = 0;
   // Positions and velocities synchronised at time().
   virtual const State& state() = 0;
+  // The exact time integrals since construction, at time() (core/time_averages.hpp).
+  virtual KineticIntegrals kinetic_integrals() const = 0;
+  // The grid of times the backend can stop at without changing its trajectory (its step), 0 for any time.
+  virtual double stop_grid() const { return 0; }
   // Work done so far: "steps", "events", events by kind, remedies fired, list rebuilds...
   virtual Counters counters() const = 0;
   // The main work counter ("steps" or "events"), for progress lines and benchmarks.

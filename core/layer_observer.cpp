@@ -1,18 +1,28 @@
 #include "core/layer_observer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
 
 namespace shaker {
 
-LayerObserver::LayerObserver(const Scene& s, int expected_samples) : R_(s.R), grid_(s.box_side(), 2.5 * s.R) {
-  const double omega = s.omega(), period = 2 * std::numbers::pi / omega;
-  gap_limit_ = 0.05 * s.R;
-  speed_limit_ = 0.05 * s.g * period / 2;
+LayerObserver::LayerObserver(const Scene& s, int expected_samples)
+    : R_(s.R), with_plate_test_(WithPlateTest::of(s)), grid_(s.box_side(), 2.5 * s.R) {
+  const double omega = s.omega();
   e1_ = std::pow(std::numbers::pi * s.g / omega, 2) / 6;
   immobile_speed_ = 0.05 * std::sqrt(2 * e1_);
-  for (auto* v : {&with_plate_, &immobile_, &hexagonal_, &gas_energy_}) v->reserve(expected_samples);
+  for (auto* v : {&with_plate_, &immobile_, &hexagonal_, &gas_energy_, &gas_time_})
+    v->reserve(expected_samples);
+}
+
+void LayerObserver::add_interval(const KineticIntegrals& d, double duration, int n) {
+  const double sphere_seconds = n * duration;
+  with_plate_.push_back(std::min(1.0, d.with_plate_time / sphere_seconds));  // sums of segments round
+  gas_energy_.push_back(0.5 * d.gas_vertical_square);
+  // Rounding of the difference is no gas.
+  const double gas_time = sphere_seconds - d.with_plate_time;
+  gas_time_.push_back(gas_time > 1e-9 * sphere_seconds ? gas_time : 0.0);
 }
 
 LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool with_order) {
@@ -21,7 +31,7 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool wit
   double gas_energy = 0;
   int gas = 0;
   for (int i = 0; i < n; ++i) {
-    bool on_plate = s.z[i] - R_ - zp < gap_limit_ && std::abs(s.vz[i] - vp) < speed_limit_;
+    bool on_plate = with_plate_test_(s.z[i] - R_ - zp, s.vz[i] - vp);
     if (on_plate)
       out.with_plate += 1;
     else
@@ -44,10 +54,8 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool wit
   }
   out.with_plate /= n, out.immobile /= n, out.hexagonal /= n;
   out.gas_vertical_energy = gas > 0 ? gas_energy / gas : 0;
-  with_plate_.push_back(out.with_plate);
   immobile_.push_back(out.immobile);
   if (with_order) hexagonal_.push_back(out.hexagonal);
-  if (gas > 0) gas_energy_.push_back(out.gas_vertical_energy);
   return out;
 }
 

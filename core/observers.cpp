@@ -41,8 +41,27 @@ Estimate block_average(const std::vector<double>& series, int blocks) {
   return e;
 }
 
-VelocityObserver::VelocityObserver(int expected_samples, int histogram_bins) : bins_(histogram_bins) {
-  for (auto* v : {&t_h_, &t_v_, &m2_, &m4_, &count_}) v->reserve(expected_samples);
+Estimate ratio_average(const std::vector<double>& numerator, const std::vector<double>& denominator,
+                       int blocks) {
+  Estimate e;
+  const int n = static_cast<int>(numerator.size());
+  auto ratio = [&](int a, int b) {
+    double top = 0, bottom = 0;
+    for (int i = a; i < b; ++i) top += numerator[i], bottom += denominator[i];
+    return bottom > 0 ? top / bottom : 0.0;
+  };
+  e.value = ratio(0, n);
+  blocks = std::min(blocks, n);
+  if (blocks < 2) return e;
+  const int len = n / blocks;
+  std::vector<double> per_block;
+  for (int b = 0; b < blocks; ++b) per_block.push_back(ratio(b * len, (b + 1) * len));
+  e.error = block_average(per_block, blocks).error;
+  return e;
+}
+
+VelocityObserver::VelocityObserver(int expected_intervals, int histogram_bins) : bins_(histogram_bins) {
+  for (auto* v : {&t_h_, &t_v_, &m2_, &m4_, &count_}) v->reserve(expected_intervals);
   vx_counts_.assign(bins_, 0);
   vz_counts_.assign(bins_, 0);
 }
@@ -59,15 +78,21 @@ void VelocityObserver::set_ranges(const State& s, double plate_velocity) {
   vz_range_ = 2 * std::max(vz_max, 1e-12);
 }
 
+void VelocityObserver::add_interval(const KineticIntegrals& d, double duration, int n) {
+  const double sphere_seconds = n * duration;
+  t_h_.push_back(d.horizontal_square / sphere_seconds);
+  t_v_.push_back(2 * d.vertical_square / sphere_seconds);
+  m2_.push_back(d.horizontal_square);
+  m4_.push_back(d.horizontal_fourth);
+  count_.push_back(sphere_seconds);
+}
+
 void VelocityObserver::sample(const State& s, double plate_velocity) {
-  if (t_h_.empty()) set_ranges(s, plate_velocity);
+  if (n_total_ == 0) set_ranges(s, plate_velocity);
   const int n = s.size();
-  double h2 = 0, h4 = 0, v2 = 0;
+  double h2 = 0;
   for (int i = 0; i < n; ++i) {
-    double a = s.vx[i] * s.vx[i], b = s.vy[i] * s.vy[i];
-    h2 += a + b;
-    h4 += a * a + b * b;
-    v2 += s.vz[i] * s.vz[i];
+    h2 += s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
     auto bin = [&](double v, double range, std::vector<double>& counts) {
       int k = static_cast<int>(std::floor((v + range) / (2 * range) * bins_));
       if (k >= 0 && k < bins_) counts[k] += 1;
@@ -77,11 +102,6 @@ void VelocityObserver::sample(const State& s, double plate_velocity) {
     bin(s.vz[i], vz_range_, vz_counts_);
     z_max_ = std::max(z_max_, s.z[i]);
   }
-  t_h_.push_back(h2 / n);
-  t_v_.push_back(2 * v2 / n);
-  m2_.push_back(h2);
-  m4_.push_back(h4);
-  count_.push_back(n);
   vx2_sum_ += h2;
   n_total_ += 2.0 * n;
 }

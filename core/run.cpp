@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -12,6 +13,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/drive.hpp"
+#include "core/phase_profile.hpp"
 #include "core/progress.hpp"
 #include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
@@ -38,7 +40,7 @@ nlohmann::json histogram_json(const Histogram& h) {
 }
 
 void write_outputs(const std::string& dir, Backend& backend, const Scene& scene, const RunSummary& r,
-                   const VelocityObserver& obs, const std::vector<CycleRow>& rows,
+                   const VelocityObserver& obs, const PhaseProfile& phases, const std::vector<CycleRow>& rows,
                    const RunOptions& options) {
   write_atomically(dir + "/observables.csv", [&](std::ostream& out) {
     out << "cycle,time_s,Gamma,T_H_m2s2,T_V_m2s2,kurtosis,z_max_m,window\n" << std::setprecision(10);
@@ -52,6 +54,7 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
     for (size_t k = 0; k < hx.centres.size(); ++k)
       out << hx.centres[k] << "," << hx.density[k] << "," << hz.centres[k] << "," << hz.density[k] << "\n";
   });
+  write_atomically(dir + "/phase_resolved.csv", [&](std::ostream& out) { phases.write_csv(out); });
   write_xyz_file(dir + "/final.xyz", backend.state());
 
   nlohmann::json j;
@@ -98,7 +101,17 @@ std::string serialize_scene(const Scene& s) {
 }
 
 std::string checkpoint_format() {
-  return std::string("shaker checkpoint 1, revision ") + SHAKER_GIT_REVISION;
+  return std::string("shaker checkpoint 2, revision ") + SHAKER_GIT_REVISION;
+}
+
+// A uniform number in [0, 1) for sample slot `slot` of a run with this seed: the dithered phase of its state
+// sample. A hash, not a stream, so that a resumed run draws the same phases without storing a generator.
+double slot_dither(std::uint64_t seed, std::uint64_t slot) {
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + slot + 0x632BE59BD9B4E019ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
 }
 
 // The loop of a run, with everything it accumulates, so that a checkpoint can carry it.
@@ -113,6 +126,8 @@ struct RunLoop {
   double gamma = 0, wall_before = 0;
   VelocityObserver obs;
   LayerObserver layer;
+  PhaseProfile phases;
+  KineticIntegrals integrals_before;  // at the end of the last interval taken
   std::vector<CycleRow> rows;
 
   RunLoop(Backend& b, const Scene& s, const RunOptions& o)
@@ -127,7 +142,8 @@ struct RunLoop {
         avg_cycles(std::lround(s.average_cycles)),
         total_cycles(eq_cycles + avg_cycles),
         obs(static_cast<int>(K * avg_cycles)),
-        layer(s, static_cast<int>(K * avg_cycles)) {
+        layer(s, static_cast<int>(K * avg_cycles)),
+        phases(K) {
     rows.reserve(total_cycles);
   }
 
@@ -144,8 +160,13 @@ struct RunLoop {
     a.put("run.wall_before", wall_before);
     a.put("run.initial_speed_bound", initial_speed_bound);
     a.put("run.rows", rows);
+    a.put("run.integrals_before",
+          std::vector<double>{integrals_before.horizontal_square, integrals_before.vertical_square,
+                              integrals_before.horizontal_fourth, integrals_before.with_plate_time,
+                              integrals_before.gas_vertical_square});
     obs.save(a);
     layer.save(a);
+    phases.save(a);
     backend.save(a);
   }
 
@@ -158,12 +179,17 @@ struct RunLoop {
     a.get("run.rows", rows);
     if (next_cycle < 0 || next_cycle > total_cycles || rows.size() != static_cast<size_t>(next_cycle))
       a.fail("run progress disagrees with the scene's cycles");
+    std::vector<double> before;
+    a.get("run.integrals_before", before);
+    if (before.size() != 5) a.fail("run integrals have the wrong length");
+    integrals_before = {before[0], before[1], before[2], before[3], before[4]};
     obs.load(a);
     layer.load(a);
+    phases.load(a);
     backend.load(a);
     if (!a.at_end()) a.fail("trailing data");
-    // The backend must stand where the loop left it: the last sample of cycle next_cycle - 1.
-    double expected = next_cycle == 0 ? t0 : t0 + (next_cycle - 1 + static_cast<double>(K - 1) / K) * period;
+    // The backend must stand where the loop left it: the end of cycle next_cycle - 1.
+    double expected = t0 + next_cycle * period;
     if (backend.time() != expected) a.fail("backend time disagrees with the run's progress");
   }
 
@@ -223,36 +249,49 @@ struct RunLoop {
     };
     const long every =
         options.checkpoint_every_cycles > 0 ? std::max(1L, std::lround(options.checkpoint_every_cycles)) : 0;
+    const int n = scene.N;
+    const double slot_length = period / K, grid = backend.stop_grid();
     for (long c = next_cycle; c < total_cycles; ++c) {
       const bool averaging = c >= eq_cycles;
-      double th = 0, tv = 0, s2 = 0, s4 = 0, zmax = -1e300;
+      KineticIntegrals cycle;
+      double zmax = -1e300;
       for (int k = 0; k < K; ++k) {
-        double t = t0 + (c + static_cast<double>(k) / K) * period;
+        const double slot_start = t0 + (c + static_cast<double>(k) / K) * period;
+        const double slot_end = t0 + (c + static_cast<double>(k + 1) / K) * period;
+        if (averaging) phases.add_strobe(k, backend.state());
+        // The state sample at a dithered phase within the slot (on the backend's step grid, so that stopping
+        // does not change the trajectory): fixed phases alias a layer moving in step with the plate.
+        const double u = slot_dither(scene.seed, static_cast<std::uint64_t>(c) * K + k);
+        const double t = grid > 0 ? slot_start + std::floor(u * std::round(slot_length / grid)) * grid
+                                  : slot_start + u * slot_length;
         backend.advance_to(t);
         const State& s = backend.state();
         check_sample(s, t);
-        // Plain loops in sphere order (Eigen's reductions would make the sums depend on the vector width).
-        double h2 = 0, v2 = 0, h4 = 0;
-        for (int i = 0; i < s.size(); ++i) {
-          const double a = s.vx[i] * s.vx[i], b = s.vy[i] * s.vy[i];
-          h2 += a + b, v2 += s.vz[i] * s.vz[i], h4 += a * a + b * b;
-          zmax = std::max(zmax, s.z[i]);
-        }
-        th += h2 / s.size();
-        tv += 2 * v2 / s.size();
-        s2 += h2;
-        s4 += h4;
+        for (int i = 0; i < s.size(); ++i) zmax = std::max(zmax, s.z[i]);
         if (averaging) {
           obs.sample(s, drive.plate_velocity(t));
           layer.sample(s, drive.plate_height(t), drive.plate_velocity(t), k == 0);
           if (trace.is_open() && k == 0)
             for (int i = 0; i < s.size(); ++i) trace << c << "," << s.x[i] << "," << s.y[i] << "\n";
         }
+        // The time averages: the backend's exact integrals over the slot.
+        backend.advance_to(slot_end);
+        const KineticIntegrals now = backend.kinetic_integrals(), slot = now - integrals_before;
+        integrals_before = now;
+        cycle.horizontal_square += slot.horizontal_square, cycle.vertical_square += slot.vertical_square;
+        cycle.horizontal_fourth += slot.horizontal_fourth;
+        if (averaging) {
+          const double duration = slot_end - slot_start;
+          obs.add_interval(slot, duration, n);
+          layer.add_interval(slot, duration, n);
+          phases.add_interval(k, slot, duration, n);
+        }
       }
-      double n2 = 2.0 * K * scene.N;
-      double kurt = s2 > 0 ? (s4 / n2) / ((s2 / n2) * (s2 / n2)) : 0.0;
-      rows.push_back(
-          {double(c), t0 + c * period, drive.gamma(t0 + c * period), th / K, tv / K, kurt, zmax, averaging});
+      const double sphere_seconds = n * period, components = 2 * sphere_seconds;
+      const double m2 = cycle.horizontal_square / components, m4 = cycle.horizontal_fourth / components;
+      rows.push_back({double(c), t0 + c * period, drive.gamma(t0 + c * period),
+                      cycle.horizontal_square / sphere_seconds, 2 * cycle.vertical_square / sphere_seconds,
+                      m2 > 0 ? m4 / (m2 * m2) : 0.0, zmax, averaging});
       if (c == eq_cycles) gamma = drive.gamma(t0 + (eq_cycles + 0.5 * avg_cycles) * period);
       if (!options.out_dir.empty() && options.snapshot_every_cycles > 0 &&
           (c + 1) % std::max(1L, std::lround(options.snapshot_every_cycles)) == 0) {
@@ -303,7 +342,7 @@ struct RunLoop {
     r.wall_seconds =
         wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     if (!options.out_dir.empty()) {
-      write_outputs(options.out_dir, backend, scene, r, obs, rows, options);
+      write_outputs(options.out_dir, backend, scene, r, obs, phases, rows, options);
       std::filesystem::remove(options.out_dir + "/checkpoint.bin");
     }
     return r;

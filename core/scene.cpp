@@ -56,7 +56,9 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
       {"skin", "Verlet-list skin in units of R (0.3)"},
       {"equilibrate_cycles", "cycles run before averaging (100)"},
       {"average_cycles", "cycles averaged over (100)"},
-      {"samples_per_cycle", "samples per cycle, uniform in plate phase (20)"},
+      {"samples_per_cycle",
+       "sample slots per cycle: one state sample at a random phase in each, the energies integrated over "
+       "each (20)"},
       {"e", "event-driven pair normal restitution (0.95)"},
       {"e_wall", "event-driven plate normal restitution (0.95)"},
       {"beta", "event-driven pair tangential restitution, -1 smooth .. 1 (-1)"},

@@ -51,7 +51,8 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
   t0_.assign(n_, now_);
   last_collision_.assign(n_, -kInf);
   plate_clear_until_.assign(n_, -kInf);
-  vz2_integral_.assign(n_, 0.0);
+  for (auto* a : {&vz2_integral_, &int_horizontal_, &int_fourth_, &int_rest_time_, &int_flight_vz2_})
+    a->assign(n_, 0.0);
   resting_.assign(n_, 0);
   collisions_.assign(n_, 0);
   pending_.assign(n_, Pending{});
@@ -108,13 +109,17 @@ void EventDrivenBackend::update(int i, double t) {
   if (s == 0) return;
   x_[i] += vx_[i] * s;
   y_[i] += vy_[i] * s;
+  const double a2 = vx_[i] * vx_[i], b2 = vy_[i] * vy_[i];
+  int_horizontal_[i] += (a2 + b2) * s, int_fourth_[i] += (a2 * a2 + b2 * b2) * s;
   if (resting_[i]) {
-    vz2_integral_[i] += drive_.plate_speed_square_integral(t0_[i], t);
+    const double vz2 = drive_.plate_speed_square_integral(t0_[i], t);
+    vz2_integral_[i] += vz2, int_rest_time_[i] += s;
     z_[i] = drive_.plate_height(t) + R_;
     vz_[i] = drive_.plate_velocity(t);
   } else {
     double v = vz_[i];
-    vz2_integral_[i] += flight_vz2_integral(v, s, g_);
+    const double vz2 = flight_vz2_integral(v, s, g_);
+    vz2_integral_[i] += vz2, int_flight_vz2_[i] += vz2;
     z_[i] = flight_height(z_[i], v, s, g_);
     vz_[i] = flight_vertical_velocity(v, s, g_);
   }
@@ -426,18 +431,25 @@ const State& EventDrivenBackend::state() {
   return sync_;
 }
 
-double EventDrivenBackend::vertical_square_velocity_integral() const {
-  double total = 0;
+KineticIntegrals EventDrivenBackend::kinetic_integrals() const {
+  KineticIntegrals k;
   for (int i = 0; i < n_; ++i) {
-    total += vz2_integral_[i];
-    double s = now_ - t0_[i];
+    // Up to t0, then the open segment to now.
+    const double s = now_ - t0_[i], a2 = vx_[i] * vx_[i], b2 = vy_[i] * vy_[i];
+    double vz2 = vz2_integral_[i], flight_vz2 = int_flight_vz2_[i], rest_time = int_rest_time_[i];
     if (resting_[i]) {
-      total += drive_.plate_speed_square_integral(t0_[i], now_);
+      vz2 += drive_.plate_speed_square_integral(t0_[i], now_), rest_time += s;
     } else {
-      total += flight_vz2_integral(vz_[i], s, g_);
+      const double open = flight_vz2_integral(vz_[i], s, g_);
+      vz2 += open, flight_vz2 += open;
     }
+    k.horizontal_square += int_horizontal_[i] + (a2 + b2) * s;
+    k.horizontal_fourth += int_fourth_[i] + (a2 * a2 + b2 * b2) * s;
+    k.vertical_square += vz2;
+    k.with_plate_time += rest_time;
+    k.gas_vertical_square += flight_vz2;
   }
-  return total;
+  return k;
 }
 
 Counters EventDrivenBackend::counters() const {

@@ -33,11 +33,10 @@ class EventDrivenBackend final : public Backend {
   const State& state() override;
   Counters counters() const override;
   std::string work_unit() const override { return "events"; }
+  KineticIntegrals kinetic_integrals() const override;
   void save(ArchiveWriter& archive) const override;
   void load(ArchiveReader& archive) override;
 
-  // Exact time integral of vz^2 summed over spheres since the start, m^2/s (for exact time averages).
-  double vertical_square_velocity_integral() const;
   // Overlaps beyond tolerance, particles below the plate, calendar order: empty when all is well.
   std::string check_consistency(double overlap_tolerance) const;
   double rest_speed() const { return rest_speed_; }
@@ -75,7 +74,9 @@ class EventDrivenBackend final : public Backend {
   double now_ = 0, start_time_ = 0;
 
   std::vector<double> t0_, x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_, last_collision_, plate_clear_until_;
-  std::vector<double> vz2_integral_;
+  // Per sphere, the exact time integrals up to t0 (core/time_averages.hpp): vz^2 in all, vx^2 + vy^2,
+  // vx^4 + vy^4, the time spent resting on the plate (the event-driven "with the plate") and vz^2 in flight.
+  std::vector<double> vz2_integral_, int_horizontal_, int_fourth_, int_rest_time_, int_flight_vz2_;
   std::vector<std::uint8_t> resting_;
   std::vector<std::uint64_t> collisions_;  // per sphere: its collisions so far (a partner's staleness test)
   CellLists cells_;

@@ -29,6 +29,8 @@ void EventDrivenBackend::save(ArchiveWriter& a) const {
   each_array([&](const char* tag, std::vector<double>& v) { a.put(tag, v); }, self->t0_, self->x_, self->y_,
              self->z_, self->vx_, self->vy_, self->vz_, self->wx_, self->wy_, self->wz_,
              self->last_collision_, self->plate_clear_until_, self->vz2_integral_, self->plate_cache_time_);
+  a.put("ed.int_h2", int_horizontal_), a.put("ed.int_h4", int_fourth_);
+  a.put("ed.int_rest_time", int_rest_time_), a.put("ed.int_flight_vz2", int_flight_vz2_);
   a.put("ed.resting", resting_);
   a.put("ed.count", collisions_);
   a.put("ed.cell", cells_.cell);
@@ -61,6 +63,12 @@ void EventDrivenBackend::load(ArchiveReader& a) {
       },
       t0_, x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_, last_collision_, plate_clear_until_, vz2_integral_,
       plate_cache_time_);
+  for (auto [tag, v] :
+       {std::pair{"ed.int_h2", &int_horizontal_}, std::pair{"ed.int_h4", &int_fourth_},
+        std::pair{"ed.int_rest_time", &int_rest_time_}, std::pair{"ed.int_flight_vz2", &int_flight_vz2_}}) {
+    a.get(tag, *v);
+    if (static_cast<int>(v->size()) != n_) a.fail(std::string(tag) + " has the wrong length");
+  }
   a.get("ed.resting", resting_);
   a.get("ed.count", collisions_);
   a.get("ed.cell", cells_.cell);

@@ -56,6 +56,8 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
   id_.resize(n_);
   for (int i = 0; i < n_; ++i) id_[i] = i;
   x_ref_.assign(n_, 0.0), y_ref_.assign(n_, 0.0), z_ref_.assign(n_, 0.0);
+  block_sums_.assign((n_ + kSumBlock - 1) / kSumBlock, {});
+  with_plate_test_ = WithPlateTest::of(scene);
   for (auto* a : {&ax_, &ay_, &az_, &alpha_x_, &alpha_y_, &alpha_z_})
     for (auto& buffer : *a) buffer.assign(n_, 0.0);
   sync_.resize(n_);
@@ -327,37 +329,49 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
   double* __restrict wx = wx_.data();
   double* __restrict wy = wy_.data();
   double* __restrict wz = wz_.data();
+  const WithPlateTest with_plate = with_plate_test_;
+  const double R = R_;
   const double* __restrict xr = x_ref_.data();
   const double* __restrict yr = y_ref_.data();
   const double* __restrict zr = z_ref_.data();
   const GravityAndPlate<kRotation, kPlate, kClip, kSpinSlip> external{
       {law_, 0.5 * h}, g_, zp, vzp, max_overlap_};
   const double half_skin2 = half_skin2_;
-  double moved = 0, deep = 0, touch = 0, fastest = 0;
-#pragma omp simd reduction(+ : moved, deep, touch) reduction(max : fastest)
-  for (int i = begin; i < end; ++i) {
-    double vxi = vx[i] + kick * oax[i], vyi = vy[i] + kick * oay[i], vzi = vz[i] + kick * oaz[i];
-    double xi = x[i] + h * vxi, yi = y[i] + h * vyi, zi = z[i] + h * vzi;
-    vx[i] = vxi, vy[i] = vyi, vz[i] = vzi, x[i] = xi, y[i] = yi, z[i] = zi;
-    double dx = xi - xr[i], dy = yi - yr[i], dz = zi - zr[i];
-    double d2 = dx * dx + dy * dy + dz * dz;
-    moved += d2 > half_skin2 ? 1.0 : 0.0;
-    double wxi = 0, wyi = 0;
-    if constexpr (kRotation) {
-      wxi = wx[i] + kick * obx[i], wyi = wy[i] + kick * oby[i];
-      wx[i] = wxi, wy[i] = wyi, wz[i] += kick * obz[i];
+  for (int block = begin; block < end; block += kSumBlock) {
+    const int block_end = std::min(end, block + kSumBlock);
+    double moved = 0, deep = 0, touch = 0, fastest = 0, h2 = 0, v2 = 0, h4 = 0, plate_count = 0, gas_v2 = 0;
+#pragma omp simd reduction(+ : moved, deep, touch, h2, v2, h4, plate_count, gas_v2) reduction(max : fastest)
+    for (int i = block; i < block_end; ++i) {
+      double vxi = vx[i] + kick * oax[i], vyi = vy[i] + kick * oay[i], vzi = vz[i] + kick * oaz[i];
+      double xi = x[i] + h * vxi, yi = y[i] + h * vyi, zi = z[i] + h * vzi;
+      vx[i] = vxi, vy[i] = vyi, vz[i] = vzi, x[i] = xi, y[i] = yi, z[i] = zi;
+      // The time integrals, midpoint rule over the step; "with the plate" judged at the step's end.
+      const double a2 = vxi * vxi, b2 = vyi * vyi, c2 = vzi * vzi;
+      const bool on_plate = kPlate && with_plate(zi - zp - R, vzi - vzp);
+      h2 += a2 + b2, v2 += c2, h4 += a2 * a2 + b2 * b2;
+      plate_count += on_plate ? 1.0 : 0.0;
+      gas_v2 += on_plate ? 0.0 : c2;
+      double dx = xi - xr[i], dy = yi - yr[i], dz = zi - zr[i];
+      double d2 = dx * dx + dy * dy + dz * dz;
+      moved += d2 > half_skin2 ? 1.0 : 0.0;
+      double wxi = 0, wyi = 0;
+      if constexpr (kRotation) {
+        wxi = wx[i] + kick * obx[i], wyi = wy[i] + kick * oby[i];
+        wx[i] = wxi, wy[i] = wyi, wz[i] += kick * obz[i];
+      }
+      double bxi, byi;
+      const double pvx = vxi + predictor * oax[i], pvy = vyi + predictor * oay[i],
+                   pvz = vzi + predictor * oaz[i];
+      const double speed2 = pvx * pvx + pvy * pvy + pvz * pvz;
+      fastest = fastest > speed2 ? fastest : speed2;
+      external(zi, pvx, pvy, pvz, wxi + predictor * (kRotation ? obx[i] : 0.0),
+               wyi + predictor * (kRotation ? oby[i] : 0.0), ax[i], ay[i], az[i], bxi, byi, touch, deep);
+      if constexpr (kRotation) bx[i] = bxi, by[i] = byi, bz[i] = 0.0;
     }
-    double bxi, byi;
-    const double pvx = vxi + predictor * oax[i], pvy = vyi + predictor * oay[i],
-                 pvz = vzi + predictor * oaz[i];
-    const double speed2 = pvx * pvx + pvy * pvy + pvz * pvz;
-    fastest = fastest > speed2 ? fastest : speed2;
-    external(zi, pvx, pvy, pvz, wxi + predictor * (kRotation ? obx[i] : 0.0),
-             wyi + predictor * (kRotation ? oby[i] : 0.0), ax[i], ay[i], az[i], bxi, byi, touch, deep);
-    if constexpr (kRotation) bx[i] = bxi, by[i] = byi, bz[i] = 0.0;
+    moved_far += moved, too_deep += deep, touching += touch;
+    fastest2 = std::max(fastest2, fastest);
+    block_sums_[block / kSumBlock] = {h * h2, h * v2, h * h4, h * plate_count, h * gas_v2};
   }
-  moved_far += moved, too_deep += deep, touching += touch;
-  fastest2 = std::max(fastest2, fastest);
 }
 
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
@@ -381,13 +395,19 @@ void SoftSphereBackend::step(double h) {
 #else
       const int part = 0, parts = 1;
 #endif
-      // Blocks of whole cache lines, so no two threads write one line.
-      const int begin = static_cast<int>((static_cast<long long>(n) * part / parts) & ~7LL);
-      const int end =
-          part + 1 == parts ? n : static_cast<int>((static_cast<long long>(n) * (part + 1) / parts) & ~7LL);
+      // Whole sum blocks (which are whole cache lines, so no two threads write one line).
+      auto cut = [&](int p) {
+        return static_cast<int>(static_cast<long long>(n) * p / parts / kSumBlock * kSumBlock);
+      };
+      const int begin = cut(part), end = part + 1 == parts ? n : cut(part + 1);
       drift_range<kRotation, kPlate, kClip, kSpinSlip>(begin, end, h, kick, predictor, zp, vzp, moved_far,
                                                        too_deep, touching, fastest2);
     }
+  }
+  for (const auto& b : block_sums_) {
+    integrals_.horizontal_square += b[0], integrals_.vertical_square += b[1];
+    integrals_.horizontal_fourth += b[2], integrals_.with_plate_time += b[3];
+    integrals_.gas_vertical_square += b[4];
   }
   time_ = t;
   wall_contact_steps_ += static_cast<long long>(touching);

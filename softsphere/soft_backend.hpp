@@ -42,6 +42,8 @@ class SoftSphereBackend final : public Backend {
   const State& state() override;
   Counters counters() const override;
   std::string work_unit() const override { return "steps"; }
+  KineticIntegrals kinetic_integrals() const override { return integrals_; }
+  double stop_grid() const override { return dt_; }
   void save(ArchiveWriter& archive) const override;
   void load(ArchiveReader& archive) override;
 
@@ -132,6 +134,13 @@ class SoftSphereBackend final : public Backend {
   // Accelerations (force / m) and angular accelerations, double-buffered: [cur_] holds a(n).
   std::array<std::vector<double>, 2> ax_, ay_, az_, alpha_x_, alpha_y_, alpha_z_;
   int cur_ = 0;
+  // The time integrals of core/time_averages.hpp: the midpoint sum over steps (half-step velocities). Each
+  // step's sum is taken over fixed blocks of kSumBlock spheres, then over the blocks in order, so that any
+  // thread count adds the same numbers in the same order.
+  static constexpr int kSumBlock = 256;
+  KineticIntegrals integrals_;
+  std::vector<std::array<double, 5>> block_sums_;
+  WithPlateTest with_plate_test_;
   std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last list build
   std::vector<int> id_, id_scratch_;           // original number of the sphere in each slot
   std::vector<double> reorder_scratch_;

@@ -88,9 +88,9 @@ TEST_CASE("single ball on the period-one orbit: <vz^2>/2 = E_1 = (1/6)(pi g / om
   REQUIRE(std::abs(d.plate_velocity(t_star) - vp) < 1e-12);
   EventDrivenBackend b(s, st);
   b.advance_to(t_star + 50.5 * T);  // settle, then average over whole periods from mid-flight
-  double i0 = b.vertical_square_velocity_integral();
+  double i0 = b.kinetic_integrals().vertical_square;
   b.advance_to(t_star + 250.5 * T);
-  double i1 = b.vertical_square_velocity_integral();
+  double i1 = b.kinetic_integrals().vertical_square;
   double E1 = std::pow(std::numbers::pi * s.g / w, 2) / 6;
   CHECK(E1 == Approx(8.16e-4).epsilon(1e-3));  // the paper's 8.16 cm^2/s^2
   CHECK(0.5 * (i1 - i0) / (200 * T) == Approx(E1).epsilon(1e-6));
@@ -106,7 +106,7 @@ TEST_CASE("single ball resting on the plate below Gamma = 1: <vz^2>/2 = A^2 omeg
   EventDrivenBackend b(s, st);
   const double T = 2 * std::numbers::pi / s.omega();
   b.advance_to(100 * T);
-  double avg = 0.5 * b.vertical_square_velocity_integral() / (100 * T);
+  double avg = 0.5 * b.kinetic_integrals().vertical_square / (100 * T);
   double A = s.amplitude();
   CHECK(avg == Approx(A * A * s.omega() * s.omega() / 4).epsilon(1e-9));
   CHECK(b.counters()["events"] == 0);

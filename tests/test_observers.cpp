@@ -21,6 +21,18 @@ State synthetic(int n) {
   s.radius = 1e-3;
   return s;
 }
+// The integrals of a state held for `duration` seconds: what a backend would report over an interval in which
+// no sphere changes velocity.
+KineticIntegrals held(const State& s, double duration) {
+  KineticIntegrals k;
+  for (int i = 0; i < s.size(); ++i) {
+    const double a = s.vx[i] * s.vx[i], b = s.vy[i] * s.vy[i];
+    k.horizontal_square += a + b, k.horizontal_fourth += a * a + b * b, k.vertical_square += s.vz[i] * s.vz[i];
+  }
+  k.horizontal_square *= duration, k.horizontal_fourth *= duration, k.vertical_square *= duration;
+  k.gas_vertical_square = k.vertical_square;
+  return k;
+}
 }  // namespace
 
 TEST_CASE("Gaussian velocity components: kurtosis 3 and the known temperatures", "[observers]") {
@@ -35,6 +47,7 @@ TEST_CASE("Gaussian velocity components: kurtosis 3 and the known temperatures",
       s.vz[i] = gsl_ran_gaussian(rng.r, sv);
     }
     obs.sample(s, 0.0);
+    obs.add_interval(held(s, 1e-3 * (1 + k % 3)), 1e-3 * (1 + k % 3), s.size());
   }
   // T_H = <vx^2 + vy^2> = 2 sh^2, T_V = 2 <vz^2> = 2 sv^2; 8e5 samples each.
   CHECK(obs.horizontal_temperature().value == Approx(2 * sh * sh).epsilon(0.01));
@@ -62,6 +75,7 @@ TEST_CASE("Laplace velocity components: kurtosis 6", "[observers]") {
       s.vz[i] = gsl_ran_laplace(rng.r, 0.01);
     }
     obs.sample(s, 0.0);
+    obs.add_interval(held(s, 1e-3 * (1 + k % 3)), 1e-3 * (1 + k % 3), s.size());
   }
   CHECK(obs.kurtosis().value == Approx(6).epsilon(0.05));
   // Laplace with scale b: <v^2> = 2 b^2, so T_H = 4 b^2 and T_H/T_V = 1.

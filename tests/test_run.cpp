@@ -37,6 +37,18 @@ class BallisticBackend final : public Backend {
   double time() const override { return now_.time; }
   const State& state() override { return now_; }
   Counters counters() const override { return {{"steps", double(calls_)}}; }
+  KineticIntegrals kinetic_integrals() const override {
+    // Closed forms of the free flight since the start.
+    const double s = now_.time - start_.time;
+    KineticIntegrals k;
+    for (int i = 0; i < start_.size(); ++i) {
+      const double a2 = start_.vx[i] * start_.vx[i], b2 = start_.vy[i] * start_.vy[i], v = start_.vz[i];
+      k.horizontal_square += (a2 + b2) * s, k.horizontal_fourth += (a2 * a2 + b2 * b2) * s;
+      k.vertical_square += v * v * s - v * g_ * s * s + g_ * g_ * s * s * s / 3;
+    }
+    k.gas_vertical_square = k.vertical_square;
+    return k;
+  }
   std::string work_unit() const override { return "steps"; }
   void save(ArchiveWriter&) const override {}
   void load(ArchiveReader&) override {}
@@ -48,7 +60,7 @@ class BallisticBackend final : public Backend {
 };
 }  // namespace
 
-TEST_CASE("run driver: samples at fixed phases and exact averages for ballistic motion", "[run]") {
+TEST_CASE("run driver: time averages over the window for ballistic motion", "[run]") {
   Scene s = default_scene(
       {"N=100", "equilibrate_cycles=2", "average_cycles=4", "samples_per_cycle=5", "plate=false"});
   State st = initial_state(s);
@@ -57,13 +69,12 @@ TEST_CASE("run driver: samples at fixed phases and exact averages for ballistic 
   options.quiet = true;
   RunSummary r = run_scene(b, s, options);
   CHECK(r.samples == 20);
-  // T_H is constant; T_V = 2 <(vz0 - g t)^2> over the 20 sample times t_k = (2 + k/5)/nu.
+  // T_H is constant; T_V = 2 <(vz0 - g t)^2> averaged over the window t in [2, 6] / nu: by Simpson's rule,
+  // exact for the quadratic, computed here apart from the backend's closed form.
   double th = (st.vx.square() + st.vy.square()).mean();
-  double tv = 0;
-  for (int k = 0; k < 20; ++k) {
-    double t = (2 + k / 5.0) / s.nu;
-    tv += 2 * (st.vz - s.g * t).square().mean() / 20;
-  }
+  const double from = 2 / s.nu, to = 6 / s.nu;
+  auto tv_at = [&](double t) { return 2 * (st.vz - s.g * t).square().mean(); };
+  const double tv = (tv_at(from) + 4 * tv_at(0.5 * (from + to)) + tv_at(to)) / 6;
   CHECK(r.T_H.value == Approx(th).epsilon(1e-12));
   CHECK(r.T_H.error == Approx(0).margin(1e-15));
   CHECK(r.T_V.value == Approx(tv).epsilon(1e-12));

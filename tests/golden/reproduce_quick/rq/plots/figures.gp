@@ -20,10 +20,10 @@ set xrange [0.5:1.3]
 set yrange [0:*]
 set ylabel 'T_H [cm^2/s^2]'
 set samples 400
-fs(x) = (x > 0.875098 && x < 1.1) ? 56.5885 * (x - 0.875098) : 1/0
-fe(x) = (x > 0.509352 && x < 1.1) ? 149.403 * (x - 0.509352) : 1/0
+fs(x) = (x > 0.879799 && x < 1.1) ? 54.4778 * (x - 0.879799) : 1/0
+fe(x) = (x > 0.509418 && x < 1.1) ? 149.421 * (x - 0.509418) : 1/0
 set title 'soft'
-plot S.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 7 t 'T_H', fs(x) lw 2 t 'fit, Gamma_c = 0.875'
+plot S.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 7 t 'T_H', fs(x) lw 2 t 'fit, Gamma_c = 0.88'
 set title 'ed'
 plot E.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 5 t 'T_H', fe(x) lw 2 t 'fit, Gamma_c = 0.509'
 unset multiplot

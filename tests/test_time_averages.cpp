@@ -1,0 +1,139 @@
+// The run's energies are time averages, not averages over K fixed plate phases (which alias a ball bouncing
+// in step with the plate). A single ball on the period-one orbit with the default sampling (K = 20): the hard
+// ball's <vz^2>/2 is E_1 exactly, and the soft ball's equals a converged GSL integration of the same law.
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+
+#include "core/drive.hpp"
+#include "core/run.hpp"
+#include "eventdriven/ed_backend.hpp"
+#include "helpers.hpp"
+#include "softsphere/soft_backend.hpp"
+
+using namespace shaker;
+using shaker::test::empty_state;
+using shaker::test::free_scene;
+
+namespace {
+// The protocol: one sphere at the plate's top moving up at 0.07 m/s, 600 cycles to settle, 240
+// averaged.
+Scene ball_scene(double gamma) {
+  Scene s = free_scene(1);
+  s.plate = true, s.g = 9.8, s.nu = 70, s.Gamma = gamma, s.e_wall = 0.95;
+  s.samples_per_cycle = 20;
+  s.equilibrate_cycles = 600, s.average_cycles = 240;
+  s.dt_fraction = 50, s.dt = 0;
+  return s;
+}
+
+State ball_start(const Scene& s) {
+  State st = empty_state(s);
+  st.x[0] = st.y[0] = 0.5 * st.box;
+  st.z[0] = Drive(s).plate_height(0) + s.R;
+  st.vz[0] = 0.07;
+  return st;
+}
+
+RunSummary run_quietly(Backend& b, const Scene& s) {
+  RunOptions quiet;
+  quiet.quiet = true;
+  return run_scene(b, s, quiet);
+}
+
+// <vz^2>/2 of the soft law for one sphere on the plate (no spin: the 1D problem), over the run's averaging
+// window, integrated by GSL rk8pd with contact onset and end bisected on the smooth continuation of each
+// phase.
+struct BallOde {
+  const Scene* s;
+  Drive drive;
+  bool touching = false;
+};
+
+int ball_rhs(double t, const double* y, double* f, void* p) {
+  const BallOde& ode = *static_cast<const BallOde*>(p);
+  const Scene& s = *ode.s;
+  double zp, vp;
+  ode.drive.plate_motion(t, zp, vp);
+  double a = -s.g;
+  if (ode.touching) {
+    double fn = s.Y * (s.R - (y[0] - zp)) + s.gamma_n * (vp - y[1]);
+    a += s.clip_normal_force ? std::max(fn, 0.0) : fn;
+  }
+  f[0] = y[1], f[1] = a, f[2] = y[1] * y[1];
+  return GSL_SUCCESS;
+}
+
+double converged_soft_energy(const Scene& s) {
+  BallOde ode{&s, Drive(s)};
+  gsl_odeiv2_system sys{ball_rhs, nullptr, 3, &ode};
+  gsl_odeiv2_driver* d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-8, 1e-14, 1e-11);
+  auto run = [&](double t0, double t1, double* y) {
+    gsl_odeiv2_driver_reset(d);
+    double t = t0;
+    if (gsl_odeiv2_driver_apply(d, &t, t1, y) != GSL_SUCCESS) FAIL("GSL integration failed");
+  };
+  const State st = ball_start(s);
+  double y[3] = {st.z[0], st.vz[0], 0.0}, t = 0;
+  const double period = 1 / s.nu, chunk = period / 100;
+  const double window_start = s.equilibrate_cycles * period,
+               window_end = (s.equilibrate_cycles + s.average_cycles) * period;
+  double integral_at_start = 0;
+  auto gap = [&](double time, const double* q) { return q[0] - ode.drive.plate_height(time) - s.R; };
+  while (t < window_end) {
+    double next = std::min(t + chunk, window_end);
+    if (t < window_start && next > window_start) next = window_start;
+    double trial[3] = {y[0], y[1], y[2]};
+    run(t, next, trial);
+    const bool crossed = ode.touching ? gap(next, trial) >= 0 : gap(next, trial) < 0;
+    if (!crossed) {
+      std::copy(trial, trial + 3, y), t = next;
+      if (t == window_start) integral_at_start = y[2];
+      continue;
+    }
+    double lo = t, hi = next;
+    for (int k = 0; k < 48; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      double q[3] = {y[0], y[1], y[2]};
+      run(t, mid, q);
+      ((ode.touching ? gap(mid, q) >= 0 : gap(mid, q) < 0) ? hi : lo) = mid;
+    }
+    run(t, hi, y), t = hi;
+    ode.touching = !ode.touching;
+  }
+  gsl_odeiv2_driver_free(d);
+  return 0.5 * (y[2] - integral_at_start) / (window_end - window_start);
+}
+}  // namespace
+
+TEST_CASE("hard ball on the period-one orbit: <vz^2>/2 from a run with K = 20 is E_1 to 1e-5",
+          "[ed][average]") {
+  for (double gamma : {0.6, 0.7, 0.8}) {
+    INFO("Gamma = " << gamma);
+    Scene s = ball_scene(gamma);
+    EventDrivenBackend b(s, ball_start(s));
+    const double E1 = std::pow(std::numbers::pi * s.g / s.omega(), 2) / 6;
+    const RunSummary r = run_quietly(b, s);
+    CHECK(std::abs(r.T_V.value / 4 / E1 - 1) <= 1e-5);  // T_V = 2 <vz^2>
+    // Never resting: all of it is gas.
+    CHECK(r.with_plate.value == 0);
+    CHECK(std::abs(r.gas_vertical_energy.value / E1 - 1) <= 1e-5);
+    CHECK(b.counters()["plate_collisions"] == Approx(840).margin(60));  // one impact a cycle, settled
+  }
+}
+
+TEST_CASE("soft ball on the period-one orbit: <vz^2>/2 from a run with K = 20 is the converged law's to 1e-3",
+          "[soft][average]") {
+  for (double gamma : {0.6, 0.7, 0.8}) {
+    INFO("Gamma = " << gamma);
+    Scene s = ball_scene(gamma);
+    s.gamma_s = 0;
+    SoftSphereBackend b(s, ball_start(s));
+    const double soft = run_quietly(b, s).T_V.value / 4, converged = converged_soft_energy(s);
+    INFO("soft " << soft << ", converged " << converged);
+    CHECK(std::abs(soft / converged - 1) <= 1e-3);
+  }
+}
