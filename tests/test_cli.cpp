@@ -7,7 +7,9 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 struct Result {
@@ -92,8 +94,26 @@ TEST_CASE("reproduce --quick on a tiny layer writes the report and the six figur
   REQUIRE(r.status == 0);
   std::ifstream md(dir + "/docs/RESULTS.md");
   std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  CHECK(text.find("Gamma_c") != std::string::npos);
-  CHECK(text.find("0.763") != std::string::npos);
+  // The report's Gamma_c row carries each backend's fit from its own fit.json (3 significant digits).
+  const auto row_start = text.find("| Gamma_c (fit");
+  REQUIRE(row_start != std::string::npos);
+  std::vector<std::string> cells;
+  std::istringstream row(text.substr(row_start, text.find('\n', row_start) - row_start));
+  for (std::string cell; std::getline(row, cell, '|');) cells.push_back(cell);
+  REQUIRE(cells.size() >= 5);  // "", quantity, paper, soft, ed
+  int fitted = 0;
+  for (auto [backend, column] : {std::pair{"soft", 3}, std::pair{"ed", 4}}) {
+    std::ifstream in(dir + "/" + backend + "/seed_1/fit.json");
+    REQUIRE(in);
+    const auto fit = nlohmann::json::parse(in);
+    INFO(backend << " cell: " << cells[column]);
+    if (!fit["fit_ok"].get<bool>()) continue;
+    char expected[32];
+    std::snprintf(expected, sizeof expected, " %.3g ± ", fit["gamma_c"].get<double>());
+    CHECK(cells[column].rfind(expected, 0) == 0);
+    ++fitted;
+  }
+  CHECK(fitted > 0);
   if (std::system("command -v gnuplot >/dev/null") == 0)
     for (const char* f : {"fig1_positions_soft", "fig1_positions_ed", "fig2_temperatures", "fig3_critical",
                           "fig4_vx_distribution", "fig5_vz_distribution", "fig6_P0"}) {

@@ -91,3 +91,23 @@ TEST_CASE("plate contacts are second order in dt, with gravity and the plate mov
   }
   check_second_order([&](double dt, double f) { return stage_wall(s, 0.05, 0.02, dt, f); }, true);
 }
+
+TEST_CASE("the clipped law and the paper's differ by the closed forms' difference, pair and plate",
+          "[soft][law][order]") {
+  // 0.8723 against 0.8688 for a pair: 3.5e-3 apart, fifteen times the integrator's worst error at t_c/50.
+  Scene paper = default_scene(), clipped = default_scene({"clip_normal_force=true"});
+  const double dt = contact_duration(paper, ContactGeometry::pair) / 50;
+  for (auto geometry : {ContactGeometry::pair, ContactGeometry::wall}) {
+    auto measured = [&](const Scene& s) {
+      return geometry == ContactGeometry::pair ? probe_pair(s, 0.1, 0.0, dt, 0.3).restitution
+                                               : probe_wall(s, 0.05, 0.0, dt, 0.3).restitution;
+    };
+    const double e_paper = measured(paper), e_clipped = measured(clipped);
+    CHECK(e_paper == Approx(restitution(paper, geometry)).margin(3e-4));
+    CHECK(e_clipped == Approx(restitution(clipped, geometry)).margin(3e-4));
+    CHECK(e_clipped - e_paper ==
+          Approx(restitution(clipped, geometry) - restitution(paper, geometry)).margin(2e-4));
+  }
+  CHECK(restitution(clipped, ContactGeometry::pair) == Approx(0.8723).margin(1e-4));
+  CHECK(restitution(paper, ContactGeometry::pair) == Approx(0.8688).margin(1e-4));
+}

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/spring_dashpot.hpp"
 #include "eventdriven/ed_backend.hpp"
 #include "helpers.hpp"
 
@@ -65,7 +66,8 @@ TEST_CASE("a ball dropped on a still plate comes to rest in finite time and fini
   CHECK(q.vz[0] == 0);
   // Bounces until the rebound speed falls below g t_c,wall / 2 = 4.9 mm/s: ln(4.9e-3 / (0.95 v)) / ln
   // 0.95 of them.
-  double expected = std::log(b.rest_speed() / (0.95 * v)) / std::log(0.95) + 1;
+  const double rest = 0.5 * s.g * contact_duration(s, ContactGeometry::wall);  // the documented default
+  double expected = std::log(rest / (0.95 * v)) / std::log(0.95) + 1;
   CHECK(b.counters()["plate_collisions"] == Approx(expected).margin(1.5));
 }
 

@@ -1,3 +1,4 @@
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
@@ -27,7 +28,8 @@ KineticIntegrals held(const State& s, double duration) {
   KineticIntegrals k;
   for (int i = 0; i < s.size(); ++i) {
     const double a = s.vx[i] * s.vx[i], b = s.vy[i] * s.vy[i];
-    k.horizontal_square += a + b, k.horizontal_fourth += a * a + b * b, k.vertical_square += s.vz[i] * s.vz[i];
+    k.horizontal_square += a + b, k.horizontal_fourth += a * a + b * b,
+        k.vertical_square += s.vz[i] * s.vz[i];
   }
   k.horizontal_square *= duration, k.horizontal_fourth *= duration, k.vertical_square *= duration;
   k.gas_vertical_square = k.vertical_square;
@@ -62,6 +64,25 @@ TEST_CASE("Gaussian velocity components: kurtosis 3 and the known temperatures",
   }
   CHECK(area == Approx(1).epsilon(1e-9));
   CHECK(at_zero == Approx(1 / std::sqrt(2 * M_PI)).epsilon(0.03));
+  // Bin by bin against the Gaussian's average over each bin, within 5 counting errors: a histogram shifted by
+  // a bin (or by half a bin) misses by ~50 of them near |v| = v_rms.
+  auto check_bins = [](const Histogram& hist, double sigma, double total) {
+    const double width = hist.centres[1] - hist.centres[0];
+    int compared = 0;
+    for (size_t k = 0; k < hist.centres.size(); ++k) {
+      const double a = hist.centres[k] - 0.5 * width, b = hist.centres[k] + 0.5 * width;
+      if (std::abs(hist.centres[k]) > 3 * sigma) continue;
+      const double p = gsl_cdf_gaussian_P(b, sigma) - gsl_cdf_gaussian_P(a, sigma);
+      const double expected = p / width, counting = std::sqrt(p * (1 - p) / total) / width;
+      INFO("bin centre " << hist.centres[k] << ": density " << hist.density[k] << ", Gaussian " << expected);
+      CHECK(std::abs(hist.density[k] - expected) < 5 * counting);
+      ++compared;
+    }
+    CHECK(compared > 20);
+  };
+  // v_x in units of v_rms (unit variance); v_z in m/s.
+  check_bins(h, 1.0, 2.0 * 400 * s.size());
+  check_bins(obs.vz_histogram(), sv, 400.0 * s.size());
 }
 
 TEST_CASE("Laplace velocity components: kurtosis 6", "[observers]") {
@@ -98,6 +119,29 @@ TEST_CASE("block averaging of independent samples gives the standard error of th
   double true_se = 2.0 / std::sqrt(double(n));
   CHECK(std::sqrt(sum_sq_dev / reps) == Approx(true_se).epsilon(0.1));
   CHECK(sum_err / reps == Approx(true_se).epsilon(0.1));
+}
+
+TEST_CASE("block errors of AR(1) series equal the exact error of the mean, to 4%",
+          "[observers][statistics]") {
+  // x_t = phi x_{t-1} + eps: the variance of the mean of n values is (s^2 / n) [(1 + phi) / (1 - phi)
+  // - 2 phi (1 - phi^n) / (n (1 - phi)^2)], s^2 = 1 / (1 - phi^2). Ten blocks of 2000 are ~100 correlation
+  // times long (their own bias is under 1%); over 2000 series the mean squared error is known to ~1%, so the
+  // n against n - 1 divisor (11% in the variance) is told apart.
+  Rng rng;
+  const double phi = 0.9;
+  const int n = 20000, reps = 2000;
+  std::vector<double> series(n);
+  double sum_err2 = 0;
+  for (int r = 0; r < reps; ++r) {
+    double x = gsl_ran_gaussian(rng.r, 1.0 / std::sqrt(1 - phi * phi));  // start in the stationary state
+    for (double& v : series) v = x = phi * x + gsl_ran_gaussian(rng.r, 1.0);
+    const Estimate e = block_average(series, 10);
+    sum_err2 += e.error * e.error;
+  }
+  const double s2 = 1 / (1 - phi * phi);
+  const double exact =
+      s2 / n * ((1 + phi) / (1 - phi) - 2 * phi * (1 - std::pow(phi, n)) / (n * (1 - phi) * (1 - phi)));
+  CHECK(sum_err2 / reps == Approx(exact).epsilon(0.04));
 }
 
 TEST_CASE("block averaging sees correlation that a naive error misses", "[observers]") {

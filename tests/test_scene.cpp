@@ -106,6 +106,9 @@ TEST_CASE("every validation error names file, line, key, value and range", "[sce
   CHECK(error_of("protocol = schedule\n").find("needs a schedule") != std::string::npos);
   CHECK(error_of("protocol = schedule\nschedule = 2:10, 1\n").find("Gamma:cycles") != std::string::npos);
   CHECK(error_of("dt = 1e-3\n").find("stability limit") != std::string::npos);
+  // The limit 2 / sqrt(14 Y) is 1.6903e-4 s for Y = 1e7: just below is accepted, just above refused.
+  CHECK(error_of("dt = 1.68e-4\nsamples_per_cycle = 1\n").empty());
+  CHECK(error_of("dt = 1.70e-4\nsamples_per_cycle = 1\n").find("stability limit") != std::string::npos);
   CHECK(error_of("gamma_n = 5000\n").find("overdamped") != std::string::npos);
   CHECK(error_of("restitution_target = 1.5\n").find("(0, 1]") != std::string::npos);
   std::string binary("R = 1\0\0", 7);

@@ -220,6 +220,24 @@ TEST_CASE("lever_arm = radius (LAMMPS' reading) spins a pair R / (d/2) times fas
   CHECK(dL_radius > 1e-6);  // the torque's lever is not the force's: angular momentum drifts
 }
 
+TEST_CASE("on the plate the contact lever is the height z - z_p; lever_arm = radius takes R", "[soft]") {
+  // A sphere pressed 0.05 R into a still plate, sliding along x without spin: over the first steps the slip is
+  // the same for both readings, so the spin gained scales with the lever, 0.95 R against R.
+  auto spin_after = [](LeverArm lever) {
+    Scene s = free_scene(1);
+    s.plate = true, s.lever_arm = lever;
+    State st = empty_state(s);
+    st.x[0] = st.y[0] = 0.5 * st.box, st.z[0] = 0.95 * s.R, st.vx[0] = 0.05;
+    SoftSphereBackend b(s, st);
+    b.advance_to(2 * b.time_step());
+    return b.state().wy[0];
+  };
+  const double contact = spin_after(LeverArm::contact), radius = spin_after(LeverArm::radius);
+  REQUIRE(contact != 0);
+  CHECK(contact > 0);  // friction against +x slip spins the sphere about +y (rolling forward)
+  CHECK(radius / contact == Approx(1 / 0.95).epsilon(2e-3));
+}
+
 TEST_CASE("a collision across the periodic edge equals the same collision in the middle", "[soft]") {
   Scene s = free_scene(2);
   s.gamma_s = 100;

@@ -45,6 +45,34 @@ TEST_CASE("the Gamma_c fit recovers a known transition from noisy synthetic T_H,
   gsl_rng_free(rng);
 }
 
+TEST_CASE("the Gamma_c fit scales its errors by the reduced chi^2 when the points scatter beyond their bars",
+          "[fit]") {
+  // The same transition with error bars three times too small: chi^2 / dof ~ 9, and only the scaled error
+  // describes the scatter of Gamma_c over data sets (unscaled, the pulls would spread three times wider).
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 7);
+  const double gamma_c = 0.763, B = 1e-3;
+  std::vector<double> gammas = {6, 4, 2, 1.4, 1.2, 1.1, 1.0, 0.95, 0.9, 0.85, 0.8, 0.78, 0.74, 0.7, 0.6, 0.5};
+  double sum_pull2 = 0, sum_chi2 = 0;
+  const int reps = 400;
+  for (int r = 0; r < reps; ++r) {
+    std::vector<double> th, err;
+    for (double g : gammas) {
+      double clean = g > gamma_c ? B * (g - gamma_c) : 1e-8;
+      double sigma = 0.03 * clean + 2e-6;
+      th.push_back(clean + gsl_ran_gaussian(rng, 3 * sigma));
+      err.push_back(sigma);
+    }
+    CriticalFit fit = fit_critical_point(gammas, th, err);
+    REQUIRE(fit.ok);
+    const double pull = (fit.gamma_c - gamma_c) / fit.gamma_c_err;
+    sum_pull2 += pull * pull, sum_chi2 += fit.reduced_chi2;
+  }
+  CHECK(sum_chi2 / reps == Approx(9).epsilon(0.25));
+  CHECK(std::sqrt(sum_pull2 / reps) == Approx(1).margin(0.25));
+  gsl_rng_free(rng);
+}
+
 TEST_CASE("a tiny layer through the sweep: T_H falls with Gamma, P_0 in [0, 1], files complete", "[sweep]") {
   auto dir = (std::filesystem::temp_directory_path() / ("shaker_sweep_" + std::to_string(getpid()))).string();
   std::filesystem::remove_all(dir);
