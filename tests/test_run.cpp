@@ -1,10 +1,13 @@
 // The run driver end to end, through a ballistic stub backend whose answers are known exactly.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "core/backend.hpp"
 #include "core/error.hpp"
@@ -24,7 +27,9 @@ class BallisticBackend final : public Backend {
   std::function<void(State&)> kick;
   BallisticBackend(const Scene& s, State initial) : g_(s.g), start_(initial), now_(std::move(initial)) {}
   std::string name() const override { return "ballistic"; }
+  std::vector<double> stops;  // every time advance_to was asked for
   void advance_to(double t) override {
+    stops.push_back(t);
     double dt = t - start_.time;
     now_.x = start_.x + start_.vx * dt;
     now_.y = start_.y + start_.vy * dt;
@@ -79,6 +84,58 @@ TEST_CASE("run driver: time averages over the window for ballistic motion", "[ru
   CHECK(r.T_H.error == Approx(0).margin(1e-15));
   CHECK(r.T_V.value == Approx(tv).epsilon(1e-12));
   CHECK(b.time() == Approx(6 / s.nu));
+}
+
+TEST_CASE("run driver: one state sample per slot at a phase spread uniformly over the slot", "[run]") {
+  // Every slot [k/K, (k+1)/K) of a cycle is entered once for the state sample and left at its end: the
+  // samples' positions within their slots are uniform on [0, 1) (mean 1/2, half in each half), not a fixed
+  // phase.
+  Scene s = default_scene(
+      {"N=10", "equilibrate_cycles=2", "average_cycles=20", "samples_per_cycle=20", "plate=false"});
+  BallisticBackend b(s, initial_state(s));
+  RunOptions options;
+  options.quiet = true;
+  run_scene(b, s, options);
+  const double slot = 1 / (s.nu * s.samples_per_cycle);
+  double sum = 0, second_half = 0;
+  int samples = 0;
+  for (double t : b.stops) {
+    const double u = t / slot - std::floor(t / slot + 1e-9);
+    if (u < 1e-9) continue;  // a slot's end
+    sum += u, second_half += u >= 0.5, ++samples;
+  }
+  REQUIRE(samples > 400);                            // 440 slots, a few samples may fall on a slot's start
+  CHECK(sum / samples == Approx(0.5).margin(0.05));  // 0.014 is the standard error
+  CHECK(second_half / samples == Approx(0.5).margin(0.08));
+}
+
+TEST_CASE("observables.csv: each cycle's T_H, T_V and kurtosis are time averages over that cycle", "[run]") {
+  // Ballistic motion keeps every horizontal velocity: each cycle's T_H and kurtosis equal the window's; T_V
+  // follows (vz0 - g t)^2, whose cycle average Simpson's rule gives exactly.
+  auto dir = (std::filesystem::temp_directory_path() / "shaker_run_cycles").string();
+  std::filesystem::remove_all(dir);
+  Scene s = default_scene({"N=100", "equilibrate_cycles=1", "average_cycles=3", "plate=false"});
+  State st = initial_state(s);
+  BallisticBackend b(s, st);
+  RunOptions options;
+  options.quiet = true;
+  options.out_dir = dir;
+  RunSummary r = run_scene(b, s, options);
+  std::ifstream csv(dir + "/observables.csv");
+  std::string line;
+  std::getline(csv, line);
+  int rows = 0;
+  for (; std::getline(csv, line); ++rows) {
+    double cycle, time, gamma, th, tv, kurtosis;
+    REQUIRE(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &cycle, &time, &gamma, &th, &tv,
+                        &kurtosis) == 6);
+    CHECK(kurtosis == Approx(r.kurtosis.value).epsilon(1e-9));
+    CHECK(th == Approx(r.T_H.value).epsilon(1e-9));
+    const double a = cycle / s.nu, c = (cycle + 1) / s.nu;
+    auto tv_at = [&](double t) { return 2 * (st.vz - s.g * t).square().mean(); };
+    CHECK(tv == Approx((tv_at(a) + 4 * tv_at(0.5 * (a + c)) + tv_at(c)) / 6).epsilon(1e-9));
+  }
+  CHECK(rows == 4);
 }
 
 TEST_CASE("a run directory holds a complete summary.json, CSV and final state", "[run]") {
