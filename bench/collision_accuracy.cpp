@@ -4,7 +4,9 @@
 // impact on a still plate and a spinning sphere falling under gravity onto the paper's vibrating plate. Each
 // error is the worst over 60 contact-onset phases spread over one step; with the CPU time per collision, the
 // shrink per halving of dt and the observed order. Writes a CSV and, with --plot DIR, a log-log figure.
-//   shaker_bench_collision_accuracy [--plot docs/figures] [--csv FILE] [--phases K]
+// --baseline CSV adds another run's restitution errors to the figure against CPU time (bench/results/
+// collision_accuracy_pointwise.csv: the pointwise forces of the first-order integrator, docs/BENCHMARKS.md).
+//   shaker_bench_collision_accuracy [--plot docs/figures] [--csv FILE] [--phases K] [--baseline CSV]
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -13,6 +15,7 @@
 #include <cstring>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/scene.hpp"
@@ -43,17 +46,19 @@ const Case kCases[] = {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string plot_dir, csv = "collision_accuracy.csv";
+  std::string plot_dir, csv = "collision_accuracy.csv", baseline;
   int phases = 60;
   for (int k = 1; k < argc; ++k) {
     if (!std::strcmp(argv[k], "--plot") && k + 1 < argc)
       plot_dir = argv[++k];
     else if (!std::strcmp(argv[k], "--csv") && k + 1 < argc)
       csv = argv[++k];
+    else if (!std::strcmp(argv[k], "--baseline") && k + 1 < argc)
+      baseline = argv[++k];
     else if (!std::strcmp(argv[k], "--phases") && k + 1 < argc)
       phases = std::atoi(argv[++k]);
     else {
-      std::fprintf(stderr, "usage: %s [--plot DIR] [--csv FILE] [--phases K]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--plot DIR] [--csv FILE] [--phases K] [--baseline CSV]\n", argv[0]);
       return 2;
     }
   }
@@ -121,13 +126,30 @@ int main(int argc, char** argv) {
     const char* points[] = {"7", "5", "9", "11"};
     for (int which = 0; which < n_cases; ++which) {
       std::string name = kCases[which].name;
-      script += "'" + csv + "' u (strcol(3) eq '" + name + "' ? $1 : 1/0):4 w lp pt " + points[which] +
-                " t '" + name + ", restitution', ";
+      // One case's rows, contiguous, so that gnuplot joins them.
+      const std::string rows = "'< grep \"" + name + "\" " + csv + "'";
+      script += rows + " u 1:4 w lp pt " + points[which] + " t '" + name + ", restitution', ";
       if (kCases[which].tangential)
-        script += "'" + csv + "' u (strcol(3) eq '" + name + "' ? $1 : 1/0):6 w lp dt 3 pt " + points[which] +
-                  " t '" + name + ", tangential', ";
+        script += rows + " u 1:6 w lp dt 3 pt " + points[which] + " t '" + name + ", tangential', ";
     }
     script += "0.3*(x/5)**-2 dt 2 lc rgb 'black' t 'slope -2'\n";
+    if (!baseline.empty()) {
+      // Cost as steps per contact: the cell average adds a few flops to a step, and one collision is too
+      // short to time reliably.
+      script +=
+          "set output '" + plot_dir +
+          "/bench_collision_accuracy_cost.png'\nset xlabel 'cost: steps per pair contact (t_c / dt)'\n"
+          "set ylabel 'worst restitution error'\n"
+          "set title 'What second order buys: restitution error at equal cost'\nset key bottom left\nplot ";
+      for (const char* name : {"pair head-on", "drop on vibrating plate"})
+        for (const auto& [file, label, style] :
+             {std::tuple{csv, std::string("cell-averaged (second order)"), std::string("w lp pt 7")},
+              std::tuple{baseline, std::string("pointwise (first order)"), std::string("w lp dt 2 pt 6")}})
+          script += "'< grep \"" + std::string(name) + "\" " + file + "' u 1:4 " + style + " t '" + name +
+                    ", " + label + "', ";
+      script.resize(script.size() - 2);
+      script += "\n";
+    }
     std::ofstream(plot_dir + "/bench_collision_accuracy.gp") << script;
     if (std::system(("gnuplot '" + plot_dir + "/bench_collision_accuracy.gp'").c_str()) != 0)
       std::fprintf(stderr, "gnuplot failed; the CSV is in %s\n", csv.c_str());
