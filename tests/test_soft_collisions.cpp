@@ -221,8 +221,8 @@ TEST_CASE("lever_arm = radius (LAMMPS' reading) spins a pair R / (d/2) times fas
 }
 
 TEST_CASE("on the plate the contact lever is the height z - z_p; lever_arm = radius takes R", "[soft]") {
-  // A sphere pressed 0.05 R into a still plate, sliding along x without spin: over the first steps the slip is
-  // the same for both readings, so the spin gained scales with the lever, 0.95 R against R.
+  // A sphere pressed 0.05 R into a still plate, sliding along x without spin: over the first steps the slip
+  // is the same for both readings, so the spin gained scales with the lever, 0.95 R against R.
   auto spin_after = [](LeverArm lever) {
     Scene s = free_scene(1);
     s.plate = true, s.lever_arm = lever;
@@ -282,4 +282,31 @@ TEST_CASE("elastic limit: a dense periodic gas conserves momentum and, as dt shr
   CHECK(dp200 < 1e-13);
   CHECK(err50 < 0.01);
   CHECK(err200 < err50 / 8);  // second order: 16x for a fourfold smaller step
+}
+
+TEST_CASE("every overlapping pair is in the neighbour list at every step of a hot dense gas", "[soft]") {
+  // The backend counts the overlapping pairs it evaluates; a brute-force search over all pairs of the state
+  // must find the same number at every step. A list rebuilt too late misses pairs that closed in unseen.
+  Scene s = free_scene(150, 0.55);
+  s.layout = InitialLayout::lattice;
+  s.initial_speed = 0.15;  // hot: spheres cross the skin in tens of steps
+  s.gamma_s = 0;
+  SoftSphereBackend b(s, initial_state(s));
+  const double h = b.time_step();
+  double counted_before = b.counters()["pair_contact_steps"];
+  int mismatches = 0, contacts_seen = 0;
+  for (int k = 1; k <= 3000; ++k) {
+    b.advance_to(k * h);
+    const double counted = b.counters()["pair_contact_steps"];
+    const State& q = b.state();
+    int brute = 0;
+    for (int i = 0; i < q.size(); ++i)
+      for (int j = i + 1; j < q.size(); ++j) brute += distance(q, i, j) < 2 * s.R;
+    mismatches += brute != static_cast<int>(counted - counted_before);
+    contacts_seen += brute;
+    counted_before = counted;
+  }
+  CHECK(contacts_seen > 1000);
+  CHECK(b.counters()["neighbour_rebuilds"] > 50);
+  CHECK(mismatches == 0);
 }

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "core/drive.hpp"
 #include "core/run.hpp"
@@ -135,5 +136,32 @@ TEST_CASE("soft ball on the period-one orbit: <vz^2>/2 from a run with K = 20 is
     const double soft = run_quietly(b, s).T_V.value / 4, converged = converged_soft_energy(s);
     INFO("soft " << soft << ", converged " << converged);
     CHECK(std::abs(soft / converged - 1) <= 1e-3);
+  }
+}
+
+TEST_CASE("a sphere resting on the plate below Gamma = 1 moves with it all the time: P_0 = 1, no gas",
+          "[soft][ed][average]") {
+  Scene s = ball_scene(0.5);
+  s.equilibrate_cycles = 20, s.average_cycles = 20;
+  State st = empty_state(s);
+  st.x[0] = st.y[0] = 0.5 * st.box;
+  const Drive d(s);
+  st.z[0] = d.plate_height(0) + s.R - s.g / s.Y;  // at the static overlap, moving with the plate
+  st.vz[0] = d.plate_velocity(0);
+  const double A = s.amplitude(), w = s.omega();
+  for (const char* backend : {"soft", "ed"}) {
+    INFO(backend);
+    SoftSphereBackend soft(s, st);
+    State on_plate = st;
+    on_plate.z[0] = d.plate_height(0) + s.R;  // hard spheres rest exactly at contact
+    EventDrivenBackend hard(s, on_plate);
+    Backend& b = std::string(backend) == "soft" ? static_cast<Backend&>(soft) : hard;
+    const RunSummary r = run_quietly(b, s);
+    CHECK(r.with_plate.value == Approx(1).epsilon(1e-9));
+    CHECK(r.gas_vertical_energy.value == 0);
+    // <vz^2>/2 of the plate; the soft sphere rides its contact spring, compressed by g + a_p, so it moves
+    // (1 + omega^2 / Y) times the plate's amplitude (1.9% here).
+    const double compliance = std::string(backend) == "soft" ? 1 + w * w / s.Y : 1.0;
+    CHECK(r.T_V.value / 4 == Approx(A * A * w * w * compliance * compliance / 4).epsilon(1e-3));
   }
 }
