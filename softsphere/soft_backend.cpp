@@ -57,6 +57,7 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
   for (int i = 0; i < n_; ++i) id_[i] = i;
   x_ref_.assign(n_, 0.0), y_ref_.assign(n_, 0.0), z_ref_.assign(n_, 0.0);
   block_sums_.assign((n_ + kSumBlock - 1) / kSumBlock, {});
+  sum_scratch_.assign(4 * static_cast<size_t>(n_), 0.0);
   with_plate_test_ = WithPlateTest::of(scene);
   for (auto* a : {&ax_, &ay_, &az_, &alpha_x_, &alpha_y_, &alpha_z_})
     for (auto& buffer : *a) buffer.assign(n_, 0.0);
@@ -302,6 +303,21 @@ void SoftSphereBackend::pair_forces(double t, double half_step, double reach, do
     deepest_partner_ = id_[list_.pair_j[deepest_pair]], deepest_time_ = t;
 }
 
+namespace {
+// a[begin] + ... + a[end - 1] in four interleaved partial sums, in this order whatever the build: a plain
+// floating-point loop is never reassociated (no -ffast-math), so the compiler may vectorise the lanes but not
+// reorder them.
+double ordered_sum(const double* a, int begin, int end) {
+  double lane[4] = {0, 0, 0, 0};
+  int i = begin;
+  for (; i + 4 <= end; i += 4)
+    for (int l = 0; l < 4; ++l) lane[l] += a[i + l];
+  double sum = (lane[0] + lane[1]) + (lane[2] + lane[3]);
+  for (; i < end; ++i) sum += a[i];
+  return sum;
+}
+}  // namespace
+
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
 void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, double predictor, double zp,
                                     double vzp, double& moved_far, double& too_deep, double& touching,
@@ -337,10 +353,17 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
   const GravityAndPlate<kRotation, kPlate, kClip, kSpinSlip> external{
       {law_, 0.5 * h}, g_, zp, vzp, max_overlap_};
   const double half_skin2 = half_skin2_;
+  double* __restrict ch2 = sum_scratch_.data();
+  double* __restrict cv2 = ch2 + n_;
+  double* __restrict ch4 = cv2 + n_;
+  double* __restrict cgas = ch4 + n_;
   for (int block = begin; block < end; block += kSumBlock) {
     const int block_end = std::min(end, block + kSumBlock);
-    double moved = 0, deep = 0, touch = 0, fastest = 0, h2 = 0, v2 = 0, h4 = 0, plate_count = 0, gas_v2 = 0;
-#pragma omp simd reduction(+ : moved, deep, touch, h2, v2, h4, plate_count, gas_v2) reduction(max : fastest)
+    // Counts (exact in any order) reduce in the loop; the time integrals' terms go to scratch and are summed
+    // after it in a fixed order, because a vectorised reduction's order follows the vector width, and the
+    // numbers would then depend on the build.
+    double moved = 0, deep = 0, touch = 0, fastest = 0, plate_count = 0;
+#pragma omp simd reduction(+ : moved, deep, touch, plate_count) reduction(max : fastest)
     for (int i = block; i < block_end; ++i) {
       double vxi = vx[i] + kick * oax[i], vyi = vy[i] + kick * oay[i], vzi = vz[i] + kick * oaz[i];
       double xi = x[i] + h * vxi, yi = y[i] + h * vyi, zi = z[i] + h * vzi;
@@ -348,9 +371,9 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
       // The time integrals, midpoint rule over the step; "with the plate" judged at the step's end.
       const double a2 = vxi * vxi, b2 = vyi * vyi, c2 = vzi * vzi;
       const bool on_plate = kPlate && with_plate(zi - zp - R, vzi - vzp);
-      h2 += a2 + b2, v2 += c2, h4 += a2 * a2 + b2 * b2;
+      ch2[i] = a2 + b2, cv2[i] = c2, ch4[i] = a2 * a2 + b2 * b2;
       plate_count += on_plate ? 1.0 : 0.0;
-      gas_v2 += on_plate ? 0.0 : c2;
+      cgas[i] = on_plate ? 0.0 : c2;
       double dx = xi - xr[i], dy = yi - yr[i], dz = zi - zr[i];
       double d2 = dx * dx + dy * dy + dz * dz;
       moved += d2 > half_skin2 ? 1.0 : 0.0;
@@ -370,7 +393,9 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
     }
     moved_far += moved, too_deep += deep, touching += touch;
     fastest2 = std::max(fastest2, fastest);
-    block_sums_[block / kSumBlock] = {h * h2, h * v2, h * h4, h * plate_count, h * gas_v2};
+    block_sums_[block / kSumBlock] = {
+        h * ordered_sum(ch2, block, block_end), h * ordered_sum(cv2, block, block_end),
+        h * ordered_sum(ch4, block, block_end), h * plate_count, h * ordered_sum(cgas, block, block_end)};
   }
 }
 
