@@ -1,7 +1,10 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "core/drive.hpp"
+#include "core/scene.hpp"
 
 using namespace shaker;
 
@@ -63,4 +66,27 @@ TEST_CASE("Gamma schedule changes A where cos(omega t) = 0: plate height continu
   CHECK(d.schedule_end() == Approx(10.25 / s.nu));
   check_derivatives(d, 0.001, t1 - 1e-4);
   check_derivatives(d, t1 + 1e-4, d.change_times()[1] - 1e-4);
+}
+
+TEST_CASE("the integral of v_p^2 over any interval equals a fine quadrature of the plate velocity",
+          "[drive]") {
+  // Over parts of a period (where the oscillating term does not cancel), constant and ramped.
+  for (const char* protocol : {"constant", "ramp"}) {
+    INFO(protocol);
+    Scene s = default_scene({std::string("protocol=") + protocol, "tau=0.5", "Gamma=2"});
+    Drive d(s);
+    const double T = d.period();
+    for (auto [a, b] : {std::pair{0.0, T / 8}, std::pair{0.3 * T, 0.75 * T}, std::pair{2.1 * T, 5.6 * T}}) {
+      const int n = 20000;  // Simpson's rule, error ~ (h omega)^4
+      double sum = 0, h = (b - a) / n;
+      for (int k = 0; k <= n; ++k) {
+        const double v = d.plate_velocity(a + k * h);
+        sum += v * v * (k == 0 || k == n ? 1 : (k % 2 ? 4 : 2));
+      }
+      // Closed form at constant amplitude; on the ramp the drive's own Simpson rule over 1/64 periods
+      // (~1e-6).
+      const double tolerance = std::string(protocol) == "constant" ? 1e-9 : 1e-5;
+      CHECK(d.plate_speed_square_integral(a, b) == Approx(sum * h / 3).epsilon(tolerance));
+    }
+  }
 }

@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <string>
 
@@ -163,5 +164,36 @@ TEST_CASE("a sphere resting on the plate below Gamma = 1 moves with it all the t
     // (1 + omega^2 / Y) times the plate's amplitude (1.9% here).
     const double compliance = std::string(backend) == "soft" ? 1 + w * w / s.Y : 1.0;
     CHECK(r.T_V.value / 4 == Approx(A * A * w * w * compliance * compliance / 4).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("the gas energy counts only the spheres not moving with the plate", "[soft][ed][average]") {
+  // A sphere resting on the plate beside one on the period-one orbit (far apart, never touching): the gas
+  // energy is the bouncing sphere's alone, as in a run of that sphere by itself, and P_0 averages the two.
+  for (const char* backend : {"soft", "ed"}) {
+    INFO(backend);
+    auto run_with = [&](bool resting_neighbour) {
+      Scene s = ball_scene(0.7);
+      s.N = resting_neighbour ? 2 : 1;
+      s.gamma_s = 0;
+      State st = empty_state(s);
+      const Drive d(s);
+      const State ball = ball_start(ball_scene(0.7));
+      st.x[0] = ball.x[0], st.y[0] = ball.y[0], st.z[0] = ball.z[0], st.vz[0] = ball.vz[0];
+      if (resting_neighbour) {
+        st.x[1] = st.x[0] + 0.5 * st.box, st.y[1] = st.y[0];
+        st.z[1] = d.plate_height(0) + s.R - (std::string(backend) == "soft" ? s.g / s.Y : 0.0);
+        st.vz[1] = d.plate_velocity(0);
+      }
+      std::unique_ptr<Backend> b;
+      if (std::string(backend) == "soft")
+        b = std::make_unique<SoftSphereBackend>(s, st);
+      else
+        b = std::make_unique<EventDrivenBackend>(s, st);
+      return run_quietly(*b, s);
+    };
+    const RunSummary alone = run_with(false), beside = run_with(true);
+    CHECK(beside.gas_vertical_energy.value == Approx(alone.gas_vertical_energy.value).epsilon(1e-6));
+    CHECK(beside.with_plate.value == Approx(0.5 * (1 + alone.with_plate.value)).epsilon(1e-3));
   }
 }
