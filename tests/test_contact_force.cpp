@@ -187,3 +187,22 @@ TEST_CASE("plate evaluator: rest at the overlap g / Y, no force above the plate"
   CHECK(above.bx == 0);
   CHECK(above.by == 0);
 }
+
+TEST_CASE("the clipped law is never attractive, pointwise or averaged over a step's cell", "[contact]") {
+  Scene s;
+  s.clip_normal_force = true;
+  const ContactParameters p = ContactParameters::of(s);
+  const double h = 1.4e-5;  // the paper's step
+  for (double half : {0.0, 0.5 * h})
+    for (int k = 0; k < 2000; ++k) {
+      // Overlaps from a little apart to deep, approach and parting speeds to 1 m/s.
+      const double overlap = (k % 40 - 5) * 2e-7, rate = ((k / 40) % 50 - 25) * 0.04;
+      const auto pair = PairContactLaw<false, true, false>::in_cell(p, half, 1e-4);
+      const double d = 2 * s.R - overlap;
+      PairContactForce f = pair(d, 0, 0, d * d, rate, 0, 0, 0, 0, 0);  // j along +x, i approaching at rate
+      INFO("overlap " << overlap << ", rate " << rate << ", half step " << half);
+      CHECK(f.fx <= 0);  // pushes i away from j, or nothing
+      const PlateContactLaw<false, true, false> plate{p, half};
+      CHECK(plate(s.R - overlap, rate, 0, 0, 0, 0).fz >= 0);
+    }
+}
