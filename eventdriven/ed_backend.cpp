@@ -104,22 +104,31 @@ void EventDrivenBackend::position_at(int i, double t, double& x, double& y, doub
   }
 }
 
+KineticIntegrals EventDrivenBackend::segment_integrals(int i, double t) const {
+  const double s = t - t0_[i], a2 = vx_[i] * vx_[i], b2 = vy_[i] * vy_[i];
+  KineticIntegrals k;
+  k.horizontal_square = (a2 + b2) * s, k.horizontal_fourth = (a2 * a2 + b2 * b2) * s;
+  if (resting_[i])
+    k.vertical_square = drive_.plate_speed_square_integral(t0_[i], t), k.with_plate_time = s;
+  else
+    k.vertical_square = k.gas_vertical_square = flight_vz2_integral(vz_[i], s, g_);
+  return k;
+}
+
 void EventDrivenBackend::update(int i, double t) {
   double s = t - t0_[i];
   if (s == 0) return;
+  const KineticIntegrals piece = segment_integrals(i, t);
+  int_horizontal_[i] += piece.horizontal_square, int_fourth_[i] += piece.horizontal_fourth;
+  vz2_integral_[i] += piece.vertical_square, int_rest_time_[i] += piece.with_plate_time;
+  int_flight_vz2_[i] += piece.gas_vertical_square;
   x_[i] += vx_[i] * s;
   y_[i] += vy_[i] * s;
-  const double a2 = vx_[i] * vx_[i], b2 = vy_[i] * vy_[i];
-  int_horizontal_[i] += (a2 + b2) * s, int_fourth_[i] += (a2 * a2 + b2 * b2) * s;
   if (resting_[i]) {
-    const double vz2 = drive_.plate_speed_square_integral(t0_[i], t);
-    vz2_integral_[i] += vz2, int_rest_time_[i] += s;
     z_[i] = drive_.plate_height(t) + R_;
     vz_[i] = drive_.plate_velocity(t);
   } else {
     double v = vz_[i];
-    const double vz2 = flight_vz2_integral(v, s, g_);
-    vz2_integral_[i] += vz2, int_flight_vz2_[i] += vz2;
     z_[i] = flight_height(z_[i], v, s, g_);
     vz_[i] = flight_vertical_velocity(v, s, g_);
   }
@@ -435,19 +444,12 @@ KineticIntegrals EventDrivenBackend::kinetic_integrals() const {
   KineticIntegrals k;
   for (int i = 0; i < n_; ++i) {
     // Up to t0, then the open segment to now.
-    const double s = now_ - t0_[i], a2 = vx_[i] * vx_[i], b2 = vy_[i] * vy_[i];
-    double vz2 = vz2_integral_[i], flight_vz2 = int_flight_vz2_[i], rest_time = int_rest_time_[i];
-    if (resting_[i]) {
-      vz2 += drive_.plate_speed_square_integral(t0_[i], now_), rest_time += s;
-    } else {
-      const double open = flight_vz2_integral(vz_[i], s, g_);
-      vz2 += open, flight_vz2 += open;
-    }
-    k.horizontal_square += int_horizontal_[i] + (a2 + b2) * s;
-    k.horizontal_fourth += int_fourth_[i] + (a2 * a2 + b2 * b2) * s;
-    k.vertical_square += vz2;
-    k.with_plate_time += rest_time;
-    k.gas_vertical_square += flight_vz2;
+    const KineticIntegrals open = segment_integrals(i, now_);
+    k.horizontal_square += int_horizontal_[i] + open.horizontal_square;
+    k.horizontal_fourth += int_fourth_[i] + open.horizontal_fourth;
+    k.vertical_square += vz2_integral_[i] + open.vertical_square;
+    k.with_plate_time += int_rest_time_[i] + open.with_plate_time;
+    k.gas_vertical_square += int_flight_vz2_[i] + open.gas_vertical_square;
   }
   return k;
 }

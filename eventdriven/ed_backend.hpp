@@ -54,6 +54,8 @@ class EventDrivenBackend final : public Backend {
   };
 
   void update(int i, double t);  // bring sphere i to time t
+  // The time integrals of sphere i's trajectory piece from its t0 to t.
+  KineticIntegrals segment_integrals(int i, double t) const;
   void position_at(int i, double t, double& x, double& y, double& z, double& vz) const;
   void predict(int i);
   double plate_event(int i, Kind& kind) const;
