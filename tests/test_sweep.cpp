@@ -17,22 +17,33 @@
 
 using namespace shaker;
 
+namespace {
+// T_H = B (Gamma - Gamma_c) with B = 1e-3 m^2/s^2, collapsed (1e-8) below Gamma_c = 0.763; Gaussian noise of
+// noise_factor times the quoted error bars.
+const double kGammaC = 0.763;
+const std::vector<double> kGammas = {6,   4,    2,   1.4,  1.2,  1.1, 1.0, 0.95,
+                                     0.9, 0.85, 0.8, 0.78, 0.74, 0.7, 0.6, 0.5};
+CriticalFit fit_synthetic_transition(gsl_rng* rng, double noise_factor) {
+  const double B = 1e-3;
+  std::vector<double> th, err;
+  for (double g : kGammas) {
+    double clean = g > kGammaC ? B * (g - kGammaC) : 1e-8;
+    double sigma = 0.03 * clean + 2e-6;
+    th.push_back(clean + gsl_ran_gaussian(rng, noise_factor * sigma));
+    err.push_back(sigma);
+  }
+  return fit_critical_point(kGammas, th, err);
+}
+}  // namespace
+
 TEST_CASE("the Gamma_c fit recovers a known transition from noisy synthetic T_H, with calibrated errors",
           "[fit]") {
   gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
-  const double gamma_c = 0.763, B = 1e-3;  // m^2/s^2 per unit Gamma
-  std::vector<double> gammas = {6, 4, 2, 1.4, 1.2, 1.1, 1.0, 0.95, 0.9, 0.85, 0.8, 0.78, 0.74, 0.7, 0.6, 0.5};
+  const double gamma_c = kGammaC;
   double sum_pull = 0, sum_pull2 = 0;
   const int reps = 400;
   for (int r = 0; r < reps; ++r) {
-    std::vector<double> th, err;
-    for (double g : gammas) {
-      double clean = g > gamma_c ? B * (g - gamma_c) : 1e-8;  // collapsed below the transition
-      double sigma = 0.03 * clean + 2e-6;
-      th.push_back(clean + gsl_ran_gaussian(rng, sigma));
-      err.push_back(sigma);
-    }
-    CriticalFit fit = fit_critical_point(gammas, th, err);
+    CriticalFit fit = fit_synthetic_transition(rng, 1);
     REQUIRE(fit.ok);
     CHECK(fit.gamma_hi <= 1.2);
     CHECK(fit.gamma_lo > gamma_c);
@@ -51,19 +62,11 @@ TEST_CASE("the Gamma_c fit scales its errors by the reduced chi^2 when the point
   // describes the scatter of Gamma_c over data sets (unscaled, the pulls would spread three times wider).
   gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, 7);
-  const double gamma_c = 0.763, B = 1e-3;
-  std::vector<double> gammas = {6, 4, 2, 1.4, 1.2, 1.1, 1.0, 0.95, 0.9, 0.85, 0.8, 0.78, 0.74, 0.7, 0.6, 0.5};
+  const double gamma_c = kGammaC;
   double sum_pull2 = 0, sum_chi2 = 0;
   const int reps = 400;
   for (int r = 0; r < reps; ++r) {
-    std::vector<double> th, err;
-    for (double g : gammas) {
-      double clean = g > gamma_c ? B * (g - gamma_c) : 1e-8;
-      double sigma = 0.03 * clean + 2e-6;
-      th.push_back(clean + gsl_ran_gaussian(rng, 3 * sigma));
-      err.push_back(sigma);
-    }
-    CriticalFit fit = fit_critical_point(gammas, th, err);
+    CriticalFit fit = fit_synthetic_transition(rng, 3);
     REQUIRE(fit.ok);
     const double pull = (fit.gamma_c - gamma_c) / fit.gamma_c_err;
     sum_pull2 += pull * pull, sum_chi2 += fit.reduced_chi2;
