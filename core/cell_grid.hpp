@@ -51,8 +51,8 @@ class CellGrid {
   // particles.
   template <class F>
   void for_each_in_block(int cell, F&& f) const {
-    std::array<int, 9> cells;
-    const int count = neighbour_cells(cell, cells);
+    int count;
+    const std::array<int, 9>& cells = neighbour_table(cell, count);
     for (int k = 0; k < count; ++k)
       for (int p = start_[cells[k]]; p < start_[cells[k] + 1]; ++p) f(order_[p]);
   }

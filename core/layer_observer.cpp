@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <numbers>
 
 namespace shaker {
@@ -42,14 +41,25 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool wit
     grid_.bin(s.x.data(), s.y.data(), n);
     const double reach2 = 6.25 * R_ * R_;
     for (int i = 0; i < n; ++i) {
-      std::complex<double> psi = 0;
+      double psi_re = 0, psi_im = 0;
       int bonds = 0;
       grid_.for_each_in_block(grid_.cell_of_particle()[i], [&](int j) {
         if (j == i) return;
         double dx = minimum_image(s.x[j] - s.x[i], s.box), dy = minimum_image(s.y[j] - s.y[i], s.box);
-        if (dx * dx + dy * dy < reach2) psi += std::polar(1.0, 6 * std::atan2(dy, dx)), ++bonds;
+        const double r2 = dx * dx + dy * dy;
+        if (r2 >= reach2) return;
+        ++bonds;
+        if (r2 == 0) {  // straight above: angle 0, as atan2(0, 0)
+          psi_re += 1;
+          return;
+        }
+        // exp(6 i theta) = ((dx + i dy) / r)^6, without the angle: z^2, then z^6 = (z^2)^3.
+        const double a = dx * dx - dy * dy, b = 2 * dx * dy;  // z^2
+        const double c = a * a - b * b, d = 2 * a * b;        // z^4
+        const double inv = 1 / (r2 * r2 * r2);
+        psi_re += (c * a - d * b) * inv, psi_im += (c * b + d * a) * inv;
       });
-      if (bonds >= 4 && std::abs(psi) / bonds > 0.7) out.hexagonal += 1;
+      if (bonds >= 4 && std::hypot(psi_re, psi_im) / bonds > 0.7) out.hexagonal += 1;
     }
   }
   out.with_plate /= n, out.immobile /= n, out.hexagonal /= n;
