@@ -64,6 +64,8 @@ int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, co
     for (const RunField& f : run_fields())
       if (f.json) j[f.json] = f.value(r);
     for (auto& [k, v] : r.counters) j[k] = v;
+    for (const auto& [rate, value] : measured_rates(r.counters, r.wall_seconds))
+      j["speed"][rate.json] = value;
     std::cout << j.dump(2) << "\n";
     return 0;
   }
@@ -75,9 +77,10 @@ int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, co
   std::cout << "T_H/T_V = " << temperature_ratio(r) << "   kurtosis = " << r.kurtosis.value << " +- "
             << r.kurtosis.error << "\n";
   auto work = r.counters.at(backend->work_unit());
-  std::cout << "wall " << r.wall_seconds << " s, " << work << " " << backend->work_unit() << ", "
-            << work * (backend->work_unit() == "steps" ? scene.N : 1) / r.wall_seconds
-            << (backend->work_unit() == "steps" ? " particle-steps/s" : " events/s") << "\n";
+  std::cout << "wall " << r.wall_seconds << " s, " << work << " " << backend->work_unit();
+  for (const auto& [rate, value] : measured_rates(r.counters, r.wall_seconds))
+    std::cout << ", " << value << " " << rate.unit;
+  std::cout << "\n";
   for (const std::string& warning : remedy_warnings(r.counters)) std::cout << warning << "\n";
   if (!options.out_dir.empty()) std::cout << "wrote " << options.out_dir << "/summary.json\n";
   return 0;

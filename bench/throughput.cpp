@@ -24,17 +24,19 @@ using namespace shaker;
 namespace {
 
 struct Sample {
-  double seconds, work, cycles;
+  double seconds, work, cycles, collisions;  // collisions: pair collisions and plate impacts (event-driven)
 };
 
 Sample measure(const std::string& backend, const Scene& scene, const State& warm) {
   auto b = make_backend(backend, scene, warm);
-  double work0 = b->counters()[b->work_unit()];
+  Counters before = b->counters();
   double t0 = b->time(), cycles = scene.average_cycles;
   auto start = std::chrono::steady_clock::now();
   b->advance_to(t0 + cycles / scene.nu);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return {seconds, b->counters()[b->work_unit()] - work0, cycles};
+  Counters after = b->counters();
+  return {seconds, after[b->work_unit()] - before[b->work_unit()], cycles,
+          after["collisions"] - before["collisions"]};
 }
 
 }  // namespace
@@ -75,8 +77,9 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[k], "--plot") && k + 1 < argc) plot_dir = argv[k + 1];
   }
   std::printf(
-      "| backend | N | Gamma | median rate | min | max | per sphere per cycle | peak RSS so far "
-      "|\n|---|---|---|---|---|---|---|---|\n");
+      "| backend | N | Gamma | median rate | min | max | collisions/s | per sphere per cycle | ms per cycle "
+      "| "
+      "peak RSS so far |\n|---|---|---|---|---|---|---|---|---|---|\n");
   for (double N : Ns)
     for (double gamma : gammas) {
       std::vector<std::string> overrides = {"N=" + std::to_string(int(N)), "Gamma=" + std::to_string(gamma),
@@ -90,25 +93,32 @@ int main(int argc, char** argv) {
         b->advance_to(warmup / scene.nu);
         warm = b->state();
       }
-      std::vector<double> soft_rate, ed_rate, ed_per;
+      std::vector<double> soft_rate, soft_ms, ed_rate, ed_per, ed_collisions, ed_ms;
       for (int r = 0; r < repeats; ++r) {  // alternate the backends so drifts of the machine hit both
         Sample s = measure("soft", scene, warm);
         soft_rate.push_back(s.work * N / s.seconds);
+        soft_ms.push_back(1e3 * s.seconds / s.cycles);
         Sample e = measure("ed", scene, warm);
         ed_rate.push_back(e.work / e.seconds);
         ed_per.push_back(e.work / (N * e.cycles));
+        ed_collisions.push_back(e.collisions / e.seconds);
+        ed_ms.push_back(1e3 * e.seconds / e.cycles);
       }
-      auto row = [&](const char* name, const std::vector<double>& rate, const char* unit, double per) {
+      auto row = [&](const char* name, const std::vector<double>& rate, const char* unit, double collisions,
+                     double per, double ms) {
         rusage usage{};
         getrusage(RUSAGE_SELF, &usage);
-        std::printf("| %s | %.0f | %.2f | %.3g %s | %.3g | %.3g | %s | %.0f MiB |\n", name, N, gamma,
-                    bench::median(rate), unit, *std::min_element(rate.begin(), rate.end()),
-                    *std::max_element(rate.begin(), rate.end()),
-                    per > 0 ? (std::to_string(per) + " events").c_str() : "-", usage.ru_maxrss / 1024.0);
+        char collision_rate[32] = "-";
+        if (collisions > 0) std::snprintf(collision_rate, sizeof collision_rate, "%.3g", collisions);
+        std::printf("| %s | %.0f | %.2f | %.3g %s | %.3g | %.3g | %s | %s | %.3g | %.0f MiB |\n", name, N,
+                    gamma, bench::median(rate), unit, *std::min_element(rate.begin(), rate.end()),
+                    *std::max_element(rate.begin(), rate.end()), collision_rate,
+                    per > 0 ? (std::to_string(per) + " events").c_str() : "-", ms, usage.ru_maxrss / 1024.0);
         std::fflush(stdout);
       };
-      row("soft", soft_rate, "particle-steps/s", 0);
-      row("ed", ed_rate, "events/s", bench::median(ed_per));
+      row("soft", soft_rate, "particle-steps/s", 0, 0, bench::median(soft_ms));
+      row("ed", ed_rate, "events/s", bench::median(ed_collisions), bench::median(ed_per),
+          bench::median(ed_ms));
       if (gamma == gammas.front()) {
         double steps_per_cycle = 1 / (scene.nu * SoftSphereBackend::fitted_time_step(scene));
         soft_cost.push_back({N, N * steps_per_cycle / bench::median(soft_rate)});

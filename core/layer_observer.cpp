@@ -39,13 +39,16 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool wit
   }
   if (with_order) {
     grid_.bin(s.x.data(), s.y.data(), n);
-    const double reach2 = 6.25 * R_ * R_;
+    const double reach2 = 6.25 * R_ * R_, half = 0.5 * s.box;
     for (int i = 0; i < n; ++i) {
       double psi_re = 0, psi_im = 0;
       int bonds = 0;
       grid_.for_each_in_block(grid_.cell_of_particle()[i], [&](int j) {
         if (j == i) return;
-        double dx = minimum_image(s.x[j] - s.x[i], s.box), dy = minimum_image(s.y[j] - s.y[i], s.box);
+        // minimum_image only where it can change something (its division and rounding cost).
+        double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
+        if (std::abs(dx) > half) dx = minimum_image(dx, s.box);
+        if (std::abs(dy) > half) dy = minimum_image(dy, s.box);
         const double r2 = dx * dx + dy * dy;
         if (r2 >= reach2) return;
         ++bonds;

@@ -3,26 +3,37 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <string>
+
+#include "core/run_fields.hpp"
 
 namespace shaker {
 
-ProgressLine::ProgressLine(bool enabled, double cycle_seconds, std::string unit)
-    : enabled_(enabled && isatty(STDERR_FILENO)), cycle_(cycle_seconds), unit_(std::move(unit)) {
+ProgressLine::ProgressLine(bool enabled, double cycle_seconds)
+    : enabled_(enabled && isatty(STDERR_FILENO)), cycle_(cycle_seconds) {
   start_ = last_ = std::chrono::steady_clock::now();
 }
 
-void ProgressLine::update(double t, double t_end, double gamma, double work) {
+void ProgressLine::update(double t, double t_end, double gamma, const Counters& counters) {
   if (!enabled_) return;
   auto now = std::chrono::steady_clock::now();
-  if (start_t_ < 0) start_t_ = t, start_work_ = work;
+  if (start_t_ < 0) start_t_ = t, start_counters_ = counters;
   if (std::chrono::duration<double>(now - last_).count() < 0.5) return;
   last_ = now;
-  double wall = std::chrono::duration<double>(now - start_).count();
-  double rate = (work - start_work_) / std::max(wall, 1e-9);
-  double sim_rate = (t - start_t_) / std::max(wall, 1e-9);
+  double wall = std::max(std::chrono::duration<double>(now - start_).count(), 1e-9);
+  std::string rates;
+  for (const WorkRate& rate : work_rates()) {
+    const auto it = counters.find(rate.counter);
+    const auto was = start_counters_.find(rate.counter);
+    if (it == counters.end() || was == start_counters_.end()) continue;
+    char text[64];
+    std::snprintf(text, sizeof text, "  %.3g %s", (it->second - was->second) / wall, rate.unit);
+    rates += text;
+  }
+  double sim_rate = (t - start_t_) / wall;
   double eta = sim_rate > 0 ? (t_end - t) / sim_rate : 0;
-  std::fprintf(stderr, "\r  t = %.4f s  cycle %.0f/%.0f  Gamma = %.3f  %.3g %s/s  ETA %.0f s   ", t,
-               t / cycle_, t_end / cycle_, gamma, rate, unit_.c_str(), eta);
+  std::fprintf(stderr, "\r  t = %.4f s  cycle %.0f/%.0f  Gamma = %.3f%s  ETA %.0f s   ", t, t / cycle_,
+               t_end / cycle_, gamma, rates.c_str(), eta);
   std::fflush(stderr);
   printed_ = true;
 }

@@ -3,21 +3,23 @@
 #include <chrono>
 #include <string>
 
+#include "core/backend.hpp"
+
 namespace shaker {
 
 class ProgressLine {
  public:
-  ProgressLine(bool enabled, double cycle_seconds, std::string unit);
-  // t, t_end: simulated seconds; work: steps or events done so far.
-  void update(double t, double t_end, double gamma, double work);
+  explicit ProgressLine(bool enabled, double cycle_seconds);
+  // t, t_end: simulated seconds; counters: the backend's so far (the rates of core/run_fields' work_rates).
+  void update(double t, double t_end, double gamma, const Counters& counters);
   void finish();
 
  private:
   bool enabled_;
   double cycle_;
-  std::string unit_;
   std::chrono::steady_clock::time_point start_, last_;
-  double start_t_ = -1, start_work_ = 0;
+  double start_t_ = -1;
+  Counters start_counters_;
   bool printed_ = false;
 };
 

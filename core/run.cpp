@@ -30,6 +30,13 @@ namespace shaker {
 
 namespace {
 
+// summary.json's "speed": the rates of core/run_fields over the run's wall time.
+nlohmann::json speed_json(const RunSummary& r) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [rate, value] : measured_rates(r.counters, r.wall_seconds)) j[rate.json] = value;
+  return j;
+}
+
 struct CycleRow {
   double cycle, time, gamma, t_h, t_v, kurtosis, z_max;
   bool averaging;
@@ -64,6 +71,7 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
   j["samples"] = r.samples;
   for (auto& [k, v] : r.counters) j[k] = v;
   j["counters"] = r.counters;
+  j["speed"] = speed_json(r);
   j["seed"] = scene.seed;
   j["N"] = scene.N;
   j["scene"] = scene.raw;
@@ -241,12 +249,7 @@ struct RunLoop {
       trace.open(trace_path + ".partial");
       trace << "cycle,x_m,y_m\n" << std::setprecision(8);
     }
-    ProgressLine progress(!options.quiet, period, backend.work_unit());
-    auto work = [&] {
-      auto c = backend.counters();
-      auto it = c.find(backend.work_unit());
-      return it == c.end() ? 0.0 : it->second;
-    };
+    ProgressLine progress(!options.quiet, period);
     const long every =
         options.checkpoint_every_cycles > 0 ? std::max(1L, std::lround(options.checkpoint_every_cycles)) : 0;
     const int n = scene.N;
@@ -315,7 +318,7 @@ struct RunLoop {
                                        std::to_string(total_cycles) + "; continue with: shaker resume " +
                                        options.out_dir);
       }
-      progress.update(backend.time(), t_end, drive.gamma(backend.time()), work());
+      progress.update(backend.time(), t_end, drive.gamma(backend.time()), backend.counters());
     }
     backend.advance_to(t_end);
     progress.finish();

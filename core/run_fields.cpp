@@ -46,6 +46,23 @@ const std::vector<RunField>& run_fields() {
 #undef SHAKER_STORED
 #undef SHAKER_DERIVED
 
+const std::vector<WorkRate>& work_rates() {
+  static const std::vector<WorkRate> rates = {
+      {"particle_steps", "particle-steps/s", "particle_steps_per_second"},
+      {"events", "events/s", "events_per_second"},
+      {"collisions", "collisions/s", "collisions_per_second"},
+  };
+  return rates;
+}
+
+std::vector<std::pair<WorkRate, double>> measured_rates(const Counters& counters, double wall_seconds) {
+  std::vector<std::pair<WorkRate, double>> out;
+  for (const WorkRate& rate : work_rates())
+    if (auto it = counters.find(rate.counter); it != counters.end() && wall_seconds > 0)
+      out.emplace_back(rate, it->second / wall_seconds);
+  return out;
+}
+
 std::vector<std::string> remedy_warnings(const Counters& counters) {
   std::vector<std::string> lines;
   const std::string prefix = "remedy_", suffix = "_fraction";

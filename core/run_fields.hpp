@@ -3,6 +3,7 @@
 // number it stores. summary.json, sweep.csv and the MPI pack of a sweep's results are all written from this
 // list, so a new observable is one entry here (plus where it is measured, in run.cpp).
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/run.hpp"
@@ -17,6 +18,18 @@ inline double temperature_ratio(const RunSummary& r) {
 // One line per collapse remedy that touched more than 1% of the events it could (counters named
 // remedy_*_fraction): above that the result depends on the remedy, not only on the collision law.
 std::vector<std::string> remedy_warnings(const Counters& counters);
+
+// The rates a run reports, each a work counter over wall time: particle-steps/s (soft), events/s and
+// collisions/s (event-driven: pair collisions and plate impacts, the physics, apart from the bookkeeping
+// events such as cell crossings). Only those whose counter the backend has.
+struct WorkRate {
+  const char* counter;  // in Counters
+  const char* unit;     // as printed, per second
+  const char* json;     // key in summary.json's "speed"
+};
+const std::vector<WorkRate>& work_rates();
+// The rates of a finished run: each counter's total over the wall time.
+std::vector<std::pair<WorkRate, double>> measured_rates(const Counters& counters, double wall_seconds);
 
 struct RunField {
   const char* json;  // key in summary.json, or nullptr

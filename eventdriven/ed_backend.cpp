@@ -56,6 +56,8 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
   resting_.assign(n_, 0);
   collisions_.assign(n_, 0);
   pending_.assign(n_, Pending{});
+  physical_.assign(n_, Pending{});
+  physical_time_.assign(n_, kInf);
   plate_cache_time_.assign(n_, -kInf);
   plate_cache_kind_.assign(n_, Kind::none);
   plate_cache_count_.assign(n_, ~std::uint64_t(0));
@@ -96,12 +98,18 @@ void EventDrivenBackend::position_at(int i, double t, double& x, double& y, doub
   x = x_[i] + vx_[i] * s;
   y = y_[i] + vy_[i] * s;
   if (resting_[i]) {
-    z = drive_.plate_height(t) + R_;
-    vz = drive_.plate_velocity(t);
+    plate_at(t, z, vz);
+    z += R_;
   } else {
     z = flight_height(z_[i], vz_[i], s, g_);
     vz = flight_vertical_velocity(vz_[i], s, g_);
   }
+}
+
+void EventDrivenBackend::plate_at(double t, double& height, double& velocity) const {
+  if (t != plate_memo_time_)
+    drive_.plate_motion(t, plate_memo_height_, plate_memo_velocity_), plate_memo_time_ = t;
+  height = plate_memo_height_, velocity = plate_memo_velocity_;
 }
 
 KineticIntegrals EventDrivenBackend::segment_integrals(int i, double t) const {
@@ -125,8 +133,8 @@ void EventDrivenBackend::update(int i, double t) {
   x_[i] += vx_[i] * s;
   y_[i] += vy_[i] * s;
   if (resting_[i]) {
-    z_[i] = drive_.plate_height(t) + R_;
-    vz_[i] = drive_.plate_velocity(t);
+    plate_at(t, z_[i], vz_[i]);
+    z_[i] += R_;
   } else {
     double v = vz_[i];
     z_[i] = flight_height(z_[i], v, s, g_);
@@ -150,17 +158,16 @@ double EventDrivenBackend::plate_event(int i, Kind& kind) const {
   return t;
 }
 
-double EventDrivenBackend::pair_event(int i, int j, double horizon) const {
-  double xi, yi, zi, vzi, xj, yj, zj, vzj;
-  position_at(i, now_, xi, yi, zi, vzi);
+double EventDrivenBackend::pair_event(int i, const Here& here, int j, double horizon) const {
+  double xj, yj, zj, vzj;
   position_at(j, now_, xj, yj, zj, vzj);
-  double dx = xj - xi, dy = yj - yi;
+  double dx = xj - here.x, dy = yj - here.y;
   const double half = 0.5 * box_;  // positions stay within a cell of [0, L): one image shift at most
   double sx = dx > half ? -box_ : (dx < -half ? box_ : 0.0),
          sy = dy > half ? -box_ : (dy < -half ? box_ : 0.0);
   dx += sx, dy += sy;
-  double dz = zj - zi;
-  double ux = vx_[j] - vx_[i], uy = vy_[j] - vy_[i], uz = vzj - vzi;
+  double dz = zj - here.z;
+  double ux = vx_[j] - vx_[i], uy = vy_[j] - vy_[i], uz = vzj - here.vz;
   const double contact2 = 4 * R_ * R_;
   if (resting_[i] == resting_[j]) {
     // Both free (gravity cancels) or both on the plate (same vertical motion): relative motion is linear.
@@ -194,64 +201,113 @@ double EventDrivenBackend::pair_event(int i, int j, double horizon) const {
   return r.found ? r.time : kInf;
 }
 
-void EventDrivenBackend::predict(int i) {
-  Pending best_event;
-  double best = kInf;
+template <class Cells, class BeforeMixed>
+void EventDrivenBackend::search_pairs(int i, const Here& here, const Cells& cells, int count, double& best,
+                                      Pending& event, BeforeMixed&& before_mixed) {
+  bool mixed = false;
+  for (int k = 0; k < count; ++k)
+    for (int j = cells_.head[cells[k]]; j >= 0; j = cells_.next[j]) {
+      if (j == i) continue;
+      if (resting_[i] != resting_[j]) {
+        mixed = true;
+        continue;
+      }
+      double t = pair_event(i, here, j, best);
+      if (t < best) best = t, event = {Kind::pair, 0, j, collisions_[j]};
+    }
+  before_mixed();
+  if (!mixed) return;
+  double cap = now_ + 0.25 * drive_.period();
+  if (best > cap) best = cap, event = {Kind::search_horizon, 0, -1, 0};
+  for (int k = 0; k < count; ++k)
+    for (int j = cells_.head[cells[k]]; j >= 0; j = cells_.next[j]) {
+      if (j == i || resting_[i] == resting_[j]) continue;
+      double t = pair_event(i, here, j, best);
+      if (t < best) best = t, event = {Kind::pair, 0, j, collisions_[j]};
+    }
+}
+
+void EventDrivenBackend::schedule(int i, const Here& here) {
   // Cell crossings: the cell index is authoritative, positions are kept in that cell's frame.
-  {
-    double x, y, z, vz;
-    position_at(i, now_, x, y, z, vz);
-    const int n = grid_.cells_per_side();
+  double best = physical_time_[i];
+  Pending event = physical_[i];
+  const int n = grid_.cells_per_side();
+  if (n > 1) {
     const double cs = grid_.cell_size();
-    int cx = cells_.cell[i] % n, cy = cells_.cell[i] / n;
+    const int cx = cells_.cell[i] % n, cy = cells_.cell[i] / n;
     auto consider = [&](double v, double pos, int c, std::int8_t plus, std::int8_t minus) {
       if (v > 0) {
         double t = now_ + std::max(0.0, ((c + 1) * cs - pos) / v);
-        if (t < best) best = t, best_event = {Kind::cell, plus, -1, 0};
+        if (t < best) best = t, event = {Kind::cell, plus, -1, 0};
       } else if (v < 0) {
         double t = now_ + std::max(0.0, (c * cs - pos) / v);
-        if (t < best) best = t, best_event = {Kind::cell, minus, -1, 0};
+        if (t < best) best = t, event = {Kind::cell, minus, -1, 0};
       }
     };
-    if (n > 1) {
-      consider(vx_[i], x, cx, 0, 1);
-      consider(vy_[i], y, cy, 2, 3);
-    }
+    consider(vx_[i], here.x, cx, 0, 1);
+    consider(vy_[i], here.y, cy, 2, 3);
   }
+  pending_[i] = event;
+  calendar_.set(i, best);
+}
+
+void EventDrivenBackend::predict(int i) {
+  Here here;
+  position_at(i, now_, here.x, here.y, here.z, here.vz);
   // The plate event depends only on the sphere's own trajectory: a cell crossing or a stale partner does not
-  // change it, so it is searched once per trajectory (collisions_) and drive segment.
+  // change it, so it is kept per trajectory (collisions_) and drive segment. A flight's impact is searched
+  // only when it could come first: until then the cache holds the time the flight comes down to the plate's
+  // largest height, a lower bound (Kind::plate_not_before).
   if (plate_cache_count_[i] != collisions_[i] || plate_cache_epoch_[i] != next_change_ ||
       plate_cache_time_[i] < now_) {
-    Kind kind;
-    plate_cache_time_[i] = plate_event(i, kind);
-    plate_cache_kind_[i] = kind;
+    if (scene_.plate && !resting_[i]) {
+      plate_cache_time_[i] =
+          plate_band_entry({drive_, z_[i], vz_[i], t0_[i], g_, R_}, now_, plate_clear_until_[i], max_accel_);
+      plate_cache_kind_[i] = Kind::plate_not_before;
+    } else {
+      Kind kind;
+      plate_cache_time_[i] = plate_event(i, kind);
+      plate_cache_kind_[i] = kind;
+    }
     plate_cache_count_[i] = collisions_[i];
     plate_cache_epoch_[i] = next_change_;
   }
-  if (plate_cache_time_[i] < best) best = plate_cache_time_[i], best_event = {plate_cache_kind_[i], 0, -1, 0};
-
-  // Exact (linear) pairs first; pairs of a resting and a flying sphere search only up to the best so far.
-  bool mixed = false;
-  cells_.for_each_neighbour(grid_, i, [&](int j) {
-    if (j == i) return;
-    if (resting_[i] != resting_[j]) {
-      mixed = true;
-      return;
-    }
-    double t = pair_event(i, j, best);
-    if (t < best) best = t, best_event = {Kind::pair, 0, j, collisions_[j]};
+  double best = kInf;
+  Pending event;
+  if (plate_cache_kind_[i] != Kind::plate_not_before && plate_cache_time_[i] < best)
+    best = plate_cache_time_[i], event = {plate_cache_kind_[i], 0, -1, 0};
+  int count;
+  const auto& cells = grid_.neighbour_table(cells_.cell[i], count);
+  // The impact is searched after the exact pairs (which need no horizon) and before the mixed pairs (whose
+  // search stops at the best so far, which must then include the plate).
+  search_pairs(i, here, cells, count, best, event, [&] {
+    if (plate_cache_kind_[i] != Kind::plate_not_before || plate_cache_time_[i] >= best) return;
+    Kind kind;
+    plate_cache_time_[i] = plate_event(i, kind);
+    plate_cache_kind_[i] = kind;
+    if (plate_cache_time_[i] < best) best = plate_cache_time_[i], event = {kind, 0, -1, 0};
   });
-  if (mixed) {
-    double cap = now_ + 0.25 * drive_.period();
-    if (best > cap) best = cap, best_event = {Kind::search_horizon, 0, -1, 0};
-    cells_.for_each_neighbour(grid_, i, [&](int j) {
-      if (j == i || resting_[i] == resting_[j]) return;
-      double t = pair_event(i, j, best);
-      if (t < best) best = t, best_event = {Kind::pair, 0, j, collisions_[j]};
-    });
-  }
-  pending_[i] = best_event;
-  calendar_.set(i, best);
+  physical_[i] = event, physical_time_[i] = best;
+  schedule(i, here);
+}
+
+void EventDrivenBackend::predict_after_crossing(int i, int direction) {
+  const Pending& kept = physical_[i];
+  if (kept.kind == Kind::pair && collisions_[kept.partner] != kept.partner_count) return predict(i);
+  Here here;
+  position_at(i, now_, here.x, here.y, here.z, here.vz);
+  // The row or column of three cells that the crossing brought into the block.
+  const int n = grid_.cells_per_side(), cx = cells_.cell[i] % n, cy = cells_.cell[i] / n;
+  std::array<int, 3> cells;
+  for (int k = -1; k <= 1; ++k)
+    cells[k + 1] = direction < 2 ? grid_.cell_at(cx + (direction == 0 ? 1 : -1), cy + k)
+                                 : grid_.cell_at(cx + k, cy + (direction == 2 ? 1 : -1));
+  double best = physical_time_[i];
+  Pending event = kept;
+  // A plate bound above the kept minimum stays above the new one.
+  search_pairs(i, here, cells, 3, best, event, [] {});
+  physical_[i] = event, physical_time_[i] = best;
+  schedule(i, here);
 }
 
 void EventDrivenBackend::predict_all() {
@@ -282,12 +338,15 @@ void EventDrivenBackend::do_pair(int i, int j) {
   vx_[j] = b.v.x(), vy_[j] = b.v.y(), vz_[j] = b.v.z(), wx_[j] = b.w.x(), wy_[j] = b.w.y(), wz_[j] = b.w.z();
   if (resting_[i] && resting_[j]) {
     // Both on the plate at the same height: the impulse is horizontal and both stay on the plate.
-    vz_[i] = vz_[j] = drive_.plate_velocity(now_);
+    double zp, vp;
+    plate_at(now_, zp, vp);
+    vz_[i] = vz_[j] = vp;
   } else if (scene_.plate) {
     // A sphere touching the plate after the collision with a vertical speed relative to it below rest_speed
     // rests (as after a slow plate impact); otherwise it flies, or hits the plate again at once. Without this
     // a sphere wedged between a neighbour and the plate trades zero-time collisions with both forever.
-    double zp = drive_.plate_height(now_), vp = drive_.plate_velocity(now_);
+    double zp, vp;
+    plate_at(now_, zp, vp);
     double plate_acceleration = drive_.plate_acceleration(now_);
     for (int k : {i, j}) {
       if (rests_on_plate(z_[k] - R_ - zp, R_, vz_[k] - vp, plate_acceleration, g_, rest_speed_)) {
@@ -322,13 +381,13 @@ void EventDrivenBackend::do_pair(int i, int j) {
 
 void EventDrivenBackend::do_plate(int i) {
   update(i, now_);
-  double vp = drive_.plate_velocity(now_);
+  double zp, vp;
+  plate_at(now_, zp, vp);
   SphereVelocity s{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
   collide_plate(s, vp, R_, e_wall_, beta_wall_);
   vx_[i] = s.v.x(), vy_[i] = s.v.y(), vz_[i] = s.v.z(), wx_[i] = s.w.x(), wy_[i] = s.w.y(), wz_[i] = s.w.z();
-  if (rests_on_plate(z_[i] - R_ - drive_.plate_height(now_), R_, vz_[i] - vp, drive_.plate_acceleration(now_),
-                     g_, rest_speed_)) {
-    resting_[i] = 1, vz_[i] = vp, z_[i] = drive_.plate_height(now_) + R_;
+  if (rests_on_plate(z_[i] - R_ - zp, R_, vz_[i] - vp, drive_.plate_acceleration(now_), g_, rest_speed_)) {
+    resting_[i] = 1, vz_[i] = vp, z_[i] = zp + R_;
     ++counts_.remedy_rest_on_plate;
   }
   plate_clear_until_[i] = -kInf;
@@ -338,7 +397,7 @@ void EventDrivenBackend::do_plate(int i) {
 }
 
 void EventDrivenBackend::do_cell(int i, int direction) {
-  update(i, now_);
+  // The trajectory goes on unchanged (no update): only the cell, and at the box edge the frame, change.
   const int n = grid_.cells_per_side();
   int cx = cells_.cell[i] % n, cy = cells_.cell[i] / n;
   if (direction == 0 && ++cx == n) cx = 0, x_[i] -= box_;
@@ -348,7 +407,7 @@ void EventDrivenBackend::do_cell(int i, int direction) {
   cells_.unlink(i);
   cells_.link(i, cy * n + cx);
   ++counts_.cell_crossings;
-  predict(i);
+  predict_after_crossing(i, direction);
 }
 
 void EventDrivenBackend::do_leave(int i) {
@@ -412,6 +471,8 @@ void EventDrivenBackend::advance_to(double t) {
       case Kind::none:
         calendar_.set(i, kInf);
         break;
+      case Kind::plate_not_before:  // a bound, never scheduled
+        throw std::logic_error("EventDrivenBackend: a plate bound was scheduled as an event");
     }
     if ((counts_.events & 0xFFFF) == 0) check_rate();
   }
@@ -428,11 +489,17 @@ void EventDrivenBackend::advance_to(double t) {
 
 const State& EventDrivenBackend::state() {
   if (sync_time_ == now_) return sync_;
+  // position_at for everyone, without its branch, so that the loop vectorises.
+  double zp = 0, vp = 0;
+  if (scene_.plate) plate_at(now_, zp, vp);
+  const double t = now_, g = g_, R = R_, box = box_;
   for (int i = 0; i < n_; ++i) {
-    double x, y, z, vz;
-    position_at(i, now_, x, y, z, vz);
-    sync_.x[i] = wrap_periodic(x, box_), sync_.y[i] = wrap_periodic(y, box_), sync_.z[i] = z;
-    sync_.vx[i] = vx_[i], sync_.vy[i] = vy_[i], sync_.vz[i] = vz;
+    const double s = t - t0_[i];
+    const bool rests = resting_[i];
+    const double z = flight_height(z_[i], vz_[i], s, g), vz = flight_vertical_velocity(vz_[i], s, g);
+    sync_.x[i] = wrap_periodic(x_[i] + vx_[i] * s, box), sync_.y[i] = wrap_periodic(y_[i] + vy_[i] * s, box);
+    sync_.z[i] = rests ? zp + R : z;
+    sync_.vx[i] = vx_[i], sync_.vy[i] = vy_[i], sync_.vz[i] = rests ? vp : vz;
     sync_.wx[i] = wx_[i], sync_.wy[i] = wy_[i], sync_.wz[i] = wz_[i];
   }
   sync_.time = now_;
@@ -457,6 +524,8 @@ KineticIntegrals EventDrivenBackend::kinetic_integrals() const {
 Counters EventDrivenBackend::counters() const {
   Counters c;
   for (const auto& [name, field] : EventCounts::fields) c[name] = double(counts_.*field);
+  c["collisions"] =
+      double(counts_.pair_collisions + counts_.plate_collisions);  // the physics among the events
   // Each remedy's share of the events it could touch: pair collisions (TC, minimum rebound, horizontal
   // parting) and plate impacts (rest on the plate).
   auto share = [](std::uint64_t used, std::uint64_t could) {

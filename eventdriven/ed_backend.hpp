@@ -10,6 +10,7 @@
 // is stale when the partner's collision count moved on since the prediction. A run that still collapses
 // (more than max_events_per_particle_second events per sphere per second) stops with IntegrityError.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -45,7 +46,8 @@ class EventDrivenBackend final : public Backend {
  private:
   // search_horizon: pairs of a resting and a flying sphere are searched only a quarter period ahead; at this
   // event the sphere predicts again.
-  enum class Kind : std::uint8_t { none, pair, plate, cell, leave, search_horizon };
+  // plate_not_before: in the plate cache only, an impact not yet searched and not before the cached time.
+  enum class Kind : std::uint8_t { none, pair, plate, cell, leave, search_horizon, plate_not_before };
   struct Pending {
     Kind kind = Kind::none;
     std::int8_t direction = 0;  // cell crossing: 0 +x, 1 -x, 2 +y, 3 -y
@@ -53,13 +55,32 @@ class EventDrivenBackend final : public Backend {
     std::uint64_t partner_count = 0;
   };
 
+  // A sphere brought to the present (now_) without changing its stored trajectory.
+  struct Here {
+    double x, y, z, vz;
+  };
   void update(int i, double t);  // bring sphere i to time t
   // The time integrals of sphere i's trajectory piece from its t0 to t.
   KineticIntegrals segment_integrals(int i, double t) const;
   void position_at(int i, double t, double& x, double& y, double& z, double& vz) const;
+  // The plate's height and velocity at t, kept for the last t asked: an event asks for its own time many
+  // times (every resting neighbour), a sample for the sample time.
+  void plate_at(double t, double& height, double& velocity) const;
+  // Sphere i's next event: its earliest physical event (plate, pair, search horizon) over the 3x3 block of
+  // cells, kept as physical_, then the cell crossing if that comes first.
   void predict(int i);
+  // After a cell crossing: the physical event is unchanged unless its partner has collided since, so only
+  // the cells that entered the block are searched (the old block's pairs are already in the minimum).
+  void predict_after_crossing(int i, int direction);
+  // Pairs of i with the spheres of `cells`, lowering best / event: exact (linear) pairs first, then pairs
+  // of a resting and a flying sphere, searched up to the best so far and at most a quarter period ahead.
+  // before_mixed runs between the two.
+  template <class Cells, class BeforeMixed>
+  void search_pairs(int i, const Here& here, const Cells& cells, int count, double& best, Pending& event,
+                    BeforeMixed&& before_mixed);
+  void schedule(int i, const Here& here);
   double plate_event(int i, Kind& kind) const;
-  double pair_event(int i, int j, double horizon) const;
+  double pair_event(int i, const Here& here, int j, double horizon) const;
   void do_pair(int i, int j);
   void do_plate(int i);
   void do_cell(int i, int direction);
@@ -83,6 +104,9 @@ class EventDrivenBackend final : public Backend {
   std::vector<std::uint64_t> collisions_;  // per sphere: its collisions so far (a partner's staleness test)
   CellLists cells_;
   std::vector<Pending> pending_;
+  // Each sphere's earliest physical event and its time, without cell crossings (predict_after_crossing).
+  std::vector<Pending> physical_;
+  std::vector<double> physical_time_;
   // Plate (or leave) event of each sphere's current trajectory, reused across cell crossings.
   std::vector<double> plate_cache_time_;
   std::vector<Kind> plate_cache_kind_;
@@ -129,6 +153,7 @@ class EventDrivenBackend final : public Backend {
 
   State sync_;
   double sync_time_ = -1;
+  mutable double plate_memo_time_ = -INFINITY, plate_memo_height_ = 0, plate_memo_velocity_ = 0;
 };
 
 }  // namespace shaker

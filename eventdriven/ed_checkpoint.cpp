@@ -1,6 +1,6 @@
 // The event-driven backend's checkpoint: every sphere's local time and trajectory, the cell lists in their
-// order, the pending events, the calendar heap, the plate-event caches and the counters, bit for bit, each
-// field tagged and checked on load.
+// order, the pending and physical events, the calendar heap, the plate-event caches and the counters, bit for
+// bit, each field tagged and checked on load.
 #include <string>
 #include <vector>
 
@@ -38,6 +38,8 @@ void EventDrivenBackend::save(ArchiveWriter& a) const {
   a.put("ed.next", cells_.next);
   a.put("ed.prev", cells_.prev);
   a.put("ed.pending", pending_);
+  a.put("ed.physical", physical_);
+  a.put("ed.physical_time", physical_time_);
   a.put("ed.plate_cache_kind", plate_cache_kind_);
   a.put("ed.plate_cache_count", plate_cache_count_);
   a.put("ed.plate_cache_epoch", plate_cache_epoch_);
@@ -76,6 +78,8 @@ void EventDrivenBackend::load(ArchiveReader& a) {
   a.get("ed.next", cells_.next);
   a.get("ed.prev", cells_.prev);
   a.get("ed.pending", pending_);
+  a.get("ed.physical", physical_);
+  a.get("ed.physical_time", physical_time_);
   a.get("ed.plate_cache_kind", plate_cache_kind_);
   a.get("ed.plate_cache_count", plate_cache_count_);
   a.get("ed.plate_cache_epoch", plate_cache_epoch_);
@@ -83,13 +87,14 @@ void EventDrivenBackend::load(ArchiveReader& a) {
   const size_t N = n_;
   const CellLists& l = cells_;
   if (resting_.size() != N || collisions_.size() != N || l.cell.size() != N || l.next.size() != N ||
-      l.prev.size() != N || pending_.size() != N || plate_cache_kind_.size() != N ||
-      plate_cache_count_.size() != N || plate_cache_epoch_.size() != N ||
+      l.prev.size() != N || pending_.size() != N || physical_.size() != N || physical_time_.size() != N ||
+      plate_cache_kind_.size() != N || plate_cache_count_.size() != N || plate_cache_epoch_.size() != N ||
       l.head.size() != static_cast<size_t>(grid_.cell_count()) || next_change_ > changes_.size())
     a.fail("event-driven fields disagree with the scene");
   for (int i = 0; i < n_; ++i)
     if (l.cell[i] < 0 || l.cell[i] >= grid_.cell_count() || l.next[i] < -1 || l.next[i] >= n_ ||
-        l.prev[i] < -1 || l.prev[i] >= n_ || pending_[i].partner < -1 || pending_[i].partner >= n_)
+        l.prev[i] < -1 || l.prev[i] >= n_ || pending_[i].partner < -1 || pending_[i].partner >= n_ ||
+        physical_[i].partner < -1 || physical_[i].partner >= n_)
       a.fail("event-driven indices out of range");
   calendar_.load(a);
   std::vector<std::uint64_t> c;

@@ -20,6 +20,12 @@ struct FlightPlateGap {
   }
 };
 
+// A lower bound of the flight's next impact from max(now, not_before), with at most one evaluation of the
+// plate: the time it comes down to the plate's largest height (closed form), or, inside that band, past the
+// first safe step of the root search. max_gap_acceleration as below.
+double plate_band_entry(const FlightPlateGap& gap, double now, double not_before,
+                        double max_gap_acceleration);
+
 // The earliest impact of the flight on the plate in [max(now, not_before), horizon), or +inf.
 // max_gap_acceleration bounds |f''| (g plus the plate's largest acceleration); contacts resolve to 1e-9 R.
 double next_plate_impact(const FlightPlateGap& gap, double now, double not_before, double horizon,

@@ -187,6 +187,26 @@ TEST_CASE(
     double brute_tol = brute_force_root([&](double t) { return f(t) - tol; }, t0, horizon, 1000);
     double brute_zero = brute_force_root(f, t0, horizon, 1000);
     INFO("case " << k << " Gamma " << s.Gamma);
+    // The backend's search skips ahead by a lower bound first (the band above the plate, the first safe
+    // step after a bounce): the bound never passes a contact, and the impact found is one the brute force
+    // sees. Touching and separating at t0 is no impact (the bounce itself), so the brute force starts past
+    // the contact it is in.
+    const double bound = plate_band_entry(gap, t0, -INFINITY, M),
+                 impact = next_plate_impact(gap, t0, -INFINITY, horizon, M);
+    double df0, f0;
+    gap(t0, f0, df0);
+    const double from = f0 <= tol && df0 > 0 ? t0 + df0 / M : t0;
+    // The bound never passes the gap's zero; the impact lies where first_root's would (within tolerance,
+    // not past the zero).
+    const double within_tol = brute_force_root([&](double t) { return f(t) - tol; }, from, horizon, 1000);
+    const double zero = brute_force_root(f, from, horizon, 1000);
+    if (std::isfinite(zero)) CHECK(bound <= zero + 1e-12);
+    if (std::isfinite(within_tol)) {
+      REQUIRE(std::isfinite(impact));
+      CHECK(impact >= within_tol - 1e-12);
+      if (std::isfinite(zero)) CHECK(impact <= zero + 1e-12);
+    }
+    if (std::isfinite(impact)) CHECK(f(impact) <= tol);
     if (std::isinf(brute_tol)) {
       if (r.found) CHECK(f(r.time) <= tol);  // a dip the grid missed: must still be a real contact
     } else {

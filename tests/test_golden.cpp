@@ -3,9 +3,9 @@
 // alone; a change meant to move numbers regenerates them (scripts/update_golden) and says why in its commit.
 //
 // What legitimately differs between two runs is normalised away before comparing: wall-clock times, the
-// command line, the build block, a CSV's wall_seconds column, and the temporary directory's name. Files
-// over 24 KiB are compared by a 64-bit FNV-1a digest and their size, so that the repository holds no
-// megabytes of coordinates.
+// command line, the build block, summary.json's speed, a CSV's wall_seconds column, and the temporary
+// directory's name. Files over 24 KiB are compared by a 64-bit FNV-1a digest and their size, so that the
+// repository holds no megabytes of coordinates.
 #include <unistd.h>
 
 #include <algorithm>
@@ -53,7 +53,7 @@ void write(const fs::path& path, const std::string& text) {
 
 void strip_volatile_keys(nlohmann::json& j) {
   if (j.is_object()) {
-    for (const char* key : {"wall_seconds", "command", "build"}) j.erase(key);
+    for (const char* key : {"wall_seconds", "speed", "command", "build"}) j.erase(key);
     for (auto& [key, value] : j.items()) strip_volatile_keys(value);
   } else if (j.is_array()) {
     for (auto& value : j) strip_volatile_keys(value);

@@ -52,12 +52,13 @@ std::string read(const std::string& path) {
   return s.str();
 }
 
-// summary.json without the lines that legitimately differ (wall time, command line).
+// summary.json without the lines that legitimately differ (wall time, the rates of "speed", command line).
 std::string comparable_summary(const std::string& dir) {
   std::istringstream in(read(dir + "/summary.json"));
   std::string out;
   for (std::string line; std::getline(in, line);)
-    if (line.find("wall_seconds") == std::string::npos && line.find("\"command\"") == std::string::npos)
+    if (line.find("wall_seconds") == std::string::npos && line.find("_per_second") == std::string::npos &&
+        line.find("\"command\"") == std::string::npos)
       out += line + "\n";
   return out;
 }

@@ -41,10 +41,11 @@ std::string slurp(const fs::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// Wall-clock times are the only thing allowed to differ between two runs of the same work.
+// Wall-clock times (and the rates made from them) are the only thing allowed to differ between two runs of
+// the same work.
 void drop_wall_times(nlohmann::json& j) {
   if (j.is_object()) {
-    j.erase("wall_seconds");
+    j.erase("wall_seconds"), j.erase("speed");
     for (auto& [k, v] : j.items()) drop_wall_times(v);
   } else if (j.is_array()) {
     for (auto& v : j) drop_wall_times(v);
