@@ -1,9 +1,17 @@
 #include "apps/figure_templates.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace shaker {
 
@@ -23,12 +31,35 @@ std::string figure_script(const std::string& name, const std::map<std::string, s
       const std::string key = line.substr(at + 2, end - at - 2);
       auto it = values.find(key);
       if (it == values.end()) throw std::runtime_error(path + ": no value for {{" + key + "}}");
-      line.replace(at, end + 2 - at, it->second);
-      at += it->second.size();
+      std::string value;
+      for (char c : it->second) value += c == '\'' ? std::string("''") : std::string(1, c);
+      line.replace(at, end + 2 - at, value);
+      at += value.size();
     }
     out += line + "\n";
   }
   return out;
+}
+
+std::string gnuplot_path(const std::string& path) {
+  return std::filesystem::absolute(path).lexically_normal().string();
+}
+
+bool run_gnuplot(const std::string& script, const std::string& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  // Absolute: gnuplot runs a script name that begins with '<' as a command.
+  std::string program = "gnuplot", path = gnuplot_path(script);
+  std::vector<char*> argv = {program.data(), path.data(), nullptr};
+  pid_t pid;
+  const int spawned = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) return false;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return false;
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
 }  // namespace shaker

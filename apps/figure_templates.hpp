@@ -8,8 +8,17 @@
 namespace shaker {
 
 // The template `name` (e.g. "fig2_temperatures.gp") with every {{key}} replaced by values[key]; lines that
-// begin with "##" are notes for whoever edits the template and are dropped. Throws std::runtime_error when
-// the template is missing or names a key that has no value.
+// begin with "##" are notes for whoever edits the template and are dropped. Values land inside gnuplot's
+// single-quoted strings, so a quote in them is doubled. Throws std::runtime_error when the template is
+// missing or names a key that has no value.
 std::string figure_script(const std::string& name, const std::map<std::string, std::string>& values);
+
+// A path as figure_script's values want it: absolute, so that gnuplot never reads one beginning with '<'
+// (which it would run as a shell command).
+std::string gnuplot_path(const std::string& path);
+
+// Runs gnuplot on `script` with its stderr to `log`: no shell, the paths are arguments (nothing in them is
+// interpreted). True when gnuplot ran and succeeded.
+bool run_gnuplot(const std::string& script, const std::string& log);
 
 }  // namespace shaker

@@ -65,8 +65,15 @@ void combine(GridPoint& g, const std::vector<SweepOutcome>& outcomes) {
   g.gamma_c = c.gamma_c, g.gamma_c_err = c.gamma_c_err, g.fits = c.fits;
 }
 
-std::string gnuplot_map(const std::string& data, const std::string& png, const std::string& backend) {
-  return figure_script("phase_diagram.gp", {{"data", data}, {"png", png}, {"backend", backend}});
+// nus: the grid's frequencies, one curve each in the right panel.
+std::string gnuplot_map(const std::string& data, const std::string& png, const std::string& backend,
+                        const std::vector<double>& nus) {
+  std::ostringstream list;
+  for (double nu : nus) list << (list.tellp() > 0 ? " " : "") << nu;
+  return figure_script("phase_diagram.gp", {{"data", gnuplot_path(data)},
+                                            {"png", gnuplot_path(png)},
+                                            {"backend", backend},
+                                            {"nu_values", list.str()}});
 }
 
 }  // namespace
@@ -200,9 +207,13 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   write_atomically(out + "/phase_diagram.json", [&](std::ostream& f) { f << j.dump(2) << "\n"; });
   const std::string gp = out + "/phase_diagram.gp";
   write_atomically(gp, [&](std::ostream& f) {
-    f << gnuplot_map(out + "/phase_diagram.csv", out + "/phase_diagram.png", backend);
+    std::vector<double> nus;
+    for (const auto& g : grid)
+      if (std::find(nus.begin(), nus.end(), g.nu) == nus.end()) nus.push_back(g.nu);
+    std::sort(nus.begin(), nus.end());
+    f << gnuplot_map(out + "/phase_diagram.csv", out + "/phase_diagram.png", backend, nus);
   });
-  if (std::system(("gnuplot '" + gp + "' 2>'" + out + "/gnuplot.log'").c_str()) != 0)
+  if (!run_gnuplot(gp, out + "/gnuplot.log"))
     std::cerr << "shaker phase-diagram: gnuplot failed or is missing (scripts/setup installs it); see " << out
               << "/gnuplot.log\n";
   for (size_t k = 0; k < plan.size(); ++k)

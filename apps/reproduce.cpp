@@ -260,11 +260,13 @@ int command_reproduce(const std::vector<std::string>& args) {
   write_plot_data(data, "ed", ed->result);
   collect_positions(soft->dir, data, "soft");
   collect_positions(ed->dir, data, "ed");
-  write_text(data + "/figures.gp",
-             gnuplot_script(data, figures, soft->result.fit, ed->result.fit) +
-                 positions_script(data, figures, "soft", soft->scene.box_side(), soft->scene.average_cycles) +
-                 positions_script(data, figures, "ed", ed->scene.box_side(), ed->scene.average_cycles));
-  bool plotted = std::system(("gnuplot '" + data + "/figures.gp' 2>" + data + "/gnuplot.log").c_str()) == 0;
+  const std::string data_path = gnuplot_path(data), figures_path = gnuplot_path(figures);
+  write_text(data + "/figures.gp", gnuplot_script(data_path, figures_path, soft->result.fit, ed->result.fit) +
+                                       positions_script(data_path, figures_path, "soft",
+                                                        soft->scene.box_side(), soft->scene.average_cycles) +
+                                       positions_script(data_path, figures_path, "ed", ed->scene.box_side(),
+                                                        ed->scene.average_cycles));
+  bool plotted = run_gnuplot(data + "/figures.gp", data + "/gnuplot.log");
   if (!plotted)
     std::cerr << "shaker reproduce: gnuplot failed or is missing (scripts/setup installs it); see " << data
               << "/gnuplot.log\n";

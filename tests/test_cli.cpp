@@ -142,3 +142,25 @@ TEST_CASE("laws --measure integrates the law and agrees with the closed forms", 
   CHECK(j["measured_tangential_restitution_wall"].get<double>() ==
         Approx(j["tangential_restitution_wall"].get<double>()).epsilon(0.01));
 }
+
+TEST_CASE("paths reach no shell: an --out with quotes and semicolons runs nothing and still gets its map",
+          "[cli]") {
+  // Before, gnuplot ran through std::system with the path in single quotes (and the map's script called
+  // system() on it): this name ran `touch INJECTED`, and an ordinary "bob's runs" lost its figures.
+  const std::string here = temp("injection");
+  std::filesystem::create_directories(here);
+  const bool have_gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+  for (const std::string name : {"o'; touch INJECTED; echo '", "bob's runs", "<touch INJECTED"}) {
+    INFO("--out " << name);
+    const std::string cmd = "cd '" + here + "' && " + SHAKER_BINARY + " phase-diagram " + SHAKER_SOURCE_DIR +
+                            "/scenes/tiny.ini --rho 0.3 --nu 70 --seeds 1 --gammas 2,0.8 --jobs 1 --out \"" +
+                            name + "\" >/dev/null 2>&1";
+    const int status = std::system(cmd.c_str());
+    CHECK(WEXITSTATUS(status) == 0);
+    CHECK_FALSE(std::filesystem::exists(std::filesystem::path(here) / "INJECTED"));
+    CHECK(std::filesystem::exists(std::filesystem::path(here) / name / "phase_diagram.csv"));
+    if (have_gnuplot)
+      CHECK(std::filesystem::exists(std::filesystem::path(here) / name / "phase_diagram.png"));
+  }
+  std::filesystem::remove_all(here);
+}

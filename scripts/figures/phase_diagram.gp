@@ -1,4 +1,5 @@
-## shaker phase-diagram: {{data}}, {{png}} and {{backend}} are filled in by C++; edit the rest freely.
+## shaker phase-diagram: {{data}}, {{png}}, {{backend}} and {{nu_values}} (the grid's frequencies) are filled in
+## by C++; edit the rest freely. No system(): paths must never reach a shell.
 set terminal pngcairo size 1300,560 font 'sans,11'
 set output '{{png}}'
 set datafile separator ','
@@ -17,5 +18,5 @@ set xlabel 'filling fraction ρ'
 set ylabel 'Γ_c'
 set key outside right top
 set offsets 0.03, 0.03, 0, 0
-plot for [nu in system("tail -n +2 '{{data}}' | cut -d, -f2 | sort -gu | tr '\n' ' '")] '{{data}}' skip 1 using ($2 == nu ? $1 : 1/0):3:4 with yerrorlines title sprintf('ν = %s Hz', nu)
+plot for [nu in '{{nu_values}}'] '{{data}}' skip 1 using ($2 == nu ? $1 : 1/0):3:4 with yerrorlines title sprintf('ν = %s Hz', nu)
 unset multiplot

@@ -16,5 +16,5 @@ set xlabel 'filling fraction ρ'
 set ylabel 'Γ_c'
 set key outside right top
 set offsets 0.03, 0.03, 0, 0
-plot for [nu in system("tail -n +2 'OUT/pd/phase_diagram.csv' | cut -d, -f2 | sort -gu | tr '\n' ' '")] 'OUT/pd/phase_diagram.csv' skip 1 using ($2 == nu ? $1 : 1/0):3:4 with yerrorlines title sprintf('ν = %s Hz', nu)
+plot for [nu in '50 70'] 'OUT/pd/phase_diagram.csv' skip 1 using ($2 == nu ? $1 : 1/0):3:4 with yerrorlines title sprintf('ν = %s Hz', nu)
 unset multiplot
