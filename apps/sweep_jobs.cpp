@@ -183,8 +183,7 @@ std::vector<SweepJob> seed_jobs(const std::string& backend, const Scene& scene,
   std::vector<SweepJob> jobs;
   for (long long seed : seeds) {
     SweepJob job{backend + " seed " + std::to_string(seed), backend, scene, base, ""};
-    job.scene.seed = static_cast<std::uint64_t>(seed);
-    job.scene.raw["seed"] = std::to_string(seed);
+    job.scene = with_keys(job.scene, {"seed=" + std::to_string(seed)});
     job.dir = out_dir.empty() ? "" : out_dir + "/seed_" + std::to_string(seed);
     job.options.out_dir = job.dir;
     jobs.push_back(std::move(job));

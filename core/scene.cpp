@@ -3,6 +3,7 @@
 #include <boost/program_options.hpp>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -348,6 +349,18 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   for (auto& [key, value] : vm) raw[key] = trim(value.as<std::string>());
   apply_overrides(overrides, raw, origin);
   return build_scene(std::move(raw), std::move(origin), path);
+}
+
+Scene with_keys(const Scene& scene, const std::vector<std::string>& overrides) {
+  std::map<std::string, std::string> raw = scene.raw, origin = scene.origin;
+  apply_overrides(overrides, raw, origin);
+  return build_scene(std::move(raw), std::move(origin), "scene");
+}
+
+std::string exact_value(double value) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;  // the shortest that parses back
+  return std::string(text, end);
 }
 
 Scene default_scene(const std::vector<std::string>& overrides) {

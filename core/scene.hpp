@@ -84,6 +84,12 @@ struct Scene {
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 // The built-in default: the paper's monolayer, parameters as printed.
 Scene default_scene(const std::vector<std::string>& overrides = {});
+// `scene` with KEY=VALUE overrides applied and everything resolved again. The one way to derive a scene from
+// another (a sweep's point, a seed): `raw` stays the complete description, which checkpoints store and resume
+// rebuilds from. Numbers should be written by exact_value so they survive the round trip.
+Scene with_keys(const Scene& scene, const std::vector<std::string>& overrides);
+// A double as a scene value that parses back to the same double.
+std::string exact_value(double value);
 // Every key that a scene file may contain, with its help text.
 const std::vector<std::pair<std::string, std::string>>& scene_keys();
 

@@ -51,9 +51,7 @@ SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State
   if (o.mode == SweepMode::quasistatic) {
     int index = 0;
     for (double gamma : o.gammas) {
-      Scene scene = base;
-      scene.Gamma = gamma;
-      scene.protocol = DriveProtocol::constant;
+      const Scene scene = with_keys(base, {"Gamma=" + exact_value(gamma), "protocol=constant"});
       auto backend = make(scene, state);
       RunOptions run;
       run.quiet = o.quiet;
@@ -66,16 +64,16 @@ SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State
         std::fprintf(stderr, "  Gamma = %.3f  T_H = %.4g cm^2/s^2\n", gamma, summary.T_H.value * 1e4);
     }
   } else {
-    Scene scene = base;
-    scene.protocol = DriveProtocol::ramp;
-    scene.ramp_hold_cycles = (std::floor(state.time * base.nu) - 0.25) + base.equilibrate_cycles;
+    const Scene scene = with_keys(
+        base, {"protocol=ramp", "ramp_hold_cycles=" + exact_value((std::floor(state.time * base.nu) - 0.25) +
+                                                                  base.equilibrate_cycles)});
     auto backend = make(scene, state);
     Drive drive(scene);
     int index = 0;
     bool first = true;
     while (drive.gamma(backend->time()) > o.gamma_min) {
-      Scene window = scene;
-      window.equilibrate_cycles = first ? base.equilibrate_cycles : 0;
+      const Scene window =
+          with_keys(scene, {"equilibrate_cycles=" + exact_value(first ? base.equilibrate_cycles : 0)});
       RunOptions run;
       run.quiet = o.quiet;
       double gamma_mid =

@@ -169,3 +169,37 @@ TEST_CASE("damaged, foreign or misplaced checkpoints are refused with status 2",
   }
   CHECK_FALSE(fs::exists(dir + "/summary.json"));
 }
+
+TEST_CASE("a sweep point interrupted by SIGINT resumes at its own Gamma", "[resume]") {
+  // The point's checkpoint used to hold the scene as given (Gamma = 2 by default), not the point's: resume,
+  // as the interrupted sweep suggests, ran on at Gamma = 2.
+  const std::string dir = temp("sweep_point"), point = dir + "/seed_1/point_01_Gamma_0.800";
+  pid_t pid = spawn({"sweep", "default", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set",
+                     "average_cycles=400", "--gammas", "1.0,0.8", "--seeds", "1", "--jobs", "1", "--out", dir});
+  // Until the second point has begun (or the sweep has ended, which fails below).
+  int early = 0;
+  bool ended = false;
+  for (int k = 0; k < 120000 && !fs::exists(point) && !ended; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ended = waitpid(pid, &early, WNOHANG) == pid;
+  }
+  REQUIRE_FALSE(ended);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(pid, SIGINT);
+  const int status = wait_for(pid);
+  if (status == 0) return;  // finished before the signal
+  REQUIRE(fs::exists(point + "/checkpoint.bin"));
+  REQUIRE(wait_for(spawn({"resume", point, "--quiet"})) == 0);
+  std::istringstream rows(read(point + "/observables.csv"));
+  std::string line;
+  std::getline(rows, line);  // cycle,time_s,Gamma,...
+  int checked = 0;
+  while (std::getline(rows, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
+    CHECK(std::stod(line.substr(b + 1, c - b - 1)) == 0.8);
+    ++checked;
+  }
+  CHECK(checked == 420);
+  CHECK(read(point + "/summary.json").find("\"gamma\": 0.8,") != std::string::npos);
+  fs::remove_all(dir);
+}
