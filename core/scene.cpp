@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -301,12 +302,18 @@ void apply_overrides(const std::vector<std::string>& overrides, std::map<std::st
 }  // namespace
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  // A directory, FIFO or device would read as an empty scene (the defaults) or never end.
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error))
+    throw InputError(path + (std::filesystem::exists(path, error) ? ": not a regular file; give a scene file"
+                                                                  : ": cannot open scene file"));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open scene file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  std::string text = buffer.str();
-  if (text.size() > (1 << 20)) throw InputError(path + ": scene file larger than 1 MiB; not a scene file");
+  constexpr std::size_t kLimit = 1 << 20;
+  std::string text(kLimit + 1, '\0');  // at most the limit and one byte more, whatever the file's size
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kLimit) throw InputError(path + ": scene file larger than 1 MiB; not a scene file");
   if (text.find('\0') != std::string::npos) throw InputError(path + ": binary data in scene file");
 
   // Line of each key, for messages (Boost.Program_options does not report lines).

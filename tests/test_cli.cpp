@@ -1,4 +1,5 @@
 // The shaker command as a user meets it: exit statuses, one-line errors, nothing written on bad input.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -163,4 +164,20 @@ TEST_CASE("paths reach no shell: an --out with quotes and semicolons runs nothin
       CHECK(std::filesystem::exists(std::filesystem::path(here) / name / "phase_diagram.png"));
   }
   std::filesystem::remove_all(here);
+}
+
+TEST_CASE("a scene path that names no regular file is refused: directory, FIFO, device", "[cli]") {
+  // A directory used to read as an empty scene and run the defaults with exit 0; /dev/zero was read whole
+  // before the size check.
+  const std::string dir = temp("scene_dir"), fifo = temp("scene_fifo"), out = temp("scene_out");
+  std::filesystem::create_directories(dir);
+  REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+  for (const std::string& path : {dir, dir + "/", fifo, std::string("/dev/zero")}) {
+    INFO(path);
+    Result r = shell("run '" + path + "' --set N=200 --quiet --out " + out);
+    CHECK(r.status == 2);
+    CHECK(r.output.find("not a regular file") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+  std::filesystem::remove_all(dir), std::filesystem::remove(fifo);
 }
