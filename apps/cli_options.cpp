@@ -1,5 +1,7 @@
 #include "apps/cli_options.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include "apps/sweep_jobs.hpp"
@@ -71,9 +73,16 @@ std::vector<double> number_list(const std::string& text, const std::string& opti
 std::vector<long long> seed_list(const std::string& text) {
   std::vector<long long> seeds;
   for (double v : number_list(text, "--seeds")) {
-    if (v < 0 || v != std::floor(v) || v > 1e15)
-      throw InputError("--seeds: " + std::to_string(v) + " is not a non-negative integer");
-    seeds.push_back(static_cast<long long>(v));
+    // The scene's range for seed (core/scene.cpp): GSL's mt19937 keeps 32 bits and takes 0 as 4357.
+    if (v < 1 || v != std::floor(v) || v > 4294967295.0)
+      throw InputError("--seeds " + text + ": " + exact_value(v) +
+                       " is not a seed; allowed: integers from 1 to 4294967295");
+    const long long seed = static_cast<long long>(v);
+    // A repeated seed is the same run twice: it would shrink the error over seeds, and two jobs would
+    // write one directory.
+    if (std::find(seeds.begin(), seeds.end(), seed) != seeds.end())
+      throw InputError("--seeds " + text + ": seed " + std::to_string(seed) + " is given twice");
+    seeds.push_back(seed);
   }
   return seeds;
 }

@@ -112,6 +112,12 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   if (!vm.count("gammas") && !vm.count("quick")) options.gammas = number_list(default_gammas, "--gammas");
   const auto rhos = number_list(vm["rho"].as<std::string>(), "--rho");
   const auto nus = number_list(vm["nu"].as<std::string>(), "--nu");
+  // Each grid value names its directory exactly (exact_value): a repeated one would share a directory.
+  for (const auto& [values, option] : {std::pair{&rhos, "--rho"}, std::pair{&nus, "--nu"}})
+    for (size_t k = 0; k < values->size(); ++k)
+      if (std::find(values->begin(), values->begin() + k, (*values)[k]) != values->begin() + k)
+        throw InputError(std::string(option) + " " + vm[option + 2].as<std::string>() + ": " +
+                         exact_value((*values)[k]) + " is given twice");
   const auto seeds = seed_list(vm["seeds"].as<std::string>());
   const int threads = jobs_from(vm);
   if (out.empty()) throw InputError("--out: a directory is needed for the table and the map");
@@ -138,13 +144,14 @@ int command_phase_diagram(const std::vector<std::string>& args) {
     for (double rho : rhos) {
       GridPoint g{rho, nu, {}};
       std::vector<std::string> o = common;
-      o.push_back("rho=" + tag(rho));
-      o.push_back("nu=" + tag(nu));
+      o.push_back("rho=" + exact_value(rho));
+      o.push_back("nu=" + exact_value(nu));
       if (rho > rsa_limit && !layout_given) o.push_back("layout=lattice");
       Scene scene = scene_from_argument(scene_path, o);
-      const std::string point = out + "/rho_" + tag(rho) + "_nu_" + tag(nu);
+      const std::string point = out + "/rho_" + exact_value(rho) + "_nu_" + exact_value(nu);
       for (auto& job : seed_jobs(backend, scene, seeds, options, point)) {
-        job.label = backend + " rho " + tag(rho) + " nu " + tag(nu) + " seed " + tag(job.scene.seed);
+        job.label = backend + " rho " + exact_value(rho) + " nu " + exact_value(nu) + " seed " +
+                    std::to_string(job.scene.seed);
         g.jobs.push_back(plan.size());
         plan.push_back(std::move(job));
       }

@@ -52,7 +52,7 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
       {"rho", "filling fraction N pi R^2 / L^2, (0, 0.9069) (0.463)"},
       {"layout", "initial layout: random (sequential addition) or lattice (for dense layers) (random)"},
       {"initial_speed", "standard deviation of initial velocity components, m/s (0.05)"},
-      {"seed", "random seed, non-negative integer (1)"},
+      {"seed", "random seed, an integer from 1 to 4294967295 (1)"},
       {"dt", "time step, s; 0 means t_c / dt_fraction (0)"},
       {"dt_fraction", "time step as a fraction of the pair contact duration, t_c / dt_fraction (50)"},
       {"skin", "Verlet-list skin in units of R (0.3)"},
@@ -236,7 +236,9 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
     set.fail("rho", "allowed range (0, 0.9069), the close packing of discs");
   set.choice("layout", s.layout, {{"random", InitialLayout::random}, {"lattice", InitialLayout::lattice}});
   set.non_negative("initial_speed", s.initial_speed);
-  set.integer("seed", s.seed, 0, std::numeric_limits<long long>::max());
+  // GSL's mt19937 keeps 32 bits of its seed and takes 0 as 4357: a wider range would give equal runs under
+  // different seeds.
+  set.integer("seed", s.seed, 1, 4294967295LL);
   set.non_negative("dt", s.dt);
   set.range("dt_fraction", s.dt_fraction, 1, 1e7);
   set.range("skin", s.skin, 0.01, 10);

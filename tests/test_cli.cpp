@@ -181,3 +181,20 @@ TEST_CASE("a scene path that names no regular file is refused: directory, FIFO, 
   }
   std::filesystem::remove_all(dir), std::filesystem::remove(fifo);
 }
+
+TEST_CASE("seeds the generator cannot tell apart, and repeated seeds or grid values, are refused", "[cli]") {
+  // GSL's mt19937 keeps 32 bits: seed 4294967297 ran as seed 1, and 0 as 4357. A repeated seed is one run
+  // counted twice (the error over seeds shrinks) and two jobs in one directory.
+  for (const std::string& args :
+       {std::string("run default --set seed=0 --quiet"),
+        std::string("run default --set seed=4294967297 --quiet"),
+        std::string("sweep default --seeds 1,4294967297 --gammas 2"),
+        std::string("sweep default --seeds 1,1"), std::string("sweep default --seeds 0"),
+        std::string("phase-diagram default --rho 0.3,0.3"),
+        std::string("phase-diagram default --nu 70,70")}) {
+    INFO(args);
+    Result r = shell(args);
+    CHECK(r.status == 2);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+  }
+}
