@@ -37,6 +37,16 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
   } else {
     e_ = scene.e, e_wall_ = scene.e_wall, beta_ = scene.beta, beta_wall_ = scene.beta_wall;
   }
+  if (grid_.cells_per_side() < 4) {
+    // With fewer cells the 3x3 block wraps onto itself and the nearest image is not the one a collision
+    // comes from: spheres passed through each other. Four cells of a diameter make every neighbour's
+    // image in the block the nearest one.
+    std::ostringstream msg;
+    msg << "scene: box side L = " << initial.box / scene.R
+        << " R is below the event-driven backend's 8 R (four cells of one diameter per side, which its "
+           "nearest-image pair search needs); raise N or lower rho";
+    throw InputError(msg.str());
+  }
   tc_ = tc_window(scene);
   rest_speed_ = shaker::rest_speed(scene);
   max_accel_ = g_ + (scene.plate ? drive_.max_plate_acceleration() : 0.0);

@@ -223,3 +223,42 @@ TEST_CASE("the paper's layer through the event-driven backend keeps its books at
     CHECK(b.counters()["pair_collisions"] > 1000);
   }
 }
+
+namespace {
+// Closest approach over every pair and every periodic image within two boxes (not the nearest image alone):
+// in a small box a sphere can meet an image of its neighbour that is not the nearest one.
+double min_distance_all_images(const State& s) {
+  double best = 1e300;
+  for (int i = 0; i < s.size(); ++i)
+    for (int j = i + 1; j < s.size(); ++j)
+      for (int a = -2; a <= 2; ++a)
+        for (int b = -2; b <= 2; ++b) {
+          double dx = s.x[j] - s.x[i] + a * s.box, dy = s.y[j] - s.y[i] + b * s.box, dz = s.z[j] - s.z[i];
+          best = std::min(best, std::sqrt(dx * dx + dy * dy + dz * dz));
+        }
+  return best;
+}
+}  // namespace
+
+TEST_CASE("small periodic boxes: refused below 8 R, exact from there (brute force over all images)", "[ed]") {
+  // Before, N = 2 at rho = 0.5 (L = 3.5 R) reached a closest approach of 0.454 R, and N = 7-9 at the
+  // paper's density 1.26-1.52 R, with exit 0.
+  for (auto [n, rho] : {std::pair{2, 0.5}, std::pair{9, 0.463}}) {
+    Scene s = default_scene({"N=" + std::to_string(n), "rho=" + std::to_string(rho)});
+    CHECK_THROWS_AS(EventDrivenBackend(s, initial_state(s)), InputError);
+  }
+  // The smallest allowed boxes, at the paper's density and denser, gas and near the transition.
+  int samples = 0;
+  for (int n : {11, 12, 16, 24})
+    for (const char* gamma : {"Gamma=2", "Gamma=0.8"}) {
+      Scene s = default_scene({"N=" + std::to_string(n), "rho=0.5", gamma, "seed=" + std::to_string(n)});
+      INFO("N = " << n << " " << gamma << ", L = " << s.box_side() / s.R << " R");
+      EventDrivenBackend b(s, initial_state(s));
+      for (int k = 1; k <= 400; ++k) {
+        b.advance_to(k * 0.05 / s.nu);
+        REQUIRE(min_distance_all_images(b.state()) >= 2 * s.R * (1 - 1e-9));
+        ++samples;
+      }
+    }
+  CHECK(samples == 3200);
+}
