@@ -41,8 +41,12 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   options.quiet = p.vm.count("quiet") > 0;
   options.snapshot_every_cycles = p.vm["snapshot-every"].as<double>();
   options.checkpoint_every_cycles = p.vm["checkpoint-every"].as<double>();
-  if (!(options.checkpoint_every_cycles >= 0) || !(options.snapshot_every_cycles >= 0))
-    throw InputError("--checkpoint-every and --snapshot-every must be >= 0 cycles");
+  // Counts of cycles become integers: inf or 1e30 used to overflow into "every cycle".
+  for (auto [name, value] : {std::pair{"--checkpoint-every", options.checkpoint_every_cycles},
+                             std::pair{"--snapshot-every", options.snapshot_every_cycles}})
+    if (!(value >= 0 && value <= 1e9))
+      throw InputError(std::string(name) + " " + exact_value(value) +
+                       ": allowed range [0, 1e9] cycles (0: never)");
   if (options.checkpoint_every_cycles > 0 && options.out_dir.empty())
     throw InputError("--checkpoint-every needs --out DIR");
   options.command_line = command_line;

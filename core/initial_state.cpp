@@ -119,6 +119,13 @@ void validate_state(const State& s, const Scene& scene, const std::string& name)
     fail(msg.str());
   }
   if (s.radius != scene.R) fail("sphere radius differs from the scene's R");
+  // Sample times are Time + k / (nu K): beyond this they no longer resolve a step (Time = 1e300 gave no
+  // step at all and a plausible-looking summary).
+  if (!(s.time >= 0 && s.time <= 1e7)) {
+    std::ostringstream msg;
+    msg << "Time = " << s.time << " s: allowed range [0, 1e7] s";
+    fail(msg.str());
+  }
   Drive drive(scene);
   double floor = drive.plate_height(s.time);
   // Overlap a soft contact may legitimately carry: up to the soft backend's watchdog limit. The event-driven

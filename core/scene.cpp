@@ -271,6 +271,17 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
     throw InputError(source + ": " + std::string(err.what()));
   }
   double dt = time_step(s), limit = stable_time_step_limit(s);
+  // Below a billionth of a cycle the step counts leave the integers a run counts in (dt = 1e-300 became one
+  // step per sample, past the stability limit) and the run could not end in a lifetime anyway.
+  const double shortest = 1e-9 / s.nu;
+  if (!(dt >= shortest)) {
+    std::ostringstream msg;
+    msg << (raw.count("dt") ? origin.at("dt") + ": dt = " + raw.at("dt")
+                            : source + ": dt = t_c/dt_fraction = " + exact_value(dt))
+        << " s is below 1e-9 of a plate cycle (more than 10^9 steps per cycle); allowed range [" << shortest
+        << ", " << limit << "] s";
+    throw InputError(msg.str());
+  }
   if (dt > limit) {
     std::ostringstream msg;
     msg << (raw.count("dt") ? origin.at("dt") + ": dt = " + raw.at("dt")

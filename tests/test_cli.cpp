@@ -198,3 +198,30 @@ TEST_CASE("seeds the generator cannot tell apart, and repeated seeds or grid val
     CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
   }
 }
+
+TEST_CASE("numbers that overflow into a plausible run are refused up front", "[cli]") {
+  // dt = 1e-300 overflowed the step count (one step per sample, past the stability limit, exit 0); a state
+  // at Time = 1e300 ran no step and printed a result; --snapshot-every 1e30 or inf meant every cycle.
+  const std::string state = temp("time_state.xyz"), out = temp("overflow_out");
+  REQUIRE(shell("init default -o " + state).status == 0);
+  {
+    std::ifstream in(state);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    const auto at = text.find("Time=0 ");
+    REQUIRE(at != std::string::npos);
+    text.replace(at, 7, "Time=1e300 ");
+    std::ofstream(state) << text;
+  }
+  for (const std::string& args :
+       {std::string("run default --set dt=1e-300"), "run default --initial " + state,
+        std::string("run default --snapshot-every 1e30"), std::string("run default --snapshot-every inf"),
+        std::string("run default --checkpoint-every 1e30")}) {
+    INFO(args);
+    Result r = shell(args + " --quiet --out " + out);
+    CHECK(r.status == 2);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+    CHECK(r.output.find("allowed range") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+  std::filesystem::remove(state);
+}
