@@ -117,7 +117,9 @@ int command_resume(const std::vector<std::string>& args) {
   ArchiveReader archive(unseal(buffer.str(), path), path);
   CheckpointHeader header = read_checkpoint_header(archive);
   Scene scene = default_scene(header.scene_overrides);
-  auto backend = make_backend(header.backend, scene, initial_state(scene));
+  // Built from a placeholder at the run's start time (load() replaces every sphere): placing the seeded
+  // layer again could fail (a dense --initial run) and is not needed.
+  auto backend = make_backend(header.backend, scene, placeholder_state(scene, header.start_time));
   backend->set_threads(vm["threads"].as<int>());
   RunOptions options = header.options;
   options.out_dir = dir;

@@ -109,6 +109,21 @@ State initial_state(const Scene& scene) {
   return s;
 }
 
+State placeholder_state(const Scene& scene, double time) {
+  State s;
+  s.resize(scene.N);
+  s.box = scene.box_side(), s.radius = scene.R, s.time = time;
+  const double spacing = 2.2 * scene.R,
+               lowest = (scene.plate ? Drive(scene).max_amplitude() : 0.0) + 1.1 * scene.R;
+  const int per_side = std::max(1, static_cast<int>(s.box / spacing)), per_layer = per_side * per_side;
+  for (int i = 0; i < scene.N; ++i) {
+    const int layer = i / per_layer, site = i % per_layer;
+    s.x[i] = (site % per_side + 0.5) * s.box / per_side, s.y[i] = (site / per_side + 0.5) * s.box / per_side;
+    s.z[i] = lowest + layer * spacing;
+  }
+  return s;
+}
+
 void validate_state(const State& s, const Scene& scene, const std::string& name) {
   auto fail = [&](const std::string& why) { throw InputError(name + ": " + why); };
   if (s.size() != scene.N)

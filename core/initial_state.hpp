@@ -10,6 +10,11 @@ namespace shaker {
 // layout = lattice: N sites drawn at random from a triangular lattice with spacing >= 2R, for dense layers.
 State initial_state(const Scene& scene);
 
+// A state a backend can be built from before load() overwrites all of it (resume): spheres at rest on a
+// cubic lattice of spacing 2.2 R, stacked as high as N needs, clear of the plate's highest reach, at `time`.
+// Never fails, whatever the scene's density: resume must not depend on placing the initial layer again.
+State placeholder_state(const Scene& scene, double time);
+
 // Checks a state against a scene (count, box, radius, no overlap, nothing below the
 // plate). Throws InputError.
 void validate_state(const State& state, const Scene& scene, const std::string& name);

@@ -109,7 +109,7 @@ std::string serialize_scene(const Scene& s) {
 }
 
 std::string checkpoint_format() {
-  return std::string("shaker checkpoint 2, revision ") + SHAKER_GIT_REVISION;
+  return std::string("shaker checkpoint 3, revision ") + SHAKER_GIT_REVISION;
 }
 
 // A uniform number in [0, 1) for sample slot `slot` of a run with this seed: the dithered phase of its state
@@ -162,6 +162,7 @@ struct RunLoop {
     a.put("command", options.command_line);
     a.put("options", std::vector<double>{options.snapshot_every_cycles, options.checkpoint_every_cycles,
                                          double(options.trace_positions)});
+    a.put("start_time", t0);  // before the run fields: resume builds the backend at it
     a.put("run.next_cycle", next_cycle);
     a.put("run.t0", t0);
     a.put("run.gamma", gamma);
@@ -382,6 +383,7 @@ CheckpointHeader read_checkpoint_header(ArchiveReader& a) {
   h.options.snapshot_every_cycles = o[0], h.options.checkpoint_every_cycles = o[1],
   h.options.trace_positions = o[2] != 0;
   h.options.command_line = h.command_line;
+  a.get("start_time", h.start_time);
   std::istringstream lines(scene);
   for (std::string line; std::getline(lines, line);)
     if (!line.empty()) h.scene_overrides.push_back(line);

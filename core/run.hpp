@@ -50,6 +50,7 @@ struct CheckpointHeader {
   std::string backend, command_line;
   RunOptions options;                        // out_dir and quiet are the resumer's
   std::vector<std::string> scene_overrides;  // the scene's keys as KEY=VALUE
+  double start_time = 0;                     // the initial state's time, s (the backend is built at it)
 };
 // Reads and checks the header of a checkpoint (format and revision); the rest goes to resume_scene.
 CheckpointHeader read_checkpoint_header(ArchiveReader& archive);

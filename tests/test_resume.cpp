@@ -174,8 +174,9 @@ TEST_CASE("a sweep point interrupted by SIGINT resumes at its own Gamma", "[resu
   // The point's checkpoint used to hold the scene as given (Gamma = 2 by default), not the point's: resume,
   // as the interrupted sweep suggests, ran on at Gamma = 2.
   const std::string dir = temp("sweep_point"), point = dir + "/seed_1/point_01_Gamma_0.800";
-  pid_t pid = spawn({"sweep", "default", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set",
-                     "average_cycles=400", "--gammas", "1.0,0.8", "--seeds", "1", "--jobs", "1", "--out", dir});
+  pid_t pid =
+      spawn({"sweep", "default", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set",
+             "average_cycles=400", "--gammas", "1.0,0.8", "--seeds", "1", "--jobs", "1", "--out", dir});
   // Until the second point has begun (or the sweep has ended, which fails below).
   int early = 0;
   bool ended = false;
@@ -202,4 +203,42 @@ TEST_CASE("a sweep point interrupted by SIGINT resumes at its own Gamma", "[resu
   CHECK(checked == 420);
   CHECK(read(point + "/summary.json").find("\"gamma\": 0.8,") != std::string::npos);
   fs::remove_all(dir);
+}
+
+TEST_CASE("a run started from a state file too dense for the random layout resumes bit for bit", "[resume]") {
+  // Resume used to place the scene's seeded random layer before loading the checkpoint; at rho = 0.6 that
+  // layer cannot be placed, so the checkpoint of a run started from a lattice could never be resumed.
+  const std::string state = temp("dense_state.xyz");
+  REQUIRE(wait_for(spawn({"init", "default", "--set", "N=400", "--set", "rho=0.6", "--set", "layout=lattice",
+                          "-o", state})) == 0);
+  for (const char* backend : {"soft", "ed"}) {
+    INFO(backend);
+    const std::string dir = temp(std::string("dense_") + backend), reference = dir + "_ref";
+    const std::vector<std::string> args = {"run",       "default",
+                                           "--backend", backend,
+                                           "--set",     "N=400",
+                                           "--set",     "rho=0.6",
+                                           "--set",     "equilibrate_cycles=20",
+                                           "--set",     "average_cycles=300",
+                                           "--initial", state,
+                                           "--quiet",   "--out"};
+    auto with_out = [&](const std::string& out) {
+      auto a = args;
+      a.push_back(out);
+      return a;
+    };
+    REQUIRE(wait_for(spawn(with_out(reference))) == 0);
+    pid_t pid = spawn(with_out(dir));
+    for (int k = 0; k < 20000 && !fs::exists(dir); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    kill(pid, SIGINT);
+    if (wait_for(pid) == 0) continue;  // finished before the signal
+    REQUIRE(fs::exists(dir + "/checkpoint.bin"));
+    REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
+    CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
+    CHECK(comparable_summary(dir) == comparable_summary(reference));
+    fs::remove_all(dir), fs::remove_all(reference);
+  }
+  fs::remove(state);
 }
