@@ -7,6 +7,7 @@
 #include "apps/backend_registry.hpp"
 #include "apps/cli_options.hpp"
 #include "apps/commands.hpp"
+#include "core/directory_lock.hpp"
 #include "core/initial_state.hpp"
 #include "core/run_fields.hpp"
 
@@ -27,8 +28,15 @@ int command_compare(const std::vector<std::string>& args) {
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
   State initial = initial_from(p.vm, scene);
   std::string out = p.vm["out"].as<std::string>();
-  RunSummary r[2];
   const char* names[2] = {"soft", "ed"};
+  DirectoryLock lock;
+  if (!out.empty()) {
+    for (const char* name : names)
+      if (std::filesystem::exists(out + "/" + name + "/summary.json"))
+        throw InputError("--out " + out + ": holds a comparison already; choose another directory");
+    lock = DirectoryLock(out, "--out");
+  }
+  RunSummary r[2];
   for (int k = 0; k < 2; ++k) {
     auto backend = make_backend(names[k], scene, initial);
     RunOptions o;

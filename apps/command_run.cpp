@@ -9,6 +9,7 @@
 #include "apps/cli_options.hpp"
 #include "apps/commands.hpp"
 #include "core/archive.hpp"
+#include "core/directory_lock.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/run_fields.hpp"
@@ -56,6 +57,8 @@ int command_run(const std::vector<std::string>& args, const std::string& command
     throw InputError("--out " + options.out_dir +
                      ": holds an unfinished run; continue it with shaker resume " + options.out_dir +
                      " or choose another directory");
+  DirectoryLock lock;
+  if (!options.out_dir.empty()) lock = DirectoryLock(options.out_dir, "--out");
   RunSummary r = run_scene(*backend, scene, options);
   return report_run(r, *backend, scene, options, p.vm.count("json") > 0);
 }
@@ -110,6 +113,8 @@ int command_resume(const std::vector<std::string>& args) {
   std::string path = dir + "/checkpoint.bin";
   if (std::filesystem::exists(dir + "/summary.json") && !std::filesystem::exists(path))
     throw InputError(dir + ": the run is complete; nothing to resume");
+  if (!std::filesystem::is_directory(dir)) throw InputError(dir + ": not a run directory");
+  const DirectoryLock lock(dir, "resume");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open checkpoint");
   std::stringstream buffer;

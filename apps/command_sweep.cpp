@@ -9,6 +9,7 @@
 #include "apps/commands.hpp"
 #include "apps/sweep_jobs.hpp"
 #include "apps/world.hpp"
+#include "core/directory_lock.hpp"
 #include "core/error.hpp"
 
 namespace po = boost::program_options;
@@ -34,6 +35,8 @@ int command_sweep(const std::vector<std::string>& args) {
   o.quiet = !(seeds.size() == 1 && world::size() == 1 && isatty(STDERR_FILENO));
   const std::string backend = p.vm["backend"].as<std::string>(), out = p.vm["out"].as<std::string>();
   auto plan = seed_jobs(backend, scene, seeds, o, out);
+  DirectoryLock lock;  // rank 0's: the other ranks write their seeds into it by design
+  if (!out.empty() && world::rank() == 0) lock = DirectoryLock(out, "--out");
   auto outcomes = run_sweep_jobs(plan, jobs, seeds.size() > 1 && isatty(STDERR_FILENO));
   if (world::rank() != 0) return 0;
   if (!out.empty()) write_sweep_table(out + "/sweeps.csv", plan, outcomes, {"seed"});

@@ -19,6 +19,7 @@
 #include "apps/sweep_jobs.hpp"
 #include "apps/world.hpp"
 #include "core/atomic_file.hpp"
+#include "core/directory_lock.hpp"
 #include "core/error.hpp"
 
 namespace po = boost::program_options;
@@ -157,6 +158,9 @@ int command_phase_diagram(const std::vector<std::string>& args) {
       }
       grid.push_back(g);
     }
+  // Rank 0's lock, and none for a job array's part: ranks and parts share the directory by design.
+  DirectoryLock lock;
+  if (world::rank() == 0 && !part.count) lock = DirectoryLock(out, "--out");
   std::vector<SweepOutcome> outcomes;
   if (collect) {
     for (const auto& job : plan) outcomes.push_back(read_finished_sweep(job));

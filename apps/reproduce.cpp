@@ -19,6 +19,7 @@
 #include "apps/sweep_jobs.hpp"
 #include "apps/world.hpp"
 #include "core/atomic_file.hpp"
+#include "core/directory_lock.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/run_fields.hpp"
@@ -231,6 +232,8 @@ int command_reproduce(const std::vector<std::string>& args) {
     sweeps.push_back({job.variant->key + " seed " + std::to_string(job.seed), job.variant->backend, job.scene,
                       job.options, job.dir});
   auto start = std::chrono::steady_clock::now();
+  DirectoryLock lock;  // rank 0's: the other ranks write their sweeps into it by design
+  if (world::rank() == 0) lock = DirectoryLock(out, "--out");
   if (world::rank() == 0)
     std::cerr << "shaker reproduce: " << sweeps.size() << " sweeps on " << world::size() << " rank(s) x "
               << jobs << " thread(s)\n";

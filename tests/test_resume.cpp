@@ -242,3 +242,37 @@ TEST_CASE("a run started from a state file too dense for the random layout resum
   }
   fs::remove(state);
 }
+
+TEST_CASE("two processes never share an output directory", "[resume]") {
+  // Two runs into one --out, started 0.5 s apart, both exited 0 and one result disappeared.
+  const std::string dir = temp("locked");
+  pid_t first = spawn({"run", "default", "--set", "N=400", "--set", "average_cycles=100000", "--out", dir});
+  for (int k = 0; k < 20000 && !fs::exists(dir + "/.shaker.lock"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const std::string message = temp("locked_message");
+  const std::string second =
+      std::string(SHAKER_BINARY) + " run default --set N=400 --out " + dir + " > " + message + " 2>&1";
+  const int status = std::system(second.c_str());
+  CHECK(WEXITSTATUS(status) == 2);
+  CHECK(read(message).find("in use by another shaker process (pid " + std::to_string(first) + ")") !=
+        std::string::npos);
+  kill(first, SIGKILL);
+  wait_for(first);
+  // The kernel drops the lock with its holder (no stale lock): a new run takes the directory over.
+  CHECK(wait_for(spawn({"run", "default", "--set", "N=200", "--set", "equilibrate_cycles=2", "--set",
+                        "average_cycles=2", "--quiet", "--out", dir})) == 0);
+  fs::remove_all(dir), fs::remove(message);
+}
+
+TEST_CASE("compare refuses a directory that holds a comparison", "[resume]") {
+  const std::string dir = temp("compared");
+  const std::vector<std::string> args = {
+      "compare", "default",          "--set",   "N=200", "--set", "equilibrate_cycles=2",
+      "--set",   "average_cycles=2", "--quiet", "--out", dir};
+  REQUIRE(wait_for(spawn(args)) == 0);
+  const std::string before = read(dir + "/soft/summary.json");
+  CHECK(wait_for(spawn(args)) == 2);
+  CHECK(read(dir + "/soft/summary.json") == before);
+  fs::remove_all(dir);
+}

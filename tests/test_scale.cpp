@@ -72,7 +72,7 @@ std::string without_column(const std::string& csv, const std::string& column) {
 std::map<std::string, std::string> tree(const std::string& dir) {
   std::map<std::string, std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (!e.is_regular_file()) continue;
+    if (!e.is_regular_file() || e.path().filename() == ".shaker.lock") continue;  // holds the writer's PID
     std::string rel = fs::relative(e.path(), dir).string(), text = slurp(e.path());
     if (e.path().extension() == ".json") {
       auto j = nlohmann::json::parse(text);
