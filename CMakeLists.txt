@@ -57,12 +57,13 @@ if(SHAKER_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The git revision goes into every summary.json.
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SHAKER_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SHAKER_GIT_REVISION)
-  set(SHAKER_GIT_REVISION unknown)
-endif()
+# The git revision goes into every summary.json and checkpoint: read at every build, not at configure time
+# (a configure-time revision went stale after the next commit).
+set(SHAKER_REVISION_HEADER ${PROJECT_BINARY_DIR}/generated/shaker_revision.hpp)
+add_custom_target(shaker_revision ALL
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${SHAKER_REVISION_HEADER}
+                          -P ${PROJECT_SOURCE_DIR}/cmake/revision.cmake
+                  BYPRODUCTS ${SHAKER_REVISION_HEADER})
 
 add_subdirectory(core)
 add_subdirectory(softsphere)

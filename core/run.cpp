@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
 #include "core/drive.hpp"
 #include "core/phase_profile.hpp"
 #include "core/progress.hpp"
@@ -19,9 +20,6 @@
 #include "core/spring_dashpot.hpp"
 #include "core/xyz_io.hpp"
 
-#ifndef SHAKER_GIT_REVISION
-#define SHAKER_GIT_REVISION "unknown"
-#endif
 #ifndef SHAKER_BUILD_TYPE
 #define SHAKER_BUILD_TYPE "unknown"
 #endif
@@ -88,7 +86,7 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
                    {"L", scene.box_side()},
                    {"dt", time_step(scene)},
                    {"samples_per_cycle", scene.samples_per_cycle}};
-  j["build"] = {{"revision", SHAKER_GIT_REVISION}, {"type", SHAKER_BUILD_TYPE}, {"compiler", __VERSION__}};
+  j["build"] = {{"revision", git_revision()}, {"type", SHAKER_BUILD_TYPE}, {"compiler", __VERSION__}};
   j["command"] = options.command_line;
   j["histogram_vx_over_vrms"] = histogram_json(obs.vx_histogram());
   j["histogram_vz"] = histogram_json(obs.vz_histogram());
@@ -109,7 +107,7 @@ std::string serialize_scene(const Scene& s) {
 }
 
 std::string checkpoint_format() {
-  return std::string("shaker checkpoint 3, revision ") + SHAKER_GIT_REVISION;
+  return std::string("shaker checkpoint 3, revision ") + git_revision();
 }
 
 // A uniform number in [0, 1) for sample slot `slot` of a run with this seed: the dithered phase of its state

@@ -225,3 +225,24 @@ TEST_CASE("numbers that overflow into a plausible run are refused up front", "[c
   }
   std::filesystem::remove(state);
 }
+
+TEST_CASE("summary.json names the revision the binary was built from, dirty or not", "[cli]") {
+  // It used to be read at configure time: after a commit and rebuild it still named the old revision, and
+  // the checkpoint format (which trusts it) with it. Compared with git when the source is a git checkout.
+  const std::string describe =
+      std::string("git -C '") + SHAKER_SOURCE_DIR + "' describe --always --dirty --abbrev=12 2>/dev/null";
+  FILE* pipe = popen(describe.c_str(), "r");
+  char buf[128] = {0};
+  const bool got = pipe && std::fgets(buf, sizeof buf, pipe) != nullptr;
+  if (pipe) pclose(pipe);
+  if (!got) return;  // not a git checkout: the revision is "unknown", nothing to compare
+  std::string revision(buf);
+  while (!revision.empty() && revision.back() == '\n') revision.pop_back();
+  const std::string out = temp("revision");
+  REQUIRE(shell("run " + std::string(SHAKER_SOURCE_DIR) + "/scenes/tiny.ini --quiet --out " + out).status ==
+          0);
+  std::ifstream in(out + "/summary.json");
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j.at("build").at("revision").get<std::string>() == revision);
+  std::filesystem::remove_all(out);
+}

@@ -1,0 +1,11 @@
+#include "core/build_info.hpp"
+
+#include "shaker_revision.hpp"  // generated into the build tree at every build
+
+namespace shaker {
+
+const char* git_revision() {
+  return SHAKER_GIT_REVISION;
+}
+
+}  // namespace shaker
