@@ -115,6 +115,8 @@ int command_resume(const std::vector<std::string>& args) {
     throw InputError(dir + ": the run is complete; nothing to resume");
   if (!std::filesystem::is_directory(dir)) throw InputError(dir + ": not a run directory");
   const DirectoryLock lock(dir, "resume");
+  if (std::filesystem::exists(path) && !std::filesystem::is_regular_file(path))
+    throw InputError(path + ": not a regular file; not a checkpoint");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open checkpoint");
   std::stringstream buffer;

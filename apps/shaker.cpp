@@ -91,9 +91,11 @@ int main(int argc, char** argv) {
   std::vector<std::string> rest(args.begin() + 1, args.end());
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
-  // SIGINT and SIGTERM stop a run at the end of its cycle, after a checkpoint.
+  // SIGINT, SIGTERM and SIGHUP (a closed terminal, a batch system's warning) stop a run at the end of its
+  // cycle, after a checkpoint.
   std::signal(SIGINT, shaker::request_stop);
   std::signal(SIGTERM, shaker::request_stop);
+  std::signal(SIGHUP, shaker::request_stop);
   int status = 0;
   try {
     status = dispatch(command, rest, command_line);

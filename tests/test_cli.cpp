@@ -246,3 +246,15 @@ TEST_CASE("summary.json names the revision the binary was built from, dirty or n
   CHECK(j.at("build").at("revision").get<std::string>() == revision);
   std::filesystem::remove_all(out);
 }
+
+TEST_CASE("a state file or checkpoint that is a device is refused, not read without end", "[cli]") {
+  // --initial /dev/zero read until the memory ran out; a /dev/zero checkpoint gave std::bad_alloc.
+  CHECK(shell("run default --initial /dev/zero --quiet").status == 2);
+  const std::string dir = temp("device_checkpoint");
+  std::filesystem::create_directories(dir);
+  std::filesystem::create_symlink("/dev/zero", dir + "/checkpoint.bin");
+  Result r = shell("resume " + dir);
+  CHECK(r.status == 2);
+  CHECK(r.output.find("not a regular file") != std::string::npos);
+  std::filesystem::remove_all(dir);
+}

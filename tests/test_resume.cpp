@@ -107,8 +107,9 @@ TEST_CASE("SIGKILL at a random moment, then resume: bit-identical to the uninter
   }
 }
 
-TEST_CASE("SIGINT and SIGTERM write a checkpoint and exit cleanly, and resume finishes the run", "[resume]") {
-  for (int sig : {SIGINT, SIGTERM}) {
+TEST_CASE("SIGINT, SIGTERM and SIGHUP write a checkpoint and exit cleanly, and resume finishes the run",
+          "[resume]") {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {  // SIGHUP used to kill the run without a checkpoint
     std::string dir = temp("signal" + std::to_string(sig)),
                 reference = temp("signal_ref" + std::to_string(sig));
     REQUIRE(wait_for(spawn(run_args("soft", reference))) == 0);
