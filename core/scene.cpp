@@ -92,32 +92,39 @@ struct Setter {
     throw InputError(where + ": " + key + " = " + raw.at(key) + ": " + why);
   }
 
-  double number(const std::string& key, double& out) const {
+  // `allowed` (e.g. "allowed range [0, 1]") goes into every refusal, so that "not a number" says what is.
+  double number(const std::string& key, double& out, const std::string& allowed = "") const {
     auto it = raw.find(key);
     if (it == raw.end()) return out;
     const std::string& text = it->second;
+    const char* begin = text.data() + (text.size() > 1 && text[0] == '+' ? 1 : 0);  // "+1" is a number
     double v = 0;
-    auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || ptr != text.data() + text.size()) fail(key, "not a number");
-    if (!std::isfinite(v)) fail(key, "must be finite");
+    auto [ptr, ec] = std::from_chars(begin, text.data() + text.size(), v);
+    const std::string tail = allowed.empty() ? "" : "; " + allowed;
+    if (ec == std::errc::result_out_of_range) fail(key, "beyond the range of a double" + tail);
+    if (ec != std::errc() || ptr != text.data() + text.size()) fail(key, "not a number" + tail);
+    if (!std::isfinite(v)) fail(key, "must be finite" + tail);
     out = v;
     return v;
   }
   void positive(const std::string& key, double& out) const {
-    number(key, out);
+    number(key, out, "must be > 0");
     if (raw.count(key) && !(out > 0)) fail(key, "must be > 0");
   }
   void non_negative(const std::string& key, double& out) const {
-    number(key, out);
+    number(key, out, "must be >= 0");
     if (raw.count(key) && !(out >= 0)) fail(key, "must be >= 0");
   }
   void range(const std::string& key, double& out, double lo, double hi) const {
-    number(key, out);
-    if (raw.count(key) && !(out >= lo && out <= hi)) {
-      std::ostringstream r;
-      r << "allowed range [" << lo << ", " << hi << "]";
-      fail(key, r.str());
-    }
+    std::ostringstream r;
+    r << "allowed range [" << lo << ", " << hi << "]";
+    number(key, out, r.str());
+    if (raw.count(key) && !(out >= lo && out <= hi)) fail(key, r.str());
+  }
+  // A count of whole cycles (a fraction used to be rounded silently and reported unrounded).
+  void whole(const std::string& key, double& out, double lo, double hi) const {
+    range(key, out, lo, hi);
+    if (raw.count(key) && out != std::floor(out)) fail(key, "a whole number of cycles");
   }
   template <class Int>
   void integer(const std::string& key, Int& out, long long lo, long long hi) const {
@@ -242,8 +249,8 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   set.non_negative("dt", s.dt);
   set.range("dt_fraction", s.dt_fraction, 1, 1e7);
   set.range("skin", s.skin, 0.01, 10);
-  set.range("equilibrate_cycles", s.equilibrate_cycles, 0, 1e9);
-  set.range("average_cycles", s.average_cycles, 1, 1e9);
+  set.whole("equilibrate_cycles", s.equilibrate_cycles, 0, 1e9);
+  set.whole("average_cycles", s.average_cycles, 1, 1e9);
   set.integer("samples_per_cycle", s.samples_per_cycle, 1, 100000);
   set.range("e", s.e, 0, 1);
   set.range("e_wall", s.e_wall, 0, 1);
@@ -285,7 +292,7 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   if (dt > limit) {
     std::ostringstream msg;
     msg << (raw.count("dt") ? origin.at("dt") + ": dt = " + raw.at("dt")
-                            : source + ": dt = t_c/dt_fraction = " + std::to_string(dt))
+                            : source + ": dt = t_c/dt_fraction = " + exact_value(dt))
         << ": exceeds the velocity-Verlet stability limit 2/sqrt(14 Y) = " << limit
         << " s for a close-packed layer on the plate; allowed range (0, " << limit << "]";
     throw InputError(msg.str());
@@ -326,6 +333,8 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   std::string text(kLimit + 1, '\0');  // at most the limit and one byte more, whatever the file's size
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0)
+    text.erase(0, 3);  // a UTF-8 byte-order mark (it hid in "unknown key")
   if (text.size() > kLimit) throw InputError(path + ": scene file larger than 1 MiB; not a scene file");
   if (text.find('\0') != std::string::npos) throw InputError(path + ": binary data in scene file");
 

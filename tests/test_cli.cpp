@@ -258,3 +258,27 @@ TEST_CASE("a state file or checkpoint that is a device is refused, not read with
   CHECK(r.output.find("not a regular file") != std::string::npos);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("messages say what is allowed: +1, 1e309, fractional cycles, a BOM, -o a directory", "[cli]") {
+  const std::string quick = " --set N=100 --set equilibrate_cycles=1 --set average_cycles=1 --quiet";
+  CHECK(shell("run default --set Gamma=+1" + quick).status == 0);  // "+1" used to be "not a number"
+  struct Case {
+    std::string args, says;
+  };
+  for (const Case& c :
+       {Case{"run default --set Gamma=1e309", "beyond the range of a double; allowed range"},
+        Case{"run default --set rho=abc", "not a number"},
+        Case{"run default --set equilibrate_cycles=10.5", "a whole number of cycles"},
+        Case{"run default --set average_cycles=2.5", "a whole number of cycles"},
+        Case{"init default -o " + std::filesystem::temp_directory_path().string(), "is a directory"}}) {
+    INFO(c.args);
+    Result r = shell(c.args);
+    CHECK(r.status == 2);
+    CHECK(r.output.find(c.says) != std::string::npos);
+  }
+  // A UTF-8 byte-order mark used to turn the first key into an "unknown key" with the mark invisible in it.
+  const std::string scene = temp("bom.ini");
+  std::ofstream(scene) << "\xEF\xBB\xBFN = 100\nequilibrate_cycles = 1\naverage_cycles = 1\n";
+  CHECK(shell("run " + scene + " --quiet").status == 0);
+  std::filesystem::remove(scene);
+}
