@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "apps/backend_registry.hpp"
 #include "apps/cli_options.hpp"
@@ -13,10 +14,30 @@
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/run_fields.hpp"
+#include "core/spring_dashpot.hpp"
 
 namespace po = boost::program_options;
 
 namespace shaker {
+
+namespace {
+// The cost up front (dt = 1e-20 or Y = 1e16 used to start a run of centuries silently): the work from the
+// scene, over rates well above this machine's (docs/BENCHMARKS.md), so the estimate errs short.
+void check_run_length(const Scene& scene, const std::string& backend, bool allow_long) {
+  const double cycles = scene.equilibrate_cycles + scene.average_cycles;
+  const bool soft = backend == "soft";
+  // Soft: particle-steps at 1.5e8/s; event-driven: about 3 events per sphere per cycle at 3e6/s.
+  const double work = soft ? scene.N * cycles / (scene.nu * time_step(scene)) : 3.0 * scene.N * cycles;
+  const double seconds = work / (soft ? 1.5e8 : 3e6);
+  if (seconds < 600) return;
+  std::ostringstream msg;
+  msg << std::setprecision(3) << "about " << work << (soft ? " particle-steps" : " events") << ", at least "
+      << seconds / 3600 << " h on one core";
+  if (seconds > 7 * 86400 && !allow_long)
+    throw InputError("run: " + msg.str() + "; lower N, the cycles or Y (or raise dt), or pass --long");
+  std::cerr << "shaker run: " << msg.str() << "\n";
+}
+}  // namespace
 
 int command_run(const std::vector<std::string>& args, const std::string& command_line) {
   po::options_description desc("shaker run options");
@@ -30,10 +51,12 @@ int command_run(const std::vector<std::string>& args, const std::string& command
       "write DIR/checkpoint.bin every this many cycles (SIGINT/SIGTERM always checkpoint); resume with "
       "shaker resume DIR")("threads,t", po::value<int>()->default_value(1),
                            "threads for this one run (soft backend; the numbers do not depend on it)")(
-      "json", "print summary as JSON on stdout")("quiet,q", "no progress line");
+      "json", "print summary as JSON on stdout")("quiet,q", "no progress line")(
+      "long", "run even when the estimate says more than a week on one core");
   auto p = parse(args, desc, "usage: shaker run SCENE [--backend soft] [--set KEY=VALUE ...] [--out DIR]");
   if (p.help) return 0;
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
+  check_run_length(scene, p.vm["backend"].as<std::string>(), p.vm.count("long") > 0);
   State initial = initial_from(p.vm, scene);
   auto backend = make_backend(p.vm["backend"].as<std::string>(), scene, initial);
   backend->set_threads(p.vm["threads"].as<int>());

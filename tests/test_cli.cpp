@@ -282,3 +282,16 @@ TEST_CASE("messages say what is allowed: +1, 1e309, fractional cycles, a BOM, -o
   CHECK(shell("run " + scene + " --quiet").status == 0);
   std::filesystem::remove(scene);
 }
+
+TEST_CASE("a run estimated at more than a week is refused up front unless --long", "[cli]") {
+  // dt = 1e-20 or Y = 1e16 used to start a run of centuries silently; average_cycles = 1e9 died in
+  // vector::reserve with exit 1.
+  for (const std::string& args : {std::string("run default --set average_cycles=1e9"),
+                                  std::string("run default --backend ed --set average_cycles=1e9"),
+                                  std::string("run default --set Y=1e16 --set average_cycles=100000")}) {
+    INFO(args);
+    Result r = shell(args + " --quiet");
+    CHECK(r.status == 2);
+    CHECK(r.output.find("pass --long") != std::string::npos);
+  }
+}
