@@ -243,6 +243,7 @@ TEST_CASE("summary.json names the revision the binary was built from, dirty or n
           0);
   std::ifstream in(out + "/summary.json");
   const auto j = nlohmann::json::parse(in);
+  INFO("a mismatch after a commit or an edit without a rebuild is expected: build, then test");
   CHECK(j.at("build").at("revision").get<std::string>() == revision);
   std::filesystem::remove_all(out);
 }
