@@ -21,6 +21,7 @@
 #include "core/atomic_file.hpp"
 #include "core/directory_lock.hpp"
 #include "core/error.hpp"
+#include "core/run.hpp"
 
 namespace po = boost::program_options;
 
@@ -234,6 +235,14 @@ int command_phase_diagram(const std::vector<std::string>& args) {
     std::cout << extrapolated << " point(s) have Gamma_c below " << lowest
               << ", where the gas had not vanished: extend --gammas to confirm them\n";
   std::cout << "wrote " << out << "/phase_diagram.csv, .json, .png and sweeps.csv\n";
+  // Interrupted: the finished sweeps are summarised above; exit as run does (128 + the signal), not as
+  // for a watchdog (3). Each interrupted point holds a checkpoint that shaker resume continues.
+  if (stop_signal() != 0) {
+    std::cerr << "shaker phase-diagram: interrupted; the sweeps above finished, each interrupted point can "
+                 "be continued "
+                 "with shaker resume on its directory\n";
+    return 128 + stop_signal();
+  }
   return failures == 0 ? 0 : 3;
 }
 

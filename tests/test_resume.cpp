@@ -189,7 +189,8 @@ TEST_CASE("a sweep point interrupted by SIGINT resumes at its own Gamma", "[resu
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   kill(pid, SIGINT);
   const int status = wait_for(pid);
-  if (status == 0) return;  // finished before the signal
+  if (status == 0) return;        // finished before the signal
+  CHECK(status == 128 + SIGINT);  // as run exits on a signal; it used to exit 3, as for a watchdog
   REQUIRE(fs::exists(point + "/checkpoint.bin"));
   REQUIRE(wait_for(spawn({"resume", point, "--quiet"})) == 0);
   std::istringstream rows(read(point + "/observables.csv"));
