@@ -215,26 +215,24 @@ template <class Cells, class BeforeMixed>
 void EventDrivenBackend::search_pairs(int i, const Here& here, const Cells& cells, int count, double& best,
                                       Pending& event, BeforeMixed&& before_mixed) {
   bool mixed = false;
-  for (int k = 0; k < count; ++k)
-    for (int j = cells_.head[cells[k]]; j >= 0; j = cells_.next[j]) {
-      if (j == i) continue;
-      if (resting_[i] != resting_[j]) {
-        mixed = true;
-        continue;
-      }
-      double t = pair_event(i, here, j, best);
-      if (t < best) best = t, event = {Kind::pair, 0, j, collisions_[j]};
+  cells_.for_each_in(cells, count, [&](int j) {
+    if (j == i) return;
+    if (resting_[i] != resting_[j]) {
+      mixed = true;
+      return;
     }
+    double t = pair_event(i, here, j, best);
+    if (t < best) best = t, event = {Kind::pair, 0, j, collisions_[j]};
+  });
   before_mixed();
   if (!mixed) return;
   double cap = now_ + 0.25 * drive_.period();
   if (best > cap) best = cap, event = {Kind::search_horizon, 0, -1, 0};
-  for (int k = 0; k < count; ++k)
-    for (int j = cells_.head[cells[k]]; j >= 0; j = cells_.next[j]) {
-      if (j == i || resting_[i] == resting_[j]) continue;
-      double t = pair_event(i, here, j, best);
-      if (t < best) best = t, event = {Kind::pair, 0, j, collisions_[j]};
-    }
+  cells_.for_each_in(cells, count, [&](int j) {
+    if (j == i || resting_[i] == resting_[j]) return;
+    double t = pair_event(i, here, j, best);
+    if (t < best) best = t, event = {Kind::pair, 0, j, collisions_[j]};
+  });
 }
 
 void EventDrivenBackend::schedule(int i, const Here& here) {
