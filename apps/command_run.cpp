@@ -13,6 +13,7 @@
 #include "core/directory_lock.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/input_file.hpp"
 #include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
 
@@ -138,8 +139,7 @@ int command_resume(const std::vector<std::string>& args) {
     throw InputError(dir + ": the run is complete; nothing to resume");
   if (!std::filesystem::is_directory(dir)) throw InputError(dir + ": not a run directory");
   const DirectoryLock lock(dir, "resume");
-  if (std::filesystem::exists(path) && !std::filesystem::is_regular_file(path))
-    throw InputError(path + ": not a regular file; not a checkpoint");
+  refuse_irregular_file(path, "a checkpoint");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open checkpoint");
   std::stringstream buffer;

@@ -4,7 +4,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -12,6 +11,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "core/spring_dashpot.hpp"
 
 namespace po = boost::program_options;
@@ -281,20 +281,16 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   // Below a billionth of a cycle the step counts leave the integers a run counts in (dt = 1e-300 became one
   // step per sample, past the stability limit) and the run could not end in a lifetime anyway.
   const double shortest = 1e-9 / s.nu;
-  if (!(dt >= shortest)) {
+  if (!(dt >= shortest) || dt > limit) {
     std::ostringstream msg;
     msg << (raw.count("dt") ? origin.at("dt") + ": dt = " + raw.at("dt")
-                            : source + ": dt = t_c/dt_fraction = " + exact_value(dt))
-        << " s is below 1e-9 of a plate cycle (more than 10^9 steps per cycle); allowed range [" << shortest
-        << ", " << limit << "] s";
-    throw InputError(msg.str());
-  }
-  if (dt > limit) {
-    std::ostringstream msg;
-    msg << (raw.count("dt") ? origin.at("dt") + ": dt = " + raw.at("dt")
-                            : source + ": dt = t_c/dt_fraction = " + exact_value(dt))
-        << ": exceeds the velocity-Verlet stability limit 2/sqrt(14 Y) = " << limit
-        << " s for a close-packed layer on the plate; allowed range (0, " << limit << "]";
+                            : source + ": dt = t_c/dt_fraction = " + exact_value(dt));
+    if (dt > limit)
+      msg << " s exceeds the velocity-Verlet stability limit 2/sqrt(14 Y) = " << limit
+          << " s for a close-packed layer on the plate";
+    else
+      msg << " s is below 1e-9 of a plate cycle (more than 10^9 steps per cycle)";
+    msg << "; allowed range [" << shortest << ", " << limit << "] s";
     throw InputError(msg.str());
   }
   s.raw = std::move(raw);
@@ -322,20 +318,16 @@ void apply_overrides(const std::vector<std::string>& overrides, std::map<std::st
 }  // namespace
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  // A directory, FIFO or device would read as an empty scene (the defaults) or never end.
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error))
-    throw InputError(path + (std::filesystem::exists(path, error) ? ": not a regular file; give a scene file"
-                                                                  : ": cannot open scene file"));
+  refuse_irregular_file(path, "a scene file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open scene file");
   constexpr std::size_t kLimit = 1 << 20;
   std::string text(kLimit + 1, '\0');  // at most the limit and one byte more, whatever the file's size
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kLimit) throw InputError(path + ": scene file larger than 1 MiB; not a scene file");
   if (text.rfind("\xEF\xBB\xBF", 0) == 0)
     text.erase(0, 3);  // a UTF-8 byte-order mark (it hid in "unknown key")
-  if (text.size() > kLimit) throw InputError(path + ": scene file larger than 1 MiB; not a scene file");
   if (text.find('\0') != std::string::npos) throw InputError(path + ": binary data in scene file");
 
   // Line of each key, for messages (Boost.Program_options does not report lines).

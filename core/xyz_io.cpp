@@ -4,13 +4,13 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string_view>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 
 namespace shaker {
 
@@ -160,10 +160,7 @@ State read_xyz(std::istream& in, const std::string& name) {
 }
 
 State read_xyz_file(const std::string& path) {
-  // A device or FIFO would be read without end (/dev/zero until the memory ran out).
-  std::error_code error;
-  if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error))
-    throw InputError(path + ": not a regular file; give a state file (extended XYZ)");
+  refuse_irregular_file(path, "a state file (extended XYZ)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open state file");
   return read_xyz(in, path);
