@@ -96,10 +96,8 @@ SweepOptions sweep_options_from(const boost::program_options::variables_map& vm)
     throw InputError("--mode " + mode + ": allowed values: quasistatic, ramp");
   o.gammas = vm.count("gammas") ? number_list(vm["gammas"].as<std::string>(), "--gammas")
                                 : (vm.count("quick") ? quick_sweep_gammas() : default_sweep_gammas());
-  for (size_t k = 0; k < o.gammas.size(); ++k) {
-    const double g = o.gammas[k];
+  for (double g : o.gammas)
     if (!(g >= 0 && g <= 100)) throw InputError("--gammas: Gamma " + exact_value(g) + " outside [0, 100]");
-  }
   // Not refused (a down-and-up list measures hysteresis), but said: it used to pass unremarked.
   for (size_t k = 1; k < o.gammas.size(); ++k)
     if (o.gammas[k] >= o.gammas[k - 1] && world::rank() == 0) {

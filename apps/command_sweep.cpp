@@ -11,7 +11,6 @@
 #include "apps/world.hpp"
 #include "core/directory_lock.hpp"
 #include "core/error.hpp"
-#include "core/run.hpp"
 
 namespace po = boost::program_options;
 
@@ -63,15 +62,7 @@ int command_sweep(const std::vector<std::string>& args) {
     else
       std::cout << "  Gamma_c: no linear window found\n";
   }
-  // Interrupted: the finished sweeps are summarised above; exit as run does (128 + the signal), not as
-  // for a watchdog (3). Each interrupted point holds a checkpoint that shaker resume continues.
-  if (stop_signal() != 0) {
-    std::cerr
-        << "shaker sweep: interrupted; the sweeps above finished, each interrupted point can be continued "
-           "with shaker resume on its directory\n";
-    return 128 + stop_signal();
-  }
-  return failures == 0 ? 0 : 3;
+  return sweep_exit_status("sweep", failures);
 }
 
 }  // namespace shaker

@@ -21,7 +21,6 @@
 #include "core/atomic_file.hpp"
 #include "core/directory_lock.hpp"
 #include "core/error.hpp"
-#include "core/run.hpp"
 
 namespace po = boost::program_options;
 
@@ -219,11 +218,9 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   write_atomically(out + "/phase_diagram.json", [&](std::ostream& f) { f << j.dump(2) << "\n"; });
   const std::string gp = out + "/phase_diagram.gp";
   write_atomically(gp, [&](std::ostream& f) {
-    std::vector<double> nus;
-    for (const auto& g : grid)
-      if (std::find(nus.begin(), nus.end(), g.nu) == nus.end()) nus.push_back(g.nu);
-    std::sort(nus.begin(), nus.end());
-    f << gnuplot_map(out + "/phase_diagram.csv", out + "/phase_diagram.png", backend, nus);
+    std::vector<double> ascending = nus;  // distinct: repeated values are refused above
+    std::sort(ascending.begin(), ascending.end());
+    f << gnuplot_map(out + "/phase_diagram.csv", out + "/phase_diagram.png", backend, ascending);
   });
   if (!run_gnuplot(gp, out + "/gnuplot.log"))
     std::cerr << "shaker phase-diagram: gnuplot failed or is missing (scripts/setup installs it); see " << out
@@ -235,15 +232,7 @@ int command_phase_diagram(const std::vector<std::string>& args) {
     std::cout << extrapolated << " point(s) have Gamma_c below " << lowest
               << ", where the gas had not vanished: extend --gammas to confirm them\n";
   std::cout << "wrote " << out << "/phase_diagram.csv, .json, .png and sweeps.csv\n";
-  // Interrupted: the finished sweeps are summarised above; exit as run does (128 + the signal), not as
-  // for a watchdog (3). Each interrupted point holds a checkpoint that shaker resume continues.
-  if (stop_signal() != 0) {
-    std::cerr << "shaker phase-diagram: interrupted; the sweeps above finished, each interrupted point can "
-                 "be continued "
-                 "with shaker resume on its directory\n";
-    return 128 + stop_signal();
-  }
-  return failures == 0 ? 0 : 3;
+  return sweep_exit_status("phase-diagram", failures);
 }
 
 }  // namespace shaker

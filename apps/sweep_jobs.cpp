@@ -17,6 +17,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/run.hpp"
 #include "core/run_fields.hpp"
 
 namespace shaker {
@@ -106,6 +107,15 @@ SweepOutcome unpack(const std::string& bytes) {
 
 int default_threads_per_rank() {
   return std::max(1, default_jobs() / std::max(1, world::local_size()));
+}
+
+int sweep_exit_status(const std::string& command, int failures) {
+  if (stop_signal() != 0) {
+    std::cerr << "shaker " << command << ": interrupted; the sweeps above finished, each interrupted point "
+              << "can be continued with shaker resume on its directory\n";
+    return 128 + stop_signal();
+  }
+  return failures == 0 ? 0 : 3;
 }
 
 std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress,

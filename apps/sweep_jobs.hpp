@@ -32,6 +32,11 @@ struct SweepOutcome {
 struct JobArrayPart {
   int index = 0, count = 0;  // count 0: not split
 };
+// The exit status of a sweep command once its table is written: 128 + the signal when a signal stopped it
+// (as run exits; it used to be 3, as for a watchdog), after saying that each interrupted point resumes with
+// shaker resume; else 3 when a sweep failed, 0 when all finished.
+int sweep_exit_status(const std::string& command, int failures);
+
 std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress,
                                          JobArrayPart part = {});
 // The fit of a job that a part finished, from its dir/fit.json (points are not re-read); an error if absent.
