@@ -160,9 +160,9 @@ struct RunLoop {
     a.put("command", options.command_line);
     a.put("options", std::vector<double>{options.snapshot_every_cycles, options.checkpoint_every_cycles,
                                          double(options.trace_positions)});
-    a.put("start_time", t0);  // before the run fields: resume builds the backend at it
+    // The run's start, in the header: resume builds the backend at it, so t0 = backend.time() holds again.
+    a.put("start_time", t0);
     a.put("run.next_cycle", next_cycle);
-    a.put("run.t0", t0);
     a.put("run.gamma", gamma);
     a.put("run.wall_before", wall_before);
     a.put("run.initial_speed_bound", initial_speed_bound);
@@ -179,7 +179,6 @@ struct RunLoop {
 
   void load(ArchiveReader& a) {
     a.get("run.next_cycle", next_cycle);
-    a.get("run.t0", t0);
     a.get("run.gamma", gamma);
     a.get("run.wall_before", wall_before);
     a.get("run.initial_speed_bound", initial_speed_bound);
