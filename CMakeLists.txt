@@ -34,6 +34,10 @@ endif()
 add_compile_options(-Wall -Wextra)
 # sqrt need not set errno; lets the compiler keep it inline (results are unchanged).
 add_compile_options(-fno-math-errno)
+# Floating-point operations are taken not to trap (IEEE non-stop arithmetic, which shaker never changes), so the
+# compiler may compute both sides of a select: without it GCC 12 keeps the plate law's guarded division as a
+# branch and leaves the drift loop scalar. Results are unchanged (no operation is reordered or contracted).
+add_compile_options(-fno-trapping-math)
 # '#pragma omp simd' on the hot particle loops (no OpenMP runtime).
 add_compile_options(-fopenmp-simd)
 # No fused multiply-add contraction: a loop's vector body and its scalar remainder then round alike, which is
