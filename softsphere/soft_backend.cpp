@@ -223,7 +223,8 @@ void SoftSphereBackend::band_forces(const ThreadBand& band,
   const double *oax = ax_[cur_].data(), *oay = ay_[cur_].data(), *oaz = az_[cur_].data();
   const double *obx = alpha_x_[cur_].data(), *oby = alpha_y_[cur_].data(), *obz = alpha_z_[cur_].data();
   const int *pair_i = list_.pair_i.data(), *pair_j = list_.pair_j.data();
-  const double *shift_x = list_.shift_x.data(), *shift_y = list_.shift_y.data();
+  const std::uint8_t* image = list_.image.data();
+  const double *image_x = list_.image_x.data(), *image_y = list_.image_y.data();
   double* __restrict ax = ax_[nxt].data();
   double* __restrict ay = ay_[nxt].data();
   double* __restrict az = az_[nxt].data();
@@ -233,7 +234,8 @@ void SoftSphereBackend::band_forces(const ThreadBand& band,
   const int lo = band.slot_begin, hi = band.slot_end;
   auto visit = [&](int p, bool own) __attribute__((always_inline)) {
     const int i = pair_i[p], j = pair_j[p];
-    double rx = x[j] + shift_x[p] - x[i], ry = y[j] + shift_y[p] - y[i], rz = z[j] - z[i];
+    const int c = image[p];
+    double rx = x[j] + image_x[c] - x[i], ry = y[j] + image_y[c] - y[i], rz = z[j] - z[i];
     double d2 = rx * rx + ry * ry + rz * rz;
     if (!law.may_touch(d2)) return;
     // Velocity of i relative to j and the spin sum, predicted at t.

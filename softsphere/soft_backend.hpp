@@ -98,9 +98,7 @@ class SoftSphereBackend final : public Backend {
                                                       {"soft.bz", &b.alpha_z_[buffer]},
                                                       {"soft.x_ref", &b.x_ref_},
                                                       {"soft.y_ref", &b.y_ref_},
-                                                      {"soft.z_ref", &b.z_ref_},
-                                                      {"soft.shift_x", &b.list_.shift_x},
-                                                      {"soft.shift_y", &b.list_.shift_y}};
+                                                      {"soft.z_ref", &b.z_ref_}};
   }
   void reorder_by_cell();
   void note_wall_overlap(double t, double plate_height);

@@ -14,6 +14,11 @@ void SoftSphereBackend::save(ArchiveWriter& a) const {
   a.put("soft.pending_kick", pending_kick_);
   a.put("soft.steps", steps_);
   for (auto [tag, v] : archived_arrays(*this, cur_)) a.put(tag, *v);
+  // The list's image shifts as their translations (the format before the one-byte codes).
+  std::vector<double> shift_x(list_.image.size()), shift_y(list_.image.size());
+  for (int p = 0; p < list_.size(); ++p) shift_x[p] = list_.shift_x(p), shift_y[p] = list_.shift_y(p);
+  a.put("soft.shift_x", shift_x);
+  a.put("soft.shift_y", shift_y);
   a.put("soft.id", id_);
   a.put("soft.row_pairs", list_.row_pairs);
   a.put("soft.row_slots", list_.row_slots);
@@ -37,9 +42,11 @@ void SoftSphereBackend::load(ArchiveReader& a) {
   cur_ = 0;
   for (auto [tag, v] : archived_arrays(*this, 0)) {
     a.get(tag, *v);
-    if (v != &list_.shift_x && v != &list_.shift_y && static_cast<int>(v->size()) != n_)
-      a.fail(std::string(tag) + " has the wrong length");
+    if (static_cast<int>(v->size()) != n_) a.fail(std::string(tag) + " has the wrong length");
   }
+  std::vector<double> shift_x, shift_y;
+  a.get("soft.shift_x", shift_x);
+  a.get("soft.shift_y", shift_y);
   a.get("soft.id", id_);
   if (static_cast<int>(id_.size()) != n_) a.fail("soft.id has the wrong length");
   {
@@ -54,9 +61,16 @@ void SoftSphereBackend::load(ArchiveReader& a) {
   a.get("soft.row_slots", l.row_slots);
   a.get("soft.pair_i", l.pair_i);
   a.get("soft.pair_j", l.pair_j);
-  if (l.pair_i.size() != l.pair_j.size() || l.pair_i.size() != l.shift_x.size() ||
-      l.shift_x.size() != l.shift_y.size())
+  if (l.pair_i.size() != l.pair_j.size() || l.pair_i.size() != shift_x.size() ||
+      shift_x.size() != shift_y.size())
     a.fail("neighbour list fields disagree in length");
+  l.set_box(box_);
+  l.image.resize(shift_x.size());
+  for (size_t k = 0; k < shift_x.size(); ++k) {
+    l.image[k] = VerletList::image_code(shift_x[k], shift_y[k]);
+    if (shift_x[k] != l.image_x[l.image[k]] || shift_y[k] != l.image_y[l.image[k]])
+      a.fail("neighbour list shift is not a box translation");
+  }
   for (size_t k = 0; k < l.pair_i.size(); ++k)
     if (l.pair_i[k] < 0 || l.pair_i[k] >= n_ || l.pair_j[k] < 0 || l.pair_j[k] >= n_)
       a.fail("neighbour index out of range");

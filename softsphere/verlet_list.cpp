@@ -9,12 +9,17 @@
 
 namespace shaker {
 
+void VerletList::set_box(double box) {
+  for (int c = 0; c < 9; ++c) image_x[c] = box * (c / 3 - 1), image_y[c] = box * (c % 3 - 1);
+}
+
 void VerletList::build(const double* x, const double* y, const double* z, int count, const CellGrid& grid,
                        double box, double cutoff, int threads) {
   const double rc2 = cutoff * cutoff;
+  set_box(box);
   auto add = [&](Piece& out, int i, int j, double sx, double sy) {
     if (i > j) std::swap(i, j), sx = -sx, sy = -sy;  // fixed orientation keeps the force sums reproducible
-    out.i.push_back(i), out.j.push_back(j), out.sx.push_back(sx), out.sy.push_back(sy);
+    out.i.push_back(i), out.j.push_back(j), out.image.push_back(image_code(sx, sy));
   };
   auto search = [&](Piece& out, int a_begin, int a_end, int b_begin, int b_end, double sx, double sy,
                     bool same) {
@@ -29,7 +34,7 @@ void VerletList::build(const double* x, const double* y, const double* z, int co
   const int n = grid.cells_per_side();
   pieces_.resize(threads);
   for (auto& piece : pieces_)
-    piece.i.clear(), piece.j.clear(), piece.sx.clear(), piece.sy.clear(), piece.row_start.clear();
+    piece.i.clear(), piece.j.clear(), piece.image.clear(), piece.row_start.clear();
   row_pairs.clear(), row_slots.clear();
   if (n >= 3) {
     // Half stencil: the cell itself and its E, NE, N, NW neighbours visit every close pair once. The periodic
@@ -81,15 +86,13 @@ void VerletList::build(const double* x, const double* y, const double* z, int co
       }
   }
   if (threads == 1) {
-    std::swap(pair_i, pieces_[0].i), std::swap(pair_j, pieces_[0].j);
-    std::swap(shift_x, pieces_[0].sx), std::swap(shift_y, pieces_[0].sy);
+    std::swap(pair_i, pieces_[0].i), std::swap(pair_j, pieces_[0].j), std::swap(image, pieces_[0].image);
   } else {
-    pair_i.clear(), pair_j.clear(), shift_x.clear(), shift_y.clear();
+    pair_i.clear(), pair_j.clear(), image.clear();
     for (const auto& piece : pieces_) {
       pair_i.insert(pair_i.end(), piece.i.begin(), piece.i.end());
       pair_j.insert(pair_j.end(), piece.j.begin(), piece.j.end());
-      shift_x.insert(shift_x.end(), piece.sx.begin(), piece.sx.end());
-      shift_y.insert(shift_y.end(), piece.sy.begin(), piece.sy.end());
+      image.insert(image.end(), piece.image.begin(), piece.image.end());
     }
   }
 }

@@ -4,6 +4,8 @@
 // stored in the grid's cell order (the backend reorders them before a build): the list then comes out in
 // cell-row order, which is what the thread bands (thread_bands.hpp) cut it by. Built in row bands on
 // several threads and joined in row order, the list is the serial one, pair for pair.
+#include <array>
+#include <cstdint>
 #include <vector>
 
 #include "core/cell_grid.hpp"
@@ -12,9 +14,20 @@ namespace shaker {
 
 class VerletList {
  public:
-  // Pair p joins slots pair_i[p] < pair_j[p]; sphere j's image nearest i is at x[j] + shift_x[p].
+  // Pair p joins slots pair_i[p] < pair_j[p]; sphere j's image nearest i is at x[j] + shift_x(p),
+  // y[j] + shift_y(p). The shift is one of nine box translations, kept as a one-byte code: the list is
+  // 9 bytes a pair instead of 24, which keeps it and the sphere arrays in the L2 cache together.
   std::vector<int> pair_i, pair_j;
-  std::vector<double> shift_x, shift_y;
+  std::vector<std::uint8_t> image;
+  // The translations of codes 0..8 for the box of the last build (code = 3 (sx / L + 1) + sy / L + 1).
+  std::array<double, 9> image_x{}, image_y{};
+
+  double shift_x(int p) const { return image_x[image[p]]; }
+  double shift_y(int p) const { return image_y[image[p]]; }
+  static std::uint8_t image_code(double sx, double sy) {
+    return static_cast<std::uint8_t>(3 * ((sx > 0) - (sx < 0) + 1) + (sy > 0) - (sy < 0) + 1);
+  }
+  void set_box(double box);
   // Where each row of cells begins in the list and in the slots (one past the last row at the end); empty
   // for the all-pairs list of a grid under 3 cells wide.
   std::vector<int> row_pairs, row_slots;
@@ -27,7 +40,7 @@ class VerletList {
  private:
   struct Piece {  // one thread's rows of the list during a build
     std::vector<int> i, j, row_start;
-    std::vector<double> sx, sy;
+    std::vector<std::uint8_t> image;
   };
   std::vector<Piece> pieces_;
 };
