@@ -57,7 +57,6 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
   for (int i = 0; i < n_; ++i) id_[i] = i;
   x_ref_.assign(n_, 0.0), y_ref_.assign(n_, 0.0), z_ref_.assign(n_, 0.0);
   block_sums_.assign((n_ + kSumBlock - 1) / kSumBlock, {});
-  sum_scratch_.assign(4 * static_cast<size_t>(n_), 0.0);
   with_plate_test_ = WithPlateTest::of(scene);
   for (auto* a : {&ax_, &ay_, &az_, &alpha_x_, &alpha_y_, &alpha_z_})
     for (auto& buffer : *a) buffer.assign(n_, 0.0);
@@ -305,21 +304,6 @@ void SoftSphereBackend::pair_forces(double t, double half_step, double reach, do
     deepest_partner_ = id_[list_.pair_j[deepest_pair]], deepest_time_ = t;
 }
 
-namespace {
-// a[begin] + ... + a[end - 1] in four interleaved partial sums, in this order whatever the build: a plain
-// floating-point loop is never reassociated (no -ffast-math), so the compiler may vectorise the lanes but not
-// reorder them.
-double ordered_sum(const double* a, int begin, int end) {
-  double lane[4] = {0, 0, 0, 0};
-  int i = begin;
-  for (; i + 4 <= end; i += 4)
-    for (int l = 0; l < 4; ++l) lane[l] += a[i + l];
-  double sum = (lane[0] + lane[1]) + (lane[2] + lane[3]);
-  for (; i < end; ++i) sum += a[i];
-  return sum;
-}
-}  // namespace
-
 template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
 void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, double predictor, double zp,
                                     double vzp, double& moved_far, double& too_deep, double& touching,
@@ -355,49 +339,63 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
   const GravityAndPlate<kRotation, kPlate, kClip, kSpinSlip> external{
       {law_, 0.5 * h}, g_, zp, vzp, max_overlap_};
   const double half_skin2 = half_skin2_;
-  double* __restrict ch2 = sum_scratch_.data();
-  double* __restrict cv2 = ch2 + n_;
-  double* __restrict ch4 = cv2 + n_;
-  double* __restrict cgas = ch4 + n_;
+  // One sphere's step; returns its terms of the time integrals (h^2, v^2, h^4, gas v^2) and adds to the
+  // counts (exact in any order).
+  struct Terms {
+    double h2, v2, h4, gas;
+  };
+  auto sphere = [&](int i, double& moved, double& deep, double& touch, double& fastest, double& plate_count)
+      __attribute__((always_inline)) {
+    double vxi = vx[i] + kick * oax[i], vyi = vy[i] + kick * oay[i], vzi = vz[i] + kick * oaz[i];
+    double xi = x[i] + h * vxi, yi = y[i] + h * vyi, zi = z[i] + h * vzi;
+    vx[i] = vxi, vy[i] = vyi, vz[i] = vzi, x[i] = xi, y[i] = yi, z[i] = zi;
+    // The time integrals, midpoint rule over the step; "with the plate" judged at the step's end.
+    const double a2 = vxi * vxi, b2 = vyi * vyi, c2 = vzi * vzi;
+    const bool on_plate = kPlate && with_plate(zi - zp - R, vzi - vzp);
+    plate_count += on_plate ? 1.0 : 0.0;
+    double dx = xi - xr[i], dy = yi - yr[i], dz = zi - zr[i];
+    double d2 = dx * dx + dy * dy + dz * dz;
+    moved += d2 > half_skin2 ? 1.0 : 0.0;
+    double wxi = 0, wyi = 0;
+    if constexpr (kRotation) {
+      wxi = wx[i] + kick * obx[i], wyi = wy[i] + kick * oby[i];
+      wx[i] = wxi, wy[i] = wyi, wz[i] += kick * obz[i];
+    }
+    double bxi, byi;
+    const double pvx = vxi + predictor * oax[i], pvy = vyi + predictor * oay[i],
+                 pvz = vzi + predictor * oaz[i];
+    const double speed2 = pvx * pvx + pvy * pvy + pvz * pvz;
+    fastest = fastest > speed2 ? fastest : speed2;
+    external(zi, pvx, pvy, pvz, wxi + predictor * (kRotation ? obx[i] : 0.0),
+             wyi + predictor * (kRotation ? oby[i] : 0.0), ax[i], ay[i], az[i], bxi, byi, touch, deep);
+    if constexpr (kRotation) bx[i] = bxi, by[i] = byi, bz[i] = 0.0;
+    return Terms{a2 + b2, c2, a2 * a2 + b2 * b2, on_plate ? 0.0 : c2};
+  };
   for (int block = begin; block < end; block += kSumBlock) {
     const int block_end = std::min(end, block + kSumBlock);
-    // Counts (exact in any order) reduce in the loop; the time integrals' terms go to scratch and are summed
-    // after it in a fixed order, because a vectorised reduction's order follows the vector width, and the
-    // numbers would then depend on the build.
+    // Each integral is summed in four interleaved lanes (sphere i into lane (i - block) mod 4), the lanes
+    // then pairwise, then the block's last few spheres in order: a fixed association whatever the vector
+    // width of the build, because the lanes are separate sums, never one reassociated reduction.
     double moved = 0, deep = 0, touch = 0, fastest = 0, plate_count = 0;
+    double lane_h2[4] = {0, 0, 0, 0}, lane_v2[4] = {0, 0, 0, 0}, lane_h4[4] = {0, 0, 0, 0},
+           lane_gas[4] = {0, 0, 0, 0};
+    int i = block;
+    for (; i + 4 <= block_end; i += 4) {
 #pragma omp simd reduction(+ : moved, deep, touch, plate_count) reduction(max : fastest)
-    for (int i = block; i < block_end; ++i) {
-      double vxi = vx[i] + kick * oax[i], vyi = vy[i] + kick * oay[i], vzi = vz[i] + kick * oaz[i];
-      double xi = x[i] + h * vxi, yi = y[i] + h * vyi, zi = z[i] + h * vzi;
-      vx[i] = vxi, vy[i] = vyi, vz[i] = vzi, x[i] = xi, y[i] = yi, z[i] = zi;
-      // The time integrals, midpoint rule over the step; "with the plate" judged at the step's end.
-      const double a2 = vxi * vxi, b2 = vyi * vyi, c2 = vzi * vzi;
-      const bool on_plate = kPlate && with_plate(zi - zp - R, vzi - vzp);
-      ch2[i] = a2 + b2, cv2[i] = c2, ch4[i] = a2 * a2 + b2 * b2;
-      plate_count += on_plate ? 1.0 : 0.0;
-      cgas[i] = on_plate ? 0.0 : c2;
-      double dx = xi - xr[i], dy = yi - yr[i], dz = zi - zr[i];
-      double d2 = dx * dx + dy * dy + dz * dz;
-      moved += d2 > half_skin2 ? 1.0 : 0.0;
-      double wxi = 0, wyi = 0;
-      if constexpr (kRotation) {
-        wxi = wx[i] + kick * obx[i], wyi = wy[i] + kick * oby[i];
-        wx[i] = wxi, wy[i] = wyi, wz[i] += kick * obz[i];
+      for (int l = 0; l < 4; ++l) {
+        const Terms t = sphere(i + l, moved, deep, touch, fastest, plate_count);
+        lane_h2[l] += t.h2, lane_v2[l] += t.v2, lane_h4[l] += t.h4, lane_gas[l] += t.gas;
       }
-      double bxi, byi;
-      const double pvx = vxi + predictor * oax[i], pvy = vyi + predictor * oay[i],
-                   pvz = vzi + predictor * oaz[i];
-      const double speed2 = pvx * pvx + pvy * pvy + pvz * pvz;
-      fastest = fastest > speed2 ? fastest : speed2;
-      external(zi, pvx, pvy, pvz, wxi + predictor * (kRotation ? obx[i] : 0.0),
-               wyi + predictor * (kRotation ? oby[i] : 0.0), ax[i], ay[i], az[i], bxi, byi, touch, deep);
-      if constexpr (kRotation) bx[i] = bxi, by[i] = byi, bz[i] = 0.0;
+    }
+    auto lanes = [](const double* lane) { return (lane[0] + lane[1]) + (lane[2] + lane[3]); };
+    double h2 = lanes(lane_h2), v2 = lanes(lane_v2), h4 = lanes(lane_h4), gas = lanes(lane_gas);
+    for (; i < block_end; ++i) {
+      const Terms t = sphere(i, moved, deep, touch, fastest, plate_count);
+      h2 += t.h2, v2 += t.v2, h4 += t.h4, gas += t.gas;
     }
     moved_far += moved, too_deep += deep, touching += touch;
     fastest2 = std::max(fastest2, fastest);
-    block_sums_[block / kSumBlock] = {
-        h * ordered_sum(ch2, block, block_end), h * ordered_sum(cv2, block, block_end),
-        h * ordered_sum(ch4, block, block_end), h * plate_count, h * ordered_sum(cgas, block, block_end)};
+    block_sums_[block / kSumBlock] = {h * h2, h * v2, h * h4, h * plate_count, h * gas};
   }
 }
 

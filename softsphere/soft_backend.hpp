@@ -138,7 +138,6 @@ class SoftSphereBackend final : public Backend {
   static constexpr int kSumBlock = 256;
   KineticIntegrals integrals_;
   std::vector<std::array<double, 5>> block_sums_;
-  std::vector<double> sum_scratch_;  // each sphere's terms of this step's sums (4 arrays of n)
   WithPlateTest with_plate_test_;
   std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last list build
   std::vector<int> id_, id_scratch_;           // original number of the sphere in each slot
