@@ -339,13 +339,13 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
   const GravityAndPlate<kRotation, kPlate, kClip, kSpinSlip> external{
       {law_, 0.5 * h}, g_, zp, vzp, max_overlap_};
   const double half_skin2 = half_skin2_;
-  // One sphere's step; returns its terms of the time integrals (h^2, v^2, h^4, gas v^2) and adds to the
-  // counts (exact in any order).
+  // Two passes over each short run of spheres (in L1 between them), so that neither loop holds more
+  // streams and constants than there are registers. Motion: kick, drift, displacement since the list build,
+  // and the sphere's terms of the time integrals (h^2, v^2, h^4, gas v^2); counts are exact in any order.
   struct Terms {
     double h2, v2, h4, gas;
   };
-  auto sphere = [&](int i, double& moved, double& deep, double& touch, double& fastest, double& plate_count)
-      __attribute__((always_inline)) {
+  auto motion = [&](int i, double& moved, double& plate_count) __attribute__((always_inline)) {
     double vxi = vx[i] + kick * oax[i], vyi = vy[i] + kick * oay[i], vzi = vz[i] + kick * oaz[i];
     double xi = x[i] + h * vxi, yi = y[i] + h * vyi, zi = z[i] + h * vzi;
     vx[i] = vxi, vy[i] = vyi, vz[i] = vzi, x[i] = xi, y[i] = yi, z[i] = zi;
@@ -356,21 +356,22 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
     double dx = xi - xr[i], dy = yi - yr[i], dz = zi - zr[i];
     double d2 = dx * dx + dy * dy + dz * dz;
     moved += d2 > half_skin2 ? 1.0 : 0.0;
-    double wxi = 0, wyi = 0;
-    if constexpr (kRotation) {
-      wxi = wx[i] + kick * obx[i], wyi = wy[i] + kick * oby[i];
-      wx[i] = wxi, wy[i] = wyi, wz[i] += kick * obz[i];
-    }
-    double bxi, byi;
-    const double pvx = vxi + predictor * oax[i], pvy = vyi + predictor * oay[i],
-                 pvz = vzi + predictor * oaz[i];
-    const double speed2 = pvx * pvx + pvy * pvy + pvz * pvz;
-    fastest = fastest > speed2 ? fastest : speed2;
-    external(zi, pvx, pvy, pvz, wxi + predictor * (kRotation ? obx[i] : 0.0),
-             wyi + predictor * (kRotation ? oby[i] : 0.0), ax[i], ay[i], az[i], bxi, byi, touch, deep);
-    if constexpr (kRotation) bx[i] = bxi, by[i] = byi, bz[i] = 0.0;
+    if constexpr (kRotation) wx[i] += kick * obx[i], wy[i] += kick * oby[i], wz[i] += kick * obz[i];
     return Terms{a2 + b2, c2, a2 * a2 + b2 * b2, on_plate ? 0.0 : c2};
   };
+  // Gravity and the plate at the step's end, with velocities predicted there.
+  auto external_force = [&](int i, double& deep, double& touch, double& fastest) __attribute__((always_inline)) {
+    const double pvx = vx[i] + predictor * oax[i], pvy = vy[i] + predictor * oay[i],
+                 pvz = vz[i] + predictor * oaz[i];
+    const double speed2 = pvx * pvx + pvy * pvy + pvz * pvz;
+    fastest = fastest > speed2 ? fastest : speed2;
+    double bxi, byi;
+    external(z[i], pvx, pvy, pvz, kRotation ? wx[i] + predictor * obx[i] : 0.0,
+             kRotation ? wy[i] + predictor * oby[i] : 0.0, ax[i], ay[i], az[i], bxi, byi, touch, deep);
+    if constexpr (kRotation) bx[i] = bxi, by[i] = byi, bz[i] = 0.0;
+  };
+  constexpr int kRun = 64;  // spheres per pair of passes: a multiple of 4 dividing kSumBlock
+  static_assert(kSumBlock % kRun == 0 && kRun % 4 == 0);
   for (int block = begin; block < end; block += kSumBlock) {
     const int block_end = std::min(end, block + kSumBlock);
     // Each integral is summed in four interleaved lanes (sphere i into lane (i - block) mod 4), the lanes
@@ -379,20 +380,25 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
     double moved = 0, deep = 0, touch = 0, fastest = 0, plate_count = 0;
     double lane_h2[4] = {0, 0, 0, 0}, lane_v2[4] = {0, 0, 0, 0}, lane_h4[4] = {0, 0, 0, 0},
            lane_gas[4] = {0, 0, 0, 0};
-    int i = block;
-    for (; i + 4 <= block_end; i += 4) {
-#pragma omp simd reduction(+ : moved, deep, touch, plate_count) reduction(max : fastest)
-      for (int l = 0; l < 4; ++l) {
-        const Terms t = sphere(i + l, moved, deep, touch, fastest, plate_count);
-        lane_h2[l] += t.h2, lane_v2[l] += t.v2, lane_h4[l] += t.h4, lane_gas[l] += t.gas;
+    Terms tail[3];
+    int tail_count = 0;
+    for (int run = block; run < block_end; run += kRun) {
+      const int run_end = std::min(block_end, run + kRun);
+      int i = run;
+      for (; i + 4 <= run_end; i += 4) {
+#pragma omp simd reduction(+ : moved, plate_count)
+        for (int l = 0; l < 4; ++l) {
+          const Terms t = motion(i + l, moved, plate_count);
+          lane_h2[l] += t.h2, lane_v2[l] += t.v2, lane_h4[l] += t.h4, lane_gas[l] += t.gas;
+        }
       }
+      for (; i < run_end; ++i) tail[tail_count++] = motion(i, moved, plate_count);  // the block's last run
+#pragma omp simd reduction(+ : deep, touch) reduction(max : fastest)
+      for (int k = run; k < run_end; ++k) external_force(k, deep, touch, fastest);
     }
     auto lanes = [](const double* lane) { return (lane[0] + lane[1]) + (lane[2] + lane[3]); };
     double h2 = lanes(lane_h2), v2 = lanes(lane_v2), h4 = lanes(lane_h4), gas = lanes(lane_gas);
-    for (; i < block_end; ++i) {
-      const Terms t = sphere(i, moved, deep, touch, fastest, plate_count);
-      h2 += t.h2, v2 += t.v2, h4 += t.h4, gas += t.gas;
-    }
+    for (int k = 0; k < tail_count; ++k) h2 += tail[k].h2, v2 += tail[k].v2, h4 += tail[k].h4, gas += tail[k].gas;
     moved_far += moved, too_deep += deep, touching += touch;
     fastest2 = std::max(fastest2, fastest);
     block_sums_[block / kSumBlock] = {h * h2, h * v2, h * h4, h * plate_count, h * gas};
