@@ -360,7 +360,8 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
     return Terms{a2 + b2, c2, a2 * a2 + b2 * b2, on_plate ? 0.0 : c2};
   };
   // Gravity and the plate at the step's end, with velocities predicted there.
-  auto external_force = [&](int i, double& deep, double& touch, double& fastest) __attribute__((always_inline)) {
+  auto external_force = [&](int i, double& deep, double& touch, double& fastest)
+      __attribute__((always_inline)) {
     const double pvx = vx[i] + predictor * oax[i], pvy = vy[i] + predictor * oay[i],
                  pvz = vz[i] + predictor * oaz[i];
     const double speed2 = pvx * pvx + pvy * pvy + pvz * pvz;
@@ -398,7 +399,8 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
     }
     auto lanes = [](const double* lane) { return (lane[0] + lane[1]) + (lane[2] + lane[3]); };
     double h2 = lanes(lane_h2), v2 = lanes(lane_v2), h4 = lanes(lane_h4), gas = lanes(lane_gas);
-    for (int k = 0; k < tail_count; ++k) h2 += tail[k].h2, v2 += tail[k].v2, h4 += tail[k].h4, gas += tail[k].gas;
+    for (int k = 0; k < tail_count; ++k)
+      h2 += tail[k].h2, v2 += tail[k].v2, h4 += tail[k].h4, gas += tail[k].gas;
     moved_far += moved, too_deep += deep, touching += touch;
     fastest2 = std::max(fastest2, fastest);
     block_sums_[block / kSumBlock] = {h * h2, h * v2, h * h4, h * plate_count, h * gas};

@@ -33,8 +33,7 @@ void VerletList::build(const double* x, const double* y, const double* z, int co
   };
   const int n = grid.cells_per_side();
   pieces_.resize(threads);
-  for (auto& piece : pieces_)
-    piece.i.clear(), piece.j.clear(), piece.image.clear(), piece.row_start.clear();
+  for (auto& piece : pieces_) piece.i.clear(), piece.j.clear(), piece.image.clear(), piece.row_start.clear();
   row_pairs.clear(), row_slots.clear();
   if (n >= 3) {
     // Half stencil: the cell itself and its E, NE, N, NW neighbours visit every close pair once. The periodic
