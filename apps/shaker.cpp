@@ -13,6 +13,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/world.hpp"
+#include "core/build_info.hpp"
 #include "core/error.hpp"
 #include "core/run.hpp"
 
@@ -21,7 +22,8 @@ namespace {
 void print_usage() {
   std::cout << R"(shaker - vibrated granular monolayers, soft-sphere MD and event-driven hard spheres
 
-usage: shaker SUBCOMMAND [options]     (shaker SUBCOMMAND --help for its options)
+usage: shaker SUBCOMMAND [options]     (shaker SUBCOMMAND --help or shaker help SUBCOMMAND for its options)
+       shaker --version
 
 subcommands:
   run SCENE      run one scene: equilibrate, average T_H, T_V, kurtosis, histograms; write a run directory
@@ -82,6 +84,14 @@ std::ostream& errors() {
 int main(int argc, char** argv) {
   shaker::world::init(argc, argv);
   std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && (args[0] == "--version" || args[0] == "-V")) {
+    if (shaker::world::rank() == 0)
+      std::cout << "shaker " << shaker::program_version() << " (" << shaker::git_revision() << ")\n";
+    shaker::world::finalize();
+    return 0;
+  }
+  if (args.size() >= 2 && args[0] == "help")
+    args = {args[1], "--help"};  // shaker help SUB = shaker SUB --help
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     if (shaker::world::rank() == 0) print_usage();
     shaker::world::finalize();

@@ -7,3 +7,4 @@ target_link_libraries(shaker_core PUBLIC Eigen3::Eigen GSL::gsl Boost::program_o
 target_compile_definitions(shaker_core PRIVATE SHAKER_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 target_include_directories(shaker_core PRIVATE ${PROJECT_BINARY_DIR}/generated)
 add_dependencies(shaker_core shaker_revision)
+set_source_files_properties(build_info.cpp PROPERTIES COMPILE_DEFINITIONS "SHAKER_VERSION=\"${PROJECT_VERSION}\"")

@@ -8,4 +8,8 @@ const char* git_revision() {
   return SHAKER_GIT_REVISION;
 }
 
+const char* program_version() {
+  return SHAKER_VERSION;
+}
+
 }  // namespace shaker

@@ -29,6 +29,20 @@ namespace shaker {
 namespace {
 
 // summary.json's "speed": the rates of core/run_fields over the run's wall time.
+// summary.json's layout; raised when a key is renamed or removed (adding one keeps it).
+constexpr int kSummarySchemaVersion = 1;
+
+// Counts as integers, measures as numbers (run_fields.hpp's is_count).
+nlohmann::json counters_json(const Counters& counters) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, value] : counters)
+    if (is_count(name) && value == std::floor(value) && std::abs(value) < 0x1p53)
+      j[name] = static_cast<long long>(value);
+    else
+      j[name] = value;
+  return j;
+}
+
 nlohmann::json speed_json(const RunSummary& r) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [rate, value] : measured_rates(r.counters, r.wall_seconds)) j[rate.json] = value;
@@ -63,12 +77,14 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
   write_xyz_file(dir + "/final.xyz", backend.state());
 
   nlohmann::json j;
+  j["schema_version"] = kSummarySchemaVersion;
   j["backend"] = backend.name();
   for (const RunField& f : run_fields())
     if (f.json) j[f.json] = f.value(r);
   j["samples"] = r.samples;
-  for (auto& [k, v] : r.counters) j[k] = v;
-  j["counters"] = r.counters;
+  const nlohmann::json counters = counters_json(r.counters);
+  for (auto& [k, v] : counters.items()) j[k] = v;
+  j["counters"] = counters;
   j["speed"] = speed_json(r);
   j["seed"] = scene.seed;
   j["N"] = scene.N;
@@ -85,8 +101,15 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
                    {"rho", scene.rho},
                    {"L", scene.box_side()},
                    {"dt", time_step(scene)},
-                   {"samples_per_cycle", scene.samples_per_cycle}};
-  j["build"] = {{"revision", git_revision()}, {"type", SHAKER_BUILD_TYPE}, {"compiler", __VERSION__}};
+                   {"samples_per_cycle", scene.samples_per_cycle},
+                   {"e", scene.e},
+                   {"e_wall", scene.e_wall},
+                   {"beta", scene.beta},
+                   {"beta_wall", scene.beta_wall}};
+  j["build"] = {{"version", program_version()},
+                {"revision", git_revision()},
+                {"type", SHAKER_BUILD_TYPE},
+                {"compiler", __VERSION__}};
   j["command"] = options.command_line;
   j["histogram_vx_over_vrms"] = histogram_json(obs.vx_histogram());
   j["histogram_vz"] = histogram_json(obs.vz_histogram());
@@ -106,8 +129,10 @@ std::string serialize_scene(const Scene& s) {
   return out;
 }
 
+// Format 4: the layout below. The physics version and the writer's revision follow it in the header.
+constexpr int kCheckpointFormat = 4;
 std::string checkpoint_format() {
-  return std::string("shaker checkpoint 3, revision ") + git_revision();
+  return "shaker checkpoint " + std::to_string(kCheckpointFormat);
 }
 
 // A uniform number in [0, 1) for sample slot `slot` of a run with this seed: the dithered phase of its state
@@ -155,6 +180,8 @@ struct RunLoop {
 
   void save(ArchiveWriter& a) const {
     a.put("format", checkpoint_format());
+    a.put("physics", kPhysicsVersion);
+    a.put("revision", std::string(git_revision()));
     a.put("scene", serialize_scene(scene));
     a.put("backend", backend.name());
     a.put("command", options.command_line);
@@ -370,7 +397,17 @@ CheckpointHeader read_checkpoint_header(ArchiveReader& a) {
   std::string format, scene;
   a.get("format", format);
   if (format != checkpoint_format())
-    a.fail("written by '" + format + "', this is '" + checkpoint_format() + "'");
+    a.fail("its format is '" + format + "', this shaker reads '" + checkpoint_format() +
+           "' (the file layout changed; finish the run with the shaker that wrote it)");
+  int physics = 0;
+  std::string revision;
+  a.get("physics", physics);
+  a.get("revision", revision);
+  if (physics != kPhysicsVersion)
+    a.fail("written by revision " + revision + " with physics version " + std::to_string(physics) +
+           ", this shaker has physics version " + std::to_string(kPhysicsVersion) +
+           " (the dynamics changed, so resuming would not continue the same trajectory; finish the run with "
+           "the shaker that wrote it)");
   a.get("scene", scene);
   a.get("backend", h.backend);
   a.get("command", h.command_line);

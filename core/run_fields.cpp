@@ -35,7 +35,7 @@ const std::vector<RunField>& run_fields() {
       SHAKER_STORED("E1", "E1", single_ball_energy),
       SHAKER_STORED("max_height_m", "max_height_m", max_height),
       SHAKER_STORED("wall_seconds", "wall_seconds", wall_seconds),
-      SHAKER_STORED("gamma", nullptr, gamma),
+      SHAKER_STORED("Gamma", nullptr, gamma),
       SHAKER_STORED("simulated_seconds", nullptr, simulated_seconds),
       SHAKER_STORED(nullptr, nullptr, immobile.error),
       SHAKER_STORED(nullptr, nullptr, hexagonal.error),
@@ -61,6 +61,15 @@ std::vector<std::pair<WorkRate, double>> measured_rates(const Counters& counters
     if (auto it = counters.find(rate.counter); it != counters.end() && wall_seconds > 0)
       out.emplace_back(rate, it->second / wall_seconds);
   return out;
+}
+
+bool is_count(const std::string& name) {
+  auto ends = [&](const std::string& suffix) {
+    return name.size() >= suffix.size() &&
+           name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  return !(ends("_fraction") || ends("_over_R") || ends("_s") || name == "dt" ||
+           name.rfind("restitution", 0) == 0);
 }
 
 std::vector<std::string> remedy_warnings(const Counters& counters) {

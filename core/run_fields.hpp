@@ -15,6 +15,10 @@ inline double temperature_ratio(const RunSummary& r) {
   return r.T_V.value > 0 ? r.T_H.value / r.T_V.value : 0.0;
 }
 
+// Whether a counter counts (a whole number, written as a JSON integer) rather than measures: measures carry
+// their unit or ratio in the name (_fraction, _over_R, _s, restitution_*, dt).
+bool is_count(const std::string& counter);
+
 // One line per collapse remedy that touched more than 1% of the events it could (counters named
 // remedy_*_fraction): above that the result depends on the remedy, not only on the collision law.
 std::vector<std::string> remedy_warnings(const Counters& counters);

@@ -302,12 +302,19 @@ void apply_overrides(const std::vector<std::string>& overrides, std::map<std::st
                      std::map<std::string, std::string>& origin) {
   std::map<std::string, bool> known;
   for (auto& [k, h] : scene_keys()) known[k] = true;
+  // Gamma and A within one list of overrides are refused as in a scene file; an override of one of the two
+  // replaces the other where it came from the file (or an earlier list).
+  std::map<std::string, std::string> given;
   for (const auto& item : overrides) {
     auto eq = item.find('=');
     if (eq == std::string::npos) throw InputError("--set " + item + ": expected KEY=VALUE");
     std::string key = trim(item.substr(0, eq)), value = trim(item.substr(eq + 1));
     if (!known.count(key))
       throw InputError("--set " + item + ": unknown key '" + key + "' (see shaker keys)");
+    const std::string partner = key == "A" ? "Gamma" : key == "Gamma" ? "A" : "";
+    if (!partner.empty() && given.count(partner))
+      throw InputError("--set " + item + ": give either Gamma or A, not both (--set " + given[partner] + ")");
+    given[key] = item;
     if (key == "A") raw.erase("Gamma");
     if (key == "Gamma") raw.erase("A");
     raw[key] = value;

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "core/build_info.hpp"
+
 namespace {
 struct Result {
   int status;
@@ -61,7 +63,15 @@ TEST_CASE("help answers for every subcommand", "[cli]") {
     INFO(sub);
     CHECK(h.status == 0);
     CHECK(h.output.find("--set") != std::string::npos);
+    // shaker help SUB is shaker SUB --help, word for word.
+    Result same = shell(std::string("help ") + sub);
+    CHECK(same.status == 0);
+    CHECK(same.output == h.output);
   }
+  Result v = shell("--version");
+  CHECK(v.status == 0);
+  CHECK(v.output.rfind("shaker ", 0) == 0);
+  CHECK(v.output.find(shaker::git_revision()) != std::string::npos);
 }
 
 TEST_CASE("init writes a state that run accepts as --initial", "[cli]") {

@@ -7,11 +7,14 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <thread>
+
+#include "core/build_info.hpp"
 
 namespace fs = std::filesystem;
 
@@ -149,15 +152,33 @@ TEST_CASE("damaged, foreign or misplaced checkpoints are refused with status 2",
   };
   write(good.substr(0, good.size() / 2));  // truncated
   CHECK(wait_for(spawn({"resume", dir})) == 2);
-  // Another version: the format string differs (resealed, so the checksum alone would not catch it).
-  std::string payload = good.substr(0, good.size() - 8);
-  auto at = payload.find("revision");
-  REQUIRE(at != std::string::npos);
-  payload[at] = 'R';
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : payload) h = (h ^ c) * 1099511628211ull;
-  write(payload + std::string(reinterpret_cast<const char*>(&h), 8));
-  CHECK(wait_for(spawn({"resume", dir})) == 2);
+  // Other versions, each resealed so that the checksum alone would not catch it.
+  auto reseal = [](std::string payload) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : payload) h = (h ^ c) * 1099511628211ull;
+    return payload + std::string(reinterpret_cast<const char*>(&h), 8);
+  };
+  const std::string payload = good.substr(0, good.size() - 8);
+  {  // another file layout
+    std::string other = payload;
+    auto at = other.find("shaker checkpoint 4");
+    REQUIRE(at != std::string::npos);
+    other[at + 18] = '5';
+    write(reseal(other));
+    CHECK(wait_for(spawn({"resume", dir})) == 2);
+  }
+  {  // other dynamics: the physics version differs
+    std::string other = payload;
+    auto at = other.find("physics");
+    REQUIRE(at != std::string::npos);
+    int version = 0;
+    std::memcpy(&version, other.data() + at + 7 + 16, sizeof version);
+    CHECK(version == shaker::kPhysicsVersion);
+    version += 1;
+    std::memcpy(other.data() + at + 7 + 16, &version, sizeof version);
+    write(reseal(other));
+    CHECK(wait_for(spawn({"resume", dir})) == 2);
+  }
   write("garbage that is not a checkpoint at all");
   CHECK(wait_for(spawn({"resume", dir})) == 2);
   std::mt19937 rng(7);
@@ -169,6 +190,15 @@ TEST_CASE("damaged, foreign or misplaced checkpoints are refused with status 2",
     CHECK(wait_for(spawn({"resume", dir, "--quiet"})) == 2);
   }
   CHECK_FALSE(fs::exists(dir + "/summary.json"));
+  // Another revision with the same format and physics is resumed: only what changes the result refuses.
+  std::string other = payload;
+  const std::string revision = shaker::git_revision();
+  auto at = other.find(revision);
+  REQUIRE(at != std::string::npos);
+  other.replace(at, revision.size(), std::string(revision.size(), '0'));
+  write(reseal(other));
+  CHECK(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
+  CHECK(fs::exists(dir + "/summary.json"));
 }
 
 TEST_CASE("a sweep point interrupted by SIGINT resumes at its own Gamma", "[resume]") {
@@ -203,7 +233,7 @@ TEST_CASE("a sweep point interrupted by SIGINT resumes at its own Gamma", "[resu
     ++checked;
   }
   CHECK(checked == 420);
-  CHECK(read(point + "/summary.json").find("\"gamma\": 0.8,") != std::string::npos);
+  CHECK(read(point + "/summary.json").find("\"Gamma\": 0.8,") != std::string::npos);
   fs::remove_all(dir);
 }
 

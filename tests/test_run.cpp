@@ -150,11 +150,19 @@ TEST_CASE("a run directory holds a complete summary.json, CSV and final state", 
   std::ifstream in(dir + "/summary.json");
   nlohmann::json j = nlohmann::json::parse(in);
   for (const char* key :
-       {"backend", "gamma", "T_H", "T_H_err", "T_V", "T_V_err", "kurtosis", "wall_seconds", "steps"})
+       {"backend", "Gamma", "T_H", "T_H_err", "T_V", "T_V_err", "kurtosis", "wall_seconds", "steps"})
     CHECK(j.contains(key));
   CHECK(j["backend"] == "soft");
-  CHECK(j["gamma"].get<double>() == Approx(2));
+  CHECK(j["Gamma"].get<double>() == Approx(2));
   CHECK(j["steps"].get<double>() > 0);
+  // Counts are JSON integers, measures numbers; the layout and the program say which they are.
+  CHECK(j["steps"].is_number_integer());
+  CHECK(j["counters"]["neighbour_rebuilds"].is_number_integer());
+  CHECK(j["counters"]["dt"].is_number_float());
+  CHECK(j["counters"]["deepest_overlap_over_R"].is_number_float());
+  CHECK(j["schema_version"] == 1);
+  CHECK(j["build"].contains("version"));
+  CHECK(j["resolved"]["e"].get<double>() == s.e);
   CHECK(std::filesystem::exists(dir + "/observables.csv"));
   CHECK(std::filesystem::exists(dir + "/final.xyz"));
   CHECK_FALSE(std::filesystem::exists(dir + "/summary.json.partial"));

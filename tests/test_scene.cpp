@@ -73,6 +73,10 @@ TEST_CASE("set overrides a file value and names itself in errors", "[scene]") {
   CHECK(error_of("N = 100\n", {"N=-3"}).find("--set N") != std::string::npos);
   CHECK(error_of("N = 100\n", {"bogus=1"}).find("unknown key 'bogus'") != std::string::npos);
   CHECK(error_of("N = 100\n", {"N"}).find("KEY=VALUE") != std::string::npos);
+  // Gamma with A is refused as in a file: the pair below had silently given Gamma = 1.974.
+  CHECK(error_of("N = 100\n", {"Gamma=1.5", "A=1e-4"}).find("either Gamma or A") != std::string::npos);
+  CHECK(load_scene(write_scene("g.ini", "Gamma = 2\n"), {"A=1e-4"}).amplitude() ==
+        Approx(1e-4).epsilon(1e-14));
 }
 
 TEST_CASE("every validation error names file, line, key, value and range", "[scene]") {
