@@ -38,6 +38,16 @@ void check_run_length(const Scene& scene, const std::string& backend, bool allow
     throw InputError("run: " + msg.str() + "; lower N, the cycles or Y (or raise dt), or pass --long");
   std::cerr << "shaker run: " << msg.str() << "\n";
 }
+
+constexpr const char* kProgressHelp =
+    "off a terminal (a batch job's log): a plain progress line every this many seconds (0: none)";
+
+double progress_every(const po::variables_map& vm) {
+  const double seconds = vm["progress-every"].as<double>();
+  if (!(seconds >= 0 && seconds <= 1e9))
+    throw InputError("--progress-every " + exact_value(seconds) + ": allowed range [0, 1e9] s (0: none)");
+  return seconds;
+}
 }  // namespace
 
 int command_run(const std::vector<std::string>& args, const std::string& command_line) {
@@ -53,6 +63,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
       "shaker resume DIR")("threads,t", po::value<int>()->default_value(1),
                            "threads for this one run (soft backend; the numbers do not depend on it)")(
       "json", "print summary as JSON on stdout")("quiet,q", "no progress line")(
+      "progress-every", po::value<double>()->default_value(30), kProgressHelp)(
       "long", "run even when the estimate says more than a week on one core");
   auto p = parse(args, desc, "usage: shaker run SCENE [--backend soft] [--set KEY=VALUE ...] [--out DIR]");
   if (p.help) return 0;
@@ -64,6 +75,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   RunOptions options;
   options.out_dir = p.vm["out"].as<std::string>();
   options.quiet = p.vm.count("quiet") > 0;
+  options.progress_every_seconds = progress_every(p.vm);
   options.snapshot_every_cycles = p.vm["snapshot-every"].as<double>();
   options.checkpoint_every_cycles = p.vm["checkpoint-every"].as<double>();
   // Counts of cycles become integers: inf or 1e30 used to overflow into "every cycle".
@@ -123,7 +135,8 @@ int command_resume(const std::vector<std::string>& args) {
                                                  "run directory with checkpoint.bin")(
       "threads,t", po::value<int>()->default_value(1),
       "threads for this one run (soft backend; the numbers do not depend on it)")(
-      "json", "print summary as JSON on stdout")("quiet,q", "no progress line");
+      "json", "print summary as JSON on stdout")("quiet,q", "no progress line")(
+      "progress-every", po::value<double>()->default_value(30), kProgressHelp);
   po::positional_options_description pos;
   pos.add("dir", 1);
   po::variables_map vm;
@@ -154,6 +167,7 @@ int command_resume(const std::vector<std::string>& args) {
   RunOptions options = header.options;
   options.out_dir = dir;
   options.quiet = vm.count("quiet") > 0;
+  options.progress_every_seconds = progress_every(vm);
   RunSummary r = resume_scene(*backend, scene, options, archive);
   return report_run(r, *backend, scene, options, vm.count("json") > 0);
 }

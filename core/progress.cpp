@@ -9,8 +9,9 @@
 
 namespace shaker {
 
-ProgressLine::ProgressLine(bool enabled, double cycle_seconds)
-    : enabled_(enabled && isatty(STDERR_FILENO)), cycle_(cycle_seconds) {
+ProgressLine::ProgressLine(bool enabled, double cycle_seconds, double plain_every)
+    : terminal_(isatty(STDERR_FILENO)), cycle_(cycle_seconds), plain_every_(plain_every) {
+  enabled_ = enabled && (terminal_ || plain_every_ > 0);
   start_ = last_ = std::chrono::steady_clock::now();
 }
 
@@ -18,7 +19,7 @@ void ProgressLine::update(double t, double t_end, double gamma, const Counters& 
   if (!enabled_) return;
   auto now = std::chrono::steady_clock::now();
   if (start_t_ < 0) start_t_ = t, start_counters_ = counters;
-  if (std::chrono::duration<double>(now - last_).count() < 0.5) return;
+  if (std::chrono::duration<double>(now - last_).count() < (terminal_ ? 0.5 : plain_every_)) return;
   last_ = now;
   double wall = std::max(std::chrono::duration<double>(now - start_).count(), 1e-9);
   std::string rates;
@@ -32,14 +33,18 @@ void ProgressLine::update(double t, double t_end, double gamma, const Counters& 
   }
   double sim_rate = (t - start_t_) / wall;
   double eta = sim_rate > 0 ? (t_end - t) / sim_rate : 0;
-  std::fprintf(stderr, "\r  t = %.4f s  cycle %.0f/%.0f  Gamma = %.3f%s  ETA %.0f s   ", t, t / cycle_,
-               t_end / cycle_, gamma, rates.c_str(), eta);
+  if (terminal_)
+    std::fprintf(stderr, "\r  t = %.4f s  cycle %.0f/%.0f  Gamma = %.3f%s  ETA %.0f s   ", t, t / cycle_,
+                 t_end / cycle_, gamma, rates.c_str(), eta);
+  else
+    std::fprintf(stderr, "progress: cycle %.0f/%.0f  t = %.4f s  Gamma = %.3f%s  ETA %.0f s\n", t / cycle_,
+                 t_end / cycle_, t, gamma, rates.c_str(), eta);
   std::fflush(stderr);
   printed_ = true;
 }
 
 void ProgressLine::finish() {
-  if (printed_) std::fprintf(stderr, "\r%100s\r", "");
+  if (printed_ && terminal_) std::fprintf(stderr, "\r%100s\r", "");
   printed_ = false;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
-// One updating progress line on stderr, only when stderr is a terminal and not --quiet.
+// Progress on stderr unless --quiet: on a terminal one updating line; elsewhere (a batch job's log) a plain
+// line every `plain_every` seconds (0: none), so that a long job is not a black box.
 #include <chrono>
 #include <string>
 
@@ -9,14 +10,14 @@ namespace shaker {
 
 class ProgressLine {
  public:
-  explicit ProgressLine(bool enabled, double cycle_seconds);
+  ProgressLine(bool enabled, double cycle_seconds, double plain_every = 0);
   // t, t_end: simulated seconds; counters: the backend's so far (the rates of core/run_fields' work_rates).
   void update(double t, double t_end, double gamma, const Counters& counters);
   void finish();
 
  private:
-  bool enabled_;
-  double cycle_;
+  bool enabled_, terminal_;
+  double cycle_, plain_every_;
   std::chrono::steady_clock::time_point start_, last_;
   double start_t_ = -1;
   Counters start_counters_;

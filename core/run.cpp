@@ -274,7 +274,7 @@ struct RunLoop {
       trace.open(trace_path + ".partial");
       trace << "cycle,x_m,y_m\n" << std::setprecision(8);
     }
-    ProgressLine progress(!options.quiet, period);
+    ProgressLine progress(!options.quiet, period, options.progress_every_seconds);
     const long every =
         options.checkpoint_every_cycles > 0 ? std::max(1L, std::lround(options.checkpoint_every_cycles)) : 0;
     const int n = scene.N;

@@ -14,6 +14,7 @@ namespace shaker {
 struct RunOptions {
   std::string out_dir;                 // empty: write nothing
   bool quiet = false;                  // no progress line
+  double progress_every_seconds = 30;  // off a terminal: a plain progress line this often (0: none)
   double snapshot_every_cycles = 0;    // 0: only final.xyz
   bool trace_positions = false;        // positions.csv: x, y of every sphere once per averaged cycle (Fig. 1)
   double checkpoint_every_cycles = 0;  // 0: checkpoint only when stopped by a signal

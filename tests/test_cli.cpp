@@ -74,6 +74,22 @@ TEST_CASE("help answers for every subcommand", "[cli]") {
   CHECK(v.output.find(shaker::git_revision()) != std::string::npos);
 }
 
+TEST_CASE("off a terminal a run prints a plain progress line every --progress-every seconds", "[cli]") {
+  // A batch job's log used to show nothing until the end. Here stderr is a pipe, as in a batch job.
+  const std::string run = "run default --set N=200 --set equilibrate_cycles=30 --set average_cycles=30 ";
+  Result r = shell(run + "--progress-every 0.02");
+  REQUIRE(r.status == 0);
+  CHECK(r.output.find("progress: cycle ") != std::string::npos);
+  CHECK(r.output.find("particle-steps/s") != std::string::npos);
+  CHECK(r.output.find("ETA") != std::string::npos);
+  CHECK(r.output.find('\r') == std::string::npos);  // plain lines, no terminal rewrites
+  CHECK(shell(run + "--progress-every 0").output.find("progress:") == std::string::npos);
+  CHECK(shell(run + "--progress-every 0.02 --quiet").output.find("progress:") == std::string::npos);
+  Result bad = shell(run + "--progress-every -1");
+  CHECK(bad.status == 2);
+  CHECK(bad.output.find("allowed range [0, 1e9] s") != std::string::npos);
+}
+
 TEST_CASE("init writes a state that run accepts as --initial", "[cli]") {
   std::string file = temp("init.xyz"), dir = temp("fromstate");
   Result r = shell("init default --set N=64 -o " + file);

@@ -66,7 +66,10 @@ std::string normalise_text(const std::string& text, const std::string& out_dir) 
   std::istringstream in(replace_all(replace_all(text, out_dir, "OUT"), SHAKER_SOURCE_DIR, "SRC"));
   std::string result;
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("wall", 0) == 0 || line.find("wall seconds") != std::string::npos) continue;
+    // Wall times, and the plain progress lines a slow build prints every --progress-every seconds.
+    if (line.rfind("wall", 0) == 0 || line.find("wall seconds") != std::string::npos ||
+        line.rfind("progress: ", 0) == 0)
+      continue;
     result += std::regex_replace(line, seconds, "$1T s") + "\n";
   }
   return result;
