@@ -1,4 +1,5 @@
 // shaker run and shaker resume: one scene, to a run directory.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -136,20 +137,38 @@ int command_resume(const std::vector<std::string>& args) {
       "threads,t", po::value<int>()->default_value(1),
       "threads for this one run (soft backend; the numbers do not depend on it)")(
       "json", "print summary as JSON on stdout")("quiet,q", "no progress line")(
-      "progress-every", po::value<double>()->default_value(30), kProgressHelp);
+      "progress-every", po::value<double>()->default_value(30), kProgressHelp)(
+      "more-cycles", po::value<double>(),
+      "extend a finished run by this many averaged cycles, as if they had been asked for from the start "
+      "(from DIR/extend.bin)");
   po::positional_options_description pos;
   pos.add("dir", 1);
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(desc).positional(pos).run(), vm);
   if (vm.count("help")) {
-    std::cout << "usage: shaker resume DIR\n" << desc << "\n";
+    std::cout << "usage: shaker resume DIR [--more-cycles C]\n" << desc << "\n";
     return 0;
   }
   if (!vm.count("dir")) throw InputError("resume: give the run directory (shaker resume DIR)");
   std::string dir = vm["dir"].as<std::string>();
-  std::string path = dir + "/checkpoint.bin";
-  if (std::filesystem::exists(dir + "/summary.json") && !std::filesystem::exists(path))
-    throw InputError(dir + ": the run is complete; nothing to resume");
+  std::string path = dir + "/" + kCheckpointFile;
+  const bool extend = vm.count("more-cycles") > 0;
+  double more = 0;
+  if (extend) {
+    more = vm["more-cycles"].as<double>();
+    if (!(more >= 1 && more <= 1e9 && more == std::floor(more)))
+      throw InputError("--more-cycles " + exact_value(more) + ": a whole number of cycles in [1, 1e9]");
+    if (std::filesystem::exists(path))
+      throw InputError(dir + ": the run is unfinished; finish it first with shaker resume " + dir);
+    if (!std::filesystem::exists(dir + "/summary.json"))
+      throw InputError(dir + ": holds no finished run to extend");
+    path = dir + "/" + kExtendFile;
+    if (!std::filesystem::exists(path))
+      throw InputError(dir + ": has no " + kExtendFile +
+                       " (runs before this version, and runs tracing positions, cannot be extended)");
+  } else if (std::filesystem::exists(dir + "/summary.json") && !std::filesystem::exists(path)) {
+    throw InputError(dir + ": the run is complete; nothing to resume (extend it with --more-cycles C)");
+  }
   if (!std::filesystem::is_directory(dir)) throw InputError(dir + ": not a run directory");
   const DirectoryLock lock(dir, "resume");
   refuse_irregular_file(path, "a checkpoint");
@@ -159,6 +178,11 @@ int command_resume(const std::vector<std::string>& args) {
   buffer << in.rdbuf();
   ArchiveReader archive(unseal(buffer.str(), path), path);
   CheckpointHeader header = read_checkpoint_header(archive);
+  if (extend) {
+    // The same run with more averaged cycles: its scene says so, and so does every checkpoint from here.
+    const Scene was = default_scene(header.scene_overrides);
+    header.scene_overrides.push_back("average_cycles=" + exact_value(was.average_cycles + more));
+  }
   Scene scene = default_scene(header.scene_overrides);
   // Built from a placeholder at the run's start time (load() replaces every sphere): placing the seeded
   // layer again could fail (a dense --initial run) and is not needed.
@@ -168,6 +192,7 @@ int command_resume(const std::vector<std::string>& args) {
   options.out_dir = dir;
   options.quiet = vm.count("quiet") > 0;
   options.progress_every_seconds = progress_every(vm);
+  if (extend) options.command_line += " && shaker resume " + dir + " --more-cycles " + exact_value(more);
   RunSummary r = resume_scene(*backend, scene, options, archive);
   return report_run(r, *backend, scene, options, vm.count("json") > 0);
 }

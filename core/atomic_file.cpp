@@ -1,10 +1,28 @@
 #include "core/atomic_file.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
 namespace shaker {
+
+namespace {
+// fsync of a file or directory by path; cluster filesystems lose a renamed file whose data or directory
+// entry was never synced.
+void sync_path(const std::string& path, bool directory) {
+  const int fd = ::open(path.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
+  if (fd < 0) throw std::runtime_error("cannot open " + path + " to sync it");
+  const int status = ::fsync(fd), error = errno;
+  ::close(fd);
+  // Some filesystems refuse fsync on a directory (EINVAL): nothing more can be done there.
+  if (status != 0 && !(directory && error == EINVAL)) throw std::runtime_error("cannot sync " + path);
+}
+}  // namespace
 
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& writer) {
   std::string tmp = path + ".partial";
@@ -15,8 +33,13 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
     out.flush();
     if (!out) throw std::runtime_error("error while writing " + tmp);
   }
+  std::string dir = std::filesystem::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  sync_path(tmp, false);
+  sync_path(dir, true);
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  sync_path(dir, true);
 }
 
 }  // namespace shaker

@@ -226,11 +226,11 @@ struct RunLoop {
     if (backend.time() != expected) a.fail("backend time disagrees with the run's progress");
   }
 
-  void checkpoint() const {
+  void checkpoint(const std::string& name = kCheckpointFile) const {
     ArchiveWriter a;
     save(a);
     // The previous checkpoint stays in place until the new one is complete (rename is atomic).
-    write_atomically(options.out_dir + "/checkpoint.bin", [&](std::ostream& out) { out << seal(a.bytes()); });
+    write_atomically(options.out_dir + "/" + name, [&](std::ostream& out) { out << seal(a.bytes()); });
   }
 
   // Backend-independent watchdogs on every sample: non-finite values, a speed the drive cannot explain, a
@@ -348,7 +348,9 @@ struct RunLoop {
     backend.advance_to(t_end);
     progress.finish();
     RunSummary r;
-    r.gamma = gamma;
+    // Gamma at the middle of the averaging window, from the drive (so that an extended run reports the
+    // window it now has).
+    r.gamma = avg_cycles > 0 ? drive.gamma(t0 + (eq_cycles + 0.5 * avg_cycles) * period) : gamma;
     r.T_H = obs.horizontal_temperature();
     r.T_V = obs.vertical_temperature();
     r.kurtosis = obs.kurtosis();
@@ -370,8 +372,11 @@ struct RunLoop {
     r.wall_seconds =
         wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     if (!options.out_dir.empty()) {
+      // The finished run's complete state, before summary.json marks the directory complete: what
+      // resume --more-cycles continues from.
+      if (!options.trace_positions) checkpoint(kExtendFile);
       write_outputs(options.out_dir, backend, scene, r, obs, phases, rows, options);
-      std::filesystem::remove(options.out_dir + "/checkpoint.bin");
+      std::filesystem::remove(options.out_dir + "/" + kCheckpointFile);
     }
     return r;
   }

@@ -39,6 +39,12 @@ struct RunSummary {
 // A requested stop ends the run with RunInterrupted after the checkpoint is written.
 RunSummary run_scene(Backend& backend, const Scene& scene, const RunOptions& options);
 
+// In a run directory: the checkpoint of an unfinished run, and the final state of a finished one (every
+// accumulator too), from which `shaker resume DIR --more-cycles C` extends it as if it had been asked for C
+// more averaged cycles from the start. Runs that trace positions (positions.csv) write no extend file.
+inline constexpr const char* kCheckpointFile = "checkpoint.bin";
+inline constexpr const char* kExtendFile = "extend.bin";
+
 class RunInterrupted : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

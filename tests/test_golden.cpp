@@ -130,8 +130,11 @@ std::map<std::string, std::string> comparable_tree(const fs::path& root, bool sk
     if (!entry.is_regular_file()) continue;
     const fs::path rel = fs::relative(entry.path(), root);
     const std::string ext = rel.extension().string();
-    // Images, gnuplot's chatter, and the directory lock (it holds the writer's PID).
-    if (ext == ".png" || rel.filename() == "gnuplot.log" || rel.filename() == ".shaker.lock") continue;
+    // Images, gnuplot's chatter, the directory lock (it holds the writer's PID) and the extend file (it holds
+    // the revision; test_resume checks that extending from it equals the longer run).
+    if (ext == ".png" || rel.filename() == "gnuplot.log" || rel.filename() == ".shaker.lock" ||
+        rel.filename() == "extend.bin")
+      continue;
     if (skip_point_dirs && rel.string().find("point_") != std::string::npos) continue;
     std::string text = normalise(rel, read(entry.path()), root.string());
     if (text.size() > 24 * 1024)

@@ -110,6 +110,41 @@ TEST_CASE("SIGKILL at a random moment, then resume: bit-identical to the uninter
   }
 }
 
+TEST_CASE("resume --more-cycles extends a finished run as if the cycles had been asked for from the start",
+          "[resume]") {
+  for (const char* backend : {"soft", "ed"}) {
+    INFO(backend);
+    const std::string reference = temp(std::string("extend_ref_") + backend);
+    const std::string dir = temp(std::string("extend_") + backend);
+    REQUIRE(wait_for(spawn(run_args(backend, reference))) == 0);  // 60 averaged cycles
+    auto shorter = run_args(backend, dir);
+    for (auto& arg : shorter)
+      if (arg == "average_cycles=60") arg = "average_cycles=40";
+    REQUIRE(wait_for(spawn(shorter)) == 0);
+    CHECK(read(dir + "/observables.csv") != read(reference + "/observables.csv"));
+    CHECK(wait_for(spawn({"resume", dir, "--quiet"})) == 2);  // complete: nothing to resume
+    CHECK(wait_for(spawn({"resume", dir, "--quiet", "--more-cycles", "0"})) == 2);
+    CHECK(wait_for(spawn({"resume", dir, "--quiet", "--more-cycles", "2.5"})) == 2);
+    // Two extensions in a row: 40 + 10 + 10.
+    REQUIRE(wait_for(spawn({"resume", dir, "--quiet", "--more-cycles", "10"})) == 0);
+    REQUIRE(wait_for(spawn({"resume", dir, "--quiet", "--more-cycles", "10"})) == 0);
+    CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
+    CHECK(read(dir + "/observables.csv") == read(reference + "/observables.csv"));
+    CHECK(read(dir + "/histograms.csv") == read(reference + "/histograms.csv"));
+    CHECK(read(dir + "/phase_resolved.csv") == read(reference + "/phase_resolved.csv"));
+    CHECK(comparable_summary(dir) == comparable_summary(reference));
+    CHECK_FALSE(fs::exists(dir + "/checkpoint.bin"));
+  }
+  // An unfinished run is finished first, not extended.
+  const std::string unfinished = temp("extend_unfinished");
+  pid_t pid = spawn(run_args("soft", unfinished));
+  for (int k = 0; k < 5000 && !fs::exists(unfinished + "/checkpoint.bin"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  kill(pid, SIGKILL);
+  wait_for(pid);
+  CHECK(wait_for(spawn({"resume", unfinished, "--quiet", "--more-cycles", "5"})) == 2);
+}
+
 TEST_CASE("SIGINT, SIGTERM and SIGHUP write a checkpoint and exit cleanly, and resume finishes the run",
           "[resume]") {
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {  // SIGHUP used to kill the run without a checkpoint
