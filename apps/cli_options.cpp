@@ -109,12 +109,13 @@ SweepOptions sweep_options_from(const boost::program_options::variables_map& vm)
   return o;
 }
 
-void add_sweep_options(boost::program_options::options_description& desc) {
+void add_sweep_options(boost::program_options::options_description& desc,
+                       const std::string& default_schedule) {
   desc.add_options()("backend,b", po::value<std::string>()->default_value("soft"), "soft or ed")(
       "mode", po::value<std::string>()->default_value("quasistatic"),
       "quasistatic (each Gamma from the previous state) or ramp (the paper's A/A0 = 1 - t/tau)")(
       "gammas", po::value<std::string>(),
-      "comma-separated Gamma schedule, descending (default: 25 points 6 .. 0.5)")(
+      ("comma-separated Gamma schedule, descending (default: " + default_schedule + ")").c_str())(
       "quick", "the short schedule (13 points)")(
       "jobs,j", po::value<int>(),
       "parallel sweeps per process (default: all cores, shared among the MPI ranks on a node)");

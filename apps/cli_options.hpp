@@ -26,7 +26,9 @@ State initial_from(const boost::program_options::variables_map& vm, const Scene&
 
 std::vector<double> number_list(const std::string& text, const std::string& option);
 std::vector<long long> seed_list(const std::string& text);
-void add_sweep_options(boost::program_options::options_description& desc);
+// default_schedule: what --gammas defaults to, as its help states it.
+void add_sweep_options(boost::program_options::options_description& desc,
+                       const std::string& default_schedule);
 SweepOptions sweep_options_from(const boost::program_options::variables_map& vm);
 int jobs_from(const boost::program_options::variables_map& vm);
 

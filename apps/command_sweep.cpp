@@ -19,7 +19,7 @@ namespace shaker {
 int command_sweep(const std::vector<std::string>& args) {
   po::options_description desc("shaker sweep options");
   add_scene_options(desc);
-  add_sweep_options(desc);
+  add_sweep_options(desc, "25 points 6 .. 0.5");
   desc.add_options()("seeds", po::value<std::string>()->default_value("1"),
                      "comma-separated seeds, run in parallel")(
       "out,o", po::value<std::string>()->default_value(""),

@@ -87,7 +87,7 @@ int command_phase_diagram(const std::vector<std::string>& args) {
                      "layer starts from a lattice unless the scene sets layout)")(
       "nu", po::value<std::string>()->default_value(default_nu), "comma-separated plate frequencies, Hz")(
       "seeds", po::value<std::string>()->default_value("1,2"), "comma-separated seeds at every grid point");
-  add_sweep_options(desc);
+  add_sweep_options(desc, default_gammas);
   desc.add_options()("out,o", po::value<std::string>()->default_value("phase-diagram"),
                      "directory: phase_diagram.csv/.json/.png, sweeps.csv, rho_R_nu_F/seed_K/")(
       "part", po::value<std::string>(),
@@ -101,8 +101,7 @@ int command_phase_diagram(const std::vector<std::string>& args) {
             "A Gamma sweep at every (rho, nu) and seed; Gamma_c at each point is the mean of the "
             "seeds' fits, with\nthe larger of the standard error over seeds and the fits' combined "
             "errors. Under mpirun the sweeps\nare spread over the ranks; with --part K/P and "
-            "--collect, over a job array.\nDefault schedule (--gammas): " +
-                std::string(default_gammas) + "\n");
+            "--collect, over a job array.\n");
   if (parsed.help) return 0;
   const po::variables_map& vm = parsed.vm;
   const std::string scene_path = vm["scene"].as<std::string>(), out = vm["out"].as<std::string>();

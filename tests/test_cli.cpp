@@ -68,6 +68,11 @@ TEST_CASE("help answers for every subcommand", "[cli]") {
     CHECK(same.status == 0);
     CHECK(same.output == h.output);
   }
+  // One default schedule per subcommand, the one it uses (phase-diagram's help used to state two).
+  Result pd = shell("phase-diagram --help");
+  CHECK(pd.output.find("25 points") == std::string::npos);
+  CHECK(pd.output.find("(default: 1.4,1.2,") != std::string::npos);
+  CHECK(shell("sweep --help").output.find("(default: 25 points 6 .. 0.5)") != std::string::npos);
   Result v = shell("--version");
   CHECK(v.status == 0);
   CHECK(v.output.rfind("shaker ", 0) == 0);
