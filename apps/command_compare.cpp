@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "apps/backend_registry.hpp"
 #include "apps/cli_options.hpp"
@@ -10,6 +11,7 @@
 #include "core/directory_lock.hpp"
 #include "core/initial_state.hpp"
 #include "core/run_fields.hpp"
+#include "core/spring_dashpot.hpp"
 
 namespace po = boost::program_options;
 
@@ -62,6 +64,41 @@ int command_compare(const std::vector<std::string>& args) {
   row("kurtosis", r[0].kurtosis, r[1].kurtosis, 1);
   row("P0 (with plate)", r[0].with_plate, r[1].with_plate, 1);
   std::cout << "wall seconds        " << r[0].wall_seconds << "  " << r[1].wall_seconds << "\n";
+  // The two collision laws side by side: a difference above is a difference of law unless these agree.
+  const double soft_e[2] = {restitution(scene, ContactGeometry::pair),
+                            restitution(scene, ContactGeometry::wall)};
+  const double soft_beta[2] = {tangential_restitution(scene, ContactGeometry::pair),
+                               tangential_restitution(scene, ContactGeometry::wall)};
+  const Counters& ed = r[1].counters;
+  const double ed_e[2] = {ed.at("restitution_pair"), ed.at("restitution_wall")};
+  const double ed_beta[2] = {ed.at("tangential_restitution_pair"), ed.at("tangential_restitution_wall")};
+  auto law = [](const double* e, const double* beta) {
+    std::ostringstream text;
+    text << std::setprecision(4) << std::left << std::setw(8) << e[0] << std::setw(8) << e[1];
+    for (int k = 0; k < 2; ++k)
+      text << std::setw(8)
+           << (beta[k] == -1 ? std::string("smooth")
+                             : (std::ostringstream() << std::setprecision(4) << beta[k]).str());
+    return text.str();
+  };
+  std::cout << "collision laws      restitution     tangential restitution\n"
+            << "                    pair    plate   pair    plate\n";
+  std::cout << "  soft              " << law(soft_e, soft_beta) << "(from Y, gamma_n, gamma_s)\n";
+  std::cout << "  ed                " << law(ed_e, ed_beta) << "\n";
+  std::cout << "  ed remedies (share of the collisions each could touch):";
+  for (const auto& [name, value] : ed)
+    if (name.rfind("remedy_", 0) == 0 && name.size() > 9 && name.substr(name.size() - 9) == "_fraction")
+      std::cout << " " << name.substr(7, name.size() - 16) << " " << 100 * value << "%";
+  std::cout << "\n";
+  const double tolerance = 1e-6;
+  bool differ = false;
+  for (int k = 0; k < 2; ++k)
+    differ = differ || std::abs(soft_e[k] - ed_e[k]) > tolerance ||
+             std::abs(soft_beta[k] - ed_beta[k]) > tolerance;
+  if (differ)
+    std::cout
+        << "note: the two laws differ, so the differences above mix law and method; --set match=soft gives "
+           "the event-driven backend the soft law's restitutions (e and beta)\n";
   for (const auto& run : r)
     for (const std::string& warning : remedy_warnings(run.counters)) std::cout << warning << "\n";
   return 0;

@@ -77,6 +77,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   options.out_dir = p.vm["out"].as<std::string>();
   options.quiet = p.vm.count("quiet") > 0;
   options.progress_every_seconds = progress_every(p.vm);
+  options.extendable = true;
   options.snapshot_every_cycles = p.vm["snapshot-every"].as<double>();
   options.checkpoint_every_cycles = p.vm["checkpoint-every"].as<double>();
   // Counts of cycles become integers: inf or 1e30 used to overflow into "every cycle".
@@ -192,6 +193,7 @@ int command_resume(const std::vector<std::string>& args) {
   options.out_dir = dir;
   options.quiet = vm.count("quiet") > 0;
   options.progress_every_seconds = progress_every(vm);
+  options.extendable = true;
   if (extend) options.command_line += " && shaker resume " + dir + " --more-cycles " + exact_value(more);
   RunSummary r = resume_scene(*backend, scene, options, archive);
   return report_run(r, *backend, scene, options, vm.count("json") > 0);

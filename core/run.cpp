@@ -374,7 +374,7 @@ struct RunLoop {
     if (!options.out_dir.empty()) {
       // The finished run's complete state, before summary.json marks the directory complete: what
       // resume --more-cycles continues from.
-      if (!options.trace_positions) checkpoint(kExtendFile);
+      if (options.extendable && !options.trace_positions) checkpoint(kExtendFile);
       write_outputs(options.out_dir, backend, scene, r, obs, phases, rows, options);
       std::filesystem::remove(options.out_dir + "/" + kCheckpointFile);
     }

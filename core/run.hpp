@@ -15,6 +15,7 @@ struct RunOptions {
   std::string out_dir;                 // empty: write nothing
   bool quiet = false;                  // no progress line
   double progress_every_seconds = 30;  // off a terminal: a plain progress line this often (0: none)
+  bool extendable = false;             // leave kExtendFile at the end (single runs; not sweep points)
   double snapshot_every_cycles = 0;    // 0: only final.xyz
   bool trace_positions = false;        // positions.csv: x, y of every sphere once per averaged cycle (Fig. 1)
   double checkpoint_every_cycles = 0;  // 0: checkpoint only when stopped by a signal
@@ -41,7 +42,8 @@ RunSummary run_scene(Backend& backend, const Scene& scene, const RunOptions& opt
 
 // In a run directory: the checkpoint of an unfinished run, and the final state of a finished one (every
 // accumulator too), from which `shaker resume DIR --more-cycles C` extends it as if it had been asked for C
-// more averaged cycles from the start. Runs that trace positions (positions.csv) write no extend file.
+// more averaged cycles from the start. Written by `run` and `resume` (RunOptions::extendable), not by the
+// points of sweeps, where it would multiply the disk a sweep needs, nor by runs that trace positions.
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kExtendFile = "extend.bin";
 

@@ -69,7 +69,7 @@ bool is_count(const std::string& name) {
            name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
   };
   return !(ends("_fraction") || ends("_over_R") || ends("_s") || name == "dt" ||
-           name.rfind("restitution", 0) == 0);
+           name.find("restitution") != std::string::npos);
 }
 
 std::vector<std::string> remedy_warnings(const Counters& counters) {

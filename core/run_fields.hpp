@@ -16,7 +16,7 @@ inline double temperature_ratio(const RunSummary& r) {
 }
 
 // Whether a counter counts (a whole number, written as a JSON integer) rather than measures: measures carry
-// their unit or ratio in the name (_fraction, _over_R, _s, restitution_*, dt).
+// their unit or ratio in the name (_fraction, _over_R, _s, restitution, dt).
 bool is_count(const std::string& counter);
 
 // One line per collapse remedy that touched more than 1% of the events it could (counters named

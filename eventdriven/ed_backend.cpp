@@ -546,6 +546,8 @@ Counters EventDrivenBackend::counters() const {
   c["initial_max_displacement_over_R"] = initial_max_displacement_ / R_;
   c["restitution_pair"] = e_;
   c["restitution_wall"] = e_wall_;
+  c["tangential_restitution_pair"] = beta_;  // -1: smooth
+  c["tangential_restitution_wall"] = beta_wall_;
   c["tc_model_s"] = tc_;
   c["rest_speed_m_s"] = rest_speed_;
   return c;

@@ -154,6 +154,20 @@ TEST_CASE("reproduce --quick on a tiny layer writes the report and the six figur
     }
 }
 
+TEST_CASE("compare prints both collision laws and says when they differ", "[cli]") {
+  const std::string args =
+      "compare default --set N=300 --set equilibrate_cycles=2 --set average_cycles=2 --quiet";
+  Result r = shell(args);
+  REQUIRE(r.status == 0);
+  CHECK(r.output.find("collision laws") != std::string::npos);
+  CHECK(r.output.find("smooth") != std::string::npos);  // the default event-driven law: e = 0.95, smooth
+  CHECK(r.output.find("ed remedies") != std::string::npos);
+  CHECK(r.output.find("match=soft") != std::string::npos);
+  Result matched = shell(args + " --set match=soft");
+  REQUIRE(matched.status == 0);
+  CHECK(matched.output.find("the two laws differ") == std::string::npos);
+}
+
 TEST_CASE("sweep and compare answer bad input with status 2", "[cli][sweep]") {
   CHECK(shell("sweep default --gammas 2,x").status == 2);
   CHECK(shell("sweep default --backend nope").status == 2);

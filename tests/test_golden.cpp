@@ -131,7 +131,7 @@ std::map<std::string, std::string> comparable_tree(const fs::path& root, bool sk
     const fs::path rel = fs::relative(entry.path(), root);
     const std::string ext = rel.extension().string();
     // Images, gnuplot's chatter, the directory lock (it holds the writer's PID) and the extend file (it holds
-    // the revision; test_resume checks that extending from it equals the longer run).
+    // the revision and the wall time; test_resume checks that extending from it equals the longer run).
     if (ext == ".png" || rel.filename() == "gnuplot.log" || rel.filename() == ".shaker.lock" ||
         rel.filename() == "extend.bin")
       continue;
