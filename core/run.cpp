@@ -54,6 +54,16 @@ struct CycleRow {
   bool averaging;
 };
 
+// observables.csv, one row per cycle: written whole at the end, and grown cycle by cycle while the run goes
+// (observables.csv.partial), so that a batch job's progress can be read and plotted.
+void write_observables_header(std::ostream& out) {
+  out << "cycle,time_s,Gamma,T_H_m2s2,T_V_m2s2,kurtosis,z_max_m,window\n" << std::setprecision(10);
+}
+void write_observables_row(std::ostream& out, const CycleRow& row) {
+  out << row.cycle << "," << row.time << "," << row.gamma << "," << row.t_h << "," << row.t_v << ","
+      << row.kurtosis << "," << row.z_max << "," << (row.averaging ? "average" : "equilibrate") << "\n";
+}
+
 nlohmann::json histogram_json(const Histogram& h) {
   return {{"centres", h.centres}, {"density", h.density}};
 }
@@ -62,10 +72,8 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
                    const VelocityObserver& obs, const PhaseProfile& phases, const std::vector<CycleRow>& rows,
                    const RunOptions& options) {
   write_atomically(dir + "/observables.csv", [&](std::ostream& out) {
-    out << "cycle,time_s,Gamma,T_H_m2s2,T_V_m2s2,kurtosis,z_max_m,window\n" << std::setprecision(10);
-    for (const auto& row : rows)
-      out << row.cycle << "," << row.time << "," << row.gamma << "," << row.t_h << "," << row.t_v << ","
-          << row.kurtosis << "," << row.z_max << "," << (row.averaging ? "average" : "equilibrate") << "\n";
+    write_observables_header(out);
+    for (const auto& row : rows) write_observables_row(out, row);
   });
   write_atomically(dir + "/histograms.csv", [&](std::ostream& out) {
     Histogram hx = obs.vx_histogram(), hz = obs.vz_histogram();
@@ -274,6 +282,13 @@ struct RunLoop {
       trace.open(trace_path + ".partial");
       trace << "cycle,x_m,y_m\n" << std::setprecision(8);
     }
+    std::ofstream live_rows;  // the rows so far (all of them again after a resume), flushed each cycle
+    if (!options.out_dir.empty()) {
+      live_rows.open(options.out_dir + "/observables.csv.partial", std::ios::trunc);
+      write_observables_header(live_rows);
+      for (const auto& row : rows) write_observables_row(live_rows, row);
+      live_rows.flush();
+    }
     ProgressLine progress(!options.quiet, period, options.progress_every_seconds);
     const long every =
         options.checkpoint_every_cycles > 0 ? std::max(1L, std::lround(options.checkpoint_every_cycles)) : 0;
@@ -320,6 +335,7 @@ struct RunLoop {
       rows.push_back({double(c), t0 + c * period, drive.gamma(t0 + c * period),
                       cycle.horizontal_square / sphere_seconds, 2 * cycle.vertical_square / sphere_seconds,
                       m2 > 0 ? m4 / (m2 * m2) : 0.0, zmax, averaging});
+      if (live_rows.is_open()) write_observables_row(live_rows, rows.back()), live_rows.flush();
       if (c == eq_cycles) gamma = drive.gamma(t0 + (eq_cycles + 0.5 * avg_cycles) * period);
       if (!options.out_dir.empty() && options.snapshot_every_cycles > 0 &&
           (c + 1) % std::max(1L, std::lround(options.snapshot_every_cycles)) == 0) {
@@ -347,6 +363,7 @@ struct RunLoop {
     }
     backend.advance_to(t_end);
     progress.finish();
+    live_rows.close();  // write_outputs writes observables.csv whole, through the same .partial name
     RunSummary r;
     // Gamma at the middle of the averaging window, from the drive (so that an extended run reports the
     // window it now has).

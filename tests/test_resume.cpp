@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cstring>
@@ -96,6 +97,11 @@ TEST_CASE("SIGKILL at a random moment, then resume: bit-identical to the uninter
         continue;  // too late or too early
       // An interrupted directory is never taken for a complete one.
       CHECK_FALSE(fs::exists(dir + "/summary.json"));
+      // The rows made so far are on disk, marked incomplete, and are the start of the finished table.
+      const std::string live = read(dir + "/observables.csv.partial"),
+                        whole = read(reference + "/observables.csv");
+      CHECK(std::count(live.begin(), live.end(), '\n') >= 2);  // the header and at least one cycle
+      CHECK(whole.compare(0, live.size(), live) == 0);
       // The first soft resume runs on two threads: the numbers must not notice.
       const std::string threads = std::string(backend) == "soft" && resumed == 0 ? "2" : "1";
       REQUIRE(wait_for(spawn({"resume", dir, "--quiet", "--threads", threads})) == 0);
