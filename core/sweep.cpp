@@ -48,6 +48,16 @@ SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State
   // Begin at a quarter cycle, where the plate height is zero whatever the amplitude.
   state.time = (std::floor(state.time * base.nu) + 0.25) / base.nu;
   if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
+  // The table grows point by point while the sweep goes (sweep.csv.partial); write_sweep writes it whole.
+  std::ofstream live_table;
+  if (!o.out_dir.empty()) {
+    live_table.open(o.out_dir + "/sweep.csv.partial", std::ios::trunc);
+    live_table << sweep_csv_header() << std::flush;
+  }
+  auto add_point = [&](double gamma, const RunSummary& summary) {
+    result.points.push_back({gamma, summary});
+    if (live_table.is_open()) live_table << sweep_csv_row(gamma, summary) << std::flush;
+  };
   if (o.mode == SweepMode::quasistatic) {
     int index = 0;
     for (double gamma : o.gammas) {
@@ -58,7 +68,7 @@ SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State
       run.out_dir = point_dir(o.out_dir, index++, gamma);
       run.trace_positions = traced(o, gamma);
       RunSummary summary = run_scene(*backend, scene, run);
-      result.points.push_back({gamma, summary});
+      add_point(gamma, summary);
       state = backend->state();
       if (!o.quiet)
         std::fprintf(stderr, "  Gamma = %.3f  T_H = %.4g cm^2/s^2\n", gamma, summary.T_H.value * 1e4);
@@ -80,7 +90,7 @@ SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State
           drive.gamma(backend->time() + (window.equilibrate_cycles + 0.5 * window.average_cycles) / scene.nu);
       run.out_dir = point_dir(o.out_dir, index++, gamma_mid);
       RunSummary summary = run_scene(*backend, window, run);
-      result.points.push_back({summary.gamma, summary});
+      add_point(summary.gamma, summary);
       first = false;
     }
   }

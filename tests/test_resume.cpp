@@ -263,6 +263,11 @@ TEST_CASE("a sweep point interrupted by SIGINT resumes at its own Gamma", "[resu
   if (status == 0) return;        // finished before the signal
   CHECK(status == 128 + SIGINT);  // as run exits on a signal; it used to exit 3, as for a watchdog
   REQUIRE(fs::exists(point + "/checkpoint.bin"));
+  // The sweep's table holds the finished point already, marked incomplete: the header and Gamma = 1.
+  const std::string table = read(dir + "/seed_1/sweep.csv.partial");
+  CHECK(std::count(table.begin(), table.end(), '\n') == 2);
+  CHECK(table.find("\n1,") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/seed_1/sweep.csv"));
   REQUIRE(wait_for(spawn({"resume", point, "--quiet"})) == 0);
   std::istringstream rows(read(point + "/observables.csv"));
   std::string line;
