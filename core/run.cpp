@@ -64,6 +64,15 @@ void write_observables_row(std::ostream& out, const CycleRow& row) {
       << row.kurtosis << "," << row.z_max << "," << (row.averaging ? "average" : "equilibrate") << "\n";
 }
 
+// A snapshot's cycle (from the scene's start) and the plate's height, for viewers and readers.
+std::string frame_comment(const Scene& scene, double t) {
+  const Drive drive(scene);
+  std::ostringstream text;
+  text << std::setprecision(17) << "Cycle=" << std::llround(t * scene.nu)
+       << " plate_height=" << drive.plate_height(t);
+  return text.str();
+}
+
 nlohmann::json histogram_json(const Histogram& h) {
   return {{"centres", h.centres}, {"density", h.density}};
 }
@@ -82,7 +91,7 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
       out << hx.centres[k] << "," << hx.density[k] << "," << hz.centres[k] << "," << hz.density[k] << "\n";
   });
   write_atomically(dir + "/phase_resolved.csv", [&](std::ostream& out) { phases.write_csv(out); });
-  write_xyz_file(dir + "/final.xyz", backend.state());
+  write_xyz_file(dir + "/final.xyz", backend.state(), frame_comment(scene, backend.time()));
 
   nlohmann::json j;
   j["schema_version"] = kSummarySchemaVersion;
@@ -341,7 +350,7 @@ struct RunLoop {
           (c + 1) % std::max(1L, std::lround(options.snapshot_every_cycles)) == 0) {
         std::ostringstream name;
         name << options.out_dir << "/snapshot_" << std::setw(7) << std::setfill('0') << (c + 1) << ".xyz";
-        write_xyz_file(name.str(), backend.state());
+        write_xyz_file(name.str(), backend.state(), frame_comment(scene, backend.time()));
       }
       next_cycle = c + 1;
       const bool stop = g_stop_signal.load() != 0;

@@ -1,5 +1,6 @@
 #include "core/xyz_io.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -15,7 +16,11 @@
 namespace shaker {
 
 namespace {
-constexpr const char* kProperties = "species:S:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3";
+// Species X: ASE's dummy element (S would be read as sulfur); OVITO takes it as a type name. id: the
+// sphere's number, as in every message. The layout before the id column is still read.
+constexpr const char* kProperties = "species:S:1:id:I:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3";
+constexpr const char* kPropertiesWithoutId = "species:S:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3";
+constexpr const char* kSpecies = "X";
 
 void put(std::string& line, double v) {
   char buf[32];
@@ -52,7 +57,10 @@ void write_xyz(std::ostream& out, const State& s, const std::string& extra_comme
   out << s.size() << "\n";
   std::string header = "Lattice=\"";
   char buf[128];
-  double height = 1000 * s.radius;  // nominal; there is no ceiling
+  // No ceiling: a cell just above the highest sphere (in whole 10 R, at least 10 R) frames the layer in a
+  // viewer.
+  const double top = s.size() > 0 ? s.z.maxCoeff() + s.radius : 0.0, step = 10 * s.radius;
+  const double height = std::max(step, std::ceil(top / step) * step);
   std::snprintf(buf, sizeof buf, "%.17g 0 0 0 %.17g 0 0 0 %.17g", s.box, s.box, height);
   header += buf;
   header += "\" Properties=";
@@ -64,7 +72,8 @@ void write_xyz(std::ostream& out, const State& s, const std::string& extra_comme
   out << header << "\n";
   std::string line;
   for (int i = 0; i < s.size(); ++i) {
-    line = "S";
+    line = kSpecies;
+    line += ' ' + std::to_string(i);
     for (double v : {s.x[i], s.y[i], s.z[i], s.radius, s.vx[i], s.vy[i], s.vz[i], s.wx[i], s.wy[i], s.wz[i]})
       put(line, v);
     line.push_back('\n');
@@ -92,8 +101,11 @@ State read_xyz(std::istream& in, const std::string& name) {
   }
   if (!std::getline(in, line)) fail(2, "missing comment line");
   std::string value;
-  if (!comment_value(line, "Properties", value) || value != kProperties)
-    fail(2, std::string("Properties must be ") + kProperties);
+  if (!comment_value(line, "Properties", value) || (value != kProperties && value != kPropertiesWithoutId))
+    fail(2, std::string("Properties must be ") + kProperties + " (or, without id, " + kPropertiesWithoutId +
+                ")");
+  const bool with_id = value == kProperties;
+  const int columns = with_id ? 12 : 11;
   State s;
   if (!comment_value(line, "Lattice", value)) fail(2, "missing Lattice=\"...\"");
   {
@@ -110,13 +122,14 @@ State read_xyz(std::istream& in, const std::string& name) {
   if (!comment_value(line, "Time", value) || !parse_double(value, s.time)) fail(2, "missing or bad Time=");
   // Grow as lines arrive: a short file that claims a huge count must fail at its end, not allocate first.
   std::vector<std::array<double, 10>> rows;
+  std::vector<long long> ids;
   for (long long i = 0; i < n; ++i) {
     long line_no = 3 + i;
     if (!std::getline(in, line))
       fail(line_no, "file ends after " + std::to_string(i) + " of " + std::to_string(n) + " particles");
     std::string_view rest(line);
     double v[10];
-    int count = 0;
+    int count = 0, tokens = 0;
     size_t pos = 0;
     bool first = true;
     while (pos < rest.size()) {
@@ -125,19 +138,27 @@ State read_xyz(std::istream& in, const std::string& name) {
       size_t end = pos;
       while (end < rest.size() && rest[end] != ' ' && rest[end] != '\t' && rest[end] != '\r') ++end;
       std::string_view tok = rest.substr(pos, end - pos);
+      ++tokens;
       if (first) {
         first = false;
+      } else if (with_id && ids.size() == static_cast<size_t>(i)) {
+        long long id = -1;
+        auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), id);
+        if (ec != std::errc() || ptr != tok.data() + tok.size() || id < 0 || id >= n)
+          fail(line_no, "column 2 (id) is not a whole number in [0, " + std::to_string(n - 1) + "]");
+        ids.push_back(id);
       } else {
-        if (count >= 10) fail(line_no, "more than 11 columns");
+        if (count >= 10) fail(line_no, "more than " + std::to_string(columns) + " columns");
         if (!parse_double(tok, v[count]))
-          fail(line_no, "column " + std::to_string(count + 2) + " is not a finite number");
+          fail(line_no, "column " + std::to_string(count + columns - 9) + " is not a finite number");
         ++count;
       }
       pos = end;
     }
-    if (count != 10)
-      fail(line_no, "expected 11 columns (species x y z radius vx vy vz wx wy wz), got " +
-                        std::to_string(count + (first ? 0 : 1)));
+    if (count != 10 || (with_id && ids.size() != static_cast<size_t>(i + 1)))
+      fail(line_no, std::string("expected ") + std::to_string(columns) + " columns (species " +
+                        (with_id ? "id " : "") + "x y z radius vx vy vz wx wy wz), got " +
+                        std::to_string(tokens));
     if (!(v[3] > 0)) fail(line_no, "radius must be > 0");
     if (i == 0)
       s.radius = v[3];
@@ -150,8 +171,15 @@ State read_xyz(std::istream& in, const std::string& name) {
     rows.push_back(row);
   }
   s.resize(static_cast<int>(n));
-  for (long long i = 0; i < n; ++i) {
-    const auto& v = rows[i];
+  // Rows may come in any order; each id once.
+  std::vector<char> seen(with_id ? n : 0, 0);
+  for (long long i = 0; i < n && with_id; ++i) {
+    if (seen[ids[i]]) fail(3 + i, "id " + std::to_string(ids[i]) + " appears twice");
+    seen[ids[i]] = 1;
+  }
+  for (long long row = 0; row < n; ++row) {
+    const long long i = with_id ? ids[row] : row;
+    const auto& v = rows[row];
     s.x[i] = v[0], s.y[i] = v[1], s.z[i] = v[2];
     s.vx[i] = v[4], s.vy[i] = v[5], s.vz[i] = v[6];
     s.wx[i] = v[7], s.wy[i] = v[8], s.wz[i] = v[9];

@@ -31,8 +31,50 @@ TEST_CASE("extended XYZ header is what OVITO and ASE read", "[xyz]") {
   std::getline(buffer, comment);
   CHECK(first == "3");
   CHECK(comment.find("Lattice=\"") == 0);
-  CHECK(comment.find("Properties=species:S:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3") != std::string::npos);
+  CHECK(comment.find("Properties=species:S:1:id:I:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3") !=
+        std::string::npos);
   CHECK(comment.find("pbc=\"T T F\"") != std::string::npos);
+  // Species X (ASE's dummy element; S was read as sulfur), then the sphere's number.
+  std::string row;
+  std::getline(buffer, row);
+  CHECK(row.rfind("X 0 ", 0) == 0);
+  // A cell that frames the layer: whole 10 R just above the highest sphere, not 1000 R.
+  const State st = initial_state(s);
+  const double height = std::stod(comment.substr(comment.rfind(' ', comment.find('"', 9) - 1) + 1));
+  CHECK(height >= st.z.maxCoeff() + st.radius);
+  CHECK(height <= st.z.maxCoeff() + st.radius + 10 * st.radius);
+}
+
+TEST_CASE("extended XYZ rows are placed by their id, and files without ids still read", "[xyz]") {
+  Scene s;
+  s.N = 5;
+  State st = initial_state(s);
+  std::stringstream buffer;
+  write_xyz(buffer, st);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(buffer, l);) lines.push_back(l);
+  std::swap(lines[2], lines[6]);  // the rows of spheres 0 and 4, exchanged
+  std::string swapped;
+  for (const auto& l : lines) swapped += l + "\n";
+  std::stringstream in(swapped);
+  CHECK(read_xyz(in, "swapped") == st);
+  // The layout before the id column: drop it from every row and from Properties.
+  std::string old_layout;
+  for (size_t k = 0; k < lines.size(); ++k) {
+    std::string l = lines[k];
+    if (k == 1) l.replace(l.find(":id:I:1"), 7, "");
+    if (k >= 2) l.erase(l.find(' '), l.find(' ', l.find(' ') + 1) - l.find(' '));
+    old_layout += l + "\n";
+  }
+  std::stringstream old_in(old_layout);
+  State back = read_xyz(old_in, "old");
+  CHECK(back.x[0] == st.x[4]);  // without ids, rows are taken in order
+  // A repeated id is refused with its line.
+  lines[3] = "X 4" + lines[3].substr(lines[3].find(' ', 2));
+  std::string twice;
+  for (const auto& l : lines) twice += l + "\n";
+  std::stringstream twice_in(twice);
+  CHECK_THROWS_WITH(read_xyz(twice_in, "twice"), Catch::Contains("appears twice"));
 }
 
 TEST_CASE("malformed state files give one-line errors with the line number", "[xyz]") {
@@ -70,7 +112,7 @@ TEST_CASE("malformed state files give one-line errors with the line number", "[x
   CHECK(error_of(join(w)).find("f.xyz:4") != std::string::npos);
   w = v;
   w[4] = "S 1 2";
-  CHECK(error_of(join(w)).find("f.xyz:5: expected 11 columns") != std::string::npos);
+  CHECK(error_of(join(w)).find("f.xyz:5: expected 12 columns") != std::string::npos);
   w = v;
   w[2].replace(w[2].find(' ') + 1, 1, "n");
   CHECK(error_of(join(w)).find("f.xyz:3") != std::string::npos);
@@ -78,6 +120,6 @@ TEST_CASE("malformed state files give one-line errors with the line number", "[x
   w[1] = "Properties=pos:R:3";
   CHECK(error_of(join(w)).find("f.xyz:2") != std::string::npos);
   w = v;
-  w[2] = "S nan 0 0 1 0 0 0 0 0 0";
+  w[2] = "X 0 nan 0 0 1 0 0 0 0 0 0";
   CHECK(error_of(join(w)).find("finite") != std::string::npos);
 }
