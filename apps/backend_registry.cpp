@@ -13,29 +13,42 @@ using Maker = std::unique_ptr<Backend> (*)(const Scene&, const State&);
 struct Entry {
   const char* name;
   Maker make;
+  // Peak resident bytes per sphere, rounded up from `/usr/bin/time -f %M shaker run default --set N=200000`
+  // over one cycle (soft 489, event-driven 584; docs/RELIABILITY.md).
+  double bytes_per_sphere;
 };
 constexpr Entry kBackends[] = {
     {"soft",
      [](const Scene& s, const State& st) -> std::unique_ptr<Backend> {
        return std::make_unique<SoftSphereBackend>(s, st);
-     }},
+     },
+     550},
     {"ed",
      [](const Scene& s, const State& st) -> std::unique_ptr<Backend> {
        return std::make_unique<EventDrivenBackend>(s, st);
-     }},
+     },
+     650},
 };
 
-Maker find(const std::string& name) {
+const Entry& find_entry(const std::string& name) {
   for (const Entry& e : kBackends)
-    if (name == e.name) return e.make;
+    if (name == e.name) return e;
   std::string allowed;
   for (const Entry& e : kBackends) allowed += (allowed.empty() ? "" : ", ") + std::string(e.name);
   throw InputError("--backend " + name + ": unknown backend; allowed: " + allowed);
+}
+Maker find(const std::string& name) {
+  return find_entry(name).make;
 }
 }  // namespace
 
 std::unique_ptr<Backend> make_backend(const std::string& name, const Scene& scene, const State& initial) {
   return find(name)(scene, initial);
+}
+
+double run_memory_estimate(const std::string& name, const Scene& scene) {
+  constexpr double kProgram = 32.0 * (1 << 20);  // the program, its libraries and the fixed buffers
+  return kProgram + scene.N * find_entry(name).bytes_per_sphere;
 }
 
 BackendFactory backend_factory(const std::string& name) {

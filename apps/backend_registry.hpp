@@ -13,5 +13,7 @@ namespace shaker {
 std::unique_ptr<Backend> make_backend(const std::string& name, const Scene& scene, const State& initial);
 // The same as a factory for sweeps; refuses an unknown name at once.
 BackendFactory backend_factory(const std::string& name);
+// Peak memory of one run of the scene on the backend, an upper estimate from measured peak RSS.
+double run_memory_estimate(const std::string& name, const Scene& scene);
 
 }  // namespace shaker

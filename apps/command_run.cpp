@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/input_file.hpp"
+#include "core/memory_budget.hpp"
 #include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
 
@@ -70,6 +71,9 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   if (p.help) return 0;
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
   check_run_length(scene, p.vm["backend"].as<std::string>(), p.vm.count("long") > 0);
+  refuse_unless_memory_fits(
+      run_memory_estimate(p.vm["backend"].as<std::string>(), scene),
+      "run (N = " + std::to_string(scene.N) + ", " + p.vm["backend"].as<std::string>() + ")");
   State initial = initial_from(p.vm, scene);
   auto backend = make_backend(p.vm["backend"].as<std::string>(), scene, initial);
   backend->set_threads(p.vm["threads"].as<int>());
@@ -185,6 +189,8 @@ int command_resume(const std::vector<std::string>& args) {
     header.scene_overrides.push_back("average_cycles=" + exact_value(was.average_cycles + more));
   }
   Scene scene = default_scene(header.scene_overrides);
+  refuse_unless_memory_fits(run_memory_estimate(header.backend, scene),
+                            "resume (N = " + std::to_string(scene.N) + ")");
   // Built from a placeholder at the run's start time (load() replaces every sphere): placing the seeded
   // layer again could fail (a dense --initial run) and is not needed.
   auto backend = make_backend(header.backend, scene, placeholder_state(scene, header.start_time));

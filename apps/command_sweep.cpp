@@ -1,6 +1,7 @@
 // shaker sweep: Gamma sweeps of one scene over seeds.
 #include <unistd.h>
 
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 
@@ -11,6 +12,7 @@
 #include "apps/world.hpp"
 #include "core/directory_lock.hpp"
 #include "core/error.hpp"
+#include "core/memory_budget.hpp"
 
 namespace po = boost::program_options;
 
@@ -34,6 +36,10 @@ int command_sweep(const std::vector<std::string>& args) {
   int jobs = jobs_from(p.vm);
   o.quiet = !(seeds.size() == 1 && world::size() == 1 && isatty(STDERR_FILENO));
   const std::string backend = p.vm["backend"].as<std::string>(), out = p.vm["out"].as<std::string>();
+  const int at_once = std::min<int>(jobs, static_cast<int>(seeds.size()));
+  refuse_unless_memory_fits(
+      at_once * run_memory_estimate(backend, scene),
+      "sweep (" + std::to_string(at_once) + " at a time, N = " + std::to_string(scene.N) + ")");
   auto plan = seed_jobs(backend, scene, seeds, o, out);
   DirectoryLock lock;  // rank 0's: the other ranks write their seeds into it by design
   if (!out.empty() && world::rank() == 0) lock = DirectoryLock(out, "--out");

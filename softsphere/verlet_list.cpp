@@ -1,6 +1,7 @@
 #include "softsphere/verlet_list.hpp"
 
 #include <cmath>
+#include <exception>
 #include <utility>
 
 #ifdef _OPENMP
@@ -40,8 +41,10 @@ void VerletList::build(const double* x, const double* y, const double* z, int co
     // image shift is a property of the neighbouring cell, not of the pair. With threads, each takes a band
     // of cell rows and the bands are joined in row order: the list is the serial one.
     static constexpr int offsets[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};
+    // An exception may not leave a parallel region (std::terminate): the first is kept and thrown after it.
+    std::exception_ptr failure;
 #pragma omp parallel num_threads(threads) if (threads > 1)
-    {
+    try {
 #ifdef _OPENMP
       const int t = threads > 1 ? omp_get_thread_num() : 0, bands = threads > 1 ? omp_get_num_threads() : 1;
 #else
@@ -65,7 +68,11 @@ void VerletList::build(const double* x, const double* y, const double* z, int co
           }
         }
       }
+    } catch (...) {
+#pragma omp critical(shaker_list_failure)
+      if (!failure) failure = std::current_exception();
     }
+    if (failure) std::rethrow_exception(failure);
     int offset = 0;
     for (const auto& piece : pieces_) {
       for (int start : piece.row_start) row_pairs.push_back(offset + start);

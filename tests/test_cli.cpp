@@ -19,14 +19,18 @@ struct Result {
   int status;
   std::string output;
 };
-Result shell(const std::string& args) {
-  std::string cmd = std::string(SHAKER_BINARY) + " " + args + " 2>&1";
+// A shell line (its stderr with its stdout).
+Result shell_line(const std::string& line) {
+  std::string cmd = "(" + line + ") 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
   while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
   int status = pclose(pipe);
   return {WEXITSTATUS(status), out};
+}
+Result shell(const std::string& args) {
+  return shell_line(std::string(SHAKER_BINARY) + " " + args);
 }
 std::string temp(const std::string& name) {
   auto p = std::filesystem::temp_directory_path() / ("shaker_cli_" + std::to_string(getpid()) + "_" + name);
@@ -152,6 +156,33 @@ TEST_CASE("reproduce --quick on a tiny layer writes the report and the six figur
       INFO(f);
       CHECK(std::filesystem::file_size(dir + "/docs/figures/" + f + ".png") > 1000);
     }
+}
+
+TEST_CASE("a scene that cannot fit in memory is refused up front with the estimate", "[cli]") {
+#if defined(__SANITIZE_ADDRESS__)
+  WARN("not under AddressSanitizer, which reserves more address space than the limit below");
+#else
+  // N = 10^7 under a 4 GB address-space limit used to abort inside an OpenMP region (soft, exit 134) or
+  // print std::bad_alloc (event-driven, exit 1).
+  const std::string limit = "ulimit -v 4000000 && ";
+  for (const char* backend : {"soft", "ed"}) {
+    INFO(backend);
+    Result r = shell_line(limit + SHAKER_BINARY + " run default --backend " + backend +
+                          " --set N=10000000 --quiet --out " + temp("toolarge"));
+    CHECK(r.status == 2);
+    CHECK(r.output.find("GiB, more than the") != std::string::npos);
+    CHECK(r.output.find("(ulimit -v)") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(temp("toolarge")));
+  }
+  // Two sweeps at a time count twice.
+  Result sweep = shell_line(limit + SHAKER_BINARY + " sweep default --set N=4000000 --seeds 1,2 --jobs 2");
+  CHECK(sweep.status == 2);
+  CHECK(sweep.output.find("2 at a time") != std::string::npos);
+  // What fits still runs under the same limit.
+  CHECK(shell_line(limit + SHAKER_BINARY +
+                   " run default --set N=300 --set equilibrate_cycles=1 --set average_cycles=1 --quiet")
+            .status == 0);
+#endif
 }
 
 TEST_CASE("compare prints both collision laws and says when they differ", "[cli]") {
