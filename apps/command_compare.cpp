@@ -1,4 +1,5 @@
 // shaker compare: both backends from one initial state, and their differences in units of the error.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -10,6 +11,7 @@
 #include "apps/commands.hpp"
 #include "core/directory_lock.hpp"
 #include "core/initial_state.hpp"
+#include "core/memory_budget.hpp"
 #include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
 
@@ -28,6 +30,9 @@ int command_compare(const std::vector<std::string>& args) {
       parse(args, desc, "usage: shaker compare SCENE [--set KEY=VALUE ...] [--initial FILE] [--out DIR]");
   if (p.help) return 0;
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
+  // One backend at a time, beside the shared initial state.
+  refuse_unless_memory_fits(std::max(run_memory_estimate("soft", scene), run_memory_estimate("ed", scene)),
+                            "compare (N = " + std::to_string(scene.N) + ")");
   State initial = initial_from(p.vm, scene);
   std::string out = p.vm["out"].as<std::string>();
   const char* names[2] = {"soft", "ed"};

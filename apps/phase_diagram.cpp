@@ -21,6 +21,7 @@
 #include "core/atomic_file.hpp"
 #include "core/directory_lock.hpp"
 #include "core/error.hpp"
+#include "core/memory_budget.hpp"
 
 namespace po = boost::program_options;
 
@@ -135,7 +136,14 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   if (collect && part.count) throw InputError("--collect and --part: collect once, after every part");
   if (!collect && !part.count && std::filesystem::exists(out + "/phase_diagram.csv"))
     throw InputError("--out " + out + ": holds a phase diagram already; choose another directory");
-  const bool layout_given = scene_from_argument(scene_path, common).raw.count("layout") > 0;
+  const Scene base_scene = scene_from_argument(scene_path, common);
+  const bool layout_given = base_scene.raw.count("layout") > 0;
+  if (!collect) {
+    const int at_once = std::min<int>(threads, static_cast<int>(rhos.size() * nus.size() * seeds.size()));
+    refuse_unless_memory_fits(at_once * run_memory_estimate(backend, base_scene),
+                              "phase diagram (" + std::to_string(at_once) +
+                                  " sweeps at a time, N = " + std::to_string(base_scene.N) + ")");
+  }
 
   // Every scene is built (and so checked) before any work starts.
   std::vector<GridPoint> grid;

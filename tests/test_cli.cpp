@@ -178,6 +178,13 @@ TEST_CASE("a scene that cannot fit in memory is refused up front with the estima
   Result sweep = shell_line(limit + SHAKER_BINARY + " sweep default --set N=4000000 --seeds 1,2 --jobs 2");
   CHECK(sweep.status == 2);
   CHECK(sweep.output.find("2 at a time") != std::string::npos);
+  Result map =
+      shell_line(limit + SHAKER_BINARY +
+                 " phase-diagram default --set N=4000000 --rho 0.3,0.4 --nu 70 --seeds 1 --jobs 2 --out " +
+                 temp("toolarge_map"));
+  CHECK(map.status == 2);
+  CHECK(map.output.find("2 sweeps at a time") != std::string::npos);
+  CHECK(shell_line(limit + SHAKER_BINARY + " compare default --set N=7000000").status == 2);
   // What fits still runs under the same limit.
   CHECK(shell_line(limit + SHAKER_BINARY +
                    " run default --set N=300 --set equilibrate_cycles=1 --set average_cycles=1 --quiet")
