@@ -12,6 +12,7 @@
 #include "core/directory_lock.hpp"
 #include "core/initial_state.hpp"
 #include "core/memory_budget.hpp"
+#include "core/number_format.hpp"
 #include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
 
@@ -53,16 +54,15 @@ int command_compare(const std::vector<std::string>& args) {
   }
   std::cout << std::setprecision(4) << "both backends from the same initial state, Gamma = " << scene.Gamma
             << "\n";
-  std::cout << "quantity            soft                 ed                   ed - soft (sigma)\n";
+  std::cout << std::left << std::setw(20) << "quantity" << std::setw(24) << "soft" << std::setw(24) << "ed"
+            << "ed - soft (sigma)\n";
   auto row = [&](const char* name, Estimate a, Estimate b, double unit) {
     double diff = b.value - a.value, err = std::hypot(a.error, b.error);
-    std::cout << std::left << std::setw(20) << name << std::setw(21)
-              << (std::to_string(a.value * unit).substr(0, 8) + " +- " +
-                  std::to_string(a.error * unit).substr(0, 6))
-              << std::setw(21)
-              << (std::to_string(b.value * unit).substr(0, 8) + " +- " +
-                  std::to_string(b.error * unit).substr(0, 6))
-              << diff * unit << " (" << (err > 0 ? diff / err : 0) << ")\n";
+    std::cout << std::left << std::setw(20) << name << std::setw(24)
+              << with_error(a.value * unit, a.error * unit) << std::setw(24)
+              << with_error(b.value * unit, b.error * unit) << with_error(diff * unit, err * unit) << " ("
+              << std::setprecision(2) << std::fixed << (err > 0 ? diff / err : 0) << ")\n"
+              << std::defaultfloat << std::setprecision(4);
   };
   row("T_H [cm^2/s^2]", r[0].T_H, r[1].T_H, 1e4);
   row("T_V [cm^2/s^2]", r[0].T_V, r[1].T_V, 1e4);

@@ -13,6 +13,7 @@
 #include "core/directory_lock.hpp"
 #include "core/error.hpp"
 #include "core/memory_budget.hpp"
+#include "core/number_format.hpp"
 
 namespace po = boost::program_options;
 
@@ -55,15 +56,18 @@ int command_sweep(const std::vector<std::string>& args) {
       ++failures;
       continue;
     }
-    std::cout << "seed " << seeds[k] << " (" << r.wall_seconds
-              << " s):\n  Gamma    T_H cm2/s2      T_V cm2/s2      kappa  P0\n";
+    std::cout << "seed " << seeds[k] << " (" << r.wall_seconds << " s):\n"
+              << std::left << "  " << std::setw(7) << "Gamma" << std::setw(20) << "T_H cm2/s2"
+              << std::setw(20) << "T_V cm2/s2" << std::setw(8) << "kappa"
+              << "P0\n";
     for (const auto& pt : r.points)
-      std::cout << "  " << std::setw(5) << pt.gamma << "  " << std::setw(8) << pt.run.T_H.value * 1e4
-                << " +- " << std::setw(6) << pt.run.T_H.error * 1e4 << "  " << std::setw(8)
-                << pt.run.T_V.value * 1e4 << " +- " << std::setw(6) << pt.run.T_V.error * 1e4 << "  "
-                << std::setw(5) << pt.run.kurtosis.value << "  " << pt.run.with_plate.value << "\n";
+      std::cout << "  " << std::setw(7) << pt.gamma << std::setw(20)
+                << with_error(pt.run.T_H.value * 1e4, pt.run.T_H.error * 1e4) << std::setw(20)
+                << with_error(pt.run.T_V.value * 1e4, pt.run.T_V.error * 1e4) << std::setw(8)
+                << pt.run.kurtosis.value << pt.run.with_plate.value << "\n";
+    std::cout << std::right;
     if (r.fit.ok)
-      std::cout << "  Gamma_c = " << r.fit.gamma_c << " +- " << r.fit.gamma_c_err << " (fit of "
+      std::cout << "  Gamma_c = " << with_error(r.fit.gamma_c, r.fit.gamma_c_err) << " (fit of "
                 << r.fit.points << " points, Gamma " << r.fit.gamma_lo << " .. " << r.fit.gamma_hi << ")\n";
     else
       std::cout << "  Gamma_c: no linear window found\n";

@@ -22,6 +22,7 @@
 #include "core/directory_lock.hpp"
 #include "core/error.hpp"
 #include "core/memory_budget.hpp"
+#include "core/number_format.hpp"
 
 namespace po = boost::program_options;
 
@@ -210,8 +211,9 @@ int command_phase_diagram(const std::vector<std::string>& args) {
       csv << g.rho << "," << g.nu << "," << g.gamma_c << "," << g.gamma_c_err << "," << g.fits << ","
           << g.failed << "," << below << "\n";
       std::cout << "  " << std::setw(6) << g.rho << "  " << std::setw(6) << g.nu << "   " << std::setw(6)
-                << g.gamma_c << " +- " << std::setw(6) << g.gamma_c_err << "   " << g.fits << "/"
-                << g.jobs.size() << (below ? "   below the schedule's last Gamma: extrapolated" : "") << "\n";
+                << std::left << std::setw(18) << with_error(g.gamma_c, g.gamma_c_err) << std::right << g.fits
+                << "/" << g.jobs.size() << (below ? "   below the schedule's last Gamma: extrapolated" : "")
+                << "\n";
       j["points"].push_back(
           {{"rho", g.rho},
            {"nu", g.nu},

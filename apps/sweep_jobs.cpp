@@ -17,6 +17,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/number_format.hpp"
 #include "core/run.hpp"
 #include "core/run_fields.hpp"
 
@@ -149,10 +150,8 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
       line << "FAILED: " << outcomes[k].error;
     else
       line << (fit.ok ? "Gamma_c = " : "no Gamma_c fit") << std::setprecision(3)
-           << (fit.ok ? std::to_string(fit.gamma_c).substr(0, 5) + " +- " +
-                            std::to_string(fit.gamma_c_err).substr(0, 5)
-                      : std::string())
-           << " (" << std::setprecision(0) << outcomes[k].result.wall_seconds << " s)";
+           << (fit.ok ? with_error(fit.gamma_c, fit.gamma_c_err) : std::string()) << " ("
+           << std::setprecision(0) << outcomes[k].result.wall_seconds << " s)";
     std::cerr << line.str() << "\n";
   };
   for (size_t k = 0; k < jobs.size(); ++k) {

@@ -4,7 +4,7 @@ add_executable(shaker_tests
   test_ed_rules.cpp test_ed_dynamics.cpp test_sweep.cpp test_resume.cpp test_fuzz.cpp test_scale.cpp test_soft_threads.cpp
   test_golden.cpp test_contact_force.cpp test_collapse_remedies.cpp test_warm_start.cpp test_layer_observables.cpp
   test_contact_order.cpp test_time_averages.cpp test_ed_parameters.cpp test_bulk_regression.cpp
-  test_event_calendar.cpp)
+  test_event_calendar.cpp test_number_format.cpp)
 target_link_libraries(shaker_tests PRIVATE shaker_runtime Catch2::Catch2)
 target_compile_definitions(shaker_tests PRIVATE SHAKER_BINARY="$<TARGET_FILE:shaker>"
                                                 SHAKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
