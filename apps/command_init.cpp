@@ -14,16 +14,20 @@ namespace shaker {
 int command_init(const std::vector<std::string>& args) {
   po::options_description desc("shaker init options");
   add_scene_options(desc);
-  desc.add_options()("output,o", po::value<std::string>()->required(), "extended-XYZ file to write");
+  // -o/--out names what a subcommand writes, in every subcommand (--output is the older spelling).
+  desc.add_options()("out,o", po::value<std::string>(), "extended-XYZ file to write")(
+      "output", po::value<std::string>(), "the same as --out");
   auto p = parse(args, desc, "usage: shaker init SCENE -o FILE [--set KEY=VALUE ...]");
   if (p.help) return 0;
-  const std::string output = p.vm["output"].as<std::string>();
+  if (p.vm.count("out") == p.vm.count("output"))
+    throw InputError("init: give the file to write once, with -o FILE (or --out FILE)");
+  const std::string output = p.vm[p.vm.count("out") ? "out" : "output"].as<std::string>();
   if (std::filesystem::is_directory(output))  // it used to leave OUTPUT.partial behind
     throw InputError("-o " + output + ": is a directory; give a file name (e.g. " + output + "/initial.xyz)");
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
   State s = initial_state(scene);
-  write_xyz_file(p.vm["output"].as<std::string>(), s);
-  std::cout << "wrote " << s.size() << " spheres to " << p.vm["output"].as<std::string>() << "\n";
+  write_xyz_file(output, s);
+  std::cout << "wrote " << s.size() << " spheres to " << output << "\n";
   return 0;
 }
 

@@ -32,6 +32,10 @@ Result shell_line(const std::string& line) {
 Result shell(const std::string& args) {
   return shell_line(std::string(SHAKER_BINARY) + " " + args);
 }
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 std::string temp(const std::string& name) {
   auto p = std::filesystem::temp_directory_path() / ("shaker_cli_" + std::to_string(getpid()) + "_" + name);
   std::filesystem::remove_all(p);
@@ -111,6 +115,14 @@ TEST_CASE("init writes a state that run accepts as --initial", "[cli]") {
   r = shell("run default --set N=65 --quiet --initial " + file);
   CHECK(r.status == 2);
   CHECK(r.output.find("N = 65") != std::string::npos);
+  // -o is --out here too, as in every subcommand; --output, the older spelling, still works; one of them.
+  const std::string same = temp("init_out.xyz"), older = temp("init_output.xyz");
+  CHECK(shell("init default --set N=64 --out " + same).status == 0);
+  CHECK(shell("init default --set N=64 --output " + older).status == 0);
+  CHECK(read_file(same) == read_file(file));
+  CHECK(read_file(older) == read_file(file));
+  CHECK(shell("init default --set N=64").status == 2);
+  CHECK(shell("init default --set N=64 -o " + same + " --output " + older).status == 2);
 }
 
 TEST_CASE("laws --json has the keys scripts rely on", "[cli]") {
