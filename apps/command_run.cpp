@@ -61,6 +61,8 @@ int command_run(const std::vector<std::string>& args, const std::string& command
       "initial", po::value<std::string>(), "start from this extended-XYZ state instead of the seeded layer")(
       "out,o", po::value<std::string>()->default_value(""), "run directory to write (empty: print only)")(
       "snapshot-every", po::value<double>()->default_value(0), "write a snapshot every this many cycles")(
+      "trajectory",
+      "snapshots as the frames of one multi-frame extended XYZ, DIR/trajectory.xyz (OVITO, ASE)")(
       "checkpoint-every", po::value<double>()->default_value(0),
       "write DIR/checkpoint.bin every this many cycles (SIGINT/SIGTERM always checkpoint); resume with "
       "shaker resume DIR")("threads,t", po::value<int>()->default_value(1),
@@ -84,6 +86,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   options.progress_every_seconds = progress_every(p.vm);
   options.extendable = true;
   options.snapshot_every_cycles = p.vm["snapshot-every"].as<double>();
+  options.trajectory = p.vm.count("trajectory") > 0;
   options.checkpoint_every_cycles = p.vm["checkpoint-every"].as<double>();
   // Counts of cycles become integers: inf or 1e30 used to overflow into "every cycle".
   for (auto [name, value] : {std::pair{"--checkpoint-every", options.checkpoint_every_cycles},
@@ -93,6 +96,9 @@ int command_run(const std::vector<std::string>& args, const std::string& command
                        ": allowed range [0, 1e9] cycles (0: never)");
   if (options.checkpoint_every_cycles > 0 && options.out_dir.empty())
     throw InputError("--checkpoint-every needs --out DIR");
+  if (options.trajectory && (options.snapshot_every_cycles == 0 || options.out_dir.empty()))
+    throw InputError(
+        "--trajectory needs --snapshot-every C and --out DIR (it gathers the snapshots in one file)");
   options.command_line = command_line;
   if (!options.out_dir.empty() && std::filesystem::exists(options.out_dir + "/summary.json"))
     throw InputError("--out " + options.out_dir + ": holds a complete run already; choose another directory");

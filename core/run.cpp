@@ -73,6 +73,21 @@ std::string frame_comment(const Scene& scene, double t) {
   return text.str();
 }
 
+// The multi-frame snapshot file, holding exactly its first `frames` frames of n spheres (a resumed run drops
+// those written after its checkpoint, which it writes again), open for appending.
+std::ofstream open_trajectory(const std::string& path, long frames, int n) {
+  if (frames == 0) return std::ofstream(path, std::ios::binary | std::ios::trunc);
+  std::ifstream in(path, std::ios::binary);
+  const long long lines = static_cast<long long>(frames) * (n + 2);
+  std::string line;
+  long long kept = 0;
+  for (long long k = 0; k < lines && std::getline(in, line); ++k)
+    kept += static_cast<long long>(line.size()) + 1;
+  in.close();
+  if (std::filesystem::exists(path)) std::filesystem::resize_file(path, static_cast<std::uintmax_t>(kept));
+  return std::ofstream(path, std::ios::binary | std::ios::app);
+}
+
 nlohmann::json histogram_json(const Histogram& h) {
   return {{"centres", h.centres}, {"density", h.density}};
 }
@@ -203,7 +218,7 @@ struct RunLoop {
     a.put("backend", backend.name());
     a.put("command", options.command_line);
     a.put("options", std::vector<double>{options.snapshot_every_cycles, options.checkpoint_every_cycles,
-                                         double(options.trace_positions)});
+                                         double(options.trace_positions), double(options.trajectory)});
     // The run's start, in the header: resume builds the backend at it, so t0 = backend.time() holds again.
     a.put("start_time", t0);
     a.put("run.next_cycle", next_cycle);
@@ -298,6 +313,11 @@ struct RunLoop {
       for (const auto& row : rows) write_observables_row(live_rows, row);
       live_rows.flush();
     }
+    std::ofstream trajectory;
+    const long snapshot_every =
+        options.snapshot_every_cycles > 0 ? std::max(1L, std::lround(options.snapshot_every_cycles)) : 0;
+    if (options.trajectory && snapshot_every && !options.out_dir.empty())
+      trajectory = open_trajectory(options.out_dir + "/trajectory.xyz", next_cycle / snapshot_every, scene.N);
     ProgressLine progress(!options.quiet, period, options.progress_every_seconds);
     const long every =
         options.checkpoint_every_cycles > 0 ? std::max(1L, std::lround(options.checkpoint_every_cycles)) : 0;
@@ -346,11 +366,15 @@ struct RunLoop {
                       m2 > 0 ? m4 / (m2 * m2) : 0.0, zmax, averaging});
       if (live_rows.is_open()) write_observables_row(live_rows, rows.back()), live_rows.flush();
       if (c == eq_cycles) gamma = drive.gamma(t0 + (eq_cycles + 0.5 * avg_cycles) * period);
-      if (!options.out_dir.empty() && options.snapshot_every_cycles > 0 &&
-          (c + 1) % std::max(1L, std::lround(options.snapshot_every_cycles)) == 0) {
-        std::ostringstream name;
-        name << options.out_dir << "/snapshot_" << std::setw(7) << std::setfill('0') << (c + 1) << ".xyz";
-        write_xyz_file(name.str(), backend.state(), frame_comment(scene, backend.time()));
+      if (!options.out_dir.empty() && snapshot_every && (c + 1) % snapshot_every == 0) {
+        if (trajectory.is_open()) {
+          write_xyz(trajectory, backend.state(), frame_comment(scene, backend.time()));
+          trajectory.flush();
+        } else {
+          std::ostringstream name;
+          name << options.out_dir << "/snapshot_" << std::setw(7) << std::setfill('0') << (c + 1) << ".xyz";
+          write_xyz_file(name.str(), backend.state(), frame_comment(scene, backend.time()));
+        }
       }
       next_cycle = c + 1;
       const bool stop = g_stop_signal.load() != 0;
@@ -444,9 +468,9 @@ CheckpointHeader read_checkpoint_header(ArchiveReader& a) {
   a.get("command", h.command_line);
   std::vector<double> o;
   a.get("options", o);
-  if (o.size() != 3) a.fail("options field has the wrong length");
+  if (o.size() != 4) a.fail("options field has the wrong length");
   h.options.snapshot_every_cycles = o[0], h.options.checkpoint_every_cycles = o[1],
-  h.options.trace_positions = o[2] != 0;
+  h.options.trace_positions = o[2] != 0, h.options.trajectory = o[3] != 0;
   h.options.command_line = h.command_line;
   a.get("start_time", h.start_time);
   std::istringstream lines(scene);

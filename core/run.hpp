@@ -17,6 +17,7 @@ struct RunOptions {
   double progress_every_seconds = 30;  // off a terminal: a plain progress line this often (0: none)
   bool extendable = false;             // leave kExtendFile at the end (single runs; not sweep points)
   double snapshot_every_cycles = 0;    // 0: only final.xyz
+  bool trajectory = false;             // snapshots as frames of one multi-frame DIR/trajectory.xyz
   bool trace_positions = false;        // positions.csv: x, y of every sphere once per averaged cycle (Fig. 1)
   double checkpoint_every_cycles = 0;  // 0: checkpoint only when stopped by a signal
   std::string command_line;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -114,6 +115,42 @@ TEST_CASE("SIGKILL at a random moment, then resume: bit-identical to the uninter
     }
     CHECK(resumed >= 1);
   }
+}
+
+TEST_CASE("a multi-frame trajectory survives SIGKILL and resume, frame for frame", "[resume]") {
+  auto args = [](const std::string& dir, bool trajectory) {
+    std::vector<std::string> a = {
+        "run",   "default",           "--set",   "N=200", "--set", "equilibrate_cycles=10",
+        "--set", "average_cycles=50", "--quiet", "--out", dir,     "--checkpoint-every",
+        "3",     "--snapshot-every",  "1"};
+    if (trajectory) a.push_back("--trajectory");
+    return a;
+  };
+  const std::string reference = temp("traj_ref"), separate = temp("traj_separate");
+  REQUIRE(wait_for(spawn(args(reference, true))) == 0);
+  REQUIRE(wait_for(spawn(args(separate, false))) == 0);
+  // The frames are the separate snapshots, in order.
+  std::string frames;
+  for (int c = 1; c <= 60; ++c) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/snapshot_%07d.xyz", c);
+    frames += read(separate + name);
+  }
+  CHECK(read(reference + "/trajectory.xyz") == frames);
+  std::mt19937 rng(99);
+  int resumed = 0;
+  for (int attempt = 0; attempt < 12 && resumed < 2; ++attempt) {
+    const std::string dir = temp("traj_kill" + std::to_string(attempt));
+    pid_t pid = spawn(args(dir, true));
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(30, 200)(rng)));
+    kill(pid, SIGKILL);
+    wait_for(pid);
+    if (fs::exists(dir + "/summary.json") || !fs::exists(dir + "/checkpoint.bin")) continue;
+    REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
+    CHECK(read(dir + "/trajectory.xyz") == read(reference + "/trajectory.xyz"));
+    ++resumed;
+  }
+  CHECK(resumed >= 1);
 }
 
 TEST_CASE("resume --more-cycles extends a finished run as if the cycles had been asked for from the start",
