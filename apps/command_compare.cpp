@@ -91,9 +91,8 @@ int command_compare(const std::vector<std::string>& args) {
   std::cout << "  soft              " << law(soft_e, soft_beta) << "(from Y, gamma_n, gamma_s)\n";
   std::cout << "  ed                " << law(ed_e, ed_beta) << "\n";
   std::cout << "  ed remedies (share of the collisions each could touch):";
-  for (const auto& [name, value] : ed)
-    if (name.rfind("remedy_", 0) == 0 && name.size() > 9 && name.substr(name.size() - 9) == "_fraction")
-      std::cout << " " << name.substr(7, name.size() - 16) << " " << 100 * value << "%";
+  for (const auto& [remedy, share] : remedy_fractions(ed))
+    std::cout << " " << remedy << " " << 100 * share << "%";
   std::cout << "\n";
   const double tolerance = 1e-6;
   bool differ = false;

@@ -190,12 +190,10 @@ int command_resume(const std::vector<std::string>& args) {
   buffer << in.rdbuf();
   ArchiveReader archive(unseal(buffer.str(), path), path);
   CheckpointHeader header = read_checkpoint_header(archive);
-  if (extend) {
-    // The same run with more averaged cycles: its scene says so, and so does every checkpoint from here.
-    const Scene was = default_scene(header.scene_overrides);
-    header.scene_overrides.push_back("average_cycles=" + exact_value(was.average_cycles + more));
-  }
   Scene scene = default_scene(header.scene_overrides);
+  // Extended: the same run with more averaged cycles; its scene says so, and so does every checkpoint from
+  // here.
+  if (extend) scene = with_keys(scene, {"average_cycles=" + exact_value(scene.average_cycles + more)});
   refuse_unless_memory_fits(run_memory_estimate(header.backend, scene),
                             "resume (N = " + std::to_string(scene.N) + ")");
   // Built from a placeholder at the run's start time (load() replaces every sphere): placing the seeded

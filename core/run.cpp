@@ -65,10 +65,9 @@ void write_observables_row(std::ostream& out, const CycleRow& row) {
 }
 
 // A snapshot's cycle (from the scene's start) and the plate's height, for viewers and readers.
-std::string frame_comment(const Scene& scene, double t) {
-  const Drive drive(scene);
+std::string frame_comment(const Drive& drive, double nu, double t) {
   std::ostringstream text;
-  text << std::setprecision(17) << "Cycle=" << std::llround(t * scene.nu)
+  text << std::setprecision(17) << "Cycle=" << std::llround(t * nu)
        << " plate_height=" << drive.plate_height(t);
   return text.str();
 }
@@ -106,7 +105,7 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
       out << hx.centres[k] << "," << hx.density[k] << "," << hz.centres[k] << "," << hz.density[k] << "\n";
   });
   write_atomically(dir + "/phase_resolved.csv", [&](std::ostream& out) { phases.write_csv(out); });
-  write_xyz_file(dir + "/final.xyz", backend.state(), frame_comment(scene, backend.time()));
+  write_xyz_file(dir + "/final.xyz", backend.state(), frame_comment(Drive(scene), scene.nu, backend.time()));
 
   nlohmann::json j;
   j["schema_version"] = kSummarySchemaVersion;
@@ -186,7 +185,7 @@ struct RunLoop {
   int K;
   double period, t0;
   long eq_cycles, avg_cycles, total_cycles, next_cycle = 0;
-  double gamma = 0, wall_before = 0;
+  double wall_before = 0;
   VelocityObserver obs;
   LayerObserver layer;
   PhaseProfile phases;
@@ -222,7 +221,6 @@ struct RunLoop {
     // The run's start, in the header: resume builds the backend at it, so t0 = backend.time() holds again.
     a.put("start_time", t0);
     a.put("run.next_cycle", next_cycle);
-    a.put("run.gamma", gamma);
     a.put("run.wall_before", wall_before);
     a.put("run.initial_speed_bound", initial_speed_bound);
     a.put("run.rows", rows);
@@ -238,7 +236,6 @@ struct RunLoop {
 
   void load(ArchiveReader& a) {
     a.get("run.next_cycle", next_cycle);
-    a.get("run.gamma", gamma);
     a.get("run.wall_before", wall_before);
     a.get("run.initial_speed_bound", initial_speed_bound);
     a.get("run.rows", rows);
@@ -365,15 +362,14 @@ struct RunLoop {
                       cycle.horizontal_square / sphere_seconds, 2 * cycle.vertical_square / sphere_seconds,
                       m2 > 0 ? m4 / (m2 * m2) : 0.0, zmax, averaging});
       if (live_rows.is_open()) write_observables_row(live_rows, rows.back()), live_rows.flush();
-      if (c == eq_cycles) gamma = drive.gamma(t0 + (eq_cycles + 0.5 * avg_cycles) * period);
       if (!options.out_dir.empty() && snapshot_every && (c + 1) % snapshot_every == 0) {
         if (trajectory.is_open()) {
-          write_xyz(trajectory, backend.state(), frame_comment(scene, backend.time()));
+          write_xyz(trajectory, backend.state(), frame_comment(drive, scene.nu, backend.time()));
           trajectory.flush();
         } else {
           std::ostringstream name;
           name << options.out_dir << "/snapshot_" << std::setw(7) << std::setfill('0') << (c + 1) << ".xyz";
-          write_xyz_file(name.str(), backend.state(), frame_comment(scene, backend.time()));
+          write_xyz_file(name.str(), backend.state(), frame_comment(drive, scene.nu, backend.time()));
         }
       }
       next_cycle = c + 1;
@@ -399,8 +395,8 @@ struct RunLoop {
     live_rows.close();  // write_outputs writes observables.csv whole, through the same .partial name
     RunSummary r;
     // Gamma at the middle of the averaging window, from the drive (so that an extended run reports the
-    // window it now has).
-    r.gamma = avg_cycles > 0 ? drive.gamma(t0 + (eq_cycles + 0.5 * avg_cycles) * period) : gamma;
+    // window it now has); 0 without one.
+    r.gamma = avg_cycles > 0 ? drive.gamma(t0 + (eq_cycles + 0.5 * avg_cycles) * period) : 0.0;
     r.T_H = obs.horizontal_temperature();
     r.T_V = obs.vertical_temperature();
     r.kurtosis = obs.kurtosis();

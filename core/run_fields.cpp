@@ -72,16 +72,23 @@ bool is_count(const std::string& name) {
            name.find("restitution") != std::string::npos);
 }
 
-std::vector<std::string> remedy_warnings(const Counters& counters) {
-  std::vector<std::string> lines;
+std::vector<std::pair<std::string, double>> remedy_fractions(const Counters& counters) {
+  std::vector<std::pair<std::string, double>> out;
   const std::string prefix = "remedy_", suffix = "_fraction";
   for (const auto& [name, value] : counters)
-    if (name.rfind(prefix, 0) == 0 && name.size() > suffix.size() &&
-        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0 && value > 0.01) {
+    if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size() + suffix.size() &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+      out.emplace_back(name.substr(prefix.size(), name.size() - prefix.size() - suffix.size()), value);
+  return out;
+}
+
+std::vector<std::string> remedy_warnings(const Counters& counters) {
+  std::vector<std::string> lines;
+  for (const auto& [remedy, share] : remedy_fractions(counters))
+    if (share > 0.01) {
       std::ostringstream line;
       line.precision(3);
-      line << "warning: the " << name.substr(prefix.size(), name.size() - prefix.size() - suffix.size())
-           << " remedy touched " << 100 * value
+      line << "warning: the " << remedy << " remedy touched " << 100 * share
            << "% of the collisions it could (above 1%): the result depends on it (docs/MODEL.md)";
       lines.push_back(line.str());
     }
