@@ -4,6 +4,7 @@
 // triplet closing in); each rule below stops one way of doing so, and ed_backend counts every use in
 // summary.json. docs/MODEL.md ("Hard spheres") argues the thresholds.
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "core/scene.hpp"
@@ -41,10 +42,16 @@ inline double rest_speed(const Scene& s) {
 // accelerate downward faster than gravity (it would fall behind at once). One test for the three ways in:
 // the initial state, a plate impact, and a gentle pair collision that leaves a sphere on the plate.
 // gap = z - R - z_p.
-inline bool rests_on_plate(double gap, double R, double speed_relative_to_plate, double plate_acceleration,
-                           double g, double rest_speed) {
-  return plate_acceleration >= -g && gap <= kPlateTouchFraction * R &&
-         std::abs(speed_relative_to_plate) < rest_speed;
+// plate_acceleration is the value, or a callable giving it, asked only for a sphere that touches slowly (the
+// event-driven backend then evaluates the plate's cosine once in a few thousand collisions).
+template <class Acceleration>
+bool rests_on_plate(double gap, double R, double speed_relative_to_plate,
+                    const Acceleration& plate_acceleration, double g, double rest_speed) {
+  if (!(gap <= kPlateTouchFraction * R && std::abs(speed_relative_to_plate) < rest_speed)) return false;
+  if constexpr (std::is_invocable_v<Acceleration>)
+    return plate_acceleration() >= -g;
+  else
+    return plate_acceleration >= -g;
 }
 // Minimum rebound: a contact off the horizontal (|n_z| > leaning_nz, scene key, default 1e-6) that would
 // part slower than rest_speed parts at rest_speed. Any tilt lets gravity or the plate close a slowly parting

@@ -50,6 +50,7 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
   tc_ = tc_window(scene);
   rest_speed_ = shaker::rest_speed(scene);
   max_accel_ = g_ + (scene.plate ? drive_.max_plate_acceleration() : 0.0);
+  plate_top_ = drive_.max_amplitude();
   now_ = start_time_ = rate_time_ = initial.time;
 
   auto load = [&](std::vector<double>& dst, const Eigen::ArrayXd& src) {
@@ -153,7 +154,7 @@ void EventDrivenBackend::update(int i, double t) {
   t0_[i] = t;
 }
 
-double EventDrivenBackend::plate_event(int i, Kind& kind) const {
+double EventDrivenBackend::plate_event(int i, Kind& kind, double band_entry) const {
   kind = Kind::none;
   if (!scene_.plate) return kInf;
   if (resting_[i]) {
@@ -162,8 +163,9 @@ double EventDrivenBackend::plate_event(int i, Kind& kind) const {
     return t;
   }
   double horizon = next_change_ < changes_.size() ? changes_[next_change_] : kInf;
-  double t = next_plate_impact({drive_, z_[i], vz_[i], t0_[i], g_, R_}, now_, plate_clear_until_[i], horizon,
-                               max_accel_);
+  const FlightPlateGap gap{drive_, z_[i], vz_[i], t0_[i], g_, R_};
+  double t = std::isnan(band_entry) ? next_plate_impact(gap, now_, plate_clear_until_[i], horizon, max_accel_)
+                                    : next_plate_impact_from(gap, band_entry, horizon, max_accel_);
   if (t < kInf) kind = Kind::plate;
   return t;
 }
@@ -206,8 +208,9 @@ double EventDrivenBackend::pair_event(int i, const Here& here, int j, double hor
   if (f <= tol) {
     if (df < 0) return now_;
     start += (df + 1e-300) / M;
+    gap(start, f, df);
   }
-  RootSearch r = first_root(gap, start, end, M, tol);
+  RootSearch r = first_root_from(gap, start, f, df, end, M, tol);
   return r.found ? r.time : kInf;
 }
 
@@ -266,10 +269,11 @@ void EventDrivenBackend::predict(int i) {
   // change it, so it is kept per trajectory (collisions_) and drive segment. A flight's impact is searched
   // only when it could come first: until then the cache holds the time the flight comes down to the plate's
   // largest height, a lower bound (Kind::plate_not_before).
+  double band_entry_now = NAN;  // the bound when computed at now_ (the impact search then starts from it)
   if (plate_cache_count_[i] != collisions_[i] || plate_cache_epoch_[i] != next_change_ ||
       plate_cache_time_[i] < now_) {
     if (scene_.plate && !resting_[i]) {
-      plate_cache_time_[i] =
+      band_entry_now = plate_cache_time_[i] =
           plate_band_entry({drive_, z_[i], vz_[i], t0_[i], g_, R_}, now_, plate_clear_until_[i], max_accel_);
       plate_cache_kind_[i] = Kind::plate_not_before;
     } else {
@@ -291,7 +295,7 @@ void EventDrivenBackend::predict(int i) {
   search_pairs(i, here, cells, count, best, event, [&] {
     if (plate_cache_kind_[i] != Kind::plate_not_before || plate_cache_time_[i] >= best) return;
     Kind kind;
-    plate_cache_time_[i] = plate_event(i, kind);
+    plate_cache_time_[i] = plate_event(i, kind, band_entry_now);
     plate_cache_kind_[i] = kind;
     if (plate_cache_time_[i] < best) best = plate_cache_time_[i], event = {kind, 0, -1, 0};
   });
@@ -349,13 +353,14 @@ void EventDrivenBackend::do_pair(int i, int j) {
     double zp, vp;
     plate_at(now_, zp, vp);
     vz_[i] = vz_[j] = vp;
-  } else if (scene_.plate) {
+  } else if (scene_.plate && std::min(z_[i], z_[j]) - R_ - plate_top_ <= 1e-6 * R_) {
     // A sphere touching the plate after the collision with a vertical speed relative to it below rest_speed
     // rests (as after a slow plate impact); otherwise it flies, or hits the plate again at once. Without this
     // a sphere wedged between a neighbour and the plate trades zero-time collisions with both forever.
+    // (Above the plate's highest reach, with a margin far above rounding, neither can touch it.)
     double zp, vp;
     plate_at(now_, zp, vp);
-    double plate_acceleration = drive_.plate_acceleration(now_);
+    auto plate_acceleration = [&] { return drive_.plate_acceleration(now_); };
     for (int k : {i, j}) {
       if (rests_on_plate(z_[k] - R_ - zp, R_, vz_[k] - vp, plate_acceleration, g_, rest_speed_)) {
         if (!resting_[k]) ++counts_.remedy_rest_on_plate;
@@ -394,7 +399,9 @@ void EventDrivenBackend::do_plate(int i) {
   SphereVelocity s{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
   collide_plate(s, vp, R_, e_wall_, beta_wall_);
   vx_[i] = s.v.x(), vy_[i] = s.v.y(), vz_[i] = s.v.z(), wx_[i] = s.w.x(), wy_[i] = s.w.y(), wz_[i] = s.w.z();
-  if (rests_on_plate(z_[i] - R_ - zp, R_, vz_[i] - vp, drive_.plate_acceleration(now_), g_, rest_speed_)) {
+  if (rests_on_plate(
+          z_[i] - R_ - zp, R_, vz_[i] - vp, [&] { return drive_.plate_acceleration(now_); }, g_,
+          rest_speed_)) {
     resting_[i] = 1, vz_[i] = vp, z_[i] = zp + R_;
     ++counts_.remedy_rest_on_plate;
   }
@@ -495,36 +502,76 @@ void EventDrivenBackend::advance_to(double t) {
 #endif
 }
 
+namespace {
+// position_at for everyone, without its branch. A function of its own because GCC honours __restrict on
+// parameters, not on local pointers, and without it gives up the loop for its 38 aliasing checks.
+void positions_now(int n, double t, double g, double R, double box, double plate_height,
+                   double plate_velocity, const double* __restrict t0, const double* __restrict x0,
+                   const double* __restrict y0, const double* __restrict z0, const double* __restrict vx,
+                   const double* __restrict vy, const double* __restrict vz0,
+                   const std::uint8_t* __restrict rest, double* __restrict x, double* __restrict y,
+                   double* __restrict z, double* __restrict vz) {
+  for (int i = 0; i < n; ++i) {
+    const double s = t - t0[i];
+    const int rests = rest[i];
+    const double zf = flight_height(z0[i], vz0[i], s, g), vzf = flight_vertical_velocity(vz0[i], s, g);
+    x[i] = wrap_periodic(x0[i] + vx[i] * s, box), y[i] = wrap_periodic(y0[i] + vy[i] * s, box);
+    z[i] = rests ? plate_height + R : zf;
+    vz[i] = rests ? plate_velocity : vzf;
+  }
+}
+}  // namespace
+
 const State& EventDrivenBackend::state() {
   if (sync_time_ == now_) return sync_;
-  // position_at for everyone, without its branch, so that the loop vectorises.
   double zp = 0, vp = 0;
   if (scene_.plate) plate_at(now_, zp, vp);
-  const double t = now_, g = g_, R = R_, box = box_;
-  for (int i = 0; i < n_; ++i) {
-    const double s = t - t0_[i];
-    const bool rests = resting_[i];
-    const double z = flight_height(z_[i], vz_[i], s, g), vz = flight_vertical_velocity(vz_[i], s, g);
-    sync_.x[i] = wrap_periodic(x_[i] + vx_[i] * s, box), sync_.y[i] = wrap_periodic(y_[i] + vy_[i] * s, box);
-    sync_.z[i] = rests ? zp + R : z;
-    sync_.vx[i] = vx_[i], sync_.vy[i] = vy_[i], sync_.vz[i] = rests ? vp : vz;
-    sync_.wx[i] = wx_[i], sync_.wy[i] = wy_[i], sync_.wz[i] = wz_[i];
-  }
+  positions_now(n_, now_, g_, R_, box_, zp, vp, t0_.data(), x_.data(), y_.data(), z_.data(), vx_.data(),
+                vy_.data(), vz_.data(), resting_.data(), sync_.x.data(), sync_.y.data(), sync_.z.data(),
+                sync_.vz.data());
+  std::copy(vx_.begin(), vx_.end(), sync_.vx.data()), std::copy(vy_.begin(), vy_.end(), sync_.vy.data());
+  std::copy(wx_.begin(), wx_.end(), sync_.wx.data()), std::copy(wy_.begin(), wy_.end(), sync_.wy.data());
+  std::copy(wz_.begin(), wz_.end(), sync_.wz.data());
   sync_.time = now_;
   sync_time_ = now_;
   return sync_;
 }
 
 KineticIntegrals EventDrivenBackend::kinetic_integrals() const {
+  // Each sphere's integral up to t0 plus its open segment to now, summed in sphere order. The terms are
+  // formed a block at a time in a vectorised pass (flights; spheres on the plate patched after, their plate
+  // integral needs a sine each), then summed in that same order, so the sum is the same as one scalar loop's.
   KineticIntegrals k;
-  for (int i = 0; i < n_; ++i) {
-    // Up to t0, then the open segment to now.
-    const KineticIntegrals open = segment_integrals(i, now_);
-    k.horizontal_square += int_horizontal_[i] + open.horizontal_square;
-    k.horizontal_fourth += int_fourth_[i] + open.horizontal_fourth;
-    k.vertical_square += vz2_integral_[i] + open.vertical_square;
-    k.with_plate_time += int_rest_time_[i] + open.with_plate_time;
-    k.gas_vertical_square += int_flight_vz2_[i] + open.gas_vertical_square;
+  constexpr int kBlock = 64;
+  double h2[kBlock], h4[kBlock], v2[kBlock], rest_time[kBlock], gas_v2[kBlock];
+  const double t = now_, g = g_;
+  for (int start = 0; start < n_; start += kBlock) {
+    const int count = std::min(kBlock, n_ - start);
+    const double *__restrict t0 = t0_.data() + start, *__restrict vx = vx_.data() + start,
+                             *__restrict vy = vy_.data() + start, *__restrict vz = vz_.data() + start,
+                             *__restrict ih = int_horizontal_.data() + start,
+                             *__restrict i4 = int_fourth_.data() + start,
+                             *__restrict iv = vz2_integral_.data() + start,
+                             *__restrict ir = int_rest_time_.data() + start,
+                             *__restrict ig = int_flight_vz2_.data() + start;
+    const std::uint8_t* __restrict rest = resting_.data() + start;
+    int resting = 0;
+    for (int b = 0; b < count; ++b) {
+      const double s = t - t0[b], a2 = vx[b] * vx[b], b2 = vy[b] * vy[b];
+      const bool rests = rest[b];
+      const double flight = flight_vz2_integral(vz[b], s, g);
+      h2[b] = ih[b] + (a2 + b2) * s, h4[b] = i4[b] + (a2 * a2 + b2 * b2) * s;
+      v2[b] = iv[b] + (rests ? 0.0 : flight);
+      rest_time[b] = ir[b] + (rests ? s : 0.0);
+      gas_v2[b] = ig[b] + (rests ? 0.0 : flight);
+      resting += rests;
+    }
+    for (int b = 0; resting > 0 && b < count; ++b)
+      if (rest[b]) v2[b] = iv[b] + drive_.plate_speed_square_integral(t0[b], t), --resting;
+    for (int b = 0; b < count; ++b) {
+      k.horizontal_square += h2[b], k.horizontal_fourth += h4[b], k.vertical_square += v2[b];
+      k.with_plate_time += rest_time[b], k.gas_vertical_square += gas_v2[b];
+    }
   }
   return k;
 }

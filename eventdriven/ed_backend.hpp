@@ -79,7 +79,8 @@ class EventDrivenBackend final : public Backend {
   void search_pairs(int i, const Here& here, const Cells& cells, int count, double& best, Pending& event,
                     BeforeMixed&& before_mixed);
   void schedule(int i, const Here& here);
-  double plate_event(int i, Kind& kind) const;
+  // band_entry: plate_band_entry at now_ when the caller has it (NaN: computed here).
+  double plate_event(int i, Kind& kind, double band_entry = NAN) const;
   double pair_event(int i, const Here& here, int j, double horizon) const;
   void do_pair(int i, int j);
   void do_plate(int i);
@@ -94,6 +95,7 @@ class EventDrivenBackend final : public Backend {
   int n_;
   double box_, R_, g_, e_, e_wall_, beta_, beta_wall_, tc_, rest_speed_;
   double max_accel_;  // bound of |z''| of the plate-sphere gap: g + max plate acceleration
+  double plate_top_;  // the plate's highest reach (its largest amplitude)
   double now_ = 0, start_time_ = 0;
 
   std::vector<double> t0_, x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_, last_collision_, plate_clear_until_;

@@ -17,13 +17,13 @@ struct RootSearch {
   int steps;
 };
 
+// The search from t0, where the caller has already evaluated the gap (f0, df0): callers that test the
+// start themselves (touching, approaching) do not evaluate it twice.
 template <class Gap>  // Gap: void(double t, double& f, double& df)
-RootSearch first_root(const Gap& gap, double t0, double t_end, double bound_second_derivative,
-                      double tolerance, int max_steps = 10000) {
-  double t = t0;
+RootSearch first_root_from(const Gap& gap, double t0, double f0, double df0, double t_end,
+                           double bound_second_derivative, double tolerance, int max_steps = 10000) {
+  double t = t0, f = f0, df = df0;
   for (int k = 0; k < max_steps; ++k) {
-    double f, df;
-    gap(t, f, df);
     if (f <= tolerance) return {t, true, k};
     double M = bound_second_derivative;
     double s = M > 0 ? (df + std::sqrt(df * df + 2 * M * f)) / M : (df < 0 ? f / -df : INFINITY);
@@ -32,8 +32,17 @@ RootSearch first_root(const Gap& gap, double t0, double t_end, double bound_seco
     t += s * (1 - 1e-12);
     if (t >= t_end) return {t_end, false, k};
     if (s < 1e-18 * (1 + std::abs(t))) return {t, true, k};  // converged on a touch
+    gap(t, f, df);
   }
   return {t, true, max_steps};
+}
+
+template <class Gap>  // Gap: void(double t, double& f, double& df)
+RootSearch first_root(const Gap& gap, double t0, double t_end, double bound_second_derivative,
+                      double tolerance, int max_steps = 10000) {
+  double f, df;
+  gap(t0, f, df);
+  return first_root_from(gap, t0, f, df, t_end, bound_second_derivative, tolerance, max_steps);
 }
 
 }  // namespace shaker

@@ -38,16 +38,23 @@ double plate_band_entry(const FlightPlateGap& gap, double now, double not_before
 
 double next_plate_impact(const FlightPlateGap& gap, double now, double not_before, double horizon,
                          double max_gap_acceleration) {
+  return next_plate_impact_from(gap, plate_band_entry(gap, now, not_before, max_gap_acceleration), horizon,
+                                max_gap_acceleration);
+}
+
+double next_plate_impact_from(const FlightPlateGap& gap, double band_entry, double horizon,
+                              double max_gap_acceleration) {
   const double tol = 1e-9 * gap.R;
-  double start = plate_band_entry(gap, now, not_before, max_gap_acceleration);
+  double start = band_entry;
   if (start >= horizon) return INFINITY;
   double f, df;
   gap(start, f, df);
   if (f <= tol) {
     if (df <= 0) return start;           // touching and approaching (or tangent): collide now
     start += df / max_gap_acceleration;  // f(start + s) >= df s - M s^2/2 > 0 for s <= df / M
+    gap(start, f, df);
   }
-  RootSearch r = first_root(gap, start, horizon, max_gap_acceleration, tol);
+  RootSearch r = first_root_from(gap, start, f, df, horizon, max_gap_acceleration, tol);
   return r.found ? r.time : INFINITY;
 }
 

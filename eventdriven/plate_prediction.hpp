@@ -30,5 +30,8 @@ double plate_band_entry(const FlightPlateGap& gap, double now, double not_before
 // max_gap_acceleration bounds |f''| (g plus the plate's largest acceleration); contacts resolve to 1e-9 R.
 double next_plate_impact(const FlightPlateGap& gap, double now, double not_before, double horizon,
                          double max_gap_acceleration);
+// The same search from band_entry = plate_band_entry(gap, now, not_before, ...), for a caller that has it.
+double next_plate_impact_from(const FlightPlateGap& gap, double band_entry, double horizon,
+                              double max_gap_acceleration);
 
 }  // namespace shaker
