@@ -1,5 +1,6 @@
-// shaker phase-diagram: the paper's closing proposal. A Gamma sweep at every point of a (rho, nu) grid and
-// every seed; Gamma_c at each point from the seeds' fits; a table, JSON and a gnuplot map.
+// shaker phase-diagram: the paper's closing proposal. A Gamma sweep at every point of a grid over one or two
+// scene keys (rho and nu by default; --vary, apps/phase_grid) and every seed; Gamma_c at each point from the
+// seeds' fits; a table, JSON and a gnuplot map.
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include "apps/cli_options.hpp"
 #include "apps/commands.hpp"
 #include "apps/figure_templates.hpp"
+#include "apps/phase_grid.hpp"
 #include "apps/sweep_jobs.hpp"
 #include "apps/world.hpp"
 #include "core/atomic_file.hpp"
@@ -50,8 +52,8 @@ std::string tag(double v) {
 }
 
 struct GridPoint {
-  double rho, nu;
-  std::vector<size_t> jobs;  // indices into the plan, one per seed
+  std::vector<double> values;  // one per axis
+  std::vector<size_t> jobs;    // indices into the plan, one per seed
   double gamma_c = NAN, gamma_c_err = NAN;
   int fits = 0, failed = 0;
 };
@@ -68,15 +70,30 @@ void combine(GridPoint& g, const std::vector<SweepOutcome>& outcomes) {
   g.gamma_c = c.gamma_c, g.gamma_c_err = c.gamma_c_err, g.fits = c.fits;
 }
 
-// nus: the grid's frequencies, one curve each in the right panel.
+// The map: Gamma_c over the two keys, and Gamma_c against the first with a curve for each value of the
+// second; with one key, that curve alone.
 std::string gnuplot_map(const std::string& data, const std::string& png, const std::string& backend,
-                        const std::vector<double>& nus) {
+                        const std::vector<GridAxis>& axes) {
+  std::map<std::string, std::string> fill = {{"data", gnuplot_path(data)},
+                                             {"png", gnuplot_path(png)},
+                                             {"backend", backend},
+                                             {"x_key", axis_symbol(axes[0].key)},
+                                             {"x_title", axis_title(axes[0].key)}};
+  if (axes.size() == 1) return figure_script("phase_curve.gp", fill);
+  std::vector<double> ascending = axes[1].values;  // distinct: repeated values are refused
+  std::sort(ascending.begin(), ascending.end());
   std::ostringstream list;
-  for (double nu : nus) list << (list.tellp() > 0 ? " " : "") << nu;
-  return figure_script("phase_diagram.gp", {{"data", gnuplot_path(data)},
-                                            {"png", gnuplot_path(png)},
-                                            {"backend", backend},
-                                            {"nu_values", list.str()}});
+  for (double v : ascending) list << (list.tellp() > 0 ? " " : "") << v;
+  fill["y_key"] = axis_symbol(axes[1].key);
+  fill["y_title"] = axis_title(axes[1].key);
+  fill["y_values"] = list.str();
+  fill["curve_title"] = axes[1].key == "nu" ? "ν = %s Hz" : axis_symbol(axes[1].key) + " = %s";
+  return figure_script("phase_diagram.gp", fill);
+}
+
+// The table's column heading of a key.
+std::string heading(const std::string& key) {
+  return key == "nu" ? "nu Hz" : key;
 }
 
 }  // namespace
@@ -84,9 +101,12 @@ std::string gnuplot_map(const std::string& data, const std::string& png, const s
 int command_phase_diagram(const std::vector<std::string>& args) {
   po::options_description desc("shaker phase-diagram options");
   add_scene_options(desc);
-  desc.add_options()("rho", po::value<std::string>()->default_value(default_rho),
-                     "comma-separated filling fractions N pi R^2 / L^2 (N stays the scene's; above 0.5 the "
-                     "layer starts from a lattice unless the scene sets layout)")(
+  desc.add_options()("vary", po::value<std::vector<std::string>>()->composing(),
+                     "KEY=LIST: a scene key and its comma-separated values, once or twice (e.g. --vary "
+                     "gamma_n=100,200 --vary gamma_s=0,100); replaces --rho and --nu")(
+      "rho", po::value<std::string>()->default_value(default_rho),
+      "comma-separated filling fractions N pi R^2 / L^2 (N stays the scene's; above 0.5 the layer starts "
+      "from a lattice unless the scene sets layout)")(
       "nu", po::value<std::string>()->default_value(default_nu), "comma-separated plate frequencies, Hz")(
       "seeds", po::value<std::string>()->default_value("1,2"), "comma-separated seeds at every grid point");
   add_sweep_options(desc, default_gammas);
@@ -98,9 +118,9 @@ int command_phase_diagram(const std::vector<std::string>& args) {
       "run nothing: read the finished sweeps' fit.json files under --out, write the table and map");
   auto parsed =
       parse(args, desc,
-            "usage: shaker phase-diagram SCENE [--rho LIST] [--nu LIST] [--backend soft|ed] [--seeds "
-            "LIST] [--out DIR]\n\n"
-            "A Gamma sweep at every (rho, nu) and seed; Gamma_c at each point is the mean of the "
+            "usage: shaker phase-diagram SCENE [--rho LIST] [--nu LIST | --vary KEY=LIST [--vary KEY=LIST]] "
+            "[--backend soft|ed] [--seeds LIST] [--out DIR]\n\n"
+            "A Gamma sweep at every grid point and seed; Gamma_c at each point is the mean of the "
             "seeds' fits, with\nthe larger of the standard error over seeds and the fits' combined "
             "errors. Under mpirun the sweeps\nare spread over the ranks; with --part K/P and "
             "--collect, over a job array.\n");
@@ -112,14 +132,16 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   std::vector<std::string> common = overrides_of(vm);
   SweepOptions options = sweep_options_from(vm);
   if (!vm.count("gammas") && !vm.count("quick")) options.gammas = number_list(default_gammas, "--gammas");
-  const auto rhos = number_list(vm["rho"].as<std::string>(), "--rho");
-  const auto nus = number_list(vm["nu"].as<std::string>(), "--nu");
-  // Each grid value names its directory exactly (exact_value): a repeated one would share a directory.
-  for (const auto& [values, option] : {std::pair{&rhos, "--rho"}, std::pair{&nus, "--nu"}})
-    for (size_t k = 0; k < values->size(); ++k)
-      if (std::find(values->begin(), values->begin() + k, (*values)[k]) != values->begin() + k)
-        throw InputError(std::string(option) + " " + vm[option + 2].as<std::string>() + ": " +
-                         exact_value((*values)[k]) + " is given twice");
+  const std::vector<std::string> vary =
+      vm.count("vary") ? vm["vary"].as<std::vector<std::string>>() : std::vector<std::string>{};
+  if (!vary.empty() && (!vm["rho"].defaulted() || !vm["nu"].defaulted()))
+    throw InputError("--vary and --rho/--nu: --vary replaces them (--vary rho=LIST --vary nu=LIST)");
+  const std::vector<GridAxis> axes =
+      phase_grid_axes(vary, vm["rho"].as<std::string>(), vm["nu"].as<std::string>());
+  for (const auto& axis : axes)
+    for (const auto& o : common)
+      if (o.rfind(axis.key + "=", 0) == 0)
+        throw InputError("--set " + o + " and the grid's " + axis.key + ": a key is varied or set, not both");
   const auto seeds = seed_list(vm["seeds"].as<std::string>());
   const int threads = jobs_from(vm);
   if (out.empty()) throw InputError("--out: a directory is needed for the table and the map");
@@ -140,7 +162,9 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   const Scene base_scene = scene_from_argument(scene_path, common);
   const bool layout_given = base_scene.raw.count("layout") > 0;
   if (!collect) {
-    const int at_once = std::min<int>(threads, static_cast<int>(rhos.size() * nus.size() * seeds.size()));
+    size_t points = 1;
+    for (const auto& axis : axes) points *= axis.values.size();
+    const int at_once = std::min<int>(threads, static_cast<int>(points * seeds.size()));
     refuse_unless_memory_fits(at_once * run_memory_estimate(backend, base_scene),
                               "phase diagram (" + std::to_string(at_once) +
                                   " sweeps at a time, N = " + std::to_string(base_scene.N) + ")");
@@ -149,18 +173,37 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   // Every scene is built (and so checked) before any work starts.
   std::vector<GridPoint> grid;
   std::vector<SweepJob> plan;
-  for (double nu : nus)
-    for (double rho : rhos) {
-      GridPoint g{rho, nu, {}};
+  // The first key runs fastest (the table reads as curves over it). Directories and labels name every key.
+  const size_t inner = axes[0].values.size(), outer = axes.size() > 1 ? axes[1].values.size() : 1;
+  std::vector<std::string> keys;
+  for (const auto& axis : axes) keys.push_back(axis.key);
+  for (size_t b = 0; b < outer; ++b)
+    for (size_t a = 0; a < inner; ++a) {
+      GridPoint g;
+      g.values.push_back(axes[0].values[a]);
+      if (axes.size() > 1) g.values.push_back(axes[1].values[b]);
       std::vector<std::string> o = common;
-      o.push_back("rho=" + exact_value(rho));
-      o.push_back("nu=" + exact_value(nu));
-      if (rho > rsa_limit && !layout_given) o.push_back("layout=lattice");
-      Scene scene = scene_from_argument(scene_path, o);
-      const std::string point = out + "/rho_" + exact_value(rho) + "_nu_" + exact_value(nu);
+      std::string point = out + "/", label = backend;
+      for (size_t k = 0; k < axes.size(); ++k) {
+        const std::string value = exact_value(g.values[k]);
+        o.push_back(axes[k].key + "=" + value);
+        point += (k ? "_" : "") + axes[k].key + "_" + value;
+        label += " " + axes[k].key + " " + value;
+        if (axes[k].key == "rho" && g.values[k] > rsa_limit && !layout_given) o.push_back("layout=lattice");
+      }
+      Scene scene;
+      try {
+        scene = scene_from_argument(scene_path, o);
+      } catch (const InputError& e) {
+        // The grid's values reach the scene as overrides: name the option they came from.
+        std::string why = e.what();
+        for (const auto& key : keys)
+          if (why.rfind("--set " + key + ":", 0) == 0)
+            why.replace(0, 5, vary.empty() ? "--" + key : "--vary");
+        throw InputError(why);
+      }
       for (auto& job : seed_jobs(backend, scene, seeds, options, point)) {
-        job.label = backend + " rho " + exact_value(rho) + " nu " + exact_value(nu) + " seed " +
-                    std::to_string(job.scene.seed);
+        job.label = label + " seed " + std::to_string(job.scene.seed);
         g.jobs.push_back(plan.size());
         plan.push_back(std::move(job));
       }
@@ -191,45 +234,52 @@ int command_phase_diagram(const std::vector<std::string>& args) {
     return failed ? 3 : 0;
   }
 
-  write_sweep_table(out + "/sweeps.csv", plan, outcomes, {"rho", "nu", "seed"});
-  nlohmann::json j = {
-      {"backend", backend}, {"scene", scene_path}, {"seeds", seeds}, {"points", nlohmann::json::array()}};
+  std::vector<std::string> columns = keys;
+  columns.push_back("seed");
+  write_sweep_table(out + "/sweeps.csv", plan, outcomes, columns);
+  nlohmann::json j = {{"backend", backend},
+                      {"scene", scene_path},
+                      {"keys", keys},
+                      {"seeds", seeds},
+                      {"points", nlohmann::json::array()}};
   int failures = 0, extrapolated = 0;
   // A Gamma_c below the schedule's last point is the linear law's intercept where the gas had not yet
   // vanished: flagged, since only a longer schedule (--gammas) can confirm it.
   double lowest =
       options.gammas.empty() ? 0 : *std::min_element(options.gammas.begin(), options.gammas.end());
   if (options.mode == SweepMode::ramp) lowest = options.gamma_min;
-  std::cout << std::setprecision(4) << "  rho      nu Hz   Gamma_c          seeds fitted\n";
+  std::cout << std::setprecision(4) << " ";
+  for (const auto& key : keys) std::cout << std::setw(9) << heading(key);
+  std::cout << "   Gamma_c          seeds fitted\n";
   write_atomically(out + "/phase_diagram.csv", [&](std::ostream& csv) {
-    csv << "rho,nu,Gamma_c,Gamma_c_err,seeds_fitted,seeds_failed,below_schedule\n" << std::setprecision(8);
+    for (const auto& key : keys) csv << key << ",";
+    csv << "Gamma_c,Gamma_c_err,seeds_fitted,seeds_failed,below_schedule\n" << std::setprecision(8);
     for (auto& g : grid) {
       combine(g, outcomes);
       failures += g.failed;
       const bool below = std::isfinite(g.gamma_c) && g.gamma_c < lowest;
       extrapolated += below;
-      csv << g.rho << "," << g.nu << "," << g.gamma_c << "," << g.gamma_c_err << "," << g.fits << ","
-          << g.failed << "," << below << "\n";
-      std::cout << "  " << std::setw(6) << g.rho << "  " << std::setw(6) << g.nu << "   " << std::setw(6)
-                << std::left << std::setw(18) << with_error(g.gamma_c, g.gamma_c_err) << std::right << g.fits
-                << "/" << g.jobs.size() << (below ? "   below the schedule's last Gamma: extrapolated" : "")
-                << "\n";
-      j["points"].push_back(
-          {{"rho", g.rho},
-           {"nu", g.nu},
-           {"gamma_c", std::isfinite(g.gamma_c) ? nlohmann::json(g.gamma_c) : nullptr},
-           {"gamma_c_err", std::isfinite(g.gamma_c_err) ? nlohmann::json(g.gamma_c_err) : nullptr},
-           {"seeds_fitted", g.fits},
-           {"seeds_failed", g.failed},
-           {"below_schedule", below}});
+      for (double v : g.values) csv << v << ",";
+      csv << g.gamma_c << "," << g.gamma_c_err << "," << g.fits << "," << g.failed << "," << below << "\n";
+      std::cout << " ";
+      for (double v : g.values) std::cout << std::setw(9) << v;
+      std::cout << "   " << std::left << std::setw(18) << with_error(g.gamma_c, g.gamma_c_err) << std::right
+                << g.fits << "/" << g.jobs.size()
+                << (below ? "   below the schedule's last Gamma: extrapolated" : "") << "\n";
+      nlohmann::json point = {
+          {"gamma_c", std::isfinite(g.gamma_c) ? nlohmann::json(g.gamma_c) : nullptr},
+          {"gamma_c_err", std::isfinite(g.gamma_c_err) ? nlohmann::json(g.gamma_c_err) : nullptr},
+          {"seeds_fitted", g.fits},
+          {"seeds_failed", g.failed},
+          {"below_schedule", below}};
+      for (size_t k = 0; k < keys.size(); ++k) point[keys[k]] = g.values[k];
+      j["points"].push_back(point);
     }
   });
   write_atomically(out + "/phase_diagram.json", [&](std::ostream& f) { f << j.dump(2) << "\n"; });
   const std::string gp = out + "/phase_diagram.gp";
   write_atomically(gp, [&](std::ostream& f) {
-    std::vector<double> ascending = nus;  // distinct: repeated values are refused above
-    std::sort(ascending.begin(), ascending.end());
-    f << gnuplot_map(out + "/phase_diagram.csv", out + "/phase_diagram.png", backend, ascending);
+    f << gnuplot_map(out + "/phase_diagram.csv", out + "/phase_diagram.png", backend, axes);
   });
   if (!run_gnuplot(gp, out + "/gnuplot.log"))
     std::cerr << "shaker phase-diagram: gnuplot failed or is missing (scripts/setup installs it); see " << out

@@ -294,6 +294,34 @@ TEST_CASE("seeds the generator cannot tell apart, and repeated seeds or grid val
   }
 }
 
+TEST_CASE("phase-diagram --vary refuses what cannot be mapped, naming it, before any work", "[cli]") {
+  const std::string out = temp("vary_bad");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--vary frobs=1,2", "frobs is not a scene key"},
+      {"--vary Gamma=1,2", "its schedule is --gammas"},
+      {"--vary A=1e-4,2e-4", "its schedule is --gammas"},
+      {"--vary seed=1,2", "--seeds"},
+      {"--vary layout=1,2", "takes a word"},
+      {"--vary gamma_n=", "--vary gamma_n: empty list"},
+      {"--vary gamma_n=100,abc", "'abc' is not a number"},
+      {"--vary gamma_n=100,100", "100 is given twice"},
+      {"--vary gamma_n", "expected KEY=LIST"},
+      {"--vary gamma_n=100 --vary gamma_n=200", "vary two different keys"},
+      {"--vary gamma_n=100 --vary gamma_s=0 --vary e=0.9", "at most two keys"},
+      {"--vary gamma_n=100,200 --rho 0.3", "--vary replaces them"},
+      {"--vary gamma_n=100,200 --set gamma_n=300", "varied or set, not both"},
+      {"--vary gamma_n=100,-5", "--vary gamma_n: gamma_n = -5"},
+      {"--vary N=100,-5", "--vary N: N = -5"}};
+  for (const auto& [args, says] : cases) {
+    INFO(args);
+    Result r = shell("phase-diagram default " + args + " --seeds 1 --out " + out);
+    CHECK(r.status == 2);
+    CHECK(r.output.find(says) != std::string::npos);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+}
+
 TEST_CASE("numbers that overflow into a plausible run are refused up front", "[cli]") {
   // dt = 1e-300 overflowed the step count (one step per sample, past the stability limit, exit 0); a state
   // at Time = 1e300 ran no step and printed a result; --snapshot-every 1e30 or inf meant every cycle.

@@ -138,8 +138,11 @@ TEST_CASE("mpirun -np 2 sweep: rank 0 writes the serial command's output", "[sca
 }
 
 TEST_CASE("mpirun -np 2 phase-diagram equals the serial one", "[scale][mpi]") {
-  std::string grid = std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
-                     "/scenes/tiny.ini --rho 0.3,0.45 --nu 60,80 --seeds 1 --gammas 2,1,0.8,0.6";
+  std::string grid = std::string("phase-diagram ") + SHAKER_SOURCE_DIR + "/scenes/tiny.ini " +
+                     GENERATE(std::string("--rho 0.3,0.45 --nu 60,80"),
+                              std::string("--vary gamma_n=150,300 --vary gamma_s=0,100")) +
+                     " --seeds 1 --gammas 2,1,0.8,0.6";
+  INFO(grid);
   std::string serial = temp("pd_serial"), ranks = temp("pd_ranks");
   REQUIRE(shell(shaker(grid + " --jobs 1 --out " + serial)).status == 0);
   REQUIRE(shell(mpirun + shaker(grid + " --jobs 1 --out " + ranks)).status == 0);
@@ -214,6 +217,51 @@ TEST_CASE("a failing grid point is reported with its parameters and the others k
   fs::remove_all(out);
 }
 
+TEST_CASE("phase-diagram --vary: a map over any two keys, each point the sweep with its keys set",
+          "[scale]") {
+  const std::string tiny = std::string(SHAKER_SOURCE_DIR) + "/scenes/tiny.ini",
+                    gammas = " --seeds 1 --gammas 2,1.2,1,0.8,0.6 --jobs 1";
+  std::string out = temp("pd_vary"), single = temp("pd_single");
+  REQUIRE(shell(shaker("phase-diagram " + tiny + " --vary gamma_n=100,300 --vary gamma_s=0,100" + gammas +
+                       " --out " + out))
+              .status == 0);
+  std::istringstream csv(slurp(out + "/phase_diagram.csv"));
+  std::string line;
+  std::getline(csv, line);
+  CHECK(line == "gamma_n,gamma_s,Gamma_c,Gamma_c_err,seeds_fitted,seeds_failed,below_schedule");
+  // The first key runs fastest.
+  for (const char* point : {"100,0,", "300,0,", "100,100,", "300,100,"}) {
+    REQUIRE(std::getline(csv, line));
+    CHECK(line.rfind(point, 0) == 0);
+  }
+  CHECK_FALSE(std::getline(csv, line));
+  auto j = nlohmann::json::parse(slurp(out + "/phase_diagram.json"));
+  CHECK(j["keys"] == nlohmann::json({"gamma_n", "gamma_s"}));
+  CHECK(j["points"][1]["gamma_n"] == 300);
+  CHECK(j["points"][1]["gamma_s"] == 0);
+  CHECK(slurp(out + "/sweeps.csv").rfind("label,backend,gamma_n,gamma_s,seed,status,", 0) == 0);
+  CHECK(slurp(out + "/phase_diagram.png").substr(1, 3) == "PNG");
+  // A grid point is exactly the sweep of a scene with those keys set: the keys really reach the scene.
+  REQUIRE(shell(shaker("sweep " + tiny + " --set gamma_n=300 --set gamma_s=0" + gammas + " --out " + single))
+              .status == 0);
+  check_same_tree(single + "/seed_1", out + "/gamma_n_300_gamma_s_0/seed_1");
+  fs::remove_all(out), fs::remove_all(single);
+
+  // One key: a curve, one key column.
+  REQUIRE(
+      shell(shaker("phase-diagram " + tiny + " --backend ed --vary e=0.8,0.95" + gammas + " --out " + out))
+          .status == 0);
+  std::istringstream curve(slurp(out + "/phase_diagram.csv"));
+  std::getline(curve, line);
+  CHECK(line == "e,Gamma_c,Gamma_c_err,seeds_fitted,seeds_failed,below_schedule");
+  int rows = 0;
+  while (std::getline(curve, line)) ++rows;
+  CHECK(rows == 2);
+  CHECK(fs::exists(out + "/e_0.8/seed_1/fit.json"));
+  CHECK(slurp(out + "/phase_diagram.png").substr(1, 3) == "PNG");
+  fs::remove_all(out);
+}
+
 TEST_CASE("a job array's parts and --collect give the single command's phase diagram", "[scale]") {
   const std::string grid = std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
                            "/scenes/tiny.ini --rho 0.3,0.45 --nu 60,80 --seeds 1,2 --gammas 2,1,0.8,0.6";
@@ -232,6 +280,22 @@ TEST_CASE("a job array's parts and --collect give the single command's phase dia
   CHECK(slurp(parts + "/sweeps.csv").find("soft rho 0.3 nu 80 seed 2,soft,0.3,80,2,failed") !=
         std::string::npos);
   CHECK(shell(shaker(grid + " --part 3/3 --out " + parts)).status == 2);
+  fs::remove_all(whole);
+  fs::remove_all(parts);
+}
+
+TEST_CASE("a job array over --vary keys collects to the single command's map", "[scale]") {
+  const std::string grid =
+      std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
+      "/scenes/tiny.ini --vary gamma_s=0,100 --vary nu=60,80 --seeds 1 --gammas 2,1,0.8,0.6";
+  std::string whole = temp("vary_whole"), parts = temp("vary_parts");
+  REQUIRE(shell(shaker(grid + " --jobs 1 --out " + whole)).status == 0);
+  for (int k = 0; k < 2; ++k)
+    REQUIRE(shell(shaker(grid + " --part " + std::to_string(k) + "/2 --jobs 1 --out " + parts)).status == 0);
+  REQUIRE(shell(shaker(grid + " --collect --out " + parts)).status == 0);
+  CHECK(slurp(whole + "/phase_diagram.csv") == slurp(parts + "/phase_diagram.csv"));
+  CHECK(slurp(whole + "/sweeps.csv") == slurp(parts + "/sweeps.csv"));
+  CHECK(fs::exists(parts + "/gamma_s_100_nu_80/seed_1/fit.json"));
   fs::remove_all(whole);
   fs::remove_all(parts);
 }
