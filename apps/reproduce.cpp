@@ -22,6 +22,7 @@
 #include "core/directory_lock.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/memory_budget.hpp"
 #include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
 #include "core/xyz_io.hpp"
@@ -223,6 +224,15 @@ int command_reproduce(const std::vector<std::string>& args) {
       job.options.out_dir = job.dir;
       plan.push_back(std::move(job));
     }
+  }
+  {
+    // The pool runs up to `jobs` sweeps at once, the largest first: bound it by that many of the largest.
+    double largest = 0;
+    for (const auto& job : plan)
+      largest = std::max(largest, run_memory_estimate(job.variant->backend, job.scene));
+    const int at_once = std::min<int>(jobs, static_cast<int>(plan.size()));
+    refuse_unless_memory_fits(at_once * largest,
+                              "reproduce (" + std::to_string(at_once) + " sweeps at a time)");
   }
   // Largest first, so the pool does not end waiting on one long sweep.
   std::stable_sort(plan.begin(), plan.end(),

@@ -134,6 +134,9 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
     try {
       outcomes[k].result =
           run_sweep(backend_factory(job.backend), job.scene, initial_state(job.scene), job.options);
+      // On disk as soon as it is done, by whichever rank or part ran it: a rank killed later loses only
+      // its unfinished units.
+      if (!job.dir.empty()) write_sweep(job.dir, job.backend, job.scene, outcomes[k].result);
     } catch (const std::exception& e) {
       outcomes[k].result = SweepResult{};
       outcomes[k].error = e.what();
@@ -164,10 +167,7 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
     if (!units[u].error.empty()) outcomes[mine[u]].error = units[u].error;  // thrown outside the sweep
   if (split) {
     for (size_t k = 0; k < jobs.size(); ++k)
-      if (static_cast<int>(k % ranks) != rank)
-        outcomes[k].error = "run by another part";
-      else if (outcomes[k].error.empty() && !jobs[k].dir.empty())
-        write_sweep(jobs[k].dir, jobs[k].backend, jobs[k].scene, outcomes[k].result);
+      if (static_cast<int>(k % ranks) != rank) outcomes[k].error = "run by another part";
     return outcomes;
   }
   if (ranks > 1) {
@@ -179,9 +179,6 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
     for (size_t k = 0; k < jobs.size(); ++k)
       if (k % ranks != 0) outcomes[k] = unpack(world::receive(static_cast<int>(k % ranks), k % 32768));
   }
-  for (size_t k = 0; k < jobs.size(); ++k)
-    if (outcomes[k].error.empty() && !jobs[k].dir.empty())
-      write_sweep(jobs[k].dir, jobs[k].backend, jobs[k].scene, outcomes[k].result);
   return outcomes;
 }
 

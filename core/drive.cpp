@@ -96,6 +96,14 @@ double Drive::next_departure(double t) const {
   return t + (kTwoPi - phi_c - phase) / w;
 }
 
+double Drive::departure_window_end(double t) const {
+  constexpr double kPi = 3.14159265358979323846;
+  const double gamma = this->gamma(t);
+  if (gamma <= 1) return t;
+  const double phi_c = std::acos(1 / gamma), phase = std::remainder(omega_ * t, 2 * kPi);  // in [-pi, pi]
+  return std::abs(phase) < phi_c ? t + (phi_c - phase) / omega_ : t;
+}
+
 double Drive::departure_half_window(double t) const {
   return std::acos(1 / gamma(t)) / omega_;
 }

@@ -36,6 +36,8 @@ class Drive {
   double next_departure(double t) const;
   // The time from the middle of that window to its end (until the acceleration returns to -g), s.
   double departure_half_window(double t) const;
+  // Inside that window, the time it ends (the acceleration back at -g); t itself outside it.
+  double departure_window_end(double t) const;
   // Integral of the plate velocity squared over [a, b], m^2/s (a resting sphere's share of the vz^2
   // integral): closed form at constant amplitude, Simpson's rule on the ramp.
   double plate_speed_square_integral(double a, double b) const;

@@ -11,6 +11,7 @@
 #include "core/cell_grid.hpp"
 #include "core/drive.hpp"
 #include "core/error.hpp"
+#include "core/run.hpp"
 
 namespace shaker {
 
@@ -28,9 +29,21 @@ void place_random(State& s, const Scene& scene, gsl_rng* rng) {
   CellGrid grid(L, 2 * scene.R);
   int n = grid.cells_per_side();
   std::vector<std::vector<int>> members(grid.cell_count());
+  // Random sequential addition of discs jams at a filling fraction of 0.547: above it no number of tries
+  // places the layer (N = 2e5 at 0.6 spent 70 s finding that out).
+  constexpr double kJamming = 0.547;
+  if (scene.rho > kJamming) {
+    std::ostringstream msg;
+    msg << "scene: rho = " << scene.rho
+        << " with layout = random: random sequential addition of discs jams at "
+        << "rho = " << kJamming << "; use layout = lattice (or a state file, --initial)";
+    throw InputError(msg.str());
+  }
   const long long max_tries = 2000LL * scene.N + 100000;
   long long tries = 0;
   for (int placed = 0; placed < scene.N;) {
+    if ((tries & 0xFFFFF) == 0 && stop_signal() != 0)
+      throw RunInterrupted("interrupted while placing the initial layer; nothing was written");
     if (++tries > max_tries) {
       std::ostringstream msg;
       msg << "scene: random placement of N = " << scene.N << " at rho = " << scene.rho << " placed only "

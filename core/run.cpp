@@ -265,8 +265,10 @@ struct RunLoop {
   // Backend-independent watchdogs on every sample: non-finite values, a speed the drive cannot explain, a
   // sphere through the plate. The run stops with IntegrityError; the last periodic checkpoint stays in place.
   void check_sample(const State& s, double t) const {
+    // Without a plate nothing holds the layer up: free fall gains g t, which is no error of the integration.
+    const double free_fall = scene.plate ? 0.0 : scene.g * (t - t0);
     const double speed_limit =
-        std::max({1.0, 100 * drive.max_amplitude() * drive.omega(), 10 * initial_speed_bound});
+        std::max({1.0, 100 * drive.max_amplitude() * drive.omega(), 10 * initial_speed_bound}) + free_fall;
     const double floor = scene.plate ? drive.plate_height(t) - scene.R : -INFINITY;
     for (int i = 0; i < s.size(); ++i) {
       double v2 = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i];
@@ -279,7 +281,8 @@ struct RunLoop {
         msg << "has a non-finite position or velocity; the integration is unstable (soft: lower dt)";
       else if (v2 > speed_limit * speed_limit)
         msg << "moves at " << std::sqrt(v2) << " m/s, beyond the " << speed_limit
-            << " m/s the drive can explain (100 A omega); the integration gains energy: lower dt (soft) or "
+            << " m/s the drive can explain (100 A omega" << (scene.plate ? "" : " plus free fall g t")
+            << "); the integration gains energy: lower dt (soft) or "
                "check e <= 1";
       else
         msg << "is below the plate by " << (floor - s.z[i]) / scene.R + 1

@@ -234,6 +234,9 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   set.positive("tau", s.tau);
   set.range("ramp_hold_cycles", s.ramp_hold_cycles, 0, 1e9);
   if (raw.count("schedule")) s.schedule = parse_schedule(set, raw.at("schedule"));
+  if (raw.count("schedule") && s.protocol != DriveProtocol::schedule)
+    set.fail("schedule",
+             "is read only with protocol = schedule (it would be ignored); set protocol = schedule");
   if (s.protocol == DriveProtocol::schedule && s.schedule.empty())
     throw InputError(source + ": protocol = schedule needs a schedule = Gamma:cycles, ... key");
   if (s.protocol == DriveProtocol::schedule) s.Gamma = s.schedule.front().gamma;

@@ -120,6 +120,9 @@ State read_xyz(std::istream& in, const std::string& name) {
     s.box = a[0];
   }
   if (!comment_value(line, "Time", value) || !parse_double(value, s.time)) fail(2, "missing or bad Time=");
+  // The layer is periodic in x and y only; a file that says otherwise describes another system.
+  if (comment_value(line, "pbc", value) && value != "T T F")
+    fail(2, "pbc=\"" + value + "\": shaker's cell is periodic in x and y, not z (pbc=\"T T F\")");
   // Grow as lines arrive: a short file that claims a huge count must fail at its end, not allocate first.
   std::vector<std::array<double, 10>> rows;
   std::vector<long long> ids;
@@ -169,6 +172,19 @@ State read_xyz(std::istream& in, const std::string& name) {
     std::array<double, 10> row;
     std::copy(v, v + 10, row.begin());
     rows.push_back(row);
+  }
+  // A state is one frame of exactly N spheres: a further sphere line or a second frame (a trajectory given
+  // as a state) was read silently as its first frame.
+  for (long line_no = 3 + n; std::getline(in, line); ++line_no) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    long long count = 0;
+    std::string t = line;
+    while (!t.empty() && (t.back() == '\r' || t.back() == ' ')) t.pop_back();
+    auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), count);
+    if (ec == std::errc() && ptr == t.data() + t.size())
+      fail(line_no,
+           "a second frame begins here; a state file holds one (take one frame out of a trajectory)");
+    fail(line_no, "a line after the " + std::to_string(n) + " spheres the first line announces");
   }
   s.resize(static_cast<int>(n));
   // Rows may come in any order; each id once.

@@ -348,6 +348,7 @@ void EventDrivenBackend::do_pair(int i, int j) {
   }
   vx_[i] = a.v.x(), vy_[i] = a.v.y(), vz_[i] = a.v.z(), wx_[i] = a.w.x(), wy_[i] = a.w.y(), wz_[i] = a.w.z();
   vx_[j] = b.v.x(), vy_[j] = b.v.y(), vz_[j] = b.v.z(), wx_[j] = b.w.x(), wy_[j] = b.w.y(), wz_[j] = b.w.z();
+  double clearance[2] = {-kInf, -kInf};  // plate_clear_until_ of i and j after the collision
   if (resting_[i] && resting_[j]) {
     // Both on the plate at the same height: the impulse is horizontal and both stay on the plate.
     double zp, vp;
@@ -367,6 +368,7 @@ void EventDrivenBackend::do_pair(int i, int j) {
         resting_[k] = 1, vz_[k] = vp, z_[k] = zp + R_;
       } else {
         resting_[k] = 0;
+        clearance[k == j] = plate_clearance(k, zp, vp);
       }
     }
   } else {
@@ -385,7 +387,7 @@ void EventDrivenBackend::do_pair(int i, int j) {
   }
   last_collision_[i] = last_collision_[j] = now_;
   // The no-contact window after leaving the plate held only for the trajectory it was computed for.
-  plate_clear_until_[i] = plate_clear_until_[j] = -kInf;
+  plate_clear_until_[i] = clearance[0], plate_clear_until_[j] = clearance[1];
   ++collisions_[i], ++collisions_[j];
   ++counts_.pair_collisions;
   predict(i);
@@ -405,10 +407,21 @@ void EventDrivenBackend::do_plate(int i) {
     resting_[i] = 1, vz_[i] = vp, z_[i] = zp + R_;
     ++counts_.remedy_rest_on_plate;
   }
-  plate_clear_until_[i] = -kInf;
+  plate_clear_until_[i] = resting_[i] ? -kInf : plate_clearance(i, zp, vp);
   ++collisions_[i];
   ++counts_.plate_collisions;
   predict(i);
+}
+
+double EventDrivenBackend::plate_clearance(int i, double zp, double vp) const {
+  // Touching the plate and parting from it slower than rest_speed while it falls faster than gravity: the
+  // sphere cannot rest, and the gap only grows until the plate's acceleration is back at -g. Without this
+  // bound a sphere touching with no relative speed met the plate again at once, forever (e_wall <= 0.2).
+  const double v = vz_[i] - vp;
+  if (z_[i] - R_ - zp <= kPlateTouchFraction * R_ && v >= 0 && v < rest_speed_ &&
+      drive_.plate_acceleration(now_) < -g_)
+    return drive_.departure_window_end(now_);
+  return -kInf;
 }
 
 void EventDrivenBackend::do_cell(int i, int direction) {

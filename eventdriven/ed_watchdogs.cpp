@@ -26,6 +26,7 @@ void EventDrivenBackend::check_rate() {
       msg << ")";
     }
     const auto& last = recent_[counts_.events % recent_.size()];
+    double leaning_nz = 0;  // |n_z| of the last pair's contact
     if (last.partner >= 0) {
       int i = last.particle, j = last.partner;
       double xi, yi, zi, vzi, xj, yj, zj, vzj;
@@ -39,8 +40,31 @@ void EventDrivenBackend::check_rate() {
       msg << " [pair " << i << "," << j << ": resting " << int(resting_[i]) << int(resting_[j]) << ", gap "
           << (d - 2 * R_) / R_ << " R, parting speed " << dv.dot(n) << " m/s, n_z " << n.z() << ", heights "
           << (zi - R_ - zp) / R_ << ", " << (zj - R_ - zp) / R_ << " R]";
+      leaning_nz = std::abs(n.z());
     }
-    msg << "; raise tc_model or rest_speed";
+    // Advice for the kind of storm: which threshold would end it.
+    int plate_events = 0, pair_events = 0;
+    for (size_t k = 0; k < recent_.size(); ++k) {
+      const int kind = recent_[(counts_.events - k) % recent_.size()].kind;
+      plate_events += kind == static_cast<int>(Kind::plate),
+          pair_events += kind == static_cast<int>(Kind::pair);
+    }
+    if (plate_events > pair_events) {
+      const int i = last.particle;
+      double x, y, z, vz, zp, vp;
+      position_at(i, now_, x, y, z, vz);
+      drive_.plate_motion(now_, zp, vp);
+      msg << " [sphere " << i << " against the plate: gap " << (z - R_ - zp) / R_
+          << " R, speed relative to it " << vz - vp << " m/s, plate acceleration "
+          << drive_.plate_acceleration(now_) << " m/s^2 against g = " << g_
+          << "]; a sphere this slow on the plate should rest: raise rest_speed (now " << rest_speed_
+          << " m/s) or e_wall";
+    } else if (leaning_nz > scene_.leaning_nz) {
+      msg << "; a sphere leaning on another parts from it at rest_speed: raise rest_speed (now "
+          << rest_speed_ << " m/s)";
+    } else {
+      msg << "; a pair this close in time should collide elastically: raise tc_model (now " << tc_ << " s)";
+    }
     throw IntegrityError(msg.str());
   }
   if (span > drive_.period()) rate_time_ = now_, rate_events_ = counts_.events;

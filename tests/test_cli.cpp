@@ -59,6 +59,10 @@ TEST_CASE("bad input: exit status 2, one line naming the problem, no output dire
   CHECK(r.output.find(scene + ":2: nu = -70: must be > 0") != std::string::npos);
 
   CHECK(shell("run default --initial /nonexistent.xyz").status == 2);
+  // A schedule without protocol = schedule was ignored silently.
+  r = shell("run default --set schedule=6:10 --quiet");
+  CHECK(r.status == 2);
+  CHECK(r.output.find("schedule = 6:10: is read only with protocol = schedule") != std::string::npos);
   CHECK(shell("frobnicate").status == 2);
   CHECK(shell("run default --no-such-flag").status == 2);
 }
@@ -319,6 +323,42 @@ TEST_CASE("phase-diagram --vary refuses what cannot be mapped, naming it, before
     CHECK(r.output.find(says) != std::string::npos);
     CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
     CHECK_FALSE(std::filesystem::exists(out));
+  }
+}
+
+TEST_CASE("event-driven: a slow sphere touching a falling plate leaves it, and a storm names its remedy",
+          "[cli]") {
+  // With e_wall <= 0.2 a sphere touching the plate at zero relative speed, while the plate fell faster than
+  // gravity, met it again at once, forever: the run stopped with an event storm (exit 3).
+  for (const char* e_wall : {"0.05", "0.1", "0.2"}) {
+    INFO(e_wall);
+    CHECK(shell(std::string("run default --backend ed --set e_wall=") + e_wall +
+                " --set equilibrate_cycles=20 --set average_cycles=20 --quiet")
+              .status == 0);
+  }
+  // With the minimum rebound at 1e-12 m/s a leaning sphere collapses onto its resting neighbour: the watchdog
+  // stops it and names the threshold that ends it (it used to say "raise tc_model or rest_speed" for all).
+  Result r = shell(
+      "run default --backend ed --set e_wall=0.3 --set rest_speed=1e-12 --set Gamma=0.5 --set "
+      "equilibrate_cycles=20 --set average_cycles=20 --quiet");
+  CHECK(r.status == 3);
+  CHECK(r.output.find("raise rest_speed (now 1e-12 m/s)") != std::string::npos);
+}
+
+TEST_CASE("without a plate the layer falls freely: T_V is free fall's, not a watchdog's energy gain",
+          "[cli]") {
+  // The speed watchdog allowed only what the drive explains, and stopped a plate-less run after 0.44 s.
+  // Averaged over [t1, t2], (g t)^2 gives T_V = 2 <v_z^2> = 2 g^2 (t2^3 - t1^3) / (3 (t2 - t1)); the initial
+  // speeds (0.05 m/s) add 5e-6 of it.
+  const double g = 9.8, t1 = 100 / 70.0, t2 = 200 / 70.0;
+  const double expected = 2 * g * g * (t2 * t2 * t2 - t1 * t1 * t1) / (3 * (t2 - t1));
+  for (const char* backend : {"soft", "ed"}) {
+    INFO(backend);
+    Result r =
+        shell(std::string("run default --backend ") + backend + " --set plate=false --set N=200 --json");
+    REQUIRE(r.status == 0);
+    const auto j = nlohmann::json::parse(r.output);
+    CHECK(j["T_V"].get<double>() == Approx(expected).epsilon(1e-4));
   }
 }
 

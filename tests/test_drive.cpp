@@ -90,3 +90,29 @@ TEST_CASE("the integral of v_p^2 over any interval equals a fine quadrature of t
     }
   }
 }
+
+TEST_CASE("the departure window ends where the plate's acceleration comes back to -g", "[drive]") {
+  // Brute force: walk the acceleration forward in small steps from t and find where it first reaches -g.
+  for (double gamma : {1.05, 2.0, 6.0}) {
+    Scene s = default_scene({"Gamma=" + std::to_string(gamma)});
+    Drive d(s);
+    const double T = d.period(), step = T * 1e-6;
+    int inside = 0;
+    for (int k = 0; k < 400; ++k) {
+      const double t = 3 * T + k * T / 400;
+      const double end = d.departure_window_end(t);
+      if (d.plate_acceleration(t) >= -s.g) {
+        CHECK(end == t);  // outside the window
+        continue;
+      }
+      ++inside;
+      double walk = t;
+      while (d.plate_acceleration(walk) < -s.g) walk += step;
+      CHECK(end == Approx(walk).margin(2 * step));
+      CHECK(d.plate_acceleration(end - 4 * step) < -s.g);
+    }
+    CHECK(inside > 0);
+  }
+  Drive below(default_scene({"Gamma=0.8"}));
+  CHECK(below.departure_window_end(0.01) == 0.01);  // never leaves the plate
+}

@@ -391,3 +391,27 @@ TEST_CASE("compare refuses a directory that holds a comparison", "[resume]") {
   CHECK(read(dir + "/soft/summary.json") == before);
   fs::remove_all(dir);
 }
+
+TEST_CASE("an impossible random layer is refused at once, and a slow one stops on a signal", "[resume]") {
+  // Above the jamming density random sequential addition can never finish; it used to try for minutes.
+  const std::string state = temp("jammed.xyz");
+  pid_t pid = spawn({"init", "default", "--set", "N=200000", "--set", "rho=0.6", "-o", state});
+  CHECK(wait_for(pid) == 2);
+  CHECK_FALSE(fs::exists(state));
+  // Just below it, N = 2e5 takes a minute to place (0.535: about 60 s): a signal stops it within the placing.
+  pid = spawn({"init", "default", "--set", "N=200000", "--set", "rho=0.535", "-o", state});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGINT);
+  int status = -1;
+  for (int k = 0; k < 100 && status < 0; ++k) {
+    int raw = 0;
+    if (waitpid(pid, &raw, WNOHANG) == pid)
+      status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  if (status < 0) kill(pid, SIGKILL), wait_for(pid);
+  CHECK(status == 128 + SIGINT);  // within 10 s of the signal, not at the end of the placing
+  CHECK_FALSE(fs::exists(state));
+  CHECK_FALSE(fs::exists(state + ".partial"));
+}

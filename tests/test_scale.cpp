@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +13,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 
 namespace fs = std::filesystem;
 
@@ -261,6 +264,50 @@ TEST_CASE("phase-diagram --vary: a map over any two keys, each point the sweep w
   CHECK(slurp(out + "/phase_diagram.png").substr(1, 3) == "PNG");
   fs::remove_all(out);
 }
+
+// Starts `command` in the background; its process id.
+pid_t start_background(const std::string& command, const std::string& pid_file) {
+  REQUIRE(std::system((command + " >/dev/null 2>&1 & echo $! > " + pid_file).c_str()) == 0);
+  std::ifstream in(pid_file);
+  pid_t pid = 0;
+  in >> pid;
+  REQUIRE(pid > 0);
+  return pid;
+}
+bool running(pid_t pid) {
+  return kill(pid, 0) == 0;
+}
+
+// A unit's sweep.csv and fit.json are on disk when it finishes, not when the whole command does: a rank or
+// process killed later keeps what it finished. The quick unit (N = 64) ends long before the slow one.
+void check_units_written_as_they_finish(const std::string& launcher, const std::string& jobs) {
+  const std::string out = temp("as_they_finish"), pid_file = out + ".pid";
+  const std::string command =
+      launcher + shaker(std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
+                        "/scenes/tiny.ini --vary N=2000,64 --seeds 1 --gammas 2,1,0.8,0.6 "
+                        "--set equilibrate_cycles=20 --set average_cycles=30 " +
+                        jobs + " --out " + out);
+  const pid_t pid = start_background(command, pid_file);
+  const std::string quick = out + "/N_64/seed_1/fit.json", slow = out + "/N_2000/seed_1/fit.json";
+  for (int k = 0; k < 60000 && !fs::exists(quick) && running(pid); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  CHECK(fs::exists(quick));
+  CHECK_FALSE(fs::exists(slow));  // still running
+  CHECK(running(pid));
+  CHECK(nlohmann::json::parse(slurp(quick)).contains("gamma_c"));
+  for (int k = 0; k < 600 && running(pid); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  CHECK(fs::exists(out + "/phase_diagram.csv"));
+  fs::remove_all(out), fs::remove(pid_file);
+}
+
+TEST_CASE("each sweep's results are on disk as soon as it finishes (two threads)", "[scale]") {
+  check_units_written_as_they_finish("", "--jobs 2");
+}
+#ifdef SHAKER_MPIEXEC
+TEST_CASE("each rank writes its sweeps as they finish (mpirun -np 2)", "[scale][mpi]") {
+  check_units_written_as_they_finish(mpirun, "--jobs 1");
+}
+#endif
 
 TEST_CASE("a job array's parts and --collect give the single command's phase diagram", "[scale]") {
   const std::string grid = std::string("phase-diagram ") + SHAKER_SOURCE_DIR +

@@ -122,4 +122,14 @@ TEST_CASE("malformed state files give one-line errors with the line number", "[x
   w = v;
   w[2] = "X 0 nan 0 0 1 0 0 0 0 0 0";
   CHECK(error_of(join(w)).find("finite") != std::string::npos);
+  // What used to be read silently as something it is not: a sphere more than announced, a trajectory's second
+  // frame, a cell periodic in z. Blank lines at the end are harmless.
+  w = v;
+  w.push_back(v[2]);
+  CHECK(error_of(join(w)).find("f.xyz:7: a line after the 4 spheres") != std::string::npos);
+  CHECK(error_of(text + text).find("f.xyz:7: a second frame begins here") != std::string::npos);
+  CHECK(error_of(text + "\n  \n").empty());
+  w = v;
+  w[1].replace(w[1].find("pbc=\"T T F\""), 11, "pbc=\"F F F\"");
+  CHECK(error_of(join(w)).find("f.xyz:2: pbc=\"F F F\"") != std::string::npos);
 }

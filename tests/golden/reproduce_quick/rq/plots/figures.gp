@@ -21,11 +21,11 @@ set yrange [0:*]
 set ylabel 'T_H [cm^2/s^2]'
 set samples 400
 fs(x) = (x > 0.879799 && x < 1.1) ? 54.4778 * (x - 0.879799) : 1/0
-fe(x) = (x > 0.518829 && x < 1.1) ? 152.843 * (x - 0.518829) : 1/0
+fe(x) = (x > 0.518003 && x < 1.1) ? 152.761 * (x - 0.518003) : 1/0
 set title 'soft'
 plot S.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 7 t 'T_H', fs(x) lw 2 t 'fit, Gamma_c = 0.88'
 set title 'ed'
-plot E.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 5 t 'T_H', fe(x) lw 2 t 'fit, Gamma_c = 0.519'
+plot E.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 5 t 'T_H', fe(x) lw 2 t 'fit, Gamma_c = 0.518'
 unset multiplot
 reset
 set key top left
