@@ -107,13 +107,16 @@ struct Setter {
     out = v;
     return v;
   }
-  void positive(const std::string& key, double& out) const {
+  // hi: the largest value that still works (beyond it a derived quantity overflows or no run can end).
+  void positive(const std::string& key, double& out, double hi = INFINITY) const {
     number(key, out, "must be > 0");
     if (raw.count(key) && !(out > 0)) fail(key, "must be > 0");
+    if (raw.count(key) && out > hi) fail(key, "allowed range (0, " + exact_value(hi) + "]");
   }
-  void non_negative(const std::string& key, double& out) const {
+  void non_negative(const std::string& key, double& out, double hi = INFINITY) const {
     number(key, out, "must be >= 0");
     if (raw.count(key) && !(out >= 0)) fail(key, "must be >= 0");
+    if (raw.count(key) && out > hi) fail(key, "allowed range [0, " + exact_value(hi) + "]");
   }
   void range(const std::string& key, double& out, double lo, double hi) const {
     std::ostringstream r;
@@ -202,12 +205,12 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
                   const std::string& source) {
   Scene s;
   Setter set{raw, origin};
-  set.positive("R", s.R);
-  set.positive("m", s.m);
-  set.positive("g", s.g);
-  set.positive("Y", s.Y);
-  set.non_negative("gamma_n", s.gamma_n);
-  set.non_negative("gamma_s", s.gamma_s);
+  set.positive("R", s.R, 1);
+  set.positive("m", s.m, 1e6);
+  set.positive("g", s.g, 1e4);
+  set.positive("Y", s.Y, 1e16);
+  set.non_negative("gamma_n", s.gamma_n, 1e9);
+  set.non_negative("gamma_s", s.gamma_s, 1e9);
   set.number("restitution_target", s.restitution_target);
   if (raw.count("restitution_target") && !(s.restitution_target > 0 && s.restitution_target <= 1))
     set.fail("restitution_target", "allowed range (0, 1]");
@@ -217,7 +220,7 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
               {"translational", TangentialVelocity::translational}});
   set.choice("lever_arm", s.lever_arm, {{"contact", LeverArm::contact}, {"radius", LeverArm::radius}});
   set.boolean("plate", s.plate);
-  set.positive("nu", s.nu);
+  set.positive("nu", s.nu, 1e6);
   if (raw.count("Gamma") && raw.count("A"))
     throw InputError(origin.at("A") + ": A = " + raw.at("A") + ": give either Gamma or A, not both");
   set.range("Gamma", s.Gamma, 0, 100);
@@ -231,7 +234,7 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
              {{"constant", DriveProtocol::constant},
               {"ramp", DriveProtocol::ramp},
               {"schedule", DriveProtocol::schedule}});
-  set.positive("tau", s.tau);
+  set.positive("tau", s.tau, 1e9);
   set.range("ramp_hold_cycles", s.ramp_hold_cycles, 0, 1e9);
   if (raw.count("schedule")) s.schedule = parse_schedule(set, raw.at("schedule"));
   if (raw.count("schedule") && s.protocol != DriveProtocol::schedule)
@@ -274,11 +277,18 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
         << " is smaller than one sphere (2R = " << 2 * s.R << " m)";
     throw InputError(msg.str());
   }
+  // A derived quantity fails for the keys it comes from: the message names the first of them the user gave
+  // (where, and its value), not the derived one.
+  auto given = [&](std::initializer_list<const char*> keys) {
+    for (const char* key : keys)
+      if (raw.count(key)) return origin.at(key) + ": " + key + " = " + raw.at(key);
+    return source;
+  };
   try {
     if (s.restitution_target > 0) s.gamma_n = gamma_n_for_restitution(s, s.restitution_target);
     normal_law(s, ContactGeometry::pair).damped_freq();
   } catch (const InputError& err) {
-    throw InputError(source + ": " + std::string(err.what()));
+    throw InputError(given({"restitution_target", "gamma_n", "Y"}) + ": " + std::string(err.what()));
   }
   double dt = time_step(s), limit = stable_time_step_limit(s);
   // Below a billionth of a cycle the step counts leave the integers a run counts in (dt = 1e-300 became one
@@ -287,7 +297,8 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   if (!(dt >= shortest) || dt > limit) {
     std::ostringstream msg;
     msg << (raw.count("dt") ? origin.at("dt") + ": dt = " + raw.at("dt")
-                            : source + ": dt = t_c/dt_fraction = " + exact_value(dt));
+                            : given({"dt_fraction", "Y", "gamma_n", "restitution_target", "nu", "R"}) +
+                                  ": dt = t_c/dt_fraction = " + exact_value(dt));
     if (dt > limit)
       msg << " s exceeds the velocity-Verlet stability limit 2/sqrt(14 Y) = " << limit
           << " s for a close-packed layer on the plate";

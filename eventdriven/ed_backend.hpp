@@ -90,6 +90,7 @@ class EventDrivenBackend final : public Backend {
   void do_leave(int i);
   void predict_all();
   void check_rate();
+  void check_loaded(ArchiveReader& archive) const;  // ed_checkpoint.cpp: what a run can have written
 
   Scene scene_;
   Drive drive_;

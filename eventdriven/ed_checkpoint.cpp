@@ -1,6 +1,7 @@
 // The event-driven backend's checkpoint: every sphere's local time and trajectory, the cell lists in their
 // order, the pending and physical events, the calendar heap, the plate-event caches and the counters, bit for
 // bit, each field tagged and checked on load.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -96,7 +97,7 @@ void EventDrivenBackend::load(ArchiveReader& a) {
         l.prev[i] < -1 || l.prev[i] >= n_ || pending_[i].partner < -1 || pending_[i].partner >= n_ ||
         physical_[i].partner < -1 || physical_[i].partner >= n_)
       a.fail("event-driven indices out of range");
-  calendar_.load(a);
+  calendar_.load(a, now_);
   std::vector<std::uint64_t> c;
   a.get("ed.counters", c);
   if (c.size() != EventCounts::fields.size() + 1) a.fail("counter field has the wrong length");
@@ -104,7 +105,47 @@ void EventDrivenBackend::load(ArchiveReader& a) {
   rate_events_ = c.back();
   a.get("ed.rate_time", rate_time_);
   a.get("ed.recent", recent_);
+  check_loaded(a);
   sync_time_ = -1;
+}
+
+void EventDrivenBackend::check_loaded(ArchiveReader& a) const {
+  // A checkpoint's hash catches damage on disk; these catch a file that hashes right but holds what no run
+  // writes, before the event loop follows an index out of its arrays or round a list forever.
+  if (!std::isfinite(now_)) a.fail("event-driven time is not finite");
+  for (int i = 0; i < n_; ++i) {
+    const double values[] = {x_[i], y_[i], z_[i], vx_[i], vy_[i], vz_[i], wx_[i], wy_[i], wz_[i]};
+    for (double v : values)
+      if (!std::isfinite(v))
+        a.fail("sphere " + std::to_string(i) + " has a position or velocity that is not finite");
+    if (!(t0_[i] <= now_ && t0_[i] > now_ - 1e7))
+      a.fail("sphere " + std::to_string(i) + " has a bad local time");
+    if (resting_[i] > 1) a.fail("sphere " + std::to_string(i) + " is neither resting nor flying");
+    auto kind_ok = [](Kind k) { return k <= Kind::search_horizon; };
+    const Pending& p = pending_[i];
+    if (!kind_ok(p.kind) || p.direction < 0 || p.direction > 3 || (p.kind == Kind::pair && p.partner < 0))
+      a.fail("sphere " + std::to_string(i) + " has a pending event no run writes");
+    const Pending& q = physical_[i];
+    if (!kind_ok(q.kind) || q.kind == Kind::cell || (q.kind == Kind::pair && q.partner < 0))
+      a.fail("sphere " + std::to_string(i) + " has a physical event no run writes");
+    if (plate_cache_kind_[i] > Kind::plate_not_before)
+      a.fail("sphere " + std::to_string(i) + " has a plate cache no run writes");
+  }
+  // The cell lists: every sphere exactly once, in the cell it names, linked both ways.
+  const CellLists& l = cells_;
+  int listed = 0;
+  for (int c = 0; c < grid_.cell_count(); ++c) {
+    int previous = -1;
+    for (int j = l.head[c]; j != -1; previous = j, j = l.next[j]) {
+      if (j < 0 || j >= n_ || l.cell[j] != c || l.prev[j] != previous || ++listed > n_)
+        a.fail("event-driven cell lists are inconsistent");
+    }
+  }
+  if (listed != n_) a.fail("event-driven cell lists do not hold every sphere once");
+  for (const auto& r : recent_)
+    if (r.kind < 0 || r.kind > static_cast<int>(Kind::search_horizon) || r.particle < 0 || r.particle >= n_ ||
+        r.partner < -1 || r.partner >= n_)
+      a.fail("event-driven recent events out of range");
 }
 
 }  // namespace shaker

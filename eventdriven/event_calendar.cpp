@@ -241,12 +241,15 @@ void EventCalendar::settle() {
   }
 }
 
-void EventCalendar::load(ArchiveReader& a) {
+void EventCalendar::load(ArchiveReader& a, double now) {
   std::vector<double> times;
   a.get("calendar.time", times);
   if (times.size() != time_.size()) a.fail("event calendar has the wrong length");
+  // Every pending event lies after the checkpoint's time; a time past 10^7 s (the longest run a state file
+  // allows) could not be bucketed.
   for (double t : times)
-    if (std::isnan(t)) a.fail("event calendar holds a time that is not a number");
+    if (!(t >= now && (t == INFINITY || t < now + 1e7)))
+      a.fail("event calendar holds a time that is not a time after the checkpoint's");
   const int n = static_cast<int>(times.size());
   reset(n);
   time_ = times;

@@ -33,7 +33,7 @@ class EventCalendar {
 
   // The times alone define the order, so a checkpoint holds them and load rebuilds the rest.
   void save(ArchiveWriter& a) const { a.put("calendar.time", time_); }
-  void load(ArchiveReader& a);
+  void load(ArchiveReader& a, double now);  // refuses times before now
   // Every particle is where its time belongs and the heap is in order (for debug checks).
   bool consistent() const;
 

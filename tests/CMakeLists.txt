@@ -5,7 +5,7 @@ add_executable(shaker_tests
   test_golden.cpp test_contact_force.cpp test_collapse_remedies.cpp test_warm_start.cpp test_layer_observables.cpp
   test_contact_order.cpp test_time_averages.cpp test_ed_parameters.cpp test_bulk_regression.cpp
   test_event_calendar.cpp test_number_format.cpp)
-target_link_libraries(shaker_tests PRIVATE shaker_runtime Catch2::Catch2)
+target_link_libraries(shaker_tests PRIVATE shaker_commands Catch2::Catch2)
 target_compile_definitions(shaker_tests PRIVATE SHAKER_BINARY="$<TARGET_FILE:shaker>"
                                                 SHAKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(SHAKER_MPI AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)

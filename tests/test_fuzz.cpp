@@ -1,15 +1,23 @@
-// Readers fed thousands of mutated inputs (a seeded mutator): every outcome is either a valid object or an
-// InputError with a one-line message; never another exception, a crash or a hang.
+// Readers fed 10^4 mutated inputs each (a seeded mutator): scene files, state files, checkpoints, --set
+// overrides and the list flags. Every outcome is either a valid object or an InputError with a one-line
+// message; never another exception, a crash or a hang. Through the CLI, every input runs or exits 2 and a
+// refusal writes nothing.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 
+#include "apps/backend_registry.hpp"
+#include "apps/cli_options.hpp"
+#include "core/archive.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/run.hpp"
 #include "core/scene.hpp"
 #include "core/xyz_io.hpp"
 
@@ -56,7 +64,9 @@ std::string mutate(std::string text, std::mt19937& rng) {
 }
 }  // namespace
 
-TEST_CASE("scene reader: 3000 mutated scene files give a valid scene or a one-line InputError", "[fuzz]") {
+constexpr int kInputs = 10000;
+
+TEST_CASE("scene reader: 10^4 mutated scene files give a valid scene or a one-line InputError", "[fuzz]") {
   std::ifstream in(std::string(SHAKER_SOURCE_DIR) + "/scenes/paper.ini");
   std::stringstream buffer;
   buffer << in.rdbuf();
@@ -65,7 +75,7 @@ TEST_CASE("scene reader: 3000 mutated scene files give a valid scene or a one-li
                   .string();
   std::mt19937 rng(2026);
   int accepted = 0, refused = 0;
-  for (int k = 0; k < 3000; ++k) {
+  for (int k = 0; k < kInputs; ++k) {
     std::string text = mutate(base, rng);
     std::ofstream(path, std::ios::binary) << text;
     try {
@@ -83,18 +93,18 @@ TEST_CASE("scene reader: 3000 mutated scene files give a valid scene or a one-li
       CHECK(what.find(path) == 0);
     }
   }
-  CHECK(accepted > 100);
-  CHECK(refused > 1000);
+  CHECK(accepted > 300);
+  CHECK(refused > 3000);
 }
 
-TEST_CASE("state reader: 3000 mutated state files give a valid state or a one-line InputError", "[fuzz]") {
+TEST_CASE("state reader: 10^4 mutated state files give a valid state or a one-line InputError", "[fuzz]") {
   Scene scene = default_scene({"N=20", "rho=0.2"});
   std::ostringstream good;
   write_xyz(good, initial_state(scene));
   const std::string base = good.str();
   std::mt19937 rng(99);
   int accepted = 0, refused = 0;
-  for (int k = 0; k < 3000; ++k) {
+  for (int k = 0; k < kInputs; ++k) {
     std::string text = mutate(base, rng);
     if (k % 10 == 0) text = "50000000\n" + text.substr(text.find('\n') + 1);  // claims a huge count
     std::istringstream in(text);
@@ -114,6 +124,160 @@ TEST_CASE("state reader: 3000 mutated state files give a valid state or a one-li
       CHECK(what.rfind("f.xyz:", 0) == 0);
     }
   }
-  CHECK(accepted > 50);
-  CHECK(refused > 1000);
+  CHECK(accepted > 150);
+  CHECK(refused > 3000);
+}
+
+namespace {
+// Absurd and ordinary values for any key.
+const std::vector<std::string> values = {
+    "nan",  "-inf", "inf", "1e400", "-1",   "0",  "1e-400", "0x1p3", "",      "1",  "2", "0.5",   "1e9",
+    "1e-9", "+1",   "abc", "1,2",   "true", "3.", ".5e-3",  "5e",    "1e308", "-0", " ", "\"1\"", "10000001"};
+}  // namespace
+
+TEST_CASE("scene overrides: 10^4 random --set give a valid scene or a one-line InputError naming --set",
+          "[fuzz]") {
+  std::mt19937 rng(17);
+  const auto& keys = scene_keys();
+  auto pick = [&](size_t n) { return std::uniform_int_distribution<size_t>(0, n - 1)(rng); };
+  int accepted = 0, refused = 0;
+  for (int k = 0; k < kInputs; ++k) {
+    std::vector<std::string> overrides;
+    for (size_t m = 0; m < 1 + pick(3); ++m) {
+      // Mostly a real key, sometimes a mangled one.
+      std::string key = pick(10) ? keys[pick(keys.size())].first : mutate(keys[pick(keys.size())].first, rng);
+      overrides.push_back(key + "=" + (pick(4) ? values[pick(values.size())] : mutate("0.25", rng)));
+    }
+    try {
+      Scene s = default_scene(overrides);
+      ++accepted;
+      CHECK(s.N >= 1);
+      CHECK(s.box_side() >= 2 * s.R);
+      CHECK(std::isfinite(s.omega()));
+    } catch (const InputError& e) {
+      ++refused;
+      const std::string what = e.what();
+      INFO(what);
+      CHECK(what.find('\n') == std::string::npos);
+      CHECK(what.rfind("--set", 0) == 0);
+    }
+  }
+  CHECK(accepted > 300);
+  CHECK(refused > 3000);
+}
+
+TEST_CASE("list flags: 10^4 mutated lists give numbers or a one-line InputError", "[fuzz]") {
+  std::mt19937 rng(23);
+  int accepted = 0, refused = 0;
+  for (int k = 0; k < kInputs; ++k) {
+    const std::string text = mutate(k % 2 ? "6,2,1,0.8,0.6" : "1,2,3", rng);
+    try {
+      if (k % 2) {
+        for (double v : number_list(text, "--gammas")) CHECK(std::isfinite(v));
+      } else {
+        for (long long seed : seed_list(text)) CHECK((seed >= 1 && seed <= 4294967295LL));
+      }
+      ++accepted;
+    } catch (const InputError& e) {
+      ++refused;
+      const std::string what = e.what();
+      INFO(what);
+      CHECK(what.find('\n') == std::string::npos);
+      CHECK(what.rfind("--", 0) == 0);
+    }
+  }
+  CHECK(accepted > 300);
+  CHECK(refused > 3000);
+}
+
+TEST_CASE("checkpoint reader: 10^4 damaged checkpoints are refused, resealed ones resume or are refused",
+          "[fuzz]") {
+  // A real checkpoint: a tiny run stopped after its first cycle.
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("shaker_fuzz_cp_" + std::to_string(getpid()))).string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const Scene scene = default_scene({"N=20", "rho=0.2", "equilibrate_cycles=1", "average_cycles=2"});
+  for (const char* backend_name : {"soft", "ed"}) {
+    INFO(backend_name);
+    {
+      auto backend = make_backend(backend_name, scene, initial_state(scene));
+      RunOptions o;
+      o.out_dir = dir, o.quiet = true;
+      request_stop(SIGINT);  // checkpoint at the end of the first cycle
+      CHECK_THROWS_AS(run_scene(*backend, scene, o), RunInterrupted);
+      request_stop(0);
+    }
+    std::ifstream in(dir + "/checkpoint.bin", std::ios::binary);
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    const std::string sealed = buffer.str(), payload = unseal(sealed, "cp");
+    std::mt19937 rng(31);
+    int resumed = 0, refused = 0, stopped = 0;
+    for (int k = 0; k < kInputs / 2; ++k) {
+      // Odd k: damage on disk, which the hash must catch. Even k: damage behind a valid hash, which only the
+      // reader's own checks can catch.
+      const bool resealed = k % 2 == 0;
+      try {
+        std::string bytes = resealed ? mutate(payload, rng) : unseal(mutate(sealed, rng), "cp");
+        ArchiveReader archive(bytes, "cp");
+        CheckpointHeader header = read_checkpoint_header(archive);
+        Scene s = default_scene(header.scene_overrides);
+        // A mangled cycle count could ask for a long run: such a checkpoint is read, not run.
+        if (s.N != scene.N || s.equilibrate_cycles + s.average_cycles > 10 || s.samples_per_cycle > 100) {
+          ++refused;
+          continue;
+        }
+        auto backend = make_backend(header.backend, s, placeholder_state(s, header.start_time));
+        RunOptions o;
+        o.quiet = true;
+        resume_scene(*backend, s, o, archive);
+        ++resumed;
+      } catch (const InputError& e) {
+        ++refused;
+        const std::string what = e.what();
+        INFO(what);
+        CHECK(what.find('\n') == std::string::npos);
+      } catch (const IntegrityError&) {
+        ++stopped;  // a state the watchdogs stop (exit 3), e.g. a sphere written under the plate
+      }
+    }
+    CHECK(refused > kInputs / 4);
+    CHECK(resumed + stopped < kInputs / 4);
+    std::filesystem::remove(dir + "/checkpoint.bin");
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("through the CLI, 300 random --set inputs either run or exit 2 having written nothing", "[fuzz]") {
+  std::mt19937 rng(41);
+  const auto& keys = scene_keys();
+  auto pick = [&](size_t n) { return std::uniform_int_distribution<size_t>(0, n - 1)(rng); };
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("shaker_fuzz_cli_" + std::to_string(getpid()) + ".xyz"))
+          .string();
+  int ran = 0, refused = 0;
+  for (int k = 0; k < 300; ++k) {
+    std::string args;
+    for (size_t m = 0; m < 1 + pick(2); ++m)
+      args += " --set '" + keys[pick(keys.size())].first + "=" + values[pick(values.size())] + "'";
+    // init builds and places the scene (N kept small) and writes one file: the whole --set path, no long run.
+    const std::string command =
+        std::string(SHAKER_BINARY) + " init default" + args + " --set N=20 -o " + out + " >/dev/null 2>&1";
+    const int raw = std::system(command.c_str());
+    REQUIRE(WIFEXITED(raw));
+    const int status = WEXITSTATUS(raw);
+    INFO(args);
+    CHECK((status == 0 || status == 2));
+    if (status == 2) {
+      ++refused;
+      CHECK_FALSE(std::filesystem::exists(out));
+    } else {
+      ++ran;
+      CHECK(std::filesystem::exists(out));
+    }
+    std::filesystem::remove(out);
+  }
+  CHECK(ran > 20);
+  CHECK(refused > 100);
 }
