@@ -10,6 +10,7 @@
 #include "apps/backend_registry.hpp"
 #include "apps/cli_options.hpp"
 #include "apps/commands.hpp"
+#include "apps/sweep_jobs.hpp"
 #include "core/archive.hpp"
 #include "core/directory_lock.hpp"
 #include "core/error.hpp"
@@ -165,6 +166,16 @@ int command_resume(const std::vector<std::string>& args) {
   std::string dir = vm["dir"].as<std::string>();
   std::string path = dir + "/" + kCheckpointFile;
   const bool extend = vm.count("more-cycles") > 0;
+  // A sweep (or a directory of sweeps) continues as a sweep, not point by point.
+  if (!extend && !std::filesystem::exists(path))
+    if (const int status = resume_sweep_directory(dir, vm["threads"].as<int>()); status >= 0) return status;
+  if (!extend && std::filesystem::is_directory(dir) && !std::filesystem::exists(path) &&
+      !std::filesystem::exists(dir + "/summary.json")) {
+    const bool finished_sweep =
+        std::filesystem::exists(dir + "/fit.json") || std::filesystem::exists(dir + "/sweeps.csv");
+    throw InputError(dir + (finished_sweep ? ": the sweep is complete; nothing to resume"
+                                           : ": holds no checkpoint of a run or a sweep; nothing to resume"));
+  }
   double more = 0;
   if (extend) {
     more = vm["more-cycles"].as<double>();
@@ -183,12 +194,7 @@ int command_resume(const std::vector<std::string>& args) {
   }
   if (!std::filesystem::is_directory(dir)) throw InputError(dir + ": not a run directory");
   const DirectoryLock lock(dir, "resume");
-  refuse_irregular_file(path, "a checkpoint");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open checkpoint");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  ArchiveReader archive(unseal(buffer.str(), path), path);
+  ArchiveReader archive(read_sealed_file(path, "a checkpoint"), path);
   CheckpointHeader header = read_checkpoint_header(archive);
   Scene scene = default_scene(header.scene_overrides);
   // Extended: the same run with more averaged cycles; its scene says so, and so does every checkpoint from

@@ -15,55 +15,17 @@
 #include "apps/world.hpp"
 #include "core/archive.hpp"
 #include "core/atomic_file.hpp"
+#include "core/directory_lock.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/memory_budget.hpp"
 #include "core/number_format.hpp"
 #include "core/run.hpp"
 #include "core/run_fields.hpp"
 
 namespace shaker {
 
-namespace {
-
-void put_histogram(ArchiveWriter& a, const Histogram& h) {
-  a.put("centres", h.centres);
-  a.put("density", h.density);
-}
-void get_histogram(ArchiveReader& a, Histogram& h) {
-  a.get("centres", h.centres);
-  a.get("density", h.density);
-}
-
-void put_summary(ArchiveWriter& a, const RunSummary& s) {
-  for (const RunField& f : run_fields())
-    if (f.storage) a.put("field", *f.storage(const_cast<RunSummary&>(s)));
-  a.put("samples", s.samples);
-  put_histogram(a, s.vx_histogram);
-  put_histogram(a, s.vz_histogram);
-  a.put("counters", static_cast<std::uint64_t>(s.counters.size()));
-  for (const auto& [name, value] : s.counters) {
-    a.put("counter", name);
-    a.put("value", value);
-  }
-}
-void get_summary(ArchiveReader& a, RunSummary& s) {
-  for (const RunField& f : run_fields())
-    if (f.storage) a.get("field", *f.storage(s));
-  a.get("samples", s.samples);
-  get_histogram(a, s.vx_histogram);
-  get_histogram(a, s.vz_histogram);
-  std::uint64_t n = 0;
-  a.get("counters", n);
-  for (std::uint64_t k = 0; k < n; ++k) {
-    std::string name;
-    double value = 0;
-    a.get("counter", name);
-    a.get("value", value);
-    s.counters[name] = value;
-  }
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::string pack(const SweepOutcome& o) {
   ArchiveWriter a;
@@ -71,7 +33,7 @@ std::string pack(const SweepOutcome& o) {
   a.put("points", static_cast<std::uint64_t>(o.result.points.size()));
   for (const auto& p : o.result.points) {
     a.put("gamma", p.gamma);
-    put_summary(a, p.run);
+    put_run_summary(a, p.run);
   }
   a.put("fit", o.result.fit);
   a.put("wall_seconds", o.result.wall_seconds);
@@ -98,7 +60,7 @@ SweepOutcome unpack(const std::string& bytes) {
   o.result.points.resize(n);
   for (auto& p : o.result.points) {
     a.get("gamma", p.gamma);
-    get_summary(a, p.run);
+    get_run_summary(a, p.run);
   }
   a.get("fit", o.result.fit);
   a.get("wall_seconds", o.result.wall_seconds);
@@ -112,8 +74,8 @@ int default_threads_per_rank() {
 
 int sweep_exit_status(const std::string& command, int failures) {
   if (stop_signal() != 0) {
-    std::cerr << "shaker " << command << ": interrupted; the sweeps above finished, each interrupted point "
-              << "can be continued with shaker resume on its directory\n";
+    std::cerr << "shaker " << command << ": interrupted; the sweeps above finished, the others continue with "
+              << "shaker resume on the --out directory (or on a sweep's seed_K directory)\n";
     return 128 + stop_signal();
   }
   return failures == 0 ? 0 : 3;
@@ -189,6 +151,7 @@ std::vector<SweepJob> seed_jobs(const std::string& backend, const Scene& scene,
   std::vector<SweepJob> jobs;
   for (long long seed : seeds) {
     SweepJob job{backend + " seed " + std::to_string(seed), backend, scene, base, ""};
+    job.options.backend = backend;
     job.scene = with_keys(job.scene, {"seed=" + std::to_string(seed)});
     job.dir = out_dir.empty() ? "" : out_dir + "/seed_" + std::to_string(seed);
     job.options.out_dir = job.dir;
@@ -231,6 +194,89 @@ void write_sweep_table(const std::string& path, const std::vector<SweepJob>& job
             << f.points << "," << f.gamma_lo << "," << f.gamma_hi << ",\n";
     }
   });
+}
+
+int resume_sweep_directory(const std::string& dir, int threads) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> sweeps;
+  const bool one_sweep = fs::exists(dir + "/" + kSweepCheckpointFile);
+  if (one_sweep) {
+    sweeps.push_back(dir);
+  } else if (fs::is_directory(dir)) {
+    // A sweep's --out (seed_K/), a phase diagram's (KEY_V/seed_K/) or a reproduction's (variant/seed_K/).
+    for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) {
+      if (it.depth() > 2) it.disable_recursion_pending();
+      if (it->path().filename() == kSweepCheckpointFile) sweeps.push_back(it->path().parent_path().string());
+    }
+    std::sort(sweeps.begin(), sweeps.end());
+  }
+  if (sweeps.empty()) return -1;
+  const DirectoryLock lock(dir, "resume");
+  std::vector<SweepJob> jobs;
+  double largest = 0;
+  for (const auto& s : sweeps) {
+    const SweepCheckpointHeader h = read_sweep_checkpoint_header(s);
+    backend_factory(h.backend);
+    largest = std::max(largest, run_memory_estimate(h.backend, h.scene));
+    jobs.push_back({s, h.backend, h.scene, h.options, s});
+  }
+  const int at_once = std::min<int>(threads, static_cast<int>(jobs.size()));
+  refuse_unless_memory_fits(at_once * largest, "resume (" + std::to_string(at_once) + " sweeps at a time)");
+  std::vector<SweepOutcome> outcomes(jobs.size());
+  std::vector<ThreadTask> units;
+  for (size_t k = 0; k < jobs.size(); ++k)
+    units.push_back({jobs[k].label,
+                     [&, k] {
+                       outcomes[k].result = resume_sweep(backend_factory(jobs[k].backend), jobs[k].dir);
+                       write_sweep(jobs[k].dir, jobs[k].backend, jobs[k].scene, outcomes[k].result);
+                     },
+                     ""});
+  run_on_threads(units, threads);
+  int failures = 0;
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    outcomes[k].error = units[k].error;
+    const CriticalFit& f = outcomes[k].result.fit;
+    std::cout << jobs[k].dir << ": "
+              << (!outcomes[k].error.empty() ? "FAILED: " + outcomes[k].error
+                  : f.ok                     ? "Gamma_c = " + with_error(f.gamma_c, f.gamma_c_err)
+                                             : std::string("no Gamma_c fit"))
+              << "\n";
+    failures += !outcomes[k].error.empty();
+  }
+  // A sweep's --out: its table again, over every seed.
+  if (!one_sweep && fs::exists(dir + "/sweeps.csv") && !fs::exists(dir + "/phase_diagram.csv") &&
+      !fs::exists(dir + "/docs")) {
+    std::vector<SweepJob> table;
+    std::vector<SweepOutcome> rows;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string seed_dir = e.path().string();
+      if (!e.is_directory() || e.path().filename().string().rfind("seed_", 0) != 0) continue;
+      if (!fs::exists(seed_dir + "/fit.json")) continue;
+      std::ifstream in(seed_dir + "/fit.json");
+      const auto j = nlohmann::json::parse(in);
+      std::vector<std::string> keys;
+      for (const auto& [key, value] : j.at("scene").items())
+        keys.push_back(key + "=" + value.get<std::string>());
+      const std::string backend = j.at("backend").get<std::string>();
+      SweepJob job{"", backend, default_scene(keys), {}, seed_dir};
+      job.label = backend + " seed " + std::to_string(job.scene.seed);
+      rows.push_back(read_finished_sweep(job));
+      table.push_back(std::move(job));
+    }
+    std::vector<size_t> order(table.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return table[a].scene.seed < table[b].scene.seed; });
+    std::vector<SweepJob> sorted_jobs;
+    std::vector<SweepOutcome> sorted_rows;
+    for (size_t k : order) sorted_jobs.push_back(table[k]), sorted_rows.push_back(rows[k]);
+    write_sweep_table(dir + "/sweeps.csv", sorted_jobs, sorted_rows, {"seed"});
+    std::cout << "wrote " << dir << "/sweeps.csv\n";
+  } else if (!one_sweep) {
+    std::cout << "the sweeps are complete; a phase diagram's table and map come from the same phase-diagram "
+                 "command with --collect\n";
+  }
+  return sweep_exit_status("resume", failures);
 }
 
 }  // namespace shaker

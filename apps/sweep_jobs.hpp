@@ -60,6 +60,11 @@ SweepReport sweep_seeds(const std::string& backend, const Scene& scene, const st
 void write_sweep_table(const std::string& path, const std::vector<SweepJob>& jobs,
                        const std::vector<SweepOutcome>& outcomes, const std::vector<std::string>& keys);
 
+// shaker resume DIR on sweeps: DIR is a sweep's seed directory (it holds sweep_checkpoint.bin) or holds such
+// directories (sweep --out, phase-diagram --out, reproduce --out); each continues bit for bit, on `threads`
+// threads, and a sweep --out gets its sweeps.csv again. -1 when DIR holds no sweep to resume.
+int resume_sweep_directory(const std::string& dir, int threads);
+
 // Transport of a result between ranks, bit for bit.
 std::string pack(const SweepOutcome& outcome);
 SweepOutcome unpack(const std::string& bytes);

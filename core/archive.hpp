@@ -4,12 +4,15 @@
 // (doubles as their 8 bytes), which is what makes a resumed run bit-identical to an uninterrupted one.
 #include <cstdint>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 
 namespace shaker {
 
@@ -118,6 +121,15 @@ inline std::string unseal(const std::string& file, const std::string& name) {
   if (h != fnv1a(payload))
     throw InputError(name + ": checksum mismatch: the checkpoint is damaged or truncated");
   return payload;
+}
+// A sealed file's payload, checked: `what` names it in refusals ("a checkpoint").
+inline std::string read_sealed_file(const std::string& path, const std::string& what) {
+  refuse_irregular_file(path, what);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open " + what);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return unseal(buffer.str(), path);
 }
 
 }  // namespace shaker

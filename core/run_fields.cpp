@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "core/archive.hpp"
+
 namespace shaker {
 
 namespace {
@@ -110,6 +112,47 @@ std::string sweep_csv_row(double gamma, const RunSummary& r) {
     if (f.csv) out << "," << f.value(r);
   out << "\n";
   return out.str();
+}
+
+namespace {
+void put_histogram(ArchiveWriter& a, const Histogram& h) {
+  a.put("centres", h.centres);
+  a.put("density", h.density);
+}
+void get_histogram(ArchiveReader& a, Histogram& h) {
+  a.get("centres", h.centres);
+  a.get("density", h.density);
+}
+
+}  // namespace
+
+void put_run_summary(ArchiveWriter& a, const RunSummary& s) {
+  for (const RunField& f : run_fields())
+    if (f.storage) a.put("field", *f.storage(const_cast<RunSummary&>(s)));
+  a.put("samples", s.samples);
+  put_histogram(a, s.vx_histogram);
+  put_histogram(a, s.vz_histogram);
+  a.put("counters", static_cast<std::uint64_t>(s.counters.size()));
+  for (const auto& [name, value] : s.counters) {
+    a.put("counter", name);
+    a.put("value", value);
+  }
+}
+void get_run_summary(ArchiveReader& a, RunSummary& s) {
+  for (const RunField& f : run_fields())
+    if (f.storage) a.get("field", *f.storage(s));
+  a.get("samples", s.samples);
+  get_histogram(a, s.vx_histogram);
+  get_histogram(a, s.vz_histogram);
+  std::uint64_t n = 0;
+  a.get("counters", n);
+  for (std::uint64_t k = 0; k < n; ++k) {
+    std::string name;
+    double value = 0;
+    a.get("counter", name);
+    a.get("value", value);
+    s.counters[name] = value;
+  }
 }
 
 }  // namespace shaker

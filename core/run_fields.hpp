@@ -54,4 +54,9 @@ const std::vector<RunField>& run_fields();
 std::string sweep_csv_header();
 std::string sweep_csv_row(double gamma, const RunSummary& r);
 
+// A run's summary bit for bit (every stored field, the histograms and the counters): the MPI pack of a
+// sweep's results and the sweep's checkpoint.
+void put_run_summary(ArchiveWriter& archive, const RunSummary& summary);
+void get_run_summary(ArchiveReader& archive, RunSummary& summary);
+
 }  // namespace shaker

@@ -30,6 +30,7 @@ struct SweepOptions {
   std::vector<double> trace_gammas;  // points that also write positions.csv (Fig. 1)
   std::string out_dir;               // empty: write nothing
   bool quiet = true;
+  std::string backend;  // its name, for the sweep's checkpoint (resume builds it again by name)
 };
 
 struct SweepPoint {
@@ -47,8 +48,24 @@ struct SweepResult {
 std::vector<double> default_sweep_gammas();
 std::vector<double> quick_sweep_gammas();
 
+// With out_dir, the sweep keeps out_dir/sweep_checkpoint.bin (the schedule, the finished points, the state
+// the next point starts from) from its start until it ends; a signal stops the current point with its own
+// checkpoint, and resume_sweep continues from there.
 SweepResult run_sweep(const BackendFactory& make, const Scene& scene, const State& initial,
                       const SweepOptions& options);
+
+inline constexpr const char* kSweepCheckpointFile = "sweep_checkpoint.bin";
+// What resume_sweep needs before it can build a backend: the backend's name and the sweep's base scene.
+struct SweepCheckpointHeader {
+  std::string backend;
+  Scene scene;
+  SweepOptions options;  // out_dir is the directory read
+};
+SweepCheckpointHeader read_sweep_checkpoint_header(const std::string& dir);
+// Continues the sweep in dir (a sweep's seed directory) from its checkpoint to the result, bit for bit, that
+// the uninterrupted sweep gives: finished points as they were, the interrupted point from its checkpoint,
+// the rest as the sweep would have run them.
+SweepResult resume_sweep(const BackendFactory& make, const std::string& dir);
 // sweep.csv (one row per point) and fit.json into dir.
 void write_sweep(const std::string& dir, const std::string& backend, const Scene& scene,
                  const SweepResult& r);

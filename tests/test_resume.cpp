@@ -392,6 +392,75 @@ TEST_CASE("compare refuses a directory that holds a comparison", "[resume]") {
   fs::remove_all(dir);
 }
 
+// A sweep's table without its last column (the points' wall times).
+std::string without_wall_column(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string out;
+  for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+TEST_CASE("an interrupted sweep resumes as a sweep, to the uninterrupted sweep's results", "[resume]") {
+  // Resume used to continue only the interrupted point; the sweep's later points, its table and its fit
+  // were lost. Now shaker resume on the sweep's --out continues it from the point it reached.
+  struct Case {
+    std::vector<std::string> args;
+    std::string second_point;  // exists once the first point has finished
+  };
+  const std::string ramp = std::string(SHAKER_SOURCE_DIR) + "/scenes/ramp.ini";
+  const std::vector<Case> cases = {
+      {{"sweep", "default", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set", "average_cycles=150",
+        "--gammas", "1.0,0.8,0.7", "--seeds", "1", "--jobs", "1"},
+       "point_01_Gamma_0.800"},
+      {{"sweep", "default", "--backend", "ed", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set",
+        "average_cycles=300", "--gammas", "1.0,0.8,0.7", "--seeds", "1", "--jobs", "1"},
+       "point_01_Gamma_0.800"},
+      {{"sweep", ramp, "--mode", "ramp", "--set", "N=300", "--seeds", "1", "--jobs", "1"},
+       "point_01_Gamma_0.942"}};
+  for (const auto& c : cases) {
+    INFO(c.args[2] + " " + c.args[3] + " " + c.args[4]);
+    const std::string dir = temp("sweep_resume"), reference = dir + "_ref";
+    auto with_out = [&](const std::string& out) {
+      auto a = c.args;
+      a.push_back("--out"), a.push_back(out);
+      return a;
+    };
+    REQUIRE(wait_for(spawn(with_out(reference))) == 0);
+    pid_t pid = spawn(with_out(dir));
+    int raw = 0;
+    bool ended = false;
+    for (int k = 0; k < 120000 && !fs::exists(dir + "/seed_1/" + c.second_point) && !ended; ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      ended = waitpid(pid, &raw, WNOHANG) == pid;
+    }
+    REQUIRE_FALSE(ended);
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    kill(pid, SIGINT);
+    if (wait_for(pid) == 0) continue;  // finished before the signal
+    REQUIRE(fs::exists(dir + "/seed_1/sweep_checkpoint.bin"));
+    CHECK_FALSE(fs::exists(dir + "/seed_1/fit.json"));
+    REQUIRE(wait_for(spawn({"resume", dir})) == 0);
+    CHECK(read(dir + "/sweeps.csv") == read(reference + "/sweeps.csv"));
+    CHECK(without_wall_column(read(dir + "/seed_1/sweep.csv")) ==
+          without_wall_column(read(reference + "/seed_1/sweep.csv")));
+    int points = 0;
+    for (const auto& e : fs::directory_iterator(reference + "/seed_1")) {
+      if (!e.is_directory()) continue;
+      const std::string name = e.path().filename().string(), here = dir + "/seed_1/" + name;
+      INFO(name);
+      ++points;
+      CHECK(read(here + "/final.xyz") == read(e.path().string() + "/final.xyz"));
+      CHECK(read(here + "/observables.csv") == read(e.path().string() + "/observables.csv"));
+      CHECK(comparable_summary(here) == comparable_summary(e.path().string()));
+    }
+    CHECK(points >= 3);
+    CHECK_FALSE(fs::exists(dir + "/seed_1/sweep_checkpoint.bin"));
+    // A finished sweep has nothing to resume.
+    CHECK(wait_for(spawn({"resume", dir})) == 2);
+    fs::remove_all(dir), fs::remove_all(reference);
+  }
+}
+
 TEST_CASE("an impossible random layer is refused at once, and a slow one stops on a signal", "[resume]") {
   // Above the jamming density random sequential addition can never finish; it used to try for minutes.
   const std::string state = temp("jammed.xyz");
