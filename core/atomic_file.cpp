@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -28,10 +29,20 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
   std::string tmp = path + ".partial";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+    if (!out) throw std::runtime_error("cannot write " + tmp + " (" + std::strerror(errno) + ")");
     writer(out);
     out.flush();
-    if (!out) throw std::runtime_error("error while writing " + tmp);
+    if (!out) {
+      // A full disk, most often: the half-written file goes, the previous complete one (a checkpoint) stays.
+      const std::string why = std::strerror(errno);
+      out.close();
+      std::remove(tmp.c_str());
+      throw std::runtime_error(
+          "error while writing " + path + " (" + why + "); " +
+          (std::filesystem::exists(path) ? "its previous complete version is kept"
+                                         : "nothing of it was left") +
+          "; a run directory with a checkpoint continues with shaker resume once there is room");
+    }
   }
   std::string dir = std::filesystem::path(path).parent_path().string();
   if (dir.empty()) dir = ".";

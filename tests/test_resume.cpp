@@ -16,7 +16,9 @@
 #include <sstream>
 #include <thread>
 
+#include "core/archive.hpp"
 #include "core/build_info.hpp"
+#include "core/xyz_io.hpp"
 
 namespace fs = std::filesystem;
 
@@ -459,6 +461,70 @@ TEST_CASE("an interrupted sweep resumes as a sweep, to the uninterrupted sweep's
     CHECK(wait_for(spawn({"resume", dir})) == 2);
     fs::remove_all(dir), fs::remove_all(reference);
   }
+}
+
+TEST_CASE("a full disk during snapshots and checkpoints leaves nothing half-written, and resume is exact",
+          "[resume]") {
+  // A 2 MiB tmpfs fills after a few snapshots. Needs root (mount); skipped elsewhere.
+  const std::string mount_point = temp("full_disk"), dir = mount_point + "/run", reference = temp("full_ref");
+  fs::create_directories(mount_point);
+  if (geteuid() != 0 ||
+      std::system(("mount -t tmpfs -o size=2m tmpfs '" + mount_point + "' 2>/dev/null").c_str()) != 0) {
+    WARN("not root, or mount is not allowed here: the full-disk test is skipped");
+    fs::remove_all(mount_point);
+    return;
+  }
+  struct Unmount {
+    std::string at;
+    ~Unmount() { std::system(("umount '" + at + "'").c_str()), fs::remove_all(at); }
+  } unmount{mount_point};
+  const std::vector<std::string> args = {"run",
+                                         "default",
+                                         "--set",
+                                         "N=500",
+                                         "--set",
+                                         "equilibrate_cycles=10",
+                                         "--set",
+                                         "average_cycles=30",
+                                         "--checkpoint-every",
+                                         "2",
+                                         "--snapshot-every",
+                                         "1",
+                                         "--quiet",
+                                         "--out"};
+  auto with_out = [&](const std::string& out) {
+    auto a = args;
+    a.push_back(out);
+    return a;
+  };
+  REQUIRE(wait_for(spawn(with_out(reference))) == 0);
+  CHECK(wait_for(spawn(with_out(dir))) != 0);  // the disk filled
+  REQUIRE(fs::exists(dir + "/checkpoint.bin"));
+  // Every file that looks complete is: each snapshot reads whole, the checkpoint's hash holds; no .partial is
+  // left but the live table.
+  int snapshots = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    INFO(name);
+    if (name.rfind("snapshot_", 0) == 0) {
+      CHECK_NOTHROW(shaker::read_xyz_file(e.path().string()));
+      CHECK(read(e.path().string()) == read(reference + "/" + name));
+      ++snapshots;
+    }
+    if (name.size() > 8 && name.substr(name.size() - 8) == ".partial")
+      CHECK(name == "observables.csv.partial");
+  }
+  CHECK(snapshots > 0);
+  CHECK_NOTHROW(shaker::read_sealed_file(dir + "/checkpoint.bin", "a checkpoint"));
+  // Room again: resume ends where the uninterrupted run ended, every snapshot and the summary included.
+  REQUIRE(std::system(("mount -o remount,size=64m '" + mount_point + "'").c_str()) == 0);
+  REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
+  CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
+  CHECK(comparable_summary(dir) == comparable_summary(reference));
+  for (const auto& e : fs::directory_iterator(reference))
+    if (e.path().filename().string().rfind("snapshot_", 0) == 0)
+      CHECK(read(dir + "/" + e.path().filename().string()) == read(e.path().string()));
+  fs::remove_all(reference);
 }
 
 TEST_CASE("an impossible random layer is refused at once, and a slow one stops on a signal", "[resume]") {
