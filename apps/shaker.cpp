@@ -101,8 +101,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> rest(args.begin() + 1, args.end());
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
-  // SIGINT, SIGTERM and SIGHUP (a closed terminal, a batch system's warning) stop a run at the end of its
-  // cycle, after a checkpoint.
+  // SIGINT, SIGTERM and SIGHUP (a closed terminal, a batch system's warning) stop a run at the end of the
+  // current sample slot (a twentieth of a cycle by default), after a checkpoint.
   std::signal(SIGINT, shaker::request_stop);
   std::signal(SIGTERM, shaker::request_stop);
   std::signal(SIGHUP, shaker::request_stop);

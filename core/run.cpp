@@ -160,8 +160,9 @@ std::string serialize_scene(const Scene& s) {
   return out;
 }
 
-// Format 4: the layout below. The physics version and the writer's revision follow it in the header.
-constexpr int kCheckpointFormat = 4;
+// Format 5: the layout below (4 had no slot within the cycle). The physics version and the writer's revision
+// follow it in the header.
+constexpr int kCheckpointFormat = 5;
 std::string checkpoint_format() {
   return "shaker checkpoint " + std::to_string(kCheckpointFormat);
 }
@@ -191,6 +192,11 @@ struct RunLoop {
   PhaseProfile phases;
   KineticIntegrals integrals_before;  // at the end of the last interval taken
   std::vector<CycleRow> rows;
+  // A stop inside a cycle: the slot to go on from and what the cycle had gathered by then (a long cycle, as
+  // at N = 10^6, takes many seconds: a signal is honoured at the next slot, not at the cycle's end).
+  int next_slot = 0;
+  KineticIntegrals partial_cycle;
+  double partial_zmax = -1e300;
 
   RunLoop(Backend& b, const Scene& s, const RunOptions& o)
       : scene(s),
@@ -224,10 +230,10 @@ struct RunLoop {
     a.put("run.wall_before", wall_before);
     a.put("run.initial_speed_bound", initial_speed_bound);
     a.put("run.rows", rows);
-    a.put("run.integrals_before",
-          std::vector<double>{integrals_before.horizontal_square, integrals_before.vertical_square,
-                              integrals_before.horizontal_fourth, integrals_before.with_plate_time,
-                              integrals_before.gas_vertical_square});
+    a.put("run.integrals_before", as_vector(integrals_before));
+    a.put("run.next_slot", next_slot);
+    a.put("run.partial_cycle", as_vector(partial_cycle));
+    a.put("run.partial_zmax", partial_zmax);
     obs.save(a);
     layer.save(a);
     phases.save(a);
@@ -241,18 +247,32 @@ struct RunLoop {
     a.get("run.rows", rows);
     if (next_cycle < 0 || next_cycle > total_cycles || rows.size() != static_cast<size_t>(next_cycle))
       a.fail("run progress disagrees with the scene's cycles");
-    std::vector<double> before;
-    a.get("run.integrals_before", before);
-    if (before.size() != 5) a.fail("run integrals have the wrong length");
-    integrals_before = {before[0], before[1], before[2], before[3], before[4]};
+    integrals_before = get_integrals(a, "run.integrals_before");
+    a.get("run.next_slot", next_slot);
+    if (next_slot < 0 || next_slot >= K || (next_slot > 0 && next_cycle >= total_cycles))
+      a.fail("run slot disagrees with the scene's samples_per_cycle");
+    partial_cycle = get_integrals(a, "run.partial_cycle");
+    a.get("run.partial_zmax", partial_zmax);
     obs.load(a);
     layer.load(a);
     phases.load(a);
     backend.load(a);
     if (!a.at_end()) a.fail("trailing data");
-    // The backend must stand where the loop left it: the end of cycle next_cycle - 1.
-    double expected = t0 + next_cycle * period;
+    // The backend must stand where the loop left it: the end of slot next_slot - 1 of cycle next_cycle (the
+    // loop's own expression for it).
+    double expected = t0 + (next_cycle + static_cast<double>(next_slot) / K) * period;
     if (backend.time() != expected) a.fail("backend time disagrees with the run's progress");
+  }
+
+  static std::vector<double> as_vector(const KineticIntegrals& k) {
+    return {k.horizontal_square, k.vertical_square, k.horizontal_fourth, k.with_plate_time,
+            k.gas_vertical_square};
+  }
+  static KineticIntegrals get_integrals(ArchiveReader& a, const char* tag) {
+    std::vector<double> v;
+    a.get(tag, v);
+    if (v.size() != 5) a.fail(std::string(tag) + " has the wrong length");
+    return {v[0], v[1], v[2], v[3], v[4]};
   }
 
   void checkpoint(const std::string& name = kCheckpointFile) const {
@@ -293,8 +313,28 @@ struct RunLoop {
   }
   double initial_speed_bound = 0;
 
+  std::string interrupted_message() const {
+    if (options.out_dir.empty()) return "interrupted; no run directory, nothing to resume";
+    std::string where = "at cycle " + std::to_string(next_cycle) + " of " + std::to_string(total_cycles);
+    if (next_slot > 0)
+      where = "in cycle " + std::to_string(next_cycle + 1) + " of " + std::to_string(total_cycles) +
+              " (slot " + std::to_string(next_slot) + " of " + std::to_string(K) + ")";
+    return "interrupted " + where + "; continue with: shaker resume " + options.out_dir;
+  }
+  // A stop between two slots of a cycle: checkpoint there (next_slot and the partial cycle set) and leave.
+  [[noreturn]] void stop_here(ProgressLine& progress) {
+    if (!options.out_dir.empty()) {
+      double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+      wall_before += elapsed, wall_start_ = std::chrono::steady_clock::now();
+      checkpoint();
+    }
+    progress.finish();
+    throw RunInterrupted(interrupted_message());
+  }
+  std::chrono::steady_clock::time_point wall_start_;
+
   RunSummary run() {
-    auto wall_start = std::chrono::steady_clock::now();
+    wall_start_ = std::chrono::steady_clock::now();
     if (next_cycle == 0) {
       const State& s0 = backend.state();
       initial_speed_bound = std::sqrt((s0.vx.square() + s0.vy.square() + s0.vz.square()).maxCoeff());
@@ -325,9 +365,12 @@ struct RunLoop {
     const double slot_length = period / K, grid = backend.stop_grid();
     for (long c = next_cycle; c < total_cycles; ++c) {
       const bool averaging = c >= eq_cycles;
-      KineticIntegrals cycle;
-      double zmax = -1e300;
-      for (int k = 0; k < K; ++k) {
+      // A cycle a checkpoint stopped inside goes on from its slot with what it had gathered.
+      KineticIntegrals cycle = next_slot > 0 ? partial_cycle : KineticIntegrals{};
+      double zmax = next_slot > 0 ? partial_zmax : -1e300;
+      const int first_slot = next_slot;
+      next_slot = 0, partial_cycle = {}, partial_zmax = -1e300;
+      for (int k = first_slot; k < K; ++k) {
         const double slot_start = t0 + (c + static_cast<double>(k) / K) * period;
         const double slot_end = t0 + (c + static_cast<double>(k + 1) / K) * period;
         if (averaging) phases.add_strobe(k, backend.state());
@@ -358,6 +401,10 @@ struct RunLoop {
           layer.add_interval(slot, duration, n);
           phases.add_interval(k, slot, duration, n);
         }
+        if (k + 1 < K && g_stop_signal.load() != 0) {
+          next_cycle = c, next_slot = k + 1, partial_cycle = cycle, partial_zmax = zmax;
+          stop_here(progress);
+        }
       }
       const double sphere_seconds = n * period, components = 2 * sphere_seconds;
       const double m2 = cycle.horizontal_square / components, m4 = cycle.horizontal_fourth / components;
@@ -379,17 +426,14 @@ struct RunLoop {
       const bool stop = g_stop_signal.load() != 0;
       if (!options.out_dir.empty() &&
           ((every && next_cycle % every == 0 && next_cycle < total_cycles) || stop)) {
-        double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-        wall_before += elapsed, wall_start = std::chrono::steady_clock::now();
+        double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+        wall_before += elapsed, wall_start_ = std::chrono::steady_clock::now();
         checkpoint();
       }
       if (stop) {
         progress.finish();
-        throw RunInterrupted(options.out_dir.empty()
-                                 ? std::string("interrupted; no run directory, nothing to resume")
-                                 : "interrupted at cycle " + std::to_string(next_cycle) + " of " +
-                                       std::to_string(total_cycles) + "; continue with: shaker resume " +
-                                       options.out_dir);
+        throw RunInterrupted(interrupted_message());
       }
       progress.update(backend.time(), t_end, drive.gamma(backend.time()), backend.counters());
     }
@@ -419,7 +463,7 @@ struct RunLoop {
     r.counters = backend.counters();
     r.simulated_seconds = t_end - t0;
     r.wall_seconds =
-        wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+        wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
     if (!options.out_dir.empty()) {
       // The finished run's complete state, before summary.json marks the directory complete: what
       // resume --more-cycles continues from.

@@ -52,7 +52,7 @@ class RunInterrupted : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-// Called from a signal handler: the run stops at the end of the current cycle.
+// Called from a signal handler: the run stops at the end of the current sample slot, after a checkpoint.
 void request_stop(int signal_number);
 int stop_signal();
 

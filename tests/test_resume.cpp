@@ -241,9 +241,9 @@ TEST_CASE("damaged, foreign or misplaced checkpoints are refused with status 2",
   const std::string payload = good.substr(0, good.size() - 8);
   {  // another file layout
     std::string other = payload;
-    auto at = other.find("shaker checkpoint 4");
+    auto at = other.find("shaker checkpoint 5");
     REQUIRE(at != std::string::npos);
-    other[at + 18] = '5';
+    other[at + 18] = '6';
     write(reseal(other));
     CHECK(wait_for(spawn({"resume", dir})) == 2);
   }
@@ -525,6 +525,36 @@ TEST_CASE("a full disk during snapshots and checkpoints leaves nothing half-writ
     if (e.path().filename().string().rfind("snapshot_", 0) == 0)
       CHECK(read(dir + "/" + e.path().filename().string()) == read(e.path().string()));
   fs::remove_all(reference);
+}
+
+TEST_CASE("a signal inside a long cycle stops the run at the next slot, and resume is exact", "[resume]") {
+  // A signal used to wait for the end of the cycle: at N = 10^6 that is many seconds. N = 5e4 makes a cycle
+  // last about a second here (longer under the sanitizers); the signal comes early in the first one.
+  const std::string dir = temp("slot_stop"), reference = dir + "_ref";
+  const std::vector<std::string> args = {
+      "run",   "default",          "--set",   "N=50000", "--set", "equilibrate_cycles=1",
+      "--set", "average_cycles=2", "--quiet", "--out"};
+  auto with_out = [&](const std::string& out) {
+    auto a = args;
+    a.push_back(out);
+    return a;
+  };
+  REQUIRE(wait_for(spawn(with_out(reference))) == 0);
+  pid_t pid = spawn(with_out(dir));
+  for (int k = 0; k < 60000 && !fs::exists(dir + "/observables.csv.partial"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  kill(pid, SIGINT);
+  REQUIRE(wait_for(pid) == 128 + SIGINT);
+  REQUIRE(fs::exists(dir + "/checkpoint.bin"));
+  // Stopped inside the first cycle: no cycle's row yet (the table holds its header only).
+  const std::string rows = read(dir + "/observables.csv.partial");
+  CHECK(std::count(rows.begin(), rows.end(), '\n') == 1);
+  REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
+  CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
+  CHECK(read(dir + "/observables.csv") == read(reference + "/observables.csv"));
+  CHECK(comparable_summary(dir) == comparable_summary(reference));
+  fs::remove_all(dir), fs::remove_all(reference);
 }
 
 TEST_CASE("an impossible random layer is refused at once, and a slow one stops on a signal", "[resume]") {
