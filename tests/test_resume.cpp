@@ -60,6 +60,12 @@ std::string read(const std::string& path) {
 }
 
 // summary.json without the lines that legitimately differ (wall time, the rates of "speed", command line).
+// args with one more argument at the end (an --out's directory).
+std::vector<std::string> with_arg(std::vector<std::string> args, const std::string& last) {
+  args.push_back(last);
+  return args;
+}
+
 std::string comparable_summary(const std::string& dir) {
   std::istringstream in(read(dir + "/summary.json"));
   std::string out;
@@ -339,13 +345,8 @@ TEST_CASE("a run started from a state file too dense for the random layout resum
                                            "--set",     "average_cycles=300",
                                            "--initial", state,
                                            "--quiet",   "--out"};
-    auto with_out = [&](const std::string& out) {
-      auto a = args;
-      a.push_back(out);
-      return a;
-    };
-    REQUIRE(wait_for(spawn(with_out(reference))) == 0);
-    pid_t pid = spawn(with_out(dir));
+    REQUIRE(wait_for(spawn(with_arg(args, reference))) == 0);
+    pid_t pid = spawn(with_arg(args, dir));
     for (int k = 0; k < 20000 && !fs::exists(dir); ++k)
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -422,13 +423,9 @@ TEST_CASE("an interrupted sweep resumes as a sweep, to the uninterrupted sweep's
   for (const auto& c : cases) {
     INFO(c.args[2] + " " + c.args[3] + " " + c.args[4]);
     const std::string dir = temp("sweep_resume"), reference = dir + "_ref";
-    auto with_out = [&](const std::string& out) {
-      auto a = c.args;
-      a.push_back("--out"), a.push_back(out);
-      return a;
-    };
-    REQUIRE(wait_for(spawn(with_out(reference))) == 0);
-    pid_t pid = spawn(with_out(dir));
+    const auto args = with_arg(c.args, "--out");
+    REQUIRE(wait_for(spawn(with_arg(args, reference))) == 0);
+    pid_t pid = spawn(with_arg(args, dir));
     int raw = 0;
     bool ended = false;
     for (int k = 0; k < 120000 && !fs::exists(dir + "/seed_1/" + c.second_point) && !ended; ++k) {
@@ -492,13 +489,8 @@ TEST_CASE("a full disk during snapshots and checkpoints leaves nothing half-writ
                                          "1",
                                          "--quiet",
                                          "--out"};
-  auto with_out = [&](const std::string& out) {
-    auto a = args;
-    a.push_back(out);
-    return a;
-  };
-  REQUIRE(wait_for(spawn(with_out(reference))) == 0);
-  CHECK(wait_for(spawn(with_out(dir))) != 0);  // the disk filled
+  REQUIRE(wait_for(spawn(with_arg(args, reference))) == 0);
+  CHECK(wait_for(spawn(with_arg(args, dir))) != 0);  // the disk filled
   REQUIRE(fs::exists(dir + "/checkpoint.bin"));
   // Every file that looks complete is: each snapshot reads whole, the checkpoint's hash holds; no .partial is
   // left but the live table.
@@ -534,13 +526,8 @@ TEST_CASE("a signal inside a long cycle stops the run at the next slot, and resu
   const std::vector<std::string> args = {
       "run",   "default",          "--set",   "N=50000", "--set", "equilibrate_cycles=1",
       "--set", "average_cycles=2", "--quiet", "--out"};
-  auto with_out = [&](const std::string& out) {
-    auto a = args;
-    a.push_back(out);
-    return a;
-  };
-  REQUIRE(wait_for(spawn(with_out(reference))) == 0);
-  pid_t pid = spawn(with_out(dir));
+  REQUIRE(wait_for(spawn(with_arg(args, reference))) == 0);
+  pid_t pid = spawn(with_arg(args, dir));
   for (int k = 0; k < 60000 && !fs::exists(dir + "/observables.csv.partial"); ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
