@@ -48,7 +48,13 @@ std::unique_ptr<Backend> make_backend(const std::string& name, const Scene& scen
 
 double run_memory_estimate(const std::string& name, const Scene& scene) {
   constexpr double kProgram = 32.0 * (1 << 20);  // the program, its libraries and the fixed buffers
-  return kProgram + scene.N * find_entry(name).bytes_per_sphere;
+  // The run keeps a row per cycle (observables.csv, 64 B) and per averaged sample slot five doubles of the
+  // velocity observer and five of the layer observer (core/observers, core/layer_observer): 10^9 cycles
+  // asked for 1.6 TB and died in vector::reserve.
+  constexpr double kPerCycle = 64, kPerSample = 10 * 8;
+  const double cycles = scene.equilibrate_cycles + scene.average_cycles;
+  return kProgram + scene.N * find_entry(name).bytes_per_sphere + cycles * kPerCycle +
+         scene.average_cycles * scene.samples_per_cycle * kPerSample;
 }
 
 BackendFactory backend_factory(const std::string& name) {

@@ -57,7 +57,8 @@ void refuse_unless_memory_fits(double needed_bytes, const std::string& what) {
   msg.precision(3);
   msg << what << " needs about " << needed_bytes / (1 << 30) << " GiB, more than the "
       << free.bytes / (1 << 30) << " GiB available (" << free.source
-      << "); lower N, or run where more memory is free";
+      << "); lower N or the averaged cycles (every averaged sample is kept), or run where more memory is "
+         "free";
   throw InputError(msg.str());
 }
 

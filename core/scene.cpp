@@ -258,6 +258,11 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   set.whole("equilibrate_cycles", s.equilibrate_cycles, 0, 1e9);
   set.whole("average_cycles", s.average_cycles, 1, 1e9);
   set.integer("samples_per_cycle", s.samples_per_cycle, 1, 100000);
+  // Every averaged slot is kept (its energies and fractions), counted in an int.
+  if (s.average_cycles * s.samples_per_cycle > 2e9)
+    set.fail(raw.count("samples_per_cycle") ? "samples_per_cycle" : "average_cycles",
+             "average_cycles x samples_per_cycle = " + exact_value(s.average_cycles * s.samples_per_cycle) +
+                 " averaged slots; at most 2e9 are kept");
   set.range("e", s.e, 0, 1);
   set.range("e_wall", s.e_wall, 0, 1);
   set.range("beta", s.beta, -1, 1);

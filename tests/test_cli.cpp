@@ -59,6 +59,14 @@ TEST_CASE("bad input: exit status 2, one line naming the problem, no output dire
   CHECK(r.output.find(scene + ":2: nu = -70: must be > 0") != std::string::npos);
 
   CHECK(shell("run default --initial /nonexistent.xyz").status == 2);
+  // 10^9 averaged cycles died in vector::reserve (exit 1): every averaged slot is kept, so the count is
+  // bounded and the memory it needs is estimated up front.
+  r = shell("run default --set N=64 --set average_cycles=1e9 --quiet");
+  CHECK(r.status == 2);
+  CHECK(r.output.find("at most 2e9 are kept") != std::string::npos);
+  r = shell("run default --set N=64 --set average_cycles=1e8 --quiet");  // 155 GiB: more than this machine
+  CHECK(r.status == 2);
+  CHECK(r.output.find("GiB") != std::string::npos);
   // A schedule without protocol = schedule was ignored silently.
   r = shell("run default --set schedule=6:10 --quiet");
   CHECK(r.status == 2);
@@ -448,10 +456,11 @@ TEST_CASE("messages say what is allowed: +1, 1e309, fractional cycles, a BOM, -o
 }
 
 TEST_CASE("a run estimated at more than a week is refused up front unless --long", "[cli]") {
-  // dt = 1e-20 or Y = 1e16 used to start a run of centuries silently; average_cycles = 1e9 died in
-  // vector::reserve with exit 1.
-  for (const std::string& args : {std::string("run default --set average_cycles=1e9"),
-                                  std::string("run default --backend ed --set average_cycles=1e9"),
+  // dt = 1e-20 or Y = 1e16 used to start a run of centuries silently. (average_cycles = 1e9, which died in
+  // vector::reserve, is now refused for the slots it would keep: "bad input" above.)
+  for (const std::string& args : {std::string("run default --set average_cycles=5e7"),
+                                  std::string("run default --backend ed --set average_cycles=5e8 --set "
+                                              "samples_per_cycle=2"),
                                   std::string("run default --set Y=1e16 --set average_cycles=100000")}) {
     INFO(args);
     Result r = shell(args + " --quiet");
