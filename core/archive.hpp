@@ -96,6 +96,7 @@ class ArchiveReader {
   }
   void take(void* p, size_t n) {
     if (n > bytes_.size() - pos_) fail("file ends early");
+    if (n == 0) return;  // an empty vector's data() may be null, which memcpy must not get
     std::memcpy(p, bytes_.data() + pos_, n);
     pos_ += n;
   }

@@ -279,23 +279,24 @@ bool running(pid_t pid) {
 }
 
 // A unit's sweep.csv and fit.json are on disk when it finishes, not when the whole command does: a rank or
-// process killed later keeps what it finished. The quick unit (N = 64) ends long before the slow one.
+// process killed later keeps what it finished. The quick unit (N = 64) ends long before the slow one (N = 600:
+// about a second here, ten times that under the sanitizers).
 void check_units_written_as_they_finish(const std::string& launcher, const std::string& jobs) {
   const std::string out = temp("as_they_finish"), pid_file = out + ".pid";
   const std::string command =
       launcher + shaker(std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
-                        "/scenes/tiny.ini --vary N=2000,64 --seeds 1 --gammas 2,1,0.8,0.6 "
+                        "/scenes/tiny.ini --vary N=600,64 --seeds 1 --gammas 2,1,0.8,0.6 "
                         "--set equilibrate_cycles=20 --set average_cycles=30 " +
                         jobs + " --out " + out);
   const pid_t pid = start_background(command, pid_file);
-  const std::string quick = out + "/N_64/seed_1/fit.json", slow = out + "/N_2000/seed_1/fit.json";
+  const std::string quick = out + "/N_64/seed_1/fit.json", slow = out + "/N_600/seed_1/fit.json";
   for (int k = 0; k < 60000 && !fs::exists(quick) && running(pid); ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   CHECK(fs::exists(quick));
   CHECK_FALSE(fs::exists(slow));  // still running
   CHECK(running(pid));
   CHECK(nlohmann::json::parse(slurp(quick)).contains("gamma_c"));
-  for (int k = 0; k < 600 && running(pid); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  for (int k = 0; k < 6000 && running(pid); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   CHECK(fs::exists(out + "/phase_diagram.csv"));
   fs::remove_all(out), fs::remove(pid_file);
 }
