@@ -56,18 +56,17 @@ int command_compare(const std::vector<std::string>& args) {
             << "\n";
   std::cout << std::left << std::setw(20) << "quantity" << std::setw(24) << "soft" << std::setw(24) << "ed"
             << "ed - soft (sigma)\n";
-  auto row = [&](const char* name, Estimate a, Estimate b, double unit) {
+  auto row = [&](const char* name, Estimate a, Estimate b) {
     double diff = b.value - a.value, err = std::hypot(a.error, b.error);
-    std::cout << std::left << std::setw(20) << name << std::setw(24)
-              << with_error(a.value * unit, a.error * unit) << std::setw(24)
-              << with_error(b.value * unit, b.error * unit) << with_error(diff * unit, err * unit) << " ("
+    std::cout << std::left << std::setw(20) << name << std::setw(24) << with_error(a.value, a.error)
+              << std::setw(24) << with_error(b.value, b.error) << with_error(diff, err) << " ("
               << std::setprecision(2) << std::fixed << (err > 0 ? diff / err : 0) << ")\n"
               << std::defaultfloat << std::setprecision(4);
   };
-  row("T_H [cm^2/s^2]", r[0].T_H, r[1].T_H, 1e4);
-  row("T_V [cm^2/s^2]", r[0].T_V, r[1].T_V, 1e4);
-  row("kurtosis", r[0].kurtosis, r[1].kurtosis, 1);
-  row("P0 (with plate)", r[0].with_plate, r[1].with_plate, 1);
+  row("T_H [m^2/s^2]", r[0].T_H, r[1].T_H);
+  row("T_V [m^2/s^2]", r[0].T_V, r[1].T_V);
+  row("kurtosis", r[0].kurtosis, r[1].kurtosis);
+  row("P0 (with plate)", r[0].with_plate, r[1].with_plate);
   std::cout << "wall seconds        " << r[0].wall_seconds << "  " << r[1].wall_seconds << "\n";
   // The two collision laws side by side: a difference above is a difference of law unless these agree.
   const double soft_e[2] = {restitution(scene, ContactGeometry::pair),

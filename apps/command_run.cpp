@@ -129,8 +129,8 @@ int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, co
   std::cout << std::setprecision(4);
   std::cout << "backend " << backend->name() << "  N = " << scene.N << "  Gamma = " << r.gamma << "  ("
             << scene.average_cycles << " cycles averaged after " << scene.equilibrate_cycles << ")\n";
-  std::cout << "T_H = " << with_error(r.T_H.value * 1e4, r.T_H.error * 1e4) << " cm^2/s^2\n";
-  std::cout << "T_V = " << with_error(r.T_V.value * 1e4, r.T_V.error * 1e4) << " cm^2/s^2\n";
+  std::cout << "T_H = " << with_error(r.T_H.value, r.T_H.error) << " m^2/s^2\n";
+  std::cout << "T_V = " << with_error(r.T_V.value, r.T_V.error) << " m^2/s^2\n";
   std::cout << "T_H/T_V = " << temperature_ratio(r)
             << "   kurtosis = " << with_error(r.kurtosis.value, r.kurtosis.error) << "\n";
   auto work = r.counters.at(backend->work_unit());

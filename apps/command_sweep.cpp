@@ -57,14 +57,14 @@ int command_sweep(const std::vector<std::string>& args) {
       continue;
     }
     std::cout << "seed " << seeds[k] << " (" << r.wall_seconds << " s):\n"
-              << std::left << "  " << std::setw(7) << "Gamma" << std::setw(20) << "T_H cm2/s2"
-              << std::setw(20) << "T_V cm2/s2" << std::setw(8) << "kappa"
+              << std::left << "  " << std::setw(7) << "Gamma" << std::setw(20) << "T_H m2/s2" << std::setw(20)
+              << "T_V m2/s2" << std::setw(8) << "kappa"
               << "P0\n";
     for (const auto& pt : r.points)
       std::cout << "  " << std::setw(7) << pt.gamma << std::setw(20)
-                << with_error(pt.run.T_H.value * 1e4, pt.run.T_H.error * 1e4) << std::setw(20)
-                << with_error(pt.run.T_V.value * 1e4, pt.run.T_V.error * 1e4) << std::setw(8)
-                << pt.run.kurtosis.value << pt.run.with_plate.value << "\n";
+                << with_error(pt.run.T_H.value, pt.run.T_H.error) << std::setw(20)
+                << with_error(pt.run.T_V.value, pt.run.T_V.error) << std::setw(8) << pt.run.kurtosis.value
+                << pt.run.with_plate.value << "\n";
     std::cout << std::right;
     if (r.fit.ok)
       std::cout << "  Gamma_c = " << with_error(r.fit.gamma_c, r.fit.gamma_c_err) << " (fit of "

@@ -26,7 +26,7 @@ void PhaseProfile::add_strobe(int slot, const State& s) {
 }
 
 void PhaseProfile::write_csv(std::ostream& out) const {
-  out << "phase_start,phase_end,T_H_m2s2,T_V_m2s2,P_0,T_H_at_phase_start_m2s2,T_V_at_phase_start_m2s2\n"
+  out << "phase_start,phase_end,T_H,T_V,P0_with_plate,T_H_at_phase_start,T_V_at_phase_start\n"
       << std::setprecision(10);
   auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
   for (int k = 0; k < slots_; ++k)

@@ -222,8 +222,7 @@ SweepResult sweep_from(const BackendFactory& make, const Scene& base, const Swee
       add_point(gamma, summary);
       progress.state = backend->state();
       save_progress(base, o, progress, elapsed());
-      if (!o.quiet)
-        std::fprintf(stderr, "  Gamma = %.3f  T_H = %.4g cm^2/s^2\n", gamma, summary.T_H.value * 1e4);
+      if (!o.quiet) std::fprintf(stderr, "  Gamma = %.3f  T_H = %.4g m^2/s^2\n", gamma, summary.T_H.value);
     }
   } else {
     if (!progress.resuming)
