@@ -13,6 +13,7 @@ option(SHAKER_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 option(SHAKER_MPI "Spread independent sweeps over MPI ranks when MPI is found" ON)
 option(SHAKER_OPENMP "One soft-sphere run on several threads (OpenMP)" ON)
 option(SHAKER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SHAKER_PYTHON "Build the Python module (pybind11, for Debian's /usr/bin/python3)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)
@@ -69,11 +70,31 @@ add_custom_target(shaker_revision ALL
                           -P ${PROJECT_SOURCE_DIR}/cmake/revision.cmake
                   BYPRODUCTS ${SHAKER_REVISION_HEADER})
 
+# The Python module links the static libraries into a shared object: they are built position-independent.
+# Not under the sanitizers (python3 would need their runtime preloaded).
+set(SHAKER_BUILD_PYTHON OFF)
+if(SHAKER_PYTHON AND NOT SHAKER_SANITIZE)
+  # Debian's interpreter, where python3-numpy installs, not whichever python3 comes first on the PATH.
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(SHAKER_BUILD_PYTHON ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    message(STATUS "shaker: Python module for ${Python_EXECUTABLE}")
+  else()
+    message(STATUS "shaker: pybind11 not found (Debian: pybind11-dev); building without the Python module")
+  endif()
+endif()
+
 add_subdirectory(core)
 add_subdirectory(softsphere)
 add_subdirectory(eventdriven)
 add_subdirectory(apps)
 add_subdirectory(bench)
+if(SHAKER_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

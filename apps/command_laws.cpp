@@ -13,15 +13,7 @@ namespace po = boost::program_options;
 
 namespace shaker {
 
-int command_laws(const std::vector<std::string>& args) {
-  po::options_description desc("shaker laws options");
-  add_scene_options(desc);
-  desc.add_options()("json", "print JSON for scripts")(
-      "measure",
-      "also integrate a head-on pair collision and an oblique plate impact at the scene's time step");
-  auto p = parse(args, desc, "usage: shaker laws SCENE [--json] [--measure] [--set KEY=VALUE ...]");
-  if (p.help) return 0;
-  Scene s = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
+std::string laws_json(const Scene& s, bool measure) {
   NormalLaw pair = normal_law(s, ContactGeometry::pair), wall = normal_law(s, ContactGeometry::wall);
   double dt = SoftSphereBackend::fitted_time_step(s);
   nlohmann::json j = {
@@ -40,8 +32,8 @@ int command_laws(const std::vector<std::string>& args) {
       {"dt_stability_limit", stable_time_step_limit(s)},
       {"max_overlap_per_impact_speed_pair", pair.max_overlap_per_speed()},
   };
-  ProbeResult pair_probe, wall_probe;
-  if (p.vm.count("measure")) {
+  if (measure) {
+    ProbeResult pair_probe, wall_probe;
     pair_probe = probe_pair(s, 0.1, 0.0, dt, 0.5);
     wall_probe = probe_wall(s, 0.05, 0.02, dt, 0.5);
     j["measured_restitution_pair"] = pair_probe.restitution;
@@ -50,6 +42,21 @@ int command_laws(const std::vector<std::string>& args) {
     j["measured_contact_duration_wall"] = wall_probe.contact_duration;
     j["measured_tangential_restitution_wall"] = wall_probe.tangential_restitution;
   }
+  return j.dump(2);
+}
+
+int command_laws(const std::vector<std::string>& args) {
+  po::options_description desc("shaker laws options");
+  add_scene_options(desc);
+  desc.add_options()("json", "print JSON for scripts")(
+      "measure",
+      "also integrate a head-on pair collision and an oblique plate impact at the scene's time step");
+  auto p = parse(args, desc, "usage: shaker laws SCENE [--json] [--measure] [--set KEY=VALUE ...]");
+  if (p.help) return 0;
+  Scene s = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
+  NormalLaw pair = normal_law(s, ContactGeometry::pair), wall = normal_law(s, ContactGeometry::wall);
+  double dt = SoftSphereBackend::fitted_time_step(s);
+  const nlohmann::json j = nlohmann::json::parse(laws_json(s, p.vm.count("measure") > 0));
   if (p.vm.count("json")) {
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -79,10 +86,11 @@ int command_laws(const std::vector<std::string>& args) {
                                                  : "the radius R (as LAMMPS)")
             << "\n";
   if (p.vm.count("measure"))
-    std::cout << "  measured at this step: pair restitution " << pair_probe.restitution << ", contact "
-              << pair_probe.contact_duration << " s; plate restitution " << wall_probe.restitution
-              << ", contact " << wall_probe.contact_duration << " s, tangential "
-              << wall_probe.tangential_restitution << "\n";
+    std::cout << "  measured at this step: pair restitution " << j["measured_restitution_pair"].get<double>()
+              << ", contact " << j["measured_contact_duration_pair"].get<double>() << " s; plate restitution "
+              << j["measured_restitution_wall"].get<double>() << ", contact "
+              << j["measured_contact_duration_wall"].get<double>() << " s, tangential "
+              << j["measured_tangential_restitution_wall"].get<double>() << "\n";
   return 0;
 }
 

@@ -113,17 +113,20 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   return report_run(r, *backend, scene, options, p.vm.count("json") > 0);
 }
 
+std::string run_summary_json(const RunSummary& r, const std::string& backend) {
+  nlohmann::json j = {{"backend", backend}, {"samples", r.samples}};
+  for (const RunField& f : run_fields())
+    if (f.json) j[f.json] = f.value(r);
+  for (auto& [k, v] : r.counters) j[k] = v;
+  for (const auto& [rate, value] : measured_rates(r.counters, r.wall_seconds)) j["speed"][rate.json] = value;
+  return j.dump(2);
+}
+
 int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, const RunOptions& options,
                bool json) {
   Backend* backend = &backend_ref;
   if (json) {
-    nlohmann::json j = {{"backend", backend->name()}, {"samples", r.samples}};
-    for (const RunField& f : run_fields())
-      if (f.json) j[f.json] = f.value(r);
-    for (auto& [k, v] : r.counters) j[k] = v;
-    for (const auto& [rate, value] : measured_rates(r.counters, r.wall_seconds))
-      j["speed"][rate.json] = value;
-    std::cout << j.dump(2) << "\n";
+    std::cout << run_summary_json(r, backend->name()) << "\n";
     return 0;
   }
   std::cout << std::setprecision(4);

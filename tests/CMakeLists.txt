@@ -28,3 +28,11 @@ endforeach()
 if(slow_cases)
   catch_discover_tests(shaker_tests TEST_SPEC "[slow]" TEST_PREFIX "slow:" PROPERTIES LABELS slow)
 endif()
+
+# The Python module's tests (pytest), with the release suite: the module is not built under the sanitizers.
+if(SHAKER_BUILD_PYTHON)
+  add_test(NAME python_module COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                      ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT
+                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SHAKER_BINARY=$<TARGET_FILE:shaker>;PYTHONDONTWRITEBYTECODE=1")
+endif()
