@@ -148,10 +148,12 @@ int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, co
 
 int command_resume(const std::vector<std::string>& args) {
   po::options_description desc("shaker resume options");
-  desc.add_options()("help,h", "show this help")("dir", po::value<std::string>(),
-                                                 "run directory with checkpoint.bin")(
+  desc.add_options()("help,h", "show this help")(
+      "dir", po::value<std::string>(),
+      "a run directory (checkpoint.bin), or an interrupted sweep's --out or seed_K/ "
+      "(sweep_checkpoint.bin)")(
       "threads,t", po::value<int>()->default_value(1),
-      "threads for this one run (soft backend; the numbers do not depend on it)")(
+      "threads for this one run (soft backend; the numbers do not depend on it), or sweeps resumed at once")(
       "json", "print summary as JSON on stdout")("quiet,q", "no progress line")(
       "progress-every", po::value<double>()->default_value(30), kProgressHelp)(
       "more-cycles", po::value<double>(),

@@ -48,10 +48,12 @@ template <class Acceleration>
 bool rests_on_plate(double gap, double R, double speed_relative_to_plate,
                     const Acceleration& plate_acceleration, double g, double rest_speed) {
   if (!(gap <= kPlateTouchFraction * R && std::abs(speed_relative_to_plate) < rest_speed)) return false;
+  double acceleration;
   if constexpr (std::is_invocable_v<Acceleration>)
-    return plate_acceleration() >= -g;
+    acceleration = plate_acceleration();
   else
-    return plate_acceleration >= -g;
+    acceleration = plate_acceleration;
+  return acceleration >= -g;
 }
 // Minimum rebound: a contact off the horizontal (|n_z| > leaning_nz, scene key, default 1e-6) that would
 // part slower than rest_speed parts at rest_speed. Any tilt lets gravity or the plate close a slowly parting
