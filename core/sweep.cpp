@@ -200,9 +200,7 @@ SweepResult sweep_from(const BackendFactory& make, const Scene& base, const Swee
     for (const auto& p : progress.points) live_table << sweep_csv_row(p.gamma, p.run);
     live_table << std::flush;
   }
-  result.points = progress.points;
   auto add_point = [&](double gamma, const RunSummary& summary) {
-    result.points.push_back({gamma, summary});
     progress.points.push_back({gamma, summary});
     if (live_table.is_open()) live_table << sweep_csv_row(gamma, summary) << std::flush;
   };
@@ -269,6 +267,7 @@ SweepResult sweep_from(const BackendFactory& make, const Scene& base, const Swee
     }
   }
   std::vector<double> g, th, err;
+  result.points = progress.points;
   for (const auto& p : result.points)
     g.push_back(p.gamma), th.push_back(p.run.T_H.value), err.push_back(p.run.T_H.error);
   result.fit = fit_critical_point(g, th, err);

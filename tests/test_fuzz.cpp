@@ -135,6 +135,14 @@ const std::vector<std::string> values = {
     "1e-9", "+1",   "abc", "1,2",   "true", "3.", ".5e-3",  "5e",    "1e308", "-0", " ", "\"1\"", "10000001"};
 }  // namespace
 
+// A refusal: one line, beginning with what the user typed (the option that carried the input).
+void check_one_line(const InputError& e, const std::string& begins_with) {
+  const std::string what = e.what();
+  INFO(what);
+  CHECK(what.find('\n') == std::string::npos);
+  CHECK(what.rfind(begins_with, 0) == 0);
+}
+
 TEST_CASE("scene overrides: 10^4 random --set give a valid scene or a one-line InputError naming --set",
           "[fuzz]") {
   std::mt19937 rng(17);
@@ -156,10 +164,7 @@ TEST_CASE("scene overrides: 10^4 random --set give a valid scene or a one-line I
       CHECK(std::isfinite(s.omega()));
     } catch (const InputError& e) {
       ++refused;
-      const std::string what = e.what();
-      INFO(what);
-      CHECK(what.find('\n') == std::string::npos);
-      CHECK(what.rfind("--set", 0) == 0);
+      check_one_line(e, "--set");
     }
   }
   CHECK(accepted > 300);
@@ -180,10 +185,7 @@ TEST_CASE("list flags: 10^4 mutated lists give numbers or a one-line InputError"
       ++accepted;
     } catch (const InputError& e) {
       ++refused;
-      const std::string what = e.what();
-      INFO(what);
-      CHECK(what.find('\n') == std::string::npos);
-      CHECK(what.rfind("--", 0) == 0);
+      check_one_line(e, "--");
     }
   }
   CHECK(accepted > 300);
