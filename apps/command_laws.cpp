@@ -1,4 +1,5 @@
 // shaker laws and shaker keys: what a scene's contact law gives, and every scene key.
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -28,6 +29,7 @@ std::string laws_json(const Scene& s, bool measure) {
       {"gamma_n", s.gamma_n},
       {"gamma_n_for_restitution_0.95", gamma_n_for_restitution(s, 0.95)},
       {"clip_normal_force", s.clip_normal_force},
+      {"coulomb_mu", std::isfinite(s.mu) ? nlohmann::json(s.mu) : nlohmann::json(nullptr)},  // null: no cap
       {"dt", dt},
       {"dt_stability_limit", stable_time_step_limit(s)},
       {"max_overlap_per_impact_speed_pair", pair.max_overlap_per_speed()},
@@ -85,6 +87,11 @@ int command_laws(const std::vector<std::string>& args) {
             << (s.lever_arm == LeverArm::contact ? "to the contact point (d/2; z - z_p on the plate)"
                                                  : "the radius R (as LAMMPS)")
             << "\n";
+  if (std::isfinite(s.mu))
+    std::cout << "  Coulomb cap: |F_t| <= mu |F_n| with mu = " << s.mu
+              << " (event-driven: Walton's rule); the tangential restitutions above hold inside the cone\n";
+  else
+    std::cout << "  Coulomb cap: none (mu = none, the paper's law)\n";
   if (p.vm.count("measure"))
     std::cout << "  measured at this step: pair restitution " << j["measured_restitution_pair"].get<double>()
               << ", contact " << j["measured_contact_duration_pair"].get<double>() << " s; plate restitution "

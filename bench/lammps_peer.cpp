@@ -7,8 +7,8 @@
 // Mapping of the paper's law (forces per unit mass of one sphere, m = 1) to LAMMPS, whose dampings act on the
 // reduced mass m_eff (m/2 for a pair, m for a sphere on the wall):
 //   kn = Y m;  pair: gamma_n = 2 gamma_n(paper), gamma_t = 2 gamma_s;  wall: gamma_n = gamma_n(paper),
-//   gamma_t = gamma_s; xmu = 1e4 (LAMMPS' largest: the paper has no Coulomb limit), dampflag = 1, kt unused
-//   by gran/hooke.
+//   gamma_t = gamma_s; xmu = mu (--set mu=...: the same cap on |F_t| at xmu times the normal force, dashpot
+//   included), else 1e4 (the paper has no Coulomb limit); dampflag = 1, kt unused by gran/hooke.
 // LAMMPS' wall moves as A sin(omega t) from its start, shaker's plate as A cos(omega t): a phase shift that
 // steady-state averages do not see. The top of the box is shrink-wrapped (boundary p p fm), as a LAMMPS user
 // would set it: a fixed tall box would fill LAMMPS' neighbour bins with empty space. Nothing is installed
@@ -52,13 +52,15 @@ void write_lammps(const std::string& dir, const Scene& s, const State& st, doubl
          << st.wy[i] << " " << st.wz[i] << "\n";
   std::ofstream in(dir + "/in.shaker");
   in.precision(17);
+  const double xmu = std::isfinite(s.mu) ? s.mu : 1e4;
   in << "units si\natom_style sphere\nboundary p p fm\ncomm_modify vel yes\nread_data " << dir
      << "/layer.data\n"
-     << "pair_style gran/hooke " << s.Y * s.m << " 0 " << 2 * s.gamma_n << " " << 2 * s.gamma_s << " 1e4 1\n"
+     << "pair_style gran/hooke " << s.Y * s.m << " 0 " << 2 * s.gamma_n << " " << 2 * s.gamma_s << " " << xmu
+     << " 1\n"
      << "pair_coeff * *\nneighbor " << s.skin * s.R << " bin\nneigh_modify delay 0 every 1 check yes\n"
      << "fix integrate all nve/sphere\nfix down all gravity " << s.g << " vector 0 0 -1\n"
-     << "fix plate all wall/gran hooke " << s.Y * s.m << " 0 " << s.gamma_n << " " << s.gamma_s
-     << " 1e4 1 zplane 0.0 NULL wiggle z " << s.amplitude() << " " << 1 / s.nu << "\n"
+     << "fix plate all wall/gran hooke " << s.Y * s.m << " 0 " << s.gamma_n << " " << s.gamma_s << " " << xmu
+     << " 1 zplane 0.0 NULL wiggle z " << s.amplitude() << " " << 1 / s.nu << "\n"
      << "variable h atom vx*vx+vy*vy\nvariable v atom 2*vz*vz\ncompute th all reduce ave v_h\ncompute tv all "
         "reduce ave v_v\n"
      << "fix samples all ave/time " << every << " 1 " << every << " c_th c_tv file " << dir

@@ -136,7 +136,8 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
                    {"e", scene.e},
                    {"e_wall", scene.e_wall},
                    {"beta", scene.beta},
-                   {"beta_wall", scene.beta_wall}};
+                   {"beta_wall", scene.beta_wall},
+                   {"mu", std::isfinite(scene.mu) ? nlohmann::json(scene.mu) : nlohmann::json(nullptr)}};
   j["build"] = {{"version", program_version()},
                 {"revision", git_revision()},
                 {"type", SHAKER_BUILD_TYPE},

@@ -40,6 +40,9 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
       {"clip_normal_force", "true: normal force never attractive; false: the paper's law as written (false)"},
       {"tangential_velocity", "contact_point (spin included, default) or translational (paper's text)"},
       {"lever_arm", "tangential lever: contact (d/2, z - z_p; default) or radius (R, as LAMMPS)"},
+      {"mu",
+       "Coulomb friction coefficient: tangential force at most mu |F_n| (soft), impulse at most mu |J_n| "
+       "(event-driven, Walton's rule), [0, 1e6]; none: no cap, the paper's law (none)"},
       {"plate", "true: vibrated plate at the bottom (true)"},
       {"nu", "plate frequency, Hz (70)"},
       {"Gamma", "dimensionless acceleration A omega^2 / g (2); give Gamma or A"},
@@ -219,6 +222,10 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
              {{"contact_point", TangentialVelocity::contact_point},
               {"translational", TangentialVelocity::translational}});
   set.choice("lever_arm", s.lever_arm, {{"contact", LeverArm::contact}, {"radius", LeverArm::radius}});
+  if (raw.count("mu") && trim(raw.at("mu")) != "none") {
+    set.number("mu", s.mu, "allowed values: none, or a number in [0, 1e6]");
+    if (!(s.mu >= 0 && s.mu <= 1e6)) set.fail("mu", "allowed values: none, or a number in [0, 1e6]");
+  }
   set.boolean("plate", s.plate);
   set.positive("nu", s.nu, 1e6);
   if (raw.count("Gamma") && raw.count("A"))

@@ -1,6 +1,7 @@
 #pragma once
 // The physical scene and run parameters, validated, in SI units. Keys follow the paper's symbols.
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -33,6 +34,9 @@ struct Scene {
   bool clip_normal_force = false;  // false: the paper's law as written (may turn attractive)
   TangentialVelocity tangential_velocity = TangentialVelocity::contact_point;
   LeverArm lever_arm = LeverArm::contact;
+  // Coulomb friction coefficient, both backends: |F_t| <= mu |F_n| (soft), Walton's rule (event-driven).
+  // Infinite (the default, "none") is the paper's law: no cap.
+  double mu = std::numeric_limits<double>::infinity();
   bool plate = true;  // false: no plate (free gas tests)
 
   // Drive.

@@ -337,7 +337,7 @@ void EventDrivenBackend::do_pair(int i, int j) {
     e = 1, beta = -1, ++counts_.remedy_tc_elastic;
   SphereVelocity a{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
   SphereVelocity b{{vx_[j], vy_[j], vz_[j]}, {wx_[j], wy_[j], wz_[j]}};
-  collide_pair(a, b, n, R_, e, beta);
+  collide_pair(a, b, n, R_, e, beta, scene_.mu);
   // A sphere leaning on or supported by another cannot stay in contact in hard-sphere dynamics: gravity
   // and the plate would make the pair collide again at once, forever.
   if (double boost = min_rebound_boost(n.z(), (b.v - a.v).dot(n), rest_speed_, scene_.leaning_nz);
@@ -399,7 +399,7 @@ void EventDrivenBackend::do_plate(int i) {
   double zp, vp;
   plate_at(now_, zp, vp);
   SphereVelocity s{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
-  collide_plate(s, vp, R_, e_wall_, beta_wall_);
+  collide_plate(s, vp, R_, e_wall_, beta_wall_, scene_.mu);
   vx_[i] = s.v.x(), vy_[i] = s.v.y(), vz_[i] = s.v.z(), wx_[i] = s.w.x(), wy_[i] = s.w.y(), wz_[i] = s.w.z();
   if (rests_on_plate(
           z_[i] - R_ - zp, R_, vz_[i] - vp, [&] { return drive_.plate_acceleration(now_); }, g_,

@@ -13,8 +13,12 @@
 // the contact enters or leaves it is the exact integral of that line. half_step = 0 gives the pointwise law.
 //
 // Template flags are the physics a scene switches off (rotation when gamma_s = 0, clipping of the
-// attractive end of a contact, spin in the slip); they are compile-time so that the hot loops carry no
-// branches for them.
+// attractive end of a contact, spin in the slip, the Coulomb cap); they are compile-time so that the hot
+// loops carry no branches for them.
+//
+// The Coulomb cap (mu, as LAMMPS' xmu) scales the cell-averaged tangential force down to mu times the
+// magnitude of the cell-averaged normal force, dashpot included. Capping the averages rather than averaging
+// the capped force differs only in the cells a contact opens or closes in.
 #include <cmath>
 
 #include "core/scene.hpp"
@@ -26,12 +30,20 @@ struct ContactParameters {
   // Tangential lever = base + scale * (distance from the centre to the contact point): (0, 1) to the
   // contact point, (R, 0) for lever_arm = radius (LAMMPS' choice).
   double lever_base, lever_scale;
+  double mu;  // Coulomb coefficient, read with kCoulomb only
 
   static ContactParameters of(const Scene& s) {
     const bool radius = s.lever_arm == LeverArm::radius;
-    return {s.R, s.Y, s.gamma_n, s.gamma_s, radius ? s.R : 0.0, radius ? 0.0 : 1.0};
+    return {s.R, s.Y, s.gamma_n, s.gamma_s, radius ? s.R : 0.0, radius ? 0.0 : 1.0, s.mu};
   }
 };
+
+// The factor that brings a tangential force of squared size ft2 onto the Coulomb cone mu |fn|: 1 inside.
+// Branch-free for the vectorised plate loop (the division is discarded where the select keeps 1).
+inline double coulomb_scale(double ft2, double fn, double mu) {
+  const double cap = mu * std::abs(fn);
+  return ft2 > cap * cap ? cap / std::sqrt(ft2) : 1.0;
+}
 
 // The cell's share of a contact with overlap `overlap` at the cell's centre, changing at `rate`: the fraction
 // of the cell in contact and the mean positive overlap. Branch-free (selects), for the vectorised plate loop.
@@ -62,7 +74,7 @@ struct PairContactForce {
   double fx, fy, fz, tx, ty, tz, overlap;
 };
 
-template <bool kRotation, bool kClip, bool kSpinSlip>
+template <bool kRotation, bool kClip, bool kSpinSlip, bool kCoulomb = false>
 struct PairContactLaw {
   ContactParameters p;
   double half_step = 0;     // h/2 of the integrator's cell, 0 for the pointwise law
@@ -104,6 +116,10 @@ struct PairContactLaw {
       double sn = sx * nx + sy * ny + sz * nz;
       const double gs = p.gamma_s * share.in_contact;
       double ftx = -gs * (sx - sn * nx), fty = -gs * (sy - sn * ny), ftz = -gs * (sz - sn * nz);
+      if constexpr (kCoulomb) {
+        const double k = coulomb_scale(ftx * ftx + fty * fty + ftz * ftz, fn, p.mu);
+        ftx *= k, fty *= k, ftz *= k;
+      }
       f.fx += ftx, f.fy += fty, f.fz += ftz;
       // Both spheres get the torque (lever n) x F_t(i) / I.
       const double gain = 2.5 / (p.R * p.R) * lever;
@@ -122,7 +138,7 @@ struct PlateContactForce {
   bool touching;   // overlap > 0
 };
 
-template <bool kRotation, bool kClip, bool kSpinSlip>
+template <bool kRotation, bool kClip, bool kSpinSlip, bool kCoulomb = false>
 struct PlateContactLaw {
   ContactParameters p;
   double half_step = 0;  // h/2 of the integrator's cell, 0 for the pointwise law
@@ -146,6 +162,10 @@ struct PlateContactLaw {
       if constexpr (kSpinSlip) ux -= lever * wy, uy += lever * wx;
       const double gs = p.gamma_s * share.in_contact;
       double ftx = -gs * ux, fty = -gs * uy;
+      if constexpr (kCoulomb) {
+        const double k = coulomb_scale(ftx * ftx + fty * fty, fn, p.mu);
+        ftx *= k, fty *= k;
+      }
       f.fx = ftx, f.fy = fty;
       const double gain = 2.5 * lever / (p.R * p.R);  // m lever / I for the torque (-lever z) x F_t
       f.bx = gain * fty, f.by = -gain * ftx;

@@ -66,17 +66,10 @@ SoftSphereBackend::SoftSphereBackend(const Scene& scene, const State& initial)
 
   const bool rotation = law_.gamma_s > 0, plate = scene.plate, clip = scene.clip_normal_force;
   const bool spin = scene.tangential_velocity == TangentialVelocity::contact_point;
-  using Self = SoftSphereBackend;
-  static constexpr Kernels table[16] = {
-      Self::kernels<false, false, false, false>(), Self::kernels<false, false, false, true>(),
-      Self::kernels<false, false, true, false>(),  Self::kernels<false, false, true, true>(),
-      Self::kernels<false, true, false, false>(),  Self::kernels<false, true, false, true>(),
-      Self::kernels<false, true, true, false>(),   Self::kernels<false, true, true, true>(),
-      Self::kernels<true, false, false, false>(),  Self::kernels<true, false, false, true>(),
-      Self::kernels<true, false, true, false>(),   Self::kernels<true, false, true, true>(),
-      Self::kernels<true, true, false, false>(),   Self::kernels<true, true, false, true>(),
-      Self::kernels<true, true, true, false>(),    Self::kernels<true, true, true, true>()};
-  kernels_ = table[rotation * 8 + plate * 4 + clip * 2 + spin];
+  // The Coulomb cap acts on the tangential force only: without rotation there is none to cap.
+  const bool coulomb = rotation && std::isfinite(scene.mu);
+  static constexpr auto table = kernel_table(std::make_index_sequence<32>());
+  kernels_ = table[rotation * 16 + plate * 8 + clip * 4 + spin * 2 + coulomb];
 
   rebuild_neighbours();
   // a(0) from the synchronised initial velocities.
@@ -152,9 +145,9 @@ namespace {
 // Gravity plus the plate's contact on one sphere, counting contacts and contacts too deep (as double sums:
 // the reductions GCC vectorises on this target; int reductions it does not). v*, w* are the
 // (predicted) velocities at the time of the force.
-template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip, bool kCoulomb>
 struct GravityAndPlate {
-  PlateContactLaw<kRotation, kClip, kSpinSlip> plate;
+  PlateContactLaw<kRotation, kClip, kSpinSlip, kCoulomb> plate;
   double g, zp, vzp, overlap_bound;
 
   void operator()(double z, double vx, double vy, double vz, double wx, double wy, double& ax, double& ay,
@@ -172,14 +165,15 @@ struct GravityAndPlate {
 };
 }  // namespace
 
-template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip, bool kCoulomb>
 void SoftSphereBackend::forces(double t, double predictor) {
   // Full force evaluation at the present positions (used once, for a(0)); the time steps fuse the plate part
   // into the drift loop instead.
   const int nxt = 1 - cur_;
   const double zp = kPlate ? drive_.plate_height(t) : 0.0, vzp = kPlate ? drive_.plate_velocity(t) : 0.0;
   // a(0) opens no cell behind it: the pointwise law (half step 0).
-  const GravityAndPlate<kRotation, kPlate, kClip, kSpinSlip> external{{law_, 0.0}, g_, zp, vzp, max_overlap_};
+  const GravityAndPlate<kRotation, kPlate, kClip, kSpinSlip, kCoulomb> external{
+      {law_, 0.0}, g_, zp, vzp, max_overlap_};
   double touching = 0, too_deep = 0, unused_b = 0;
   for (int i = 0; i < n_; ++i) {
     external(z_[i], vx_[i] + predictor * ax_[cur_][i], vy_[i] + predictor * ay_[cur_][i],
@@ -191,7 +185,7 @@ void SoftSphereBackend::forces(double t, double predictor) {
   }
   wall_contact_steps_ += static_cast<long long>(touching);
   if (too_deep > 0) note_wall_overlap(t, zp);
-  pair_forces<kRotation, kClip, kSpinSlip>(t, 0.0, 0.0, predictor);
+  pair_forces<kRotation, kClip, kSpinSlip, kCoulomb>(t, 0.0, 0.0, predictor);
 }
 
 void SoftSphereBackend::note_wall_overlap(double t, double zp) {
@@ -207,10 +201,11 @@ double SoftSphereBackend::onset_reach(double fastest_speed2, double h) const {
   return std::min(reach_cap_, (1 + 1e-9) * std::sqrt(fastest_speed2) * h);
 }
 
-template <bool kRotation, bool kClip, bool kSpinSlip>
+template <bool kRotation, bool kClip, bool kSpinSlip, bool kCoulomb>
 void SoftSphereBackend::band_forces(const ThreadBand& band,
-                                    const PairContactLaw<kRotation, kClip, kSpinSlip>& law, double predictor,
-                                    long long& contacts, double& deepest, int& deepest_pair) {
+                                    const PairContactLaw<kRotation, kClip, kSpinSlip, kCoulomb>& law,
+                                    double predictor, long long& contacts, double& deepest,
+                                    int& deepest_pair) {
   // Adds the contacts of the band's pairs to its own spheres (buffer 1 - cur_, velocities predicted as
   // v + predictor a_old), visiting them in ascending list order: the other bands' pairs reaching in from
   // before, its own, those from after. With threads each band is one thread's; on one thread the band is
@@ -268,7 +263,7 @@ void SoftSphereBackend::band_forces(const ThreadBand& band,
   for (int p : band.after) visit(p, false);
 }
 
-template <bool kRotation, bool kClip, bool kSpinSlip>
+template <bool kRotation, bool kClip, bool kSpinSlip, bool kCoulomb>
 void SoftSphereBackend::pair_forces(double t, double half_step, double reach, double predictor) {
   // Each thread adds forces to its own band of spheres only, so every sphere gets the serial additions in
   // the serial order; a pair that straddles two bands is evaluated by both (a few per cent of the list) and
@@ -277,10 +272,11 @@ void SoftSphereBackend::pair_forces(double t, double half_step, double reach, do
   double deepest = deepest_overlap_;
   int deepest_pair = -1;
   const int threads = threads_;
-  const auto law = PairContactLaw<kRotation, kClip, kSpinSlip>::in_cell(law_, half_step, reach);
+  const auto law = PairContactLaw<kRotation, kClip, kSpinSlip, kCoulomb>::in_cell(law_, half_step, reach);
   if (!banded()) {
     whole_list_.slot_end = n_, whole_list_.pair_end = list_.size();
-    band_forces<kRotation, kClip, kSpinSlip>(whole_list_, law, predictor, contacts, deepest, deepest_pair);
+    band_forces<kRotation, kClip, kSpinSlip, kCoulomb>(whole_list_, law, predictor, contacts, deepest,
+                                                       deepest_pair);
   } else {
 #pragma omp parallel num_threads(threads) reduction(+ : contacts)
     {
@@ -291,7 +287,7 @@ void SoftSphereBackend::pair_forces(double t, double half_step, double reach, do
 #endif
       double my_deepest = deepest_overlap_;
       int my_pair = -1;
-      band_forces<kRotation, kClip, kSpinSlip>(band, law, predictor, contacts, my_deepest, my_pair);
+      band_forces<kRotation, kClip, kSpinSlip, kCoulomb>(band, law, predictor, contacts, my_deepest, my_pair);
 #pragma omp critical(shaker_deepest)
       if (my_pair >= 0 &&
           (my_deepest > deepest || (my_deepest == deepest && (deepest_pair < 0 || my_pair < deepest_pair))))
@@ -304,7 +300,7 @@ void SoftSphereBackend::pair_forces(double t, double half_step, double reach, do
     deepest_partner_ = id_[list_.pair_j[deepest_pair]], deepest_time_ = t;
 }
 
-template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip, bool kCoulomb>
 void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, double predictor, double zp,
                                     double vzp, double& moved_far, double& too_deep, double& touching,
                                     double& fastest2) {
@@ -336,7 +332,7 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
   const double* __restrict xr = x_ref_.data();
   const double* __restrict yr = y_ref_.data();
   const double* __restrict zr = z_ref_.data();
-  const GravityAndPlate<kRotation, kPlate, kClip, kSpinSlip> external{
+  const GravityAndPlate<kRotation, kPlate, kClip, kSpinSlip, kCoulomb> external{
       {law_, 0.5 * h}, g_, zp, vzp, max_overlap_};
   const double half_skin2 = half_skin2_;
   // Two passes over each short run of spheres (in L1 between them), so that neither loop holds more
@@ -407,7 +403,7 @@ void SoftSphereBackend::drift_range(int begin, int end, double h, double kick, d
   }
 }
 
-template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip, bool kCoulomb>
 void SoftSphereBackend::step(double h) {
   // One fused pass: kick, drift, displacement since the list build, gravity and the plate at t + h.
   const double kick = pending_kick_ + 0.5 * h, predictor = 0.5 * h;
@@ -418,8 +414,8 @@ void SoftSphereBackend::step(double h) {
   double moved_far = 0, too_deep = 0, touching = 0, fastest2 = 0;
   const int n = n_, threads = threads_;
   if (threads == 1) {
-    drift_range<kRotation, kPlate, kClip, kSpinSlip>(0, n, h, kick, predictor, zp, vzp, moved_far, too_deep,
-                                                     touching, fastest2);
+    drift_range<kRotation, kPlate, kClip, kSpinSlip, kCoulomb>(0, n, h, kick, predictor, zp, vzp, moved_far,
+                                                               too_deep, touching, fastest2);
   } else {
 #pragma omp parallel num_threads(threads) reduction(+ : moved_far, too_deep, touching) reduction(max : fastest2)
     {
@@ -433,8 +429,8 @@ void SoftSphereBackend::step(double h) {
         return static_cast<int>(static_cast<long long>(n) * p / parts / kSumBlock * kSumBlock);
       };
       const int begin = cut(part), end = part + 1 == parts ? n : cut(part + 1);
-      drift_range<kRotation, kPlate, kClip, kSpinSlip>(begin, end, h, kick, predictor, zp, vzp, moved_far,
-                                                       too_deep, touching, fastest2);
+      drift_range<kRotation, kPlate, kClip, kSpinSlip, kCoulomb>(begin, end, h, kick, predictor, zp, vzp,
+                                                                 moved_far, too_deep, touching, fastest2);
     }
   }
   for (const auto& b : block_sums_) {
@@ -446,7 +442,7 @@ void SoftSphereBackend::step(double h) {
   wall_contact_steps_ += static_cast<long long>(touching);
   if (too_deep > 0) note_wall_overlap(t, zp);
   if (moved_far > 0) rebuild_neighbours();
-  pair_forces<kRotation, kClip, kSpinSlip>(t, 0.5 * h, onset_reach(fastest2, h), predictor);
+  pair_forces<kRotation, kClip, kSpinSlip, kCoulomb>(t, 0.5 * h, onset_reach(fastest2, h), predictor);
   cur_ = nxt;
   pending_kick_ = predictor;
   ++steps_;

@@ -16,8 +16,8 @@
 // Where the pieces live: the contact law in contact_force.hpp, the neighbour list in verlet_list, the
 // threads' share of the pair loop in thread_bands, checkpoints in soft_checkpoint.cpp. The list is rebuilt
 // when any sphere has moved more than half the skin. The physics a scene does not use (rotation when
-// gamma_s = 0, the plate, force clipping, spin in the slip) is chosen once at construction as a template
-// instance; the hot loops carry no per-particle branches for it.
+// gamma_s = 0, the plate, force clipping, spin in the slip, the Coulomb cap) is chosen once at construction
+// as a template instance; the hot loops carry no per-particle branches for it.
 #include <array>
 #include <utility>
 #include <vector>
@@ -58,19 +58,19 @@ class SoftSphereBackend final : public Backend {
   int threads() const { return threads_; }
 
  private:
-  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip, bool kCoulomb>
   void step(double h);
-  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip, bool kCoulomb>
   void drift_range(int begin, int end, double h, double kick, double c, double zp, double vzp,
                    double& moved_far, double& too_deep, double& touching, double& fastest2);
-  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip, bool kCoulomb>
   void forces(double t, double predictor);
-  template <bool kRotation, bool kClip, bool kSpinSlip>
+  template <bool kRotation, bool kClip, bool kSpinSlip, bool kCoulomb>
   // Pair forces at t for the cell of half width half_step (0: pointwise), velocities predicted as
   // v + predictor a.
   void pair_forces(double t, double half_step, double reach, double predictor);
-  template <bool kRotation, bool kClip, bool kSpinSlip>
-  void band_forces(const ThreadBand& band, const PairContactLaw<kRotation, kClip, kSpinSlip>& law,
+  template <bool kRotation, bool kClip, bool kSpinSlip, bool kCoulomb>
+  void band_forces(const ThreadBand& band, const PairContactLaw<kRotation, kClip, kSpinSlip, kCoulomb>& law,
                    double predictor, long long& contacts, double& deepest, int& deepest_pair);
   // The distance beyond touching from which a pair can enter contact within a cell of step h.
   double onset_reach(double fastest_speed2, double h) const;
@@ -110,10 +110,16 @@ class SoftSphereBackend final : public Backend {
     void (SoftSphereBackend::*step)(double);
     void (SoftSphereBackend::*forces)(double, double);
   };
-  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip>
+  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip, bool kCoulomb>
   static constexpr Kernels kernels() {
-    return {&SoftSphereBackend::step<kRotation, kPlate, kClip, kSpinSlip>,
-            &SoftSphereBackend::forces<kRotation, kPlate, kClip, kSpinSlip>};
+    return {&SoftSphereBackend::step<kRotation, kPlate, kClip, kSpinSlip, kCoulomb>,
+            &SoftSphereBackend::forces<kRotation, kPlate, kClip, kSpinSlip, kCoulomb>};
+  }
+  // Entry k is the instance of the flags in k's bits (rotation, plate, clip, spin, Coulomb from the top);
+  // Coulomb without rotation folds onto the instance without it.
+  template <std::size_t... k>
+  static constexpr std::array<Kernels, sizeof...(k)> kernel_table(std::index_sequence<k...>) {
+    return {kernels<(k & 16) != 0, (k & 8) != 0, (k & 4) != 0, (k & 2) != 0, (k & 17) == 17>()...};
   }
   Kernels kernels_{};
 

@@ -1,6 +1,9 @@
 #pragma once
 // Small builders shared by the tests: scenes set up in code (so that limits such as g = 0 are reachable,
 // which scene files refuse) and hand-placed states.
+#include <gsl/gsl_rng.h>
+
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -10,6 +13,19 @@
 #include "core/state.hpp"
 
 namespace shaker::test {
+
+// GSL's Mersenne twister with its default seed: random cases that are the same on every run.
+struct Rng {
+  gsl_rng* r = gsl_rng_alloc(gsl_rng_mt19937);
+  Rng() = default;
+  Rng(const Rng&) = delete;
+  Rng& operator=(const Rng&) = delete;
+  ~Rng() { gsl_rng_free(r); }
+  double uniform(double a, double b) { return a + (b - a) * gsl_rng_uniform(r); }
+  Eigen::Vector3d vector(double scale) {
+    return {uniform(-scale, scale), uniform(-scale, scale), uniform(-scale, scale)};
+  }
+};
 
 // A large periodic box with n spheres and no plate or gravity unless asked.
 inline Scene free_scene(int n, double rho = 0.01) {

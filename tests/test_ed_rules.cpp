@@ -10,18 +10,12 @@
 #include "eventdriven/first_root.hpp"
 #include "eventdriven/pair_prediction.hpp"
 #include "eventdriven/plate_prediction.hpp"
+#include "helpers.hpp"
 
 using namespace shaker;
+using shaker::test::Rng;
 
 namespace {
-struct Rng {
-  gsl_rng* r = gsl_rng_alloc(gsl_rng_mt19937);
-  ~Rng() { gsl_rng_free(r); }
-  double uniform(double a, double b) { return a + (b - a) * gsl_rng_uniform(r); }
-  Eigen::Vector3d vector(double scale) {
-    return {uniform(-scale, scale), uniform(-scale, scale), uniform(-scale, scale)};
-  }
-};
 constexpr double R = 0.595e-3, q = 0.4;
 }  // namespace
 

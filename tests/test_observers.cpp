@@ -6,14 +6,12 @@
 #include <cmath>
 
 #include "core/observers.hpp"
+#include "helpers.hpp"
 
 using namespace shaker;
+using shaker::test::Rng;
 
 namespace {
-struct Rng {
-  gsl_rng* r = gsl_rng_alloc(gsl_rng_mt19937);
-  ~Rng() { gsl_rng_free(r); }
-};
 
 State synthetic(int n) {
   State s;

@@ -279,8 +279,8 @@ bool running(pid_t pid) {
 }
 
 // A unit's sweep.csv and fit.json are on disk when it finishes, not when the whole command does: a rank or
-// process killed later keeps what it finished. The quick unit (N = 64) ends long before the slow one (N = 600:
-// about a second here, ten times that under the sanitizers).
+// process killed later keeps what it finished. The quick unit (N = 64) ends long before the slow one (N =
+// 600: about a second here, ten times that under the sanitizers).
 void check_units_written_as_they_finish(const std::string& launcher, const std::string& jobs) {
   const std::string out = temp("as_they_finish"), pid_file = out + ".pid";
   const std::string command =

@@ -58,6 +58,13 @@ TEST_CASE("shipped paper scene parses to the default", "[scene]") {
   CHECK(s.nu == d.nu);
 }
 
+TEST_CASE("mu: none (the default) is no Coulomb cap; a number is the cap", "[scene]") {
+  CHECK(std::isinf(default_scene().mu));
+  CHECK(std::isinf(default_scene({"mu=none"}).mu));
+  CHECK(default_scene({"mu=0.5"}).mu == 0.5);
+  CHECK(default_scene({"mu=0"}).mu == 0.0);
+}
+
 TEST_CASE("Gamma and A describe the same drive", "[scene]") {
   Scene a = load_scene(write_scene("a.ini", "A = 1e-4\n"));
   double omega = 2 * std::numbers::pi * 70;
@@ -115,6 +122,10 @@ TEST_CASE("every validation error names file, line, key, value and range", "[sce
   CHECK(error_of("dt = 1.70e-4\nsamples_per_cycle = 1\n").find("stability limit") != std::string::npos);
   CHECK(error_of("gamma_n = 5000\n").find("overdamped") != std::string::npos);
   CHECK(error_of("restitution_target = 1.5\n").find("(0, 1]") != std::string::npos);
+  CHECK(error_of("mu = -0.1\n").find("mu = -0.1: allowed values: none, or a number in [0, 1e6]") !=
+        std::string::npos);
+  CHECK(error_of("mu = always\n").find("not a number; allowed values: none") != std::string::npos);
+  CHECK(error_of("mu = inf\n").find("finite") != std::string::npos);
   std::string binary("R = 1\0\0", 7);
   CHECK(error_of(binary).find("binary") != std::string::npos);
 }
