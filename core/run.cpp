@@ -212,7 +212,10 @@ struct RunLoop {
         total_cycles(eq_cycles + avg_cycles),
         obs(static_cast<int>(K * avg_cycles)),
         layer(s, static_cast<int>(K * avg_cycles)),
-        phases(K) {
+        phases(K),
+        // A run on a backend that has already run (a ramp's later windows, a continued simulation) averages
+        // from here, not from the backend's start.
+        integrals_before(b.kinetic_integrals()) {
     rows.reserve(total_cycles);
   }
 

@@ -86,6 +86,28 @@ TEST_CASE("run driver: time averages over the window for ballistic motion", "[ru
   CHECK(b.time() == Approx(6 / s.nu));
 }
 
+TEST_CASE("run driver: a run continued on the same backend averages over its own window only", "[run]") {
+  // A ramp's later windows and a continued simulation call run_scene again on a backend that has run: the
+  // time averages must start where the new run starts, not at the backend's t = 0 (they once did, which
+  // made every ramp window after the first (t / window) times too hot, with errors as large as the values).
+  Scene s = default_scene(
+      {"N=100", "equilibrate_cycles=2", "average_cycles=4", "samples_per_cycle=5", "plate=false"});
+  State st = initial_state(s);
+  BallisticBackend b(s, st);
+  RunOptions options;
+  options.quiet = true;
+  run_scene(b, s, options);
+  const Scene later = with_keys(s, {"equilibrate_cycles=0"});
+  const RunSummary r = run_scene(b, later, options);
+  const double from = 6 / s.nu, to = 10 / s.nu;
+  auto tv_at = [&](double t) { return 2 * (st.vz - s.g * t).square().mean(); };
+  const double tv = (tv_at(from) + 4 * tv_at(0.5 * (from + to)) + tv_at(to)) / 6;
+  CHECK(r.T_V.value == Approx(tv).epsilon(1e-10));
+  CHECK(r.T_H.value == Approx((st.vx.square() + st.vy.square()).mean()).epsilon(1e-12));
+  CHECK(r.T_H.error == Approx(0).margin(1e-15));
+  CHECK(b.time() == Approx(10 / s.nu));
+}
+
 TEST_CASE("run driver: one state sample per slot at a phase spread uniformly over the slot", "[run]") {
   // Every slot [k/K, (k+1)/K) of a cycle is entered once for the state sample and left at its end: the
   // samples' positions within their slots are uniform on [0, 1) (mean 1/2, half in each half), not a fixed
