@@ -163,7 +163,7 @@ std::string serialize_scene(const Scene& s) {
 
 // Format 5: the layout below (4 had no slot within the cycle). The physics version and the writer's revision
 // follow it in the header.
-constexpr int kCheckpointFormat = 5;
+constexpr int kCheckpointFormat = 6;
 std::string checkpoint_format() {
   return "shaker checkpoint " + std::to_string(kCheckpointFormat);
 }
@@ -192,6 +192,8 @@ struct RunLoop {
   LayerObserver layer;
   PhaseProfile phases;
   KineticIntegrals integrals_before;  // at the end of the last interval taken
+  // The rate counters (work_rates) of a backend that had run before this run started: its rates are its own.
+  Counters work_before;
   std::vector<CycleRow> rows;
   // A stop inside a cycle: the slot to go on from and what the cycle had gathered by then (a long cycle, as
   // at N = 10^6, takes many seconds: a signal is honoured at the next slot, not at the cycle's end).
@@ -217,6 +219,10 @@ struct RunLoop {
         // from here, not from the backend's start.
         integrals_before(b.kinetic_integrals()) {
     rows.reserve(total_cycles);
+    const Counters before = b.counters();
+    for (const WorkRate& rate : work_rates())
+      if (auto it = before.find(rate.counter); it != before.end() && it->second != 0)
+        work_before[rate.counter] = it->second;
   }
 
   void save(ArchiveWriter& a) const {
@@ -238,6 +244,10 @@ struct RunLoop {
     a.put("run.next_slot", next_slot);
     a.put("run.partial_cycle", as_vector(partial_cycle));
     a.put("run.partial_zmax", partial_zmax);
+    std::vector<double> before;
+    for (const WorkRate& rate : work_rates())
+      before.push_back(work_before.count(rate.counter) ? work_before.at(rate.counter) : 0.0);
+    a.put("run.work_before", before);
     obs.save(a);
     layer.save(a);
     phases.save(a);
@@ -257,6 +267,12 @@ struct RunLoop {
       a.fail("run slot disagrees with the scene's samples_per_cycle");
     partial_cycle = get_integrals(a, "run.partial_cycle");
     a.get("run.partial_zmax", partial_zmax);
+    std::vector<double> before;
+    a.get("run.work_before", before);
+    if (before.size() != work_rates().size()) a.fail("run work counters have the wrong length");
+    work_before.clear();
+    for (size_t k = 0; k < before.size(); ++k)
+      if (before[k] != 0) work_before[work_rates()[k].counter] = before[k];
     obs.load(a);
     layer.load(a);
     phases.load(a);
@@ -465,6 +481,7 @@ struct RunLoop {
       std::filesystem::rename(trace_path + ".partial", trace_path);
     }
     r.counters = backend.counters();
+    for (const auto& [name, value] : work_before) r.counters[name + "_before_run"] = value;
     r.simulated_seconds = t_end - t0;
     r.wall_seconds =
         wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();

@@ -60,8 +60,10 @@ const std::vector<WorkRate>& work_rates() {
 std::vector<std::pair<WorkRate, double>> measured_rates(const Counters& counters, double wall_seconds) {
   std::vector<std::pair<WorkRate, double>> out;
   for (const WorkRate& rate : work_rates())
-    if (auto it = counters.find(rate.counter); it != counters.end() && wall_seconds > 0)
-      out.emplace_back(rate, it->second / wall_seconds);
+    if (auto it = counters.find(rate.counter); it != counters.end() && wall_seconds > 0) {
+      const auto before = counters.find(std::string(rate.counter) + "_before_run");
+      out.emplace_back(rate, (it->second - (before == counters.end() ? 0.0 : before->second)) / wall_seconds);
+    }
   return out;
 }
 

@@ -36,7 +36,8 @@ struct WorkRate {
   const char* json;     // key in summary.json's "speed"
 };
 const std::vector<WorkRate>& work_rates();
-// The rates of a finished run: each counter's total over the wall time.
+// The rates of a finished run: each counter's work in the run over the wall time. A run on a backend that had
+// run before (a ramp's later windows) carries the counter's earlier total as COUNTER_before_run.
 std::vector<std::pair<WorkRate, double>> measured_rates(const Counters& counters, double wall_seconds);
 
 struct RunField {

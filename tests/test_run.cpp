@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/run.hpp"
+#include "core/run_fields.hpp"
 #include "softsphere/soft_backend.hpp"
 
 using namespace shaker;
@@ -41,7 +42,9 @@ class BallisticBackend final : public Backend {
   }
   double time() const override { return now_.time; }
   const State& state() override { return now_; }
-  Counters counters() const override { return {{"steps", double(calls_)}}; }
+  Counters counters() const override {
+    return {{"steps", double(calls_)}, {"particle_steps", double(calls_) * start_.size()}};
+  }
   KineticIntegrals kinetic_integrals() const override {
     // Closed forms of the free flight since the start.
     const double s = now_.time - start_.time;
@@ -96,7 +99,7 @@ TEST_CASE("run driver: a run continued on the same backend averages over its own
   BallisticBackend b(s, st);
   RunOptions options;
   options.quiet = true;
-  run_scene(b, s, options);
+  const RunSummary first = run_scene(b, s, options);
   const Scene later = with_keys(s, {"equilibrate_cycles=0"});
   const RunSummary r = run_scene(b, later, options);
   const double from = 6 / s.nu, to = 10 / s.nu;
@@ -106,6 +109,13 @@ TEST_CASE("run driver: a run continued on the same backend averages over its own
   CHECK(r.T_H.value == Approx((st.vx.square() + st.vy.square()).mean()).epsilon(1e-12));
   CHECK(r.T_H.error == Approx(0).margin(1e-15));
   CHECK(b.time() == Approx(10 / s.nu));
+  // Its rate is its own work over its own wall time: the earlier run's steps are carried apart.
+  CHECK(r.counters.at("particle_steps_before_run") == first.counters.at("particle_steps"));
+  const auto rates = measured_rates(r.counters, r.wall_seconds);
+  REQUIRE(rates.size() == 1);
+  CHECK(rates[0].second * r.wall_seconds ==
+        Approx(r.counters.at("particle_steps") - first.counters.at("particle_steps")));
+  CHECK(first.counters.count("particle_steps_before_run") == 0);
 }
 
 TEST_CASE("run driver: one state sample per slot at a phase spread uniformly over the slot", "[run]") {
