@@ -2,8 +2,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "apps/backend_registry.hpp"
 #include "apps/cli_options.hpp"
@@ -56,15 +58,26 @@ int command_sweep(const std::vector<std::string>& args) {
       ++failures;
       continue;
     }
-    std::cout << "seed " << seeds[k] << " (" << r.wall_seconds << " s):\n"
-              << std::left << "  " << std::setw(7) << "Gamma" << std::setw(20) << "T_H m2/s2" << std::setw(20)
-              << "T_V m2/s2" << std::setw(8) << "kappa"
-              << "P0\n";
-    for (const auto& pt : r.points)
-      std::cout << "  " << std::setw(7) << pt.gamma << std::setw(20)
-                << with_error(pt.run.T_H.value, pt.run.T_H.error) << std::setw(20)
-                << with_error(pt.run.T_V.value, pt.run.T_V.error) << std::setw(8) << pt.run.kurtosis.value
-                << pt.run.with_plate.value << "\n";
+    std::cout << "seed " << seeds[k] << " (" << r.wall_seconds << " s):\n";
+    // Columns as wide as their widest entry: values with errors vary in length.
+    std::vector<std::array<std::string, 5>> table = {{"Gamma", "T_H m2/s2", "T_V m2/s2", "kappa", "P0"}};
+    for (const auto& pt : r.points) {
+      std::ostringstream gamma, kappa, p0;
+      gamma << std::setprecision(4) << pt.gamma;
+      kappa << std::setprecision(4) << pt.run.kurtosis.value;
+      p0 << std::setprecision(4) << pt.run.with_plate.value;
+      table.push_back({gamma.str(), with_error(pt.run.T_H.value, pt.run.T_H.error),
+                       with_error(pt.run.T_V.value, pt.run.T_V.error), kappa.str(), p0.str()});
+    }
+    std::array<size_t, 5> width{};
+    for (const auto& row : table)
+      for (size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size() + 2);
+    for (const auto& row : table) {
+      std::cout << "  " << std::left;
+      for (size_t c = 0; c + 1 < row.size(); ++c)
+        std::cout << std::setw(static_cast<int>(width[c])) << row[c];
+      std::cout << row.back() << "\n";
+    }
     std::cout << std::right;
     if (r.fit.ok)
       std::cout << "  Gamma_c = " << with_error(r.fit.gamma_c, r.fit.gamma_c_err) << " (fit of "
