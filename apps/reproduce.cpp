@@ -22,6 +22,7 @@
 #include "core/directory_lock.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/layer_observer.hpp"
 #include "core/memory_budget.hpp"
 #include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
@@ -119,10 +120,15 @@ std::string gnuplot_script(const std::string& data, const std::string& figures, 
 
 // Fig. 1: instantaneous and accumulated positions at Gamma = 1.0 and 0.6.
 std::string positions_script(const std::string& data, const std::string& figures, const std::string& tag,
-                             double box, double cycles) {
-  return figure_script(
-      "fig1_positions.gp",
-      {{"data", data}, {"figures", figures}, {"tag", tag}, {"box", number(box)}, {"cycles", number(cycles)}});
+                             const Scene& scene) {
+  return figure_script("fig1_positions.gp",
+                       {{"data", data},
+                        {"figures", figures},
+                        {"tag", tag},
+                        {"box", number(scene.box_side())},
+                        {"cycles", number(scene.average_cycles)},
+                        {"radius", number(scene.R)},
+                        {"immobile_speed", number(LayerObserver(scene).immobile_speed())}});
 }
 
 // Copies the Fig. 1 inputs of a sweep (final state and traced positions at 1.0 and 0.6) to flat names.
@@ -275,10 +281,8 @@ int command_reproduce(const std::vector<std::string>& args) {
   collect_positions(ed->dir, data, "ed");
   const std::string data_path = gnuplot_path(data), figures_path = gnuplot_path(figures);
   write_text(data + "/figures.gp", gnuplot_script(data_path, figures_path, soft->result.fit, ed->result.fit) +
-                                       positions_script(data_path, figures_path, "soft",
-                                                        soft->scene.box_side(), soft->scene.average_cycles) +
-                                       positions_script(data_path, figures_path, "ed", ed->scene.box_side(),
-                                                        ed->scene.average_cycles));
+                                       positions_script(data_path, figures_path, "soft", soft->scene) +
+                                       positions_script(data_path, figures_path, "ed", ed->scene));
   bool plotted = run_gnuplot(data + "/figures.gp", data + "/gnuplot.log");
   if (!plotted)
     std::cerr << "shaker reproduce: gnuplot failed or is missing (scripts/setup installs it); see " << data

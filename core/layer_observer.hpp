@@ -37,6 +37,8 @@ class LayerObserver {
   Estimate gas_vertical_energy() const { return ratio_average(gas_energy_, gas_time_, 10); }
   // The first-excited-state energy of a single ball, E_1 = (1/6)(pi g / omega)^2, m^2/s^2.
   double single_ball_energy() const { return e1_; }
+  // The horizontal speed below which a sphere counts as immobile, m/s.
+  double immobile_speed() const { return immobile_speed_; }
   void save(ArchiveWriter& a) const {
     a.put("layer.with_plate", with_plate_), a.put("layer.immobile", immobile_);
     a.put("layer.hexagonal", hexagonal_), a.put("layer.gas_energy", gas_energy_);

@@ -71,46 +71,76 @@ set ylabel 'P_0'
 set title 'Fig. 6: fraction P_0 moving with the plate'
 plot S.'_sweep.dat' u 1:9:10 w yerrorlines t 'soft', E.'_sweep.dat' u 1:9:10 w yerrorlines t 'ed'
 reset
-set terminal pngcairo size 1000,1000 font 'Sans,11'
+set terminal pngcairo size 1100,1000 font 'Sans,11'
 set output 'OUT/rq/docs/figures/fig1_positions_soft.png'
-set multiplot layout 2,2 title 'Fig. 1 (soft): positions, instantaneous (left) and over 40 cycles (right)'
+set multiplot layout 2,2 title 'Fig. 1 (soft): the layer, discs to scale (left), and positions once a cycle over 40 cycles (right)'
 set size ratio -1
 unset key
 set xrange [0:0.0309978]
 set yrange [0:0.0309978]
-set xlabel 'x [m]'
-set ylabel 'y [m]'
-set datafile separator whitespace
-set title 'Gamma = 1.000'
-plot 'OUT/rq/plots/soft_point_1.000.xyz' every ::2 u 2:3 w p pt 7 ps 0.35
-set datafile separator ','
-plot 'OUT/rq/plots/soft_point_1.000.csv' every ::1 u 2:3 w d
-set datafile separator whitespace
-set title 'Gamma = 0.600'
-plot 'OUT/rq/plots/soft_point_0.600.xyz' every ::2 u 2:3 w p pt 7 ps 0.35
-set datafile separator ','
-plot 'OUT/rq/plots/soft_point_0.600.csv' every ::1 u 2:3 w d
-set datafile separator whitespace
+set xlabel 'x [mm]'
+set ylabel 'y [mm]'
+set format x '%g'
+set format y '%g'
+set xtics scale 0.5
+set ytics scale 0.5
+mm(v) = 1000 * v
+set xrange [0:mm(0.0309978)]
+set yrange [0:mm(0.0309978)]
+set logscale cb
+set cbrange [1e-5:1e-1]
+set format cb '10^{%L}'
+set cblabel 'horizontal speed [m/s]'
+set cbtics add ('immobile' 0.00202073)
+# The threshold's place on the log colour axis [1e-5, 1e-1]: blues below it, oranges above.
+t = (log10(0.00202073) + 5) / 4
+set palette defined (0 '#08306b', t '#6baed6', t + 0.002 '#fdd0a2', 1 '#a63603')
+speed(vx, vy) = sqrt(vx**2 + vy**2) > 1e-5 ? sqrt(vx**2 + vy**2) : 1e-5
+do for [g in '1.000 0.600'] {
+  set datafile separator whitespace
+  set title sprintf('Γ = %s', g)
+  set colorbox
+  plot sprintf('OUT/rq/plots/soft_point_%s.xyz', g) every ::2 u (mm($3)):(mm($4)):(mm($6)):(speed($7, $8)) \
+       w circles fill solid 1.0 noborder lc palette
+  unset colorbox
+  set datafile separator ','
+  plot sprintf('OUT/rq/plots/soft_point_%s.csv', g) every ::1 u (mm($2)):(mm($3)) w d lc rgb '#303090'
+}
 unset multiplot
 reset
-set terminal pngcairo size 1000,1000 font 'Sans,11'
+set terminal pngcairo size 1100,1000 font 'Sans,11'
 set output 'OUT/rq/docs/figures/fig1_positions_ed.png'
-set multiplot layout 2,2 title 'Fig. 1 (ed): positions, instantaneous (left) and over 40 cycles (right)'
+set multiplot layout 2,2 title 'Fig. 1 (ed): the layer, discs to scale (left), and positions once a cycle over 40 cycles (right)'
 set size ratio -1
 unset key
 set xrange [0:0.0309978]
 set yrange [0:0.0309978]
-set xlabel 'x [m]'
-set ylabel 'y [m]'
-set datafile separator whitespace
-set title 'Gamma = 1.000'
-plot 'OUT/rq/plots/ed_point_1.000.xyz' every ::2 u 2:3 w p pt 7 ps 0.35
-set datafile separator ','
-plot 'OUT/rq/plots/ed_point_1.000.csv' every ::1 u 2:3 w d
-set datafile separator whitespace
-set title 'Gamma = 0.600'
-plot 'OUT/rq/plots/ed_point_0.600.xyz' every ::2 u 2:3 w p pt 7 ps 0.35
-set datafile separator ','
-plot 'OUT/rq/plots/ed_point_0.600.csv' every ::1 u 2:3 w d
-set datafile separator whitespace
+set xlabel 'x [mm]'
+set ylabel 'y [mm]'
+set format x '%g'
+set format y '%g'
+set xtics scale 0.5
+set ytics scale 0.5
+mm(v) = 1000 * v
+set xrange [0:mm(0.0309978)]
+set yrange [0:mm(0.0309978)]
+set logscale cb
+set cbrange [1e-5:1e-1]
+set format cb '10^{%L}'
+set cblabel 'horizontal speed [m/s]'
+set cbtics add ('immobile' 0.00202073)
+# The threshold's place on the log colour axis [1e-5, 1e-1]: blues below it, oranges above.
+t = (log10(0.00202073) + 5) / 4
+set palette defined (0 '#08306b', t '#6baed6', t + 0.002 '#fdd0a2', 1 '#a63603')
+speed(vx, vy) = sqrt(vx**2 + vy**2) > 1e-5 ? sqrt(vx**2 + vy**2) : 1e-5
+do for [g in '1.000 0.600'] {
+  set datafile separator whitespace
+  set title sprintf('Γ = %s', g)
+  set colorbox
+  plot sprintf('OUT/rq/plots/ed_point_%s.xyz', g) every ::2 u (mm($3)):(mm($4)):(mm($6)):(speed($7, $8)) \
+       w circles fill solid 1.0 noborder lc palette
+  unset colorbox
+  set datafile separator ','
+  plot sprintf('OUT/rq/plots/ed_point_%s.csv', g) every ::1 u (mm($2)):(mm($3)) w d lc rgb '#303090'
+}
 unset multiplot
