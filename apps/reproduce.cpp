@@ -105,10 +105,12 @@ std::string gnuplot_script(const std::string& data, const std::string& figures, 
                                                {"figures", figures},
                                                {"soft_gamma_c", number(fs.gamma_c)},
                                                {"soft_gamma_hi", number(fs.gamma_hi)},
+                                               {"soft_gamma_lo", number(fs.gamma_lo)},
                                                {"soft_slope_cm2_s2", number(fs.slope * 1e4)},
                                                {"soft_gamma_c_3", fmt(fs.gamma_c)},
                                                {"ed_gamma_c", number(fe.gamma_c)},
                                                {"ed_gamma_hi", number(fe.gamma_hi)},
+                                               {"ed_gamma_lo", number(fe.gamma_lo)},
                                                {"ed_slope_cm2_s2", number(fe.slope * 1e4)},
                                                {"ed_gamma_c_3", fmt(fe.gamma_c)}};
   std::string script = figure_script("reproduce_header.gp", values);

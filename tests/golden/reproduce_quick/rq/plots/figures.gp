@@ -2,74 +2,108 @@ set terminal pngcairo size 900,650 font 'Sans,12'
 set key top left
 S = 'OUT/rq/plots/soft'
 E = 'OUT/rq/plots/ed'
+# Γ_c of each backend, marked on every figure against Γ.
+soft_gc = 0.879799
+ed_gc = 0.518003
 reset
 set key top left
 set output 'OUT/rq/docs/figures/fig2_temperatures.png'
 set logscale y
-set xlabel 'Gamma'
+set format y '10^{%L}'
+set xlabel 'Γ = A ω^2 / g'
 set ylabel 'temperature [cm^2/s^2]'
-set title 'Fig. 2: T_H and T_V against Gamma'
-plot S.'_sweep.dat' u 1:2:3 w yerrorlines t 'T_H soft', S.'_sweep.dat' u 1:4:5 w yerrorlines t 'T_V soft', E.'_sweep.dat' u 1:2:3 w yerrorlines t 'T_H ed', E.'_sweep.dat' u 1:4:5 w yerrorlines t 'T_V ed'
+set title 'Fig. 2: T_H and T_V against Γ (dashed: Γ_c of each backend)'
+set arrow 1 from soft_gc, graph 0 to soft_gc, graph 1 nohead dt 2 lc rgb '#9400d3'
+set arrow 2 from ed_gc, graph 0 to ed_gc, graph 1 nohead dt 2 lc rgb '#56b4e9'
+set label 1 sprintf('Γ_c soft %.3f', soft_gc) at soft_gc, graph 0.06 offset 0.5, 0 font ',10'
+set label 2 sprintf('Γ_c ed %.3f', ed_gc) at ed_gc, graph 0.12 offset 0.5, 0 font ',10'
+plot S.'_sweep.dat' u 1:2:3 w yerrorlines lc rgb '#9400d3' t 'T_H soft', \
+     S.'_sweep.dat' u 1:4:5 w yerrorlines lc rgb '#009e73' t 'T_V soft', \
+     E.'_sweep.dat' u 1:2:3 w yerrorlines lc rgb '#56b4e9' t 'T_H ed', \
+     E.'_sweep.dat' u 1:4:5 w yerrorlines lc rgb '#e69f00' t 'T_V ed'
 unset logscale y
+unset arrow
+unset label
+set format y '%g'
 reset
 set key top left
 set output 'OUT/rq/docs/figures/fig3_critical.png'
-set xlabel 'Gamma'
-set multiplot layout 1,2 title 'Fig. 3: T_H near Gamma_c with the fit T_H = B (Gamma - Gamma_c)'
-set xrange [0.5:1.3]
+set xlabel 'Γ = A ω^2 / g'
+set multiplot layout 1,2 title 'Fig. 3: T_H near Γ_c with the fit T_H = B (Γ − Γ_c); filled: the fitted points'
+set xrange [0.4:1.3]
 set yrange [0:*]
 set ylabel 'T_H [cm^2/s^2]'
 set samples 400
 fs(x) = (x > 0.879799 && x < 1.1) ? 54.4778 * (x - 0.879799) : 1/0
 fe(x) = (x > 0.518003 && x < 1.1) ? 152.761 * (x - 0.518003) : 1/0
+in_s(g) = g >= 0.9 - 1e-9 && g <= 1.1 + 1e-9
+in_e(g) = g >= 0.6 - 1e-9 && g <= 1.1 + 1e-9
 set title 'soft'
-plot S.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 7 t 'T_H', fs(x) lw 2 t 'fit, Gamma_c = 0.88'
-set title 'ed'
-plot E.'_sweep.dat' u 1:($1 <= 1.3 ? $2 : 1/0):3 w yerrorbars pt 5 t 'T_H', fe(x) lw 2 t 'fit, Gamma_c = 0.518'
+set arrow 1 from soft_gc, graph 0 to soft_gc, graph 1 nohead dt 2
+plot S.'_sweep.dat' u 1:($1 <= 1.3 && in_s($1) ? $2 : 1/0):3 w yerrorbars pt 7 lc rgb '#9400d3' t 'T_H, fitted', \
+     S.'_sweep.dat' u 1:($1 <= 1.3 && !in_s($1) ? $2 : 1/0):3 w yerrorbars pt 6 lc rgb '#9400d3' t 'T_H, not fitted', \
+     fs(x) lw 2 lc rgb 'black' t 'fit, Γ_c = 0.88'
+set title 'event-driven'
+set arrow 1 from ed_gc, graph 0 to ed_gc, graph 1 nohead dt 2
+plot E.'_sweep.dat' u 1:($1 <= 1.3 && in_e($1) ? $2 : 1/0):3 w yerrorbars pt 5 lc rgb '#56b4e9' t 'T_H, fitted', \
+     E.'_sweep.dat' u 1:($1 <= 1.3 && !in_e($1) ? $2 : 1/0):3 w yerrorbars pt 4 lc rgb '#56b4e9' t 'T_H, not fitted', \
+     fe(x) lw 2 lc rgb 'black' t 'fit, Γ_c = 0.518'
+unset arrow
 unset multiplot
 reset
-set key top left
+set key bottom center font ',10'
 set output 'OUT/rq/docs/figures/fig4_vx_distribution.png'
 set logscale y
+set format y '10^{%L}'
 set yrange [1e-5:2]
 set xrange [-6:6]
 set xlabel 'v_x / v_{rms}'
 set ylabel 'P(v_x / v_{rms})'
-set title 'Fig. 4: horizontal velocity distribution; inset kurtosis against T_H/T_V'
+set title 'Fig. 4: horizontal velocity distribution; inset: κ against T_H/T_V'
 set multiplot
-plot S.'_vx_G6.dat' w l lw 2 t 'soft Gamma = 6', S.'_vx_G0.8.dat' w l lw 2 t 'soft Gamma = 0.8', E.'_vx_G6.dat' w l dt 2 lw 2 t 'ed Gamma = 6', E.'_vx_G0.8.dat' w l dt 2 lw 2 t 'ed Gamma = 0.8', exp(-x*x/2)/sqrt(2*pi) lc rgb 'black' t 'Gaussian'
-set origin 0.58,0.12
-set size 0.38,0.38
+plot S.'_vx_G6.dat' w l lw 2 lc rgb '#9400d3' t 'soft Γ = 6', S.'_vx_G0.8.dat' w l lw 2 lc rgb '#009e73' t 'soft Γ = 0.8', \
+     E.'_vx_G6.dat' w l dt 2 lw 2 lc rgb '#9400d3' t 'hard Γ = 6', E.'_vx_G0.8.dat' w l dt 2 lw 2 lc rgb '#009e73' t 'hard Γ = 0.8', \
+     exp(-x*x/2)/sqrt(2*pi) lc rgb 'black' t 'Gaussian'
+set origin 0.62,0.55
+set size 0.36,0.36
 unset logscale y
+set format y '%g'
 set autoscale
 unset title
-set xlabel 'T_H/T_V'
-set ylabel 'kappa'
-set key off
-plot S.'_sweep.dat' u 8:6 w p pt 7, E.'_sweep.dat' u 8:6 w p pt 5
+set xlabel 'T_H/T_V' font ',9'
+set ylabel 'κ' font ',9'
+set tics font ',8'
+set key top right font ',8'
+plot S.'_sweep.dat' u 8:6 w p pt 7 ps 0.6 lc rgb '#9400d3' t 'soft', E.'_sweep.dat' u 8:6 w p pt 5 ps 0.6 lc rgb '#56b4e9' t 'hard'
 unset multiplot
 set origin 0,0
 set size 1,1
+set tics font ',12'
 set key top left
 reset
 set key top left
 set output 'OUT/rq/docs/figures/fig5_vz_distribution.png'
 set autoscale
 set logscale y
+set format y '10^{%L}'
 set xlabel 'v_z [m/s]'
-set ylabel 'P(v_z)'
-set title 'Fig. 5: vertical velocity distribution at Gamma = 0.6 (cluster-gas)'
-plot S.'_vz_G0.6.dat' w l lw 2 t 'soft', E.'_vz_G0.6.dat' w l lw 2 t 'ed'
+set ylabel 'P(v_z) [s/m]'
+set title 'Fig. 5: vertical velocity distribution at Γ = 0.6 (clusters and gas)'
+plot S.'_vz_G0.6.dat' w l lw 2 t 'soft', E.'_vz_G0.6.dat' w l lw 2 t 'hard'
 unset logscale y
+set format y '%g'
 reset
 set key top right
 set output 'OUT/rq/docs/figures/fig6_P0.png'
 set autoscale
 set yrange [0:1]
-set xlabel 'Gamma'
-set ylabel 'P_0'
-set title 'Fig. 6: fraction P_0 moving with the plate'
-plot S.'_sweep.dat' u 1:9:10 w yerrorlines t 'soft', E.'_sweep.dat' u 1:9:10 w yerrorlines t 'ed'
+set xlabel 'Γ = A ω^2 / g'
+set ylabel 'P_0 (fraction moving with the plate)'
+set title 'Fig. 6: fraction P_0 moving with the plate (dashed: Γ_c)'
+set arrow 1 from soft_gc, graph 0 to soft_gc, graph 1 nohead dt 2 lc rgb '#9400d3'
+set arrow 2 from ed_gc, graph 0 to ed_gc, graph 1 nohead dt 2 lc rgb '#56b4e9'
+plot S.'_sweep.dat' u 1:9:10 w yerrorlines lc rgb '#9400d3' t 'soft', E.'_sweep.dat' u 1:9:10 w yerrorlines lc rgb '#56b4e9' t 'hard'
+unset arrow
 reset
 set terminal pngcairo size 1100,1000 font 'Sans,11'
 set output 'OUT/rq/docs/figures/fig1_positions_soft.png'
