@@ -17,7 +17,9 @@ endif()
 add_dependencies(shaker_tests shaker)
 include(Catch)
 # Every test case is a CTest test. Cases tagged [slow] form the labelled slow suite (README: ctest -L slow).
-catch_discover_tests(shaker_tests TEST_SPEC "~[slow]")
+# --warn NoTests: a CTest test whose filter matches no case (a name CMake cut at a ";") fails instead of
+# passing with nothing run.
+catch_discover_tests(shaker_tests TEST_SPEC "~[slow]" EXTRA_ARGS --warn NoTests)
 # Discovered only while some case carries the tag: Catch warns of an empty discovery at every build.
 file(GLOB test_sources "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 set(slow_cases "")
@@ -26,7 +28,7 @@ foreach(source ${test_sources})
   list(APPEND slow_cases ${tagged})
 endforeach()
 if(slow_cases)
-  catch_discover_tests(shaker_tests TEST_SPEC "[slow]" TEST_PREFIX "slow:" PROPERTIES LABELS slow)
+  catch_discover_tests(shaker_tests TEST_SPEC "[slow]" TEST_PREFIX "slow:" EXTRA_ARGS --warn NoTests PROPERTIES LABELS slow)
 endif()
 
 # The Python module's tests (pytest), with the release suite: the module is not built under the sanitizers.

@@ -203,7 +203,7 @@ TEST_CASE("soft cap: an oblique impact that slides throughout turns mu of its no
   }
 }
 
-TEST_CASE("soft cap in the pair law: on the cone |F_t| = mu |F_n|, torque scaled alike; inside it unchanged",
+TEST_CASE("soft cap in the pair law: on the cone |F_t| = mu |F_n|, torque scaled alike, inside it unchanged",
           "[soft][law][friction]") {
   Scene s;
   s.mu = 0.2;

@@ -58,7 +58,7 @@ TEST_CASE("shipped paper scene parses to the default", "[scene]") {
   CHECK(s.nu == d.nu);
 }
 
-TEST_CASE("mu: none (the default) is no Coulomb cap; a number is the cap", "[scene]") {
+TEST_CASE("mu: none (the default) is no Coulomb cap, a number is the cap", "[scene]") {
   CHECK(std::isinf(default_scene().mu));
   CHECK(std::isinf(default_scene({"mu=none"}).mu));
   CHECK(default_scene({"mu=0.5"}).mu == 0.5);

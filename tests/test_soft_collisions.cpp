@@ -220,7 +220,7 @@ TEST_CASE("lever_arm = radius (LAMMPS' reading) spins a pair R / (d/2) times fas
   CHECK(dL_radius > 1e-6);  // the torque's lever is not the force's: angular momentum drifts
 }
 
-TEST_CASE("on the plate the contact lever is the height z - z_p; lever_arm = radius takes R", "[soft]") {
+TEST_CASE("on the plate the contact lever is the height z - z_p, lever_arm = radius takes R", "[soft]") {
   // A sphere pressed 0.05 R into a still plate, sliding along x without spin: over the first steps the slip
   // is the same for both readings, so the spin gained scales with the lever, 0.95 R against R.
   auto spin_after = [](LeverArm lever) {
