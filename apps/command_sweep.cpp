@@ -61,14 +61,15 @@ int command_sweep(const std::vector<std::string>& args) {
     std::cout << "seed " << seeds[k] << " (" << r.wall_seconds << " s):\n";
     // Columns as wide as their widest entry: values with errors vary in length.
     std::vector<std::array<std::string, 5>> table = {{"Gamma", "T_H m2/s2", "T_V m2/s2", "kappa", "P0"}};
-    for (const auto& pt : r.points) {
-      std::ostringstream gamma, kappa, p0;
-      gamma << std::setprecision(4) << pt.gamma;
-      kappa << std::setprecision(4) << pt.run.kurtosis.value;
-      p0 << std::setprecision(4) << pt.run.with_plate.value;
-      table.push_back({gamma.str(), with_error(pt.run.T_H.value, pt.run.T_H.error),
-                       with_error(pt.run.T_V.value, pt.run.T_V.error), kappa.str(), p0.str()});
-    }
+    auto short_number = [](double v) {
+      std::ostringstream text;
+      text << std::setprecision(4) << v;
+      return text.str();
+    };
+    for (const auto& pt : r.points)
+      table.push_back({short_number(pt.gamma), with_error(pt.run.T_H.value, pt.run.T_H.error),
+                       with_error(pt.run.T_V.value, pt.run.T_V.error), short_number(pt.run.kurtosis.value),
+                       short_number(pt.run.with_plate.value)});
     std::array<size_t, 5> width{};
     for (const auto& row : table)
       for (size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size() + 2);

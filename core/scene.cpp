@@ -223,8 +223,9 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
               {"translational", TangentialVelocity::translational}});
   set.choice("lever_arm", s.lever_arm, {{"contact", LeverArm::contact}, {"radius", LeverArm::radius}});
   if (raw.count("mu") && trim(raw.at("mu")) != "none") {
-    set.number("mu", s.mu, "allowed values: none, or a number in [0, 1e6]");
-    if (!(s.mu >= 0 && s.mu <= 1e6)) set.fail("mu", "allowed values: none, or a number in [0, 1e6]");
+    const std::string allowed = "allowed values: none, or a number in [0, 1e6]";
+    set.number("mu", s.mu, allowed);
+    if (!(s.mu >= 0 && s.mu <= 1e6)) set.fail("mu", allowed);
   }
   set.boolean("plate", s.plate);
   set.positive("nu", s.nu, 1e6);
