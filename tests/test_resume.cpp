@@ -52,6 +52,17 @@ int wait_for(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+// SIGKILL at a random moment after the run's first checkpoint. Waiting for the checkpoint instead of a fixed
+// delay keeps the test meaningful on a slow machine (ASan under a parallel ctest can take longer than any
+// fixed delay to reach it, and then every attempt came too early).
+void kill_at_random_after_first_checkpoint(pid_t pid, const std::string& dir, std::mt19937& rng, int max_ms) {
+  for (int k = 0; k < 30000 && !fs::exists(dir + "/checkpoint.bin"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, max_ms)(rng)));
+  kill(pid, SIGKILL);
+  wait_for(pid);
+}
+
 std::string read(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream s;
@@ -97,11 +108,7 @@ TEST_CASE("SIGKILL at a random moment, then resume: bit-identical to the uninter
     int resumed = 0;
     for (int attempt = 0; attempt < 12 && resumed < 2; ++attempt) {
       std::string dir = temp(std::string("kill_") + backend + std::to_string(attempt));
-      pid_t pid = spawn(run_args(backend, dir));
-      std::this_thread::sleep_for(
-          std::chrono::milliseconds(std::uniform_int_distribution<int>(20, 150)(rng)));
-      kill(pid, SIGKILL);
-      wait_for(pid);
+      kill_at_random_after_first_checkpoint(spawn(run_args(backend, dir)), dir, rng, 120);
       if (fs::exists(dir + "/summary.json") || !fs::exists(dir + "/checkpoint.bin"))
         continue;  // too late or too early
       // An interrupted directory is never taken for a complete one.
@@ -149,10 +156,7 @@ TEST_CASE("a multi-frame trajectory survives SIGKILL and resume, frame for frame
   int resumed = 0;
   for (int attempt = 0; attempt < 12 && resumed < 2; ++attempt) {
     const std::string dir = temp("traj_kill" + std::to_string(attempt));
-    pid_t pid = spawn(args(dir, true));
-    std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(30, 200)(rng)));
-    kill(pid, SIGKILL);
-    wait_for(pid);
+    kill_at_random_after_first_checkpoint(spawn(args(dir, true)), dir, rng, 150);
     if (fs::exists(dir + "/summary.json") || !fs::exists(dir + "/checkpoint.bin")) continue;
     REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
     CHECK(read(dir + "/trajectory.xyz") == read(reference + "/trajectory.xyz"));
