@@ -8,7 +8,7 @@ if(SHAKER_MPI AND MPI_CXX_FOUND)
   target_compile_definitions(shaker_runtime PRIVATE SHAKER_MPI)
   target_link_libraries(shaker_runtime PRIVATE MPI::MPI_CXX)
 endif()
-add_library(shaker_commands cli_options.cpp command_compare.cpp command_init.cpp command_laws.cpp figure_templates.cpp phase_grid.cpp
+add_library(shaker_commands cli_options.cpp command_compare.cpp command_init.cpp command_laws.cpp figure_templates.cpp phase_grid.cpp reproduce_claims.cpp
                             command_run.cpp command_sweep.cpp phase_diagram.cpp reproduce.cpp)
 target_link_libraries(shaker_commands PUBLIC shaker_runtime)
 target_compile_definitions(shaker_commands PRIVATE SHAKER_FIGURES_DIR="${PROJECT_SOURCE_DIR}/scripts/figures")

@@ -16,6 +16,7 @@
 #include "apps/commands.hpp"
 #include "apps/figure_templates.hpp"
 #include "apps/parallel.hpp"
+#include "apps/reproduce_claims.hpp"
 #include "apps/sweep_jobs.hpp"
 #include "apps/world.hpp"
 #include "core/atomic_file.hpp"
@@ -150,6 +151,55 @@ void collect_positions(const std::string& sweep_dir, const std::string& data, co
   }
 }
 
+// What each figure shows and what to read off it.
+std::vector<std::pair<std::string, std::string>> figure_captions(const Scene& scene) {
+  const std::string cycles = std::to_string(static_cast<long long>(scene.average_cycles));
+  const std::string fig1 =
+      ": the layer at Γ = 1.0 (top) and 0.6 (bottom). Left, the last state: every sphere a disc of radius R "
+      "in the axes' units, coloured by its horizontal speed on a log scale, blue below the immobile "
+      "threshold "
+      "(5% of √(2E₁)), orange above. Right, as in the paper's Fig. 1: every sphere's position once a cycle "
+      "over the " +
+      cycles +
+      " averaged cycles. Read off: at 1.0 the gas fills the box and its traces smear; at 0.6 the blue "
+      "hexagonal islands are immobile clusters, whose traces stay sharp dots.";
+  return {
+      {"fig1_positions_soft", "Fig. 1, soft spheres" + fig1},
+      {"fig1_positions_ed", "Fig. 1, hard spheres (event-driven)" + fig1},
+      {"fig2_temperatures",
+       "Fig. 2: the horizontal and vertical temperatures T_H and T_V against Γ, both backends, log scale; "
+       "dashed lines mark each backend's Γ_c. Read off: both fall steadily down to Γ_c, then T_H drops by "
+       "orders of magnitude while T_V, carried by the gas bouncing with the plate, does not."},
+      {"fig3_critical",
+       "Fig. 3: T_H near Γ_c on a linear scale with the fit T_H = B(Γ − Γ_c); filled points are the ones "
+       "fitted. Read off: the gas side is a straight line, and Γ_c is where it meets zero."},
+      {"fig4_vx_distribution",
+       "Fig. 4: the distribution of v_x / v_rms at Γ = 6 and 0.8 with a Gaussian, log scale; inset: the "
+       "kurtosis κ against T_H/T_V. Read off: Gaussian (κ = 3) in the strongly driven gas, broad tails "
+       "(κ near 6) near Γ_c."},
+      {"fig5_vz_distribution",
+       "Fig. 5: the distribution of v_z at Γ = 0.6, from states sampled at a dithered phase within each of "
+       "the "
+       "cycle's slots (fixed phases would alias a gas that bounces in step with the plate). "
+       "Read off: a narrow peak from the spheres moving with the plate and a broad part from the gas "
+       "bouncing in step with it."},
+      {"fig6_P0",
+       "Fig. 6: the fraction P_0 of spheres moving with the plate against Γ; dashed lines mark Γ_c. Read "
+       "off: P_0 vanishes in the strongly driven gas and grows as Γ falls towards Γ_c."}};
+}
+
+// Sphere-cycles, for ordering the pool (the event-driven backend costs about a third of the soft one's per
+// cycle in the gas).
+double sweep_cost_estimate(const SweepJob& job) {
+  const Scene& s = job.scene;
+  double cycles = 0;
+  if (job.options.mode == SweepMode::ramp)
+    cycles = s.equilibrate_cycles + s.nu * s.tau * (1 - job.options.gamma_min / s.Gamma);
+  else
+    cycles = static_cast<double>(job.options.gammas.size()) * (s.equilibrate_cycles + s.average_cycles);
+  return cycles * s.N * (job.backend == "ed" ? 0.3 : 1.0);
+}
+
 }  // namespace
 
 int command_reproduce(const std::vector<std::string>& args) {
@@ -233,36 +283,46 @@ int command_reproduce(const std::vector<std::string>& args) {
       plan.push_back(std::move(job));
     }
   }
-  {
-    // The pool runs up to `jobs` sweeps at once, the largest first: bound it by that many of the largest.
-    double largest = 0;
-    for (const auto& job : plan)
-      largest = std::max(largest, run_memory_estimate(job.variant->backend, job.scene));
-    const int at_once = std::min<int>(jobs, static_cast<int>(plan.size()));
-    refuse_unless_memory_fits(at_once * largest,
-                              "reproduce (" + std::to_string(at_once) + " sweeps at a time)");
-  }
-  // Largest first, so the pool does not end waiting on one long sweep.
-  std::stable_sort(plan.begin(), plan.end(),
-                   [](const VariantSweep& a, const VariantSweep& b) { return a.scene.N > b.scene.N; });
+  const ClaimsPlan claims = plan_claims(overrides_of(vm), quick, out);
   std::vector<SweepJob> sweeps;
   for (const auto& job : plan)
     sweeps.push_back({job.variant->key + " seed " + std::to_string(job.seed), job.variant->backend, job.scene,
                       job.options, job.dir});
+  for (const auto& c : claims.sweeps) sweeps.push_back(c.job);
+  {
+    // The pool runs up to `jobs` sweeps at once: bound it by that many of the largest.
+    double largest = 0;
+    for (const auto& job : sweeps) largest = std::max(largest, run_memory_estimate(job.backend, job.scene));
+    const int at_once = std::min<int>(jobs, static_cast<int>(sweeps.size()));
+    refuse_unless_memory_fits(at_once * largest,
+                              "reproduce (" + std::to_string(at_once) + " sweeps at a time)");
+  }
+  // The dearest first, so the pool does not end waiting on one long sweep; order[k] is the pool's k-th job.
+  std::vector<size_t> order(sweeps.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::vector<double> cost(sweeps.size());
+  for (size_t k = 0; k < sweeps.size(); ++k) cost[k] = sweep_cost_estimate(sweeps[k]);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return cost[a] > cost[b]; });
+  std::vector<SweepJob> pool;
+  for (size_t k : order) pool.push_back(sweeps[k]);
   auto start = std::chrono::steady_clock::now();
   DirectoryLock lock;  // rank 0's: the other ranks write their sweeps into it by design
   if (world::rank() == 0) lock = DirectoryLock(out, "--out");
   if (world::rank() == 0)
     std::cerr << "shaker reproduce: " << sweeps.size() << " sweeps on " << world::size() << " rank(s) x "
               << jobs << " thread(s)\n";
-  auto outcomes = run_sweep_jobs(sweeps, jobs, true);
+  auto pool_outcomes = run_sweep_jobs(pool, jobs, true);
   if (world::rank() != 0) return 0;
+  std::vector<SweepOutcome> outcomes(sweeps.size());
+  for (size_t k = 0; k < order.size(); ++k) outcomes[order[k]] = std::move(pool_outcomes[k]);
   double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  for (size_t k = 0; k < plan.size(); ++k) {
-    plan[k].result = outcomes[k].result;
+  for (size_t k = 0; k < sweeps.size(); ++k) {
+    if (k < plan.size()) plan[k].result = outcomes[k].result;
     if (!outcomes[k].error.empty())
       std::cerr << "shaker reproduce: failed: " << sweeps[k].label << ": " << outcomes[k].error << "\n";
   }
+  const std::vector<SweepOutcome> claim_outcomes(outcomes.begin() + static_cast<long>(plan.size()),
+                                                 outcomes.end());
 
   auto find = [&](const std::string& key, long long seed) -> const VariantSweep* {
     for (const auto& j : plan)
@@ -282,9 +342,23 @@ int command_reproduce(const std::vector<std::string>& args) {
   collect_positions(soft->dir, data, "soft");
   collect_positions(ed->dir, data, "ed");
   const std::string data_path = gnuplot_path(data), figures_path = gnuplot_path(figures);
+  QuasiStatic quasi;
+  {
+    auto over_seeds = [&](const std::string& key) {
+      std::vector<CriticalFit> fits;
+      for (long long seed : seeds)
+        if (const VariantSweep* j = find(key, seed); j && j->result.fit.ok) fits.push_back(j->result.fit);
+      return combine_fits(fits);
+    };
+    quasi.soft = over_seeds("soft"), quasi.ed = over_seeds("ed");
+    quasi.soft_sweep_csv = soft->dir + "/sweep.csv", quasi.ed_sweep_csv = ed->dir + "/sweep.csv";
+  }
+  std::string claims_script;
+  const std::string claims_md = claims_report(claims, claim_outcomes, quasi, data, figures, claims_script);
   write_text(data + "/figures.gp", gnuplot_script(data_path, figures_path, soft->result.fit, ed->result.fit) +
                                        positions_script(data_path, figures_path, "soft", soft->scene) +
-                                       positions_script(data_path, figures_path, "ed", ed->scene));
+                                       positions_script(data_path, figures_path, "ed", ed->scene) +
+                                       claims_script);
   bool plotted = run_gnuplot(data + "/figures.gp", data + "/gnuplot.log");
   if (!plotted)
     std::cerr << "shaker reproduce: gnuplot failed or is missing (scripts/setup installs it); see " << data
@@ -392,10 +466,12 @@ int command_reproduce(const std::vector<std::string>& args) {
     }
     md << "\n";
   }
-  md << "## Figures\n\n";
-  for (const char* f : {"fig1_positions_soft", "fig1_positions_ed", "fig2_temperatures", "fig3_critical",
-                        "fig4_vx_distribution", "fig5_vz_distribution", "fig6_P0"})
-    md << "![" << f << "](figures/" << f << ".png)\n\n";
+  md << claims_md;
+  md << "## Figures of the paper\n\nFrom the main sweeps (seed 1) of both backends; temperatures in cm²/s², "
+        "the paper's unit, so that each figure reads against its own. Scripts: `scripts/figures/`; data: "
+        "`plots/` in the work directory.\n\n";
+  for (const auto& [file, caption] : figure_captions(paper))
+    md << "![" << file << "](figures/" << file << ".png)\n\n*" << caption << "*\n\n";
   md << "Data: `" << out
      << "/` (per variant and seed: `sweep.csv`, `fit.json`, one run directory per point).\n";
   write_text(docs + "/RESULTS.md", md.str());

@@ -146,7 +146,10 @@ TEST_CASE("laws --json has the keys scripts rely on", "[cli]") {
     CHECK(r.output.find(key) != std::string::npos);
 }
 
-TEST_CASE("reproduce --quick on a tiny layer writes the report and the six figures", "[cli][sweep]") {
+TEST_CASE(
+    "reproduce --quick on a tiny layer writes the report, the ramps, the maps and every figure with its "
+    "caption",
+    "[cli][sweep]") {
   std::string dir = temp("reproduce");
   Result r = shell(
       "reproduce --quick --jobs 2 --set N=64 --set equilibrate_cycles=2 --set average_cycles=3 --out " + dir);
@@ -174,9 +177,47 @@ TEST_CASE("reproduce --quick on a tiny layer writes the report and the six figur
     ++fitted;
   }
   CHECK(fitted > 0);
+  // The paper's protocol and claims: a ramp per backend and a 2 x 2 map per backend, each grid point's
+  // Gamma_c in the map table from that point's own fit.json.
+  for (const char* section : {"## The paper's ramp", "## The paper's two claims", "## Where the paper's"})
+    CHECK(text.find(section) != std::string::npos);
+  for (const char* backend : {"soft", "ed"}) {
+    INFO(backend);
+    CHECK(std::filesystem::exists(dir + "/claims/ramp_" + backend + "_tau30/seed_1/fit.json"));
+    std::ifstream map(dir + "/plots/" + backend + "_map.csv");
+    REQUIRE(map);
+    std::string line;
+    std::getline(map, line);  // header
+    int rows = 0;
+    for (; std::getline(map, line); ++rows) {
+      std::istringstream cells(line);
+      std::string a, b, gamma_c;
+      std::getline(cells, a, ','), std::getline(cells, b, ','), std::getline(cells, gamma_c, ',');
+      const std::string point = std::string(backend == std::string("soft") ? "gamma_n_" : "e_") + a +
+                                (backend == std::string("soft") ? "_gamma_s_" : "_beta_") + b;
+      std::ifstream in(dir + "/claims/map_" + backend + "/" + point + "/seed_1/fit.json");
+      INFO(point);
+      REQUIRE(in);
+      const auto fit = nlohmann::json::parse(in);
+      if (fit["fit_ok"].get<bool>())
+        CHECK(std::stod(gamma_c) == Approx(fit["gamma_c"].get<double>()).epsilon(1e-7));
+      else
+        CHECK(gamma_c == "nan");
+    }
+    CHECK(rows == 4);
+  }
+  // Every figure has a caption: the line after its image is an italic paragraph.
+  int figures = 0;
+  for (size_t at = text.find("\n!["); at != std::string::npos; at = text.find("\n![", at + 1), ++figures) {
+    const size_t caption = text.find("\n\n", at + 1) + 2;
+    INFO(text.substr(at, 80));
+    CHECK(text.compare(caption, 1, "*") == 0);
+  }
+  CHECK(figures == 9);
   if (std::system("command -v gnuplot >/dev/null") == 0)
-    for (const char* f : {"fig1_positions_soft", "fig1_positions_ed", "fig2_temperatures", "fig3_critical",
-                          "fig4_vx_distribution", "fig5_vz_distribution", "fig6_P0"}) {
+    for (const char* f :
+         {"fig1_positions_soft", "fig1_positions_ed", "fig2_temperatures", "fig3_critical",
+          "fig4_vx_distribution", "fig5_vz_distribution", "fig6_P0", "ramp_tau", "claims_maps"}) {
       INFO(f);
       CHECK(std::filesystem::file_size(dir + "/docs/figures/" + f + ".png") > 1000);
     }

@@ -1,13 +1,14 @@
-## How slow is slow enough (docs/CLAIMS.md): T_H against Γ for the paper's ramp A/A0 = 1 - t/τ at three τ and
-## for the quasi-static sweep, each backend, on log axes so that the approach to Γ_c shows. Every table is a
+## How slow is slow enough (docs/CLAIMS.md): T_H against Γ for the paper's ramp A/A0 = 1 - t/τ at each τ
+## (the list taus) and for the quasi-static sweep, each backend, on log axes so that the approach to Γ_c shows. Every table is a
 ## sweep.csv (columns Gamma, T_H, T_H_err, ...); set the file names with -e, e.g.
 ##   gnuplot -e "dir='docs/claims'" scripts/figures/ramp_tau.gp
 if (!exists("dir")) dir = 'docs/claims'
 if (!exists("png")) png = dir . '/ramp_tau.png'
+if (!exists("taus")) taus = '100 300 1000'
 set terminal pngcairo size 1300,560 font 'sans,11'
 set output png
 set datafile separator ','
-set multiplot layout 1,2 title 'T_H through the transition: the ramp at τ = 10^2, 3·10^2, 10^3 s and the quasi-static sweep (N = 2000, one seed)'
+set multiplot layout 1,2 title 'T_H through the transition: the ramp at each τ and the quasi-static sweep (N = 2000, one seed)'
 set logscale y
 set format y '10^{%L}'
 set xlabel 'Γ = A ω^2 / g'
@@ -16,9 +17,7 @@ set xrange [0.4:1.6]
 set key left top
 do for [b in 'soft ed'] {
   set title (b eq 'soft' ? 'soft spheres (paper γ_n = 200 s^{-1})' : 'hard spheres (e = 0.95, smooth)')
-  plot dir . '/ramp_' . b . '_tau100.csv' skip 1 u 1:2 w l lw 1.5 title 'ramp, τ = 10^2 s', \
-       dir . '/ramp_' . b . '_tau300.csv' skip 1 u 1:2 w l lw 1.5 title 'ramp, τ = 3·10^2 s', \
-       dir . '/ramp_' . b . '_tau1000.csv' skip 1 u 1:2 w l lw 1.5 title 'ramp, τ = 10^3 s', \
+  plot for [t in taus] dir . '/ramp_' . b . '_tau' . t . '.csv' skip 1 u 1:2 w l lw 1.5 title 'ramp, τ = ' . t . ' s', \
        dir . '/quasistatic_' . b . '.csv' skip 1 u 1:2:3 w yerrorbars pt 7 ps 0.8 lc rgb 'black' title 'quasi-static, 150 cycles a point'
 }
 unset multiplot

@@ -178,3 +178,68 @@ do for [g in '1.000 0.600'] {
   plot sprintf('OUT/rq/plots/ed_point_%s.csv', g) every ::1 u (mm($2)):(mm($3)) w d lc rgb '#303090'
 }
 unset multiplot
+reset
+soft = 'OUT/rq/plots/soft_map.csv'
+ed = 'OUT/rq/plots/ed_map.csv'
+png = 'OUT/rq/docs/figures/claims_maps.png'
+if (!exists("soft")) soft = 'soft_map.csv'
+if (!exists("ed")) ed = 'ed_map.csv'
+if (!exists("png")) png = 'claims_maps.png'
+set terminal pngcairo size 1300,1000 font 'sans,11'
+set output png
+set datafile separator ','
+set datafile missing 'nan'
+set palette rgbformulae 33,13,10
+set key off
+set multiplot layout 2,2 title "The paper's claims: Γ_c (top) and cluster stability (bottom), N = 2000, ρ = 0.463, ν = 70 Hz"
+set offsets graph 0.12, graph 0.12, graph 0.12, graph 0.12
+
+set cbrange [0.4:1.0]
+set cblabel 'Γ_c'
+set title 'soft spheres: Γ_c(γ_n, γ_s)'
+set xlabel 'normal dashpot per unit mass γ_n [s^{-1}]'
+set ylabel 'tangential viscous friction γ_s [s^{-1}]'
+plot soft skip 1 using 1:2:3 with points pt 5 ps 8 lc palette, \
+     '' skip 1 using 1:2:(sprintf('%.3f\n±%.3f', $3, $4)) with labels font 'sans,8'
+set title 'hard spheres: Γ_c(e, β), β_{wall} = β'
+set xlabel 'normal restitution e'
+set ylabel 'tangential restitution β'
+plot ed skip 1 using 1:2:3 with points pt 5 ps 8 lc palette, \
+     '' skip 1 using 1:2:(sprintf('%.3f\n±%.3f', $3, $4)) with labels font 'sans,8'
+
+set cbrange [0:1]
+set cblabel 'immobile fraction at Γ = 0.5'
+set title 'soft spheres: immobile fraction at Γ = 0.5'
+set xlabel 'normal dashpot per unit mass γ_n [s^{-1}]'
+set ylabel 'tangential viscous friction γ_s [s^{-1}]'
+plot soft skip 1 using 1:2:7 with points pt 5 ps 8 lc palette, \
+     '' skip 1 using 1:2:(sprintf('%.2f', $7)) with labels font 'sans,9'
+set title 'hard spheres: immobile fraction at Γ = 0.5'
+set xlabel 'normal restitution e'
+set ylabel 'tangential restitution β'
+plot ed skip 1 using 1:2:7 with points pt 5 ps 8 lc palette, \
+     '' skip 1 using 1:2:(sprintf('%.2f', $7)) with labels font 'sans,9'
+unset multiplot
+reset
+dir = 'OUT/rq/plots'
+png = 'OUT/rq/docs/figures/ramp_tau.png'
+taus = '30'
+if (!exists("dir")) dir = 'docs/claims'
+if (!exists("png")) png = dir . '/ramp_tau.png'
+if (!exists("taus")) taus = '100 300 1000'
+set terminal pngcairo size 1300,560 font 'sans,11'
+set output png
+set datafile separator ','
+set multiplot layout 1,2 title 'T_H through the transition: the ramp at each τ and the quasi-static sweep (N = 2000, one seed)'
+set logscale y
+set format y '10^{%L}'
+set xlabel 'Γ = A ω^2 / g'
+set ylabel 'T_H [m^2/s^2]'
+set xrange [0.4:1.6]
+set key left top
+do for [b in 'soft ed'] {
+  set title (b eq 'soft' ? 'soft spheres (paper γ_n = 200 s^{-1})' : 'hard spheres (e = 0.95, smooth)')
+  plot for [t in taus] dir . '/ramp_' . b . '_tau' . t . '.csv' skip 1 u 1:2 w l lw 1.5 title 'ramp, τ = ' . t . ' s', \
+       dir . '/quasistatic_' . b . '.csv' skip 1 u 1:2:3 w yerrorbars pt 7 ps 0.8 lc rgb 'black' title 'quasi-static, 150 cycles a point'
+}
+unset multiplot
