@@ -1,5 +1,6 @@
-// shaker reproduce: the paper's sweeps for both backends, the robustness table of Gamma_c, the six figures
-// (gnuplot) and docs/RESULTS.md. Independent sweeps (backends, variants, seeds) run in parallel.
+// shaker reproduce: the paper's sweeps for both backends, the robustness table of Gamma_c, the paper's ramp
+// and claims (reproduce_claims), the figures (gnuplot) and docs/RESULTS.md. Independent sweeps (backends,
+// variants, seeds, ramps, map points) run in parallel.
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
@@ -205,9 +206,10 @@ double sweep_cost_estimate(const SweepJob& job) {
 int command_reproduce(const std::vector<std::string>& args) {
   po::options_description desc("shaker reproduce options");
   desc.add_options()("help,h", "show this help")(
-      "quick", "short version: both backends, one seed, 13 points, 20 + 40 cycles")(
-      "jobs,j", po::value<int>(),
-      "parallel sweeps per process (default: all cores, shared among the MPI ranks on a node)")(
+      "quick",
+      "short version: both backends, one seed, 13 points, 20 + 40 cycles; one fast ramp per backend and "
+      "2 x 2 maps")("jobs,j", po::value<int>(),
+                    "parallel sweeps per process (default: all cores, shared among the MPI ranks on a node)")(
       "out,o", po::value<std::string>(), "work directory (default: reproduce, or reproduce-quick)")(
       "docs", po::value<std::string>(),
       "where RESULTS.md and figures/ go (default: docs, or OUT/docs with --quick)")(
