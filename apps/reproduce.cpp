@@ -26,6 +26,7 @@
 #include "core/initial_state.hpp"
 #include "core/layer_observer.hpp"
 #include "core/memory_budget.hpp"
+#include "core/run.hpp"
 #include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
 #include "core/xyz_io.hpp"
@@ -322,6 +323,13 @@ int command_reproduce(const std::vector<std::string>& args) {
     if (k < plan.size()) plan[k].result = outcomes[k].result;
     if (!outcomes[k].error.empty())
       std::cerr << "shaker reproduce: failed: " << sweeps[k].label << ": " << outcomes[k].error << "\n";
+  }
+  if (stop_signal() != 0) {
+    int finished = 0, queued = 0;
+    for (const auto& o : outcomes) finished += o.error.empty(), queued += o.error == kNotStartedAfterSignal;
+    std::cerr << "shaker reproduce: " << finished << " of " << outcomes.size() << " sweeps finished, "
+              << queued << " not started; no report written\n";
+    return sweep_exit_status("reproduce", static_cast<int>(outcomes.size()) - finished);
   }
   const std::vector<SweepOutcome> claim_outcomes(outcomes.begin() + static_cast<long>(plan.size()),
                                                  outcomes.end());

@@ -133,7 +133,8 @@ ClaimsPlan plan_claims(const std::vector<std::string>& user, bool quick, const s
   } else {
     plan.map_gammas = {1.4, 1.2, 1.1, 1.0, 0.95, 0.9, 0.85, 0.8, 0.75, 0.7, 0.65, 0.6, 0.5};
   }
-  const std::string root = out + "/claims";
+  // Beside the variants' directories (OUT/NAME/seed_K), where shaker resume OUT finds interrupted sweeps.
+  const std::string& root = out;
   // The user's --set come last, so that they win, as they do for reproduce's other sweeps.
   auto with = [&](std::vector<std::string> o) {
     o.insert(o.end(), user.begin(), user.end());
@@ -176,7 +177,7 @@ ClaimsPlan plan_claims(const std::vector<std::string>& user, bool quick, const s
         c.job.scene = default_scene(with(keys));
         c.job.options.gammas = plan.map_gammas;
         c.job.options.backend = m.backend;
-        c.job.options.out_dir = c.job.dir = root + "/map_" + m.backend + "/" + tag + "/seed_1";
+        c.job.options.out_dir = c.job.dir = root + "/map_" + m.backend + "_" + tag + "/seed_1";
         plan.sweeps.push_back(std::move(c));
       }
   // What the report states is what ran.

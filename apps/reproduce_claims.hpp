@@ -28,7 +28,8 @@ struct ClaimsPlan {
   double map_equilibrate = 50, map_average = 100;
 };
 
-// user: the --set overrides of reproduce. Job directories go under out/claims/.
+// user: the --set overrides of reproduce. Job directories: out/ramp_BACKEND_tauTAU/seed_K and
+// out/map_BACKEND_KEY1_V1_KEY2_V2/seed_1.
 ClaimsPlan plan_claims(const std::vector<std::string>& user, bool quick, const std::string& out);
 
 // The main quasi-static sweeps over seeds, which the ramps are compared with.

@@ -74,8 +74,9 @@ int default_threads_per_rank() {
 
 int sweep_exit_status(const std::string& command, int failures) {
   if (stop_signal() != 0) {
-    std::cerr << "shaker " << command << ": interrupted; the sweeps above finished, the others continue with "
-              << "shaker resume on the --out directory (or on a sweep's seed_K directory)\n";
+    std::cerr << "shaker " << command << ": interrupted; the sweeps above finished, the interrupted ones "
+              << "continue with shaker resume on the --out directory (or on a sweep's seed_K directory); "
+              << "sweeps that had not started are not resumed, the command run again starts them\n";
     return 128 + stop_signal();
   }
   return failures == 0 ? 0 : 3;
@@ -93,6 +94,10 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
   // A failed sweep (watchdog, bad input) keeps its message and loses its points; the others are unaffected.
   auto run_one = [&](size_t k) {
     const SweepJob& job = jobs[k];
+    if (stop_signal() != 0) {  // after a signal, the queued sweeps are not started (nor listed one by one)
+      outcomes[k].error = kNotStartedAfterSignal;
+      return;
+    }
     try {
       outcomes[k].result =
           run_sweep(backend_factory(job.backend), job.scene, initial_state(job.scene), job.options);

@@ -37,6 +37,8 @@ struct JobArrayPart {
 // shaker resume; else 3 when a sweep failed, 0 when all finished.
 int sweep_exit_status(const std::string& command, int failures);
 
+// The error of a job that a signal kept from starting.
+inline constexpr const char* kNotStartedAfterSignal = "not started: a signal stopped the sweeps first";
 std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress,
                                          JobArrayPart part = {});
 // The fit of a job that a part finished, from its dir/fit.json (points are not re-read); an error if absent.

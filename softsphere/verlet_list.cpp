@@ -34,6 +34,10 @@ void VerletList::build(const double* x, const double* y, const double* z, int co
   };
   const int n = grid.cells_per_side();
   pieces_.resize(threads);
+  // One thread builds in the list's own buffers (lent to its piece and given back): the list is held once,
+  // not twice (54 bytes a sphere less), and a build allocates only when the list grows.
+  if (threads == 1)
+    std::swap(pair_i, pieces_[0].i), std::swap(pair_j, pieces_[0].j), std::swap(image, pieces_[0].image);
   for (auto& piece : pieces_) piece.i.clear(), piece.j.clear(), piece.image.clear(), piece.row_start.clear();
   row_pairs.clear(), row_slots.clear();
   if (n >= 3) {
@@ -93,6 +97,9 @@ void VerletList::build(const double* x, const double* y, const double* z, int co
   }
   if (threads == 1) {
     std::swap(pair_i, pieces_[0].i), std::swap(pair_j, pieces_[0].j), std::swap(image, pieces_[0].image);
+    // Empty already, unless the last build ran on several threads: then its buffers are released here.
+    std::vector<int>().swap(pieces_[0].i), std::vector<int>().swap(pieces_[0].j);
+    std::vector<std::uint8_t>().swap(pieces_[0].image);
   } else {
     pair_i.clear(), pair_j.clear(), image.clear();
     for (const auto& piece : pieces_) {

@@ -183,7 +183,7 @@ TEST_CASE(
     CHECK(text.find(section) != std::string::npos);
   for (const char* backend : {"soft", "ed"}) {
     INFO(backend);
-    CHECK(std::filesystem::exists(dir + "/claims/ramp_" + backend + "_tau30/seed_1/fit.json"));
+    CHECK(std::filesystem::exists(dir + "/ramp_" + backend + "_tau30/seed_1/fit.json"));
     std::ifstream map(dir + "/plots/" + backend + "_map.csv");
     REQUIRE(map);
     std::string line;
@@ -195,7 +195,7 @@ TEST_CASE(
       std::getline(cells, a, ','), std::getline(cells, b, ','), std::getline(cells, gamma_c, ',');
       const std::string point = std::string(backend == std::string("soft") ? "gamma_n_" : "e_") + a +
                                 (backend == std::string("soft") ? "_gamma_s_" : "_beta_") + b;
-      std::ifstream in(dir + "/claims/map_" + backend + "/" + point + "/seed_1/fit.json");
+      std::ifstream in(dir + "/map_" + backend + "_" + point + "/seed_1/fit.json");
       INFO(point);
       REQUIRE(in);
       const auto fit = nlohmann::json::parse(in);
@@ -221,6 +221,20 @@ TEST_CASE(
       INFO(f);
       CHECK(std::filesystem::file_size(dir + "/docs/figures/" + f + ".png") > 1000);
     }
+}
+
+TEST_CASE("reproduce stopped by SIGINT starts no further sweep and says what finished", "[cli][sweep]") {
+  const std::string dir = temp("reproduce_interrupted");
+  // One sweep at a time: the signal lands in the first, the queued ones must not start.
+  Result r = shell_line("timeout --preserve-status -s INT 2 " + std::string(SHAKER_BINARY) +
+                        " reproduce --quick --jobs 1 --set N=400 --out " + dir);
+  INFO(r.output);
+  CHECK(r.status == 130);
+  CHECK(r.output.find("sweeps finished, ") != std::string::npos);
+  CHECK(r.output.find(" not started; no report written") != std::string::npos);
+  CHECK(r.output.find("placing the initial layer") == std::string::npos);  // no queued sweep was begun
+  CHECK(r.output.find("FAILED: not started") == std::string::npos);        // nor listed one by one
+  CHECK_FALSE(std::filesystem::exists(dir + "/docs/RESULTS.md"));
 }
 
 TEST_CASE("a scene that cannot fit in memory is refused up front with the estimate", "[cli]") {
