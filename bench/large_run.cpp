@@ -78,7 +78,6 @@ int main(int argc, char** argv) {
     Scene scene = default_scene(overrides);
     const double before = resident_mib();
     SoftSphereBackend b(scene, initial_state(scene));
-    const double memory = resident_mib() - before;  // state, lists, buffers: what one run holds
     // Warm-up on all threads: the flat seeded layer becomes the gas that is then timed.
     b.set_threads(static_cast<int>(*std::max_element(thread_counts.begin(), thread_counts.end())));
     b.advance_to(b.time() + warmup / scene.nu);
@@ -93,6 +92,9 @@ int main(int argc, char** argv) {
         double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         rates[k].push_back((b.counters()["steps"] - s0) * N / seconds);
       }
+    // What the running backend holds (state, lists, buffers), after many list builds: a buffer that only a
+    // rebuild touches is not resident right after construction.
+    const double memory = resident_mib() - before;
     const double base = bench::median(rates[0]);
     const double steps_per_rebuild =
         (b.counters()["steps"] - steps0) / std::max(1.0, b.counters()["neighbour_rebuilds"] - rebuilds0);
