@@ -19,7 +19,15 @@ include(Catch)
 # Every test case is a CTest test. Cases tagged [slow] form the labelled slow suite (README: ctest -L slow).
 # --warn NoTests: a CTest test whose filter matches no case (a name CMake cut at a ";") fails instead of
 # passing with nothing run.
-catch_discover_tests(shaker_tests TEST_SPEC "~[slow]" EXTRA_ARGS --warn NoTests)
+# Cases tagged [long] are long runs checked for their numbers, whose code paths shorter cases also take (the
+# bulk regressions, the golden reproduce --quick): the release suite runs them, the sanitizer suite, 5-10 times
+# slower, does not.
+if(SHAKER_SANITIZE)
+  set(default_spec "~[slow]~[long]")
+else()
+  set(default_spec "~[slow]")
+endif()
+catch_discover_tests(shaker_tests TEST_SPEC "${default_spec}" EXTRA_ARGS --warn NoTests)
 # Discovered only while some case carries the tag: Catch warns of an empty discovery at every build.
 file(GLOB test_sources "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 set(slow_cases "")

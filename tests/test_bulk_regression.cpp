@@ -79,15 +79,15 @@ json check_case(const std::string& name) {
 }
 }  // namespace
 
-TEST_CASE("bulk regression: the soft gas at Gamma = 2", "[bulk][soft]") {
+TEST_CASE("bulk regression: the soft gas at Gamma = 2", "[bulk][soft][long]") {
   check_case("soft_gas");
 }
 
-TEST_CASE("bulk regression: the event-driven gas at Gamma = 2", "[bulk][ed]") {
+TEST_CASE("bulk regression: the event-driven gas at Gamma = 2", "[bulk][ed][long]") {
   check_case("ed_gas");
 }
 
-TEST_CASE("bulk regression: a 200-sphere layer's Gamma_c (soft, quick sweep)", "[bulk][soft][sweep]") {
+TEST_CASE("bulk regression: a 200-sphere layer's Gamma_c (soft, quick sweep)", "[bulk][soft][sweep][long]") {
   check_case("soft_gamma_c");
 }
 

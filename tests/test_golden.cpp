@@ -252,6 +252,6 @@ TEST_CASE("golden: compare and a small phase diagram", "[golden]") {
                 true});
 }
 
-TEST_CASE("golden: reproduce --quick (N = 400)", "[golden]") {
+TEST_CASE("golden: reproduce --quick (N = 400)", "[golden][long]") {
   check_golden({"reproduce_quick", "reproduce --quick --jobs 2 --set N=400 --out {OUT}/rq", true, true});
 }
