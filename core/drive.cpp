@@ -108,19 +108,44 @@ double Drive::departure_half_window(double t) const {
   return std::acos(1 / gamma(t)) / omega_;
 }
 
+namespace {
+// Integral of v^2 over [a, a + h] for z = A(t) cos(omega t) with A linear there, A = P + rate (t - a):
+// v = rate cos(u) - A omega sin(u), u = omega t. In double angles, v^2 = rate^2 (1 + cos 2u) / 2
+// - rate omega A sin 2u + omega^2 A^2 (1 - cos 2u) / 2, each term a polynomial in t times a sine or cosine,
+// integrated by parts. Measured from a, the polynomial terms stay small and nothing cancels catastrophically.
+double linear_amplitude_speed_square(double a, double h, double P, double rate, double w) {
+  const double k = 2 * w;
+  auto bracket = [&](double s) {  // the antiderivative's oscillating part at a + s
+    const double p = P + rate * s, sn = std::sin(k * (a + s)), cs = std::cos(k * (a + s));
+    const double cos_part = 0.5 * rate * rate * sn / k;
+    const double sin_part = -rate * w * (-p * cs / k + rate * sn / (k * k));
+    const double square_cos =
+        -0.5 * w * w * (p * p * sn / k + 2 * p * rate * cs / (k * k) - 2 * rate * rate * sn / (k * k * k));
+    return cos_part + sin_part + square_cos;
+  };
+  const double polynomial =
+      0.5 * rate * rate * h + 0.5 * w * w * (P * P * h + P * rate * h * h + rate * rate * h * h * h / 3);
+  return polynomial + bracket(h) - bracket(0);
+}
+}  // namespace
+
 double Drive::plate_speed_square_integral(double a, double b) const {
   if (b <= a) return 0.0;
   if (protocol_ != DriveProtocol::ramp) {
     double A = amplitude(0.5 * (a + b)), w = omega_;
     return A * A * w * w * (0.5 * (b - a) - (std::sin(2 * w * b) - std::sin(2 * w * a)) / (4 * w));
   }
-  int pieces = 2 * static_cast<int>(std::ceil((b - a) / (period() / 64))) + 2;
-  double h = (b - a) / pieces, sum = 0;
-  for (int k = 0; k <= pieces; ++k) {
-    double v = plate_velocity(a + k * h);
-    sum += v * v * (k == 0 || k == pieces ? 1 : (k % 2 ? 4 : 2));
+  // Closed form on each piece where A is linear: the hold, the ramp, and A = 0 after it (no contribution).
+  // Simpson's rule over the whole interval cost a sphere resting for C cycles 128 C sines per sample.
+  double sum = 0, from = a;
+  for (double edge : {t_hold_, t_hold_ + tau_, b}) {
+    const double to = std::min(b, edge);
+    if (to > from)
+      sum += linear_amplitude_speed_square(from, to - from, amplitude(from),
+                                           amplitude_rate(0.5 * (from + to)), omega_);
+    from = std::max(from, to);
   }
-  return sum * h / 3;
+  return sum;
 }
 
 }  // namespace shaker

@@ -39,7 +39,7 @@ class Drive {
   // Inside that window, the time it ends (the acceleration back at -g); t itself outside it.
   double departure_window_end(double t) const;
   // Integral of the plate velocity squared over [a, b], m^2/s (a resting sphere's share of the vz^2
-  // integral): closed form at constant amplitude, Simpson's rule on the ramp.
+  // integral): closed form, piece by piece where A(t) is linear.
   double plate_speed_square_integral(double a, double b) const;
   // End of the whole protocol for a schedule (sum of its steps), else 0.
   double schedule_end() const { return schedule_end_; }

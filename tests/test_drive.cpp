@@ -1,7 +1,11 @@
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/drive.hpp"
 #include "core/scene.hpp"
@@ -70,23 +74,44 @@ TEST_CASE("Gamma schedule changes A where cos(omega t) = 0: plate height continu
 
 TEST_CASE("the integral of v_p^2 over any interval equals a fine quadrature of the plate velocity",
           "[drive]") {
-  // Over parts of a period (where the oscillating term does not cancel), constant and ramped.
+  // Over parts of a period (where the oscillating term does not cancel), constant and ramped; on the ramp
+  // also across its start and its end, and over the whole protocol.
   for (const char* protocol : {"constant", "ramp"}) {
     INFO(protocol);
-    Scene s = default_scene({std::string("protocol=") + protocol, "tau=0.5", "Gamma=2"});
+    Scene s =
+        default_scene({std::string("protocol=") + protocol, "tau=0.5", "Gamma=2", "ramp_hold_cycles=7"});
     Drive d(s);
-    const double T = d.period();
-    for (auto [a, b] : {std::pair{0.0, T / 8}, std::pair{0.3 * T, 0.75 * T}, std::pair{2.1 * T, 5.6 * T}}) {
-      const int n = 20000;  // Simpson's rule, error ~ (h omega)^4
-      double sum = 0, h = (b - a) / n;
-      for (int k = 0; k <= n; ++k) {
-        const double v = d.plate_velocity(a + k * h);
-        sum += v * v * (k == 0 || k == n ? 1 : (k % 2 ? 4 : 2));
+    const double T = d.period(), start = 7 * T, end = start + 0.5;
+    std::vector<std::pair<double, double>> intervals = {
+        {0.0, T / 8}, {0.3 * T, 0.75 * T}, {2.1 * T, 5.6 * T}};
+    if (std::string(protocol) == "ramp")
+      intervals.insert(intervals.end(), {{start - 0.3 * T, start + 0.45 * T},
+                                         {start + 3.2 * T, start + 3.2 * T + 1e-6},
+                                         {end - 1.7 * T, end + 0.6 * T},
+                                         {0.2 * T, end + 2 * T}});
+    for (auto [a, b] : intervals) {
+      INFO("[" << a / T << ", " << b / T << "] periods");
+      // GSL's adaptive Gauss-Kronrod rule on each piece between the drive's change times, where v_p jumps
+      // (its nodes never touch the ends, so the jump's side does not matter).
+      std::vector<double> edges = {a};
+      for (double t : d.change_times())
+        if (t > a && t < b) edges.push_back(t);
+      edges.push_back(b);
+      gsl_integration_workspace* work = gsl_integration_workspace_alloc(1000);
+      gsl_function f{[](double t, void* drive) {
+                       const double v = static_cast<const Drive*>(drive)->plate_velocity(t);
+                       return v * v;
+                     },
+                     &d};
+      double integral = 0;
+      for (std::size_t p = 0; p + 1 < edges.size(); ++p) {
+        double piece, error;
+        REQUIRE(gsl_integration_qag(&f, edges[p], edges[p + 1], 0, 1e-13, 1000, GSL_INTEG_GAUSS61, work,
+                                    &piece, &error) == GSL_SUCCESS);
+        integral += piece;
       }
-      // Closed form at constant amplitude; on the ramp the drive's own Simpson rule over 1/64 periods
-      // (~1e-6).
-      const double tolerance = std::string(protocol) == "constant" ? 1e-9 : 1e-5;
-      CHECK(d.plate_speed_square_integral(a, b) == Approx(sum * h / 3).epsilon(tolerance));
+      gsl_integration_workspace_free(work);
+      CHECK(d.plate_speed_square_integral(a, b) == Approx(integral).epsilon(1e-11));
     }
   }
 }
