@@ -86,11 +86,43 @@ double Drive::max_plate_acceleration() const {
   return a_max * omega_ * omega_ + 2 * rate * omega_;
 }
 
+bool Drive::falls_faster_than_gravity(double t) const {
+  // A part in 2e9 stricter than the event-driven backend's release test, so that a time found here passes it.
+  return plate_acceleration(t) <= -g_ * (1 - 5e-10);
+}
+
+double Drive::window_edge_by_bisection(double outside, double inside) const {
+  // One edge of the window between the two times; returns the side inside it, within 1e-12 s.
+  for (int k = 0; k < 200 && std::abs(inside - outside) > 1e-12; ++k) {
+    const double mid = 0.5 * (outside + inside);
+    if (mid == outside || mid == inside) break;
+    (falls_faster_than_gravity(mid) ? inside : outside) = mid;
+  }
+  return inside;
+}
+
 double Drive::next_departure(double t) const {
   constexpr double kTwoPi = 2 * 3.14159265358979323846;
   double gamma = this->gamma(t);
   if (gamma <= 1) return INFINITY;
   double w = omega_, phi_c = std::acos(1 / gamma);
+  if (protocol_ == DriveProtocol::ramp) {
+    // On the ramp the acceleration has a part -2 (dA/dt) omega sin(omega t): the window shifts by about
+    // 2 (dA/dt) / (omega A) rad and narrows as A falls, so the constant-amplitude edges are estimates only.
+    // A sphere resting between the estimated and the true window's end was released by neither and asked
+    // again at once, forever. The window's start is found from the acceleration itself.
+    if (falls_faster_than_gravity(t)) return t;
+    const double shift = std::atan2(2 * amplitude_rate(t) / w, amplitude(t));
+    const double middle = (std::ceil((w * t - shift) / kTwoPi) * kTwoPi + shift) / w;
+    if (!falls_faster_than_gravity(middle)) return INFINITY;  // A only falls: no later window either
+    double outside = t, inside = middle;
+    const double estimate = middle - phi_c / w, margin = 1e-3 * period();
+    if (estimate - margin > outside && !falls_faster_than_gravity(estimate - margin))
+      outside = estimate - margin;
+    if (estimate + margin < inside && falls_faster_than_gravity(estimate + margin))
+      inside = estimate + margin;
+    return window_edge_by_bisection(outside, inside);
+  }
   double phase = std::fmod(w * t, kTwoPi);
   if (phase > kTwoPi - phi_c || phase < phi_c) return t;
   return t + (kTwoPi - phi_c - phase) / w;
@@ -100,6 +132,12 @@ double Drive::departure_window_end(double t) const {
   constexpr double kPi = 3.14159265358979323846;
   const double gamma = this->gamma(t);
   if (gamma <= 1) return t;
+  if (protocol_ == DriveProtocol::ramp) {  // as in next_departure: from the acceleration itself
+    if (!falls_faster_than_gravity(t)) return t;
+    // Half a period on is past the end: a window is shorter than that. The edge's outer side is returned.
+    const double inside = window_edge_by_bisection(t + 0.5 * period(), t);
+    return inside + 1e-12;
+  }
   const double phi_c = std::acos(1 / gamma), phase = std::remainder(omega_ * t, 2 * kPi);  // in [-pi, pi]
   return std::abs(phase) < phi_c ? t + (phi_c - phase) / omega_ : t;
 }

@@ -31,8 +31,8 @@ class Drive {
   // Times where A(t) or its slope changes (schedule steps, ramp start and end), ascending.
   const std::vector<double>& change_times() const { return changes_; }
   // A sphere resting on the plate leaves it when the plate accelerates downward faster than g: for
-  // A cos(omega t) the phases where cos(omega t) > 1/Gamma. The earliest such time from t on (t itself when
-  // inside the window), +inf when Gamma(t) <= 1.
+  // A cos(omega t) the phases where cos(omega t) > 1/Gamma (on the ramp, where the acceleration says so). The
+  // earliest such time from t on (t itself when inside the window), +inf when Gamma(t) <= 1.
   double next_departure(double t) const;
   // The time from the middle of that window to its end (until the acceleration returns to -g), s.
   double departure_half_window(double t) const;
@@ -46,6 +46,8 @@ class Drive {
 
  private:
   int segment(double t) const;
+  bool falls_faster_than_gravity(double t) const;
+  double window_edge_by_bisection(double outside, double inside) const;
   double omega_, g_;
   DriveProtocol protocol_;
   double A0_, tau_, t_hold_;

@@ -116,6 +116,46 @@ TEST_CASE("the integral of v_p^2 over any interval equals a fine quadrature of t
   }
 }
 
+TEST_CASE("a sphere resting on the plate leaves when the plate first falls faster than g, on every protocol",
+          "[drive]") {
+  // Brute force: walk from t in steps of T/20000 to the first time where Gamma > 1 and the plate's
+  // acceleration is below -g. The ramps are fast (tau of a few cycles), so that dA/dt shifts the window by up
+  // to 0.03 rad; the second crosses Gamma = 1 on the way.
+  for (std::vector<std::string> keys : {std::vector<std::string>{"Gamma=1.05"},
+                                        {"Gamma=2"},
+                                        {"Gamma=6"},
+                                        {"protocol=ramp", "Gamma=2", "tau=0.3", "ramp_hold_cycles=2"},
+                                        {"protocol=ramp", "Gamma=1.2", "tau=0.15", "ramp_hold_cycles=2"}}) {
+    INFO(keys.back());
+    Scene s = default_scene(keys);
+    Drive d(s);
+    const double T = d.period(), step = T / 20000;
+    auto departs = [&](double t) { return d.gamma(t) > 1 && d.plate_acceleration(t) <= -s.g; };
+    int found = 0, none = 0;
+    for (int k = 0; k < 240; ++k) {
+      const double t = 0.5 * T + k * T / 31.7;
+      const double leave = d.next_departure(t);
+      double walk = t;
+      while (!departs(walk) && walk < t + 1.5 * T) walk += step;
+      if (!std::isfinite(leave)) {
+        CHECK(!departs(walk));  // none within a period and a half
+        ++none;
+        continue;
+      }
+      ++found;
+      REQUIRE(leave >= t);
+      // The event-driven backend releases the sphere there (its test), and the walk finds no earlier time.
+      CHECK(d.plate_acceleration(leave) <= -s.g * (1 - 1e-9));
+      CHECK(walk >= leave - step);
+      CHECK(walk <= leave + step);
+      // An edge to 1e-11 s, unless already inside at t.
+      if (leave > t) CHECK(d.plate_acceleration(leave - 1e-11) > -s.g * (1 - 1e-9));
+    }
+    CHECK(found > 0);
+    if (keys.back() == "ramp_hold_cycles=2" && keys[1] == "Gamma=1.2") CHECK(none > 0);
+  }
+}
+
 TEST_CASE("the departure window ends where the plate's acceleration comes back to -g", "[drive]") {
   // Brute force: walk the acceleration forward in small steps from t and find where it first reaches -g.
   for (double gamma : {1.05, 2.0, 6.0}) {
