@@ -69,10 +69,6 @@ std::string pm(double v, double e, int digits = 3) {
   return std::isfinite(v) ? fmt(v, digits) + " ± " + fmt(e, 2) : "— (no point below Gamma_c)";
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  write_atomically(path, [&](std::ostream& out) { out << text; });
-}
-
 // Data files for gnuplot from one main sweep.
 void write_plot_data(const std::string& dir, const std::string& tag, const SweepResult& r) {
   std::ostringstream sweep;
@@ -83,12 +79,12 @@ void write_plot_data(const std::string& dir, const std::string& tag, const Sweep
           << p.run.T_V.value * 1e4 << " " << p.run.T_V.error * 1e4 << " " << p.run.kurtosis.value << " "
           << p.run.kurtosis.error << " " << temperature_ratio(p.run) << " " << p.run.with_plate.value << " "
           << p.run.with_plate.error << "\n";
-  write_text(dir + "/" + tag + "_sweep.dat", sweep.str());
+  write_text_atomically(dir + "/" + tag + "_sweep.dat", sweep.str());
   auto histogram = [&](const Histogram& h, const std::string& name) {
     std::ostringstream out;
     out << std::setprecision(8);
     for (size_t k = 0; k < h.centres.size(); ++k) out << h.centres[k] << " " << h.density[k] << "\n";
-    write_text(dir + "/" + tag + "_" + name + ".dat", out.str());
+    write_text_atomically(dir + "/" + tag + "_" + name + ".dat", out.str());
   };
   if (auto* p = nearest(r, 6)) histogram(p->run.vx_histogram, "vx_G6");
   if (auto* p = nearest(r, 0.8)) histogram(p->run.vx_histogram, "vx_G0.8");
@@ -365,10 +361,10 @@ int command_reproduce(const std::vector<std::string>& args) {
   }
   std::string claims_script;
   const std::string claims_md = claims_report(claims, claim_outcomes, quasi, data, figures, claims_script);
-  write_text(data + "/figures.gp", gnuplot_script(data_path, figures_path, soft->result.fit, ed->result.fit) +
-                                       positions_script(data_path, figures_path, "soft", soft->scene) +
-                                       positions_script(data_path, figures_path, "ed", ed->scene) +
-                                       claims_script);
+  write_text_atomically(data + "/figures.gp",
+                        gnuplot_script(data_path, figures_path, soft->result.fit, ed->result.fit) +
+                            positions_script(data_path, figures_path, "soft", soft->scene) +
+                            positions_script(data_path, figures_path, "ed", ed->scene) + claims_script);
   bool plotted = run_gnuplot(data + "/figures.gp", data + "/gnuplot.log");
   if (!plotted)
     std::cerr << "shaker reproduce: gnuplot failed or is missing (scripts/setup installs it); see " << data
@@ -484,7 +480,7 @@ int command_reproduce(const std::vector<std::string>& args) {
     md << "![" << file << "](figures/" << file << ".png)\n\n*" << caption << "*\n\n";
   md << "Data: `" << out
      << "/` (per variant and seed: `sweep.csv`, `fit.json`, one run directory per point).\n";
-  write_text(docs + "/RESULTS.md", md.str());
+  write_text_atomically(docs + "/RESULTS.md", md.str());
   std::cout << "Gamma_c soft " << pm(fs_.gamma_c, fs_.gamma_c_err) << ", event-driven "
             << pm(fe_.gamma_c, fe_.gamma_c_err) << "; wrote " << docs << "/RESULTS.md ("
             << std::setprecision(3) << total << " s)\n";

@@ -96,10 +96,6 @@ std::string combined_text(const CombinedFit& c) {
   return c.fits > 0 ? pm(c.gamma_c, c.gamma_c_err) : "—";
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  write_atomically(path, [&](std::ostream& out) { out << text; });
-}
-
 const std::pair<double, double> kNoPoint{NAN, NAN};
 
 // The immobile and hexagonal fractions of the point at gamma (NaN where the schedule has none).
@@ -340,7 +336,7 @@ std::string map_section(const ClaimsPlan& plan, const std::vector<SweepOutcome>&
       }
       md << "\n";
     }
-    write_text(data + "/" + m.csv, csv.str());
+    write_text_atomically(data + "/" + m.csv, csv.str());
     md << "\nImmobile / hexagonal fraction at Γ = " << number(low) << ":\n\n";
     header();
     for (double b : m.seconds) {

@@ -53,4 +53,8 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
   sync_path(dir, true);
 }
 
+void write_text_atomically(const std::string& path, const std::string& text) {
+  write_atomically(path, [&](std::ostream& out) { out << text; });
+}
+
 }  // namespace shaker

@@ -9,5 +9,7 @@
 namespace shaker {
 
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& writer);
+// The same for a whole text at once.
+void write_text_atomically(const std::string& path, const std::string& text);
 
 }  // namespace shaker
