@@ -87,8 +87,7 @@ double Drive::max_plate_acceleration() const {
 }
 
 bool Drive::falls_faster_than_gravity(double t) const {
-  // A part in 2e9 stricter than the event-driven backend's release test, so that a time found here passes it.
-  return plate_acceleration(t) <= -g_ * (1 - 5e-10);
+  return plate_acceleration(t) <= -g_ * (1 - kReleaseSlack / 2);  // stricter than the release test
 }
 
 double Drive::window_edge_by_bisection(double outside, double inside) const {

@@ -34,6 +34,12 @@ class Drive {
   // A cos(omega t) the phases where cos(omega t) > 1/Gamma (on the ramp, where the acceleration says so). The
   // earliest such time from t on (t itself when inside the window), +inf when Gamma(t) <= 1.
   double next_departure(double t) const;
+  // The release test itself: Gamma(t) > 1 and the plate falling faster than g, to a part in 1e9. The
+  // event-driven backend lets a resting sphere leave where it holds; next_departure's edges on the ramp are
+  // found with half that slack, so that they pass it.
+  bool releases_resting_sphere(double t) const {
+    return gamma(t) > 1 && plate_acceleration(t) <= -g_ * (1 - kReleaseSlack);
+  }
   // The time from the middle of that window to its end (until the acceleration returns to -g), s.
   double departure_half_window(double t) const;
   // Inside that window, the time it ends (the acceleration back at -g); t itself outside it.
@@ -45,6 +51,7 @@ class Drive {
   double schedule_end() const { return schedule_end_; }
 
  private:
+  static constexpr double kReleaseSlack = 1e-9;
   int segment(double t) const;
   bool falls_faster_than_gravity(double t) const;
   double window_edge_by_bisection(double outside, double inside) const;

@@ -440,8 +440,7 @@ void EventDrivenBackend::do_cell(int i, int direction) {
 
 void EventDrivenBackend::do_leave(int i) {
   update(i, now_);
-  double gamma = drive_.gamma(now_);
-  if (drive_.plate_acceleration(now_) <= -g_ * (1 - 1e-9) && gamma > 1) {
+  if (drive_.releases_resting_sphere(now_)) {
     resting_[i] = 0;
     // Until the plate's acceleration returns to -g (the middle of the window is a safe bound) the
     // gap only grows.
