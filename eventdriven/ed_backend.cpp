@@ -170,6 +170,16 @@ double EventDrivenBackend::plate_event(int i, Kind& kind, double band_entry) con
   return t;
 }
 
+bool EventDrivenBackend::mixed_pair_window(int i, const Here& here, int j, double& s_in,
+                                           double& s_out) const {
+  double xj, yj, zj, vzj;
+  position_at(j, now_, xj, yj, zj, vzj);
+  const double half = 0.5 * box_;
+  double dx = xj - here.x, dy = yj - here.y;
+  dx += dx > half ? -box_ : (dx < -half ? box_ : 0.0), dy += dy > half ? -box_ : (dy < -half ? box_ : 0.0);
+  return horizontal_contact_window(dx, dy, vx_[j] - vx_[i], vy_[j] - vy_[i], 4 * R_ * R_, s_in, s_out);
+}
+
 double EventDrivenBackend::pair_event(int i, const Here& here, int j, double horizon) const {
   double xj, yj, zj, vzj;
   position_at(j, now_, xj, yj, zj, vzj);
@@ -187,8 +197,12 @@ double EventDrivenBackend::pair_event(int i, const Here& here, int j, double hor
                                    ux * ux + uy * uy + uz * uz, contact2);
     return now_ + s;
   }
-  // One on the plate, one in flight: the vertical gap is a parabola against a cosine; search safely.
-  double end = std::min(horizon, now_ + 0.25 * drive_.period());
+  // One on the plate, one in flight: the vertical gap is a parabola against a cosine; search safely, and only
+  // while they are horizontally within reach.
+  double s_in, s_out;
+  if (!horizontal_contact_window(dx, dy, ux, uy, contact2, s_in, s_out)) return kInf;
+  double end = std::min({horizon, now_ + 0.25 * drive_.period(), now_ + s_out});
+  if (end <= now_ + s_in) return kInf;
   double T = end - now_;
   double dv0 = std::sqrt(ux * ux + uy * uy + uz * uz), dr0 = std::sqrt(dx * dx + dy * dy + dz * dz);
   double a = max_accel_;
@@ -203,10 +217,10 @@ double EventDrivenBackend::pair_event(int i, const Here& here, int j, double hor
   };
   const double tol = 1e-9 * contact2;
   double f, df;
-  gap(now_, f, df);
-  double start = now_;
+  double start = now_ + s_in;
+  gap(start, f, df);
   if (f <= tol) {
-    if (df < 0) return now_;
+    if (df < 0) return start;
     start += (df + 1e-300) / M;
     gap(start, f, df);
   }
@@ -217,11 +231,14 @@ double EventDrivenBackend::pair_event(int i, const Here& here, int j, double hor
 template <class Cells, class BeforeMixed>
 void EventDrivenBackend::search_pairs(int i, const Here& here, const Cells& cells, int count, double& best,
                                       Pending& event, BeforeMixed&& before_mixed) {
-  bool mixed = false;
+  // A mixed pair needs the search horizon only while it could still touch beyond it.
+  bool mixed = false, beyond_horizon = false;
+  const double cap = now_ + 0.25 * drive_.period();
   cells_.for_each_in(cells, count, [&](int j) {
     if (j == i) return;
     if (resting_[i] != resting_[j]) {
-      mixed = true;
+      double s_in, s_out;
+      if (mixed_pair_window(i, here, j, s_in, s_out)) mixed = true, beyond_horizon |= now_ + s_out > cap;
       return;
     }
     double t = pair_event(i, here, j, best);
@@ -229,8 +246,7 @@ void EventDrivenBackend::search_pairs(int i, const Here& here, const Cells& cell
   });
   before_mixed();
   if (!mixed) return;
-  double cap = now_ + 0.25 * drive_.period();
-  if (best > cap) best = cap, event = {Kind::search_horizon, 0, -1, 0};
+  if (beyond_horizon && best > cap) best = cap, event = {Kind::search_horizon, 0, -1, 0};
   cells_.for_each_in(cells, count, [&](int j) {
     if (j == i || resting_[i] == resting_[j]) return;
     double t = pair_event(i, here, j, best);

@@ -16,4 +16,24 @@ inline double linear_contact_time(double dr2, double b, double dv2, double conta
   return c / (-b + std::sqrt(disc));
 }
 
+// While one sphere rests on the plate and the other flies, the gap has no closed form, but their horizontal
+// motion is still linear, and they can touch only while horizontally within the contact distance. The window
+// [s_in, s_out] (from now) of that, for horizontal separation (dx, dy) and relative velocity (ux, uy); false
+// when there is none ahead. The distance is widened by a part in 10^6 so that rounding cannot shut a window
+// that grazes contact.
+inline bool horizontal_contact_window(double dx, double dy, double ux, double uy, double contact2,
+                                      double& s_in, double& s_out) {
+  const double c = dx * dx + dy * dy - contact2 * (1 + 2e-6), b = dx * ux + dy * uy, u2 = ux * ux + uy * uy;
+  if (c <= 0) {  // within it now
+    s_in = 0;
+    s_out = u2 > 0 ? (-b + std::sqrt(b * b - u2 * c)) / u2 : INFINITY;
+    return true;
+  }
+  const double disc = b * b - u2 * c;
+  if (b >= 0 || disc < 0) return false;  // moving apart, or passing by
+  const double root = -b + std::sqrt(disc);
+  s_in = c / root, s_out = root / u2;  // the two roots without cancellation
+  return true;
+}
+
 }  // namespace shaker

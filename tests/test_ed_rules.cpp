@@ -139,6 +139,58 @@ TEST_CASE("pair contact time equals brute force over 1e5 random and grazing case
   CHECK(grazing > 20000);
 }
 
+TEST_CASE("horizontal contact window holds every time of horizontal reach, by brute force over 1e5 cases",
+          "[ed][prediction]") {
+  // The screen for a resting and a flying sphere: outside [s_in, s_out] they cannot touch, since touching
+  // needs the horizontal distance within 2R. Scanned on a fine grid, every instant of horizontal reach must
+  // lie inside the window (and no window means no such instant); the window must also be tight.
+  Rng rng;
+  const double c2 = 4 * R * R, horizon = 0.05;
+  int inside_now = 0, ahead = 0, none = 0, grazing = 0;
+  for (int k = 0; k < 100000; ++k) {
+    double dx = rng.uniform(-6 * R, 6 * R), dy = rng.uniform(-6 * R, 6 * R);
+    double ux = rng.uniform(-0.3, 0.3), uy = rng.uniform(-0.3, 0.3);
+    if (k % 4 == 0) {  // grazing: closest approach at 2R within one part in 1e9, either side
+      const double u = std::hypot(ux, uy), b = 2 * R * (1 + rng.uniform(-1e-9, 1e-9));
+      dx = -3 * R * ux / u - b * uy / u, dy = -3 * R * uy / u + b * ux / u;
+      ++grazing;
+    }
+    double s_in = NAN, s_out = NAN;
+    const bool window = horizontal_contact_window(dx, dy, ux, uy, c2, s_in, s_out);
+    INFO("case " << k << " dx " << dx << " dy " << dy << " ux " << ux << " uy " << uy);
+    const int steps = 4000;
+    bool reached = false;
+    int outside = 0;  // instants of reach outside the window
+    for (int s = 0; s <= steps; ++s) {
+      const double t = horizon * s / steps, hx = dx + ux * t, hy = dy + uy * t;
+      if (hx * hx + hy * hy > c2) continue;
+      reached = true;
+      outside += !window || t < s_in * (1 - 1e-12) || t > s_out * (1 + 1e-12);
+    }
+    CHECK(outside == 0);
+    if (!window) {
+      ++none;
+      continue;
+    }
+    (s_in == 0 ? inside_now : ahead) += 1;
+    CHECK(s_in >= 0);
+    CHECK(s_out >= s_in);
+    if (reached || s_out < horizon) {  // tight: the window's middle is within reach (widened by 1e-6)
+      const double t = 0.5 * (s_in + s_out), hx = dx + ux * t, hy = dy + uy * t;
+      CHECK(hx * hx + hy * hy <= c2 * (1 + 3e-6));
+    }
+  }
+  CHECK(inside_now > 1000);
+  CHECK(ahead > 10000);
+  CHECK(none > 10000);
+  CHECK(grazing > 20000);
+  // At rest relative to each other: within reach for ever, or never.
+  double s_in, s_out;
+  CHECK(horizontal_contact_window(R, 0, 0, 0, c2, s_in, s_out));
+  CHECK(std::isinf(s_out));
+  CHECK_FALSE(horizontal_contact_window(3 * R, 0, 0, 0, c2, s_in, s_out));
+}
+
 TEST_CASE("touching pairs: collide now when approaching, no event when separating", "[ed][prediction]") {
   double c2 = 4 * R * R;
   CHECK(linear_contact_time(c2 * (1 - 1e-15), -1e-6, 1e-2, c2) == 0);

@@ -4,7 +4,7 @@ S = 'OUT/rq/plots/soft'
 E = 'OUT/rq/plots/ed'
 # Γ_c of each backend, marked on every figure against Γ.
 soft_gc = 0.879799
-ed_gc = 0.518003
+ed_gc = 0.507451
 reset
 set key top left
 set output 'OUT/rq/docs/figures/fig2_temperatures.png'
@@ -35,7 +35,7 @@ set yrange [0:*]
 set ylabel 'T_H [cm^2/s^2]'
 set samples 400
 fs(x) = (x > 0.879799 && x < 1.1) ? 54.4778 * (x - 0.879799) : 1/0
-fe(x) = (x > 0.518003 && x < 1.1) ? 152.761 * (x - 0.518003) : 1/0
+fe(x) = (x > 0.507451 && x < 1.1) ? 143.61 * (x - 0.507451) : 1/0
 in_s(g) = g >= 0.9 - 1e-9 && g <= 1.1 + 1e-9
 in_e(g) = g >= 0.6 - 1e-9 && g <= 1.1 + 1e-9
 set title 'soft'
@@ -47,7 +47,7 @@ set title 'event-driven'
 set arrow 1 from ed_gc, graph 0 to ed_gc, graph 1 nohead dt 2
 plot E.'_sweep.dat' u 1:($1 <= 1.3 && in_e($1) ? $2 : 1/0):3 w yerrorbars pt 5 lc rgb '#56b4e9' t 'T_H, fitted', \
      E.'_sweep.dat' u 1:($1 <= 1.3 && !in_e($1) ? $2 : 1/0):3 w yerrorbars pt 4 lc rgb '#56b4e9' t 'T_H, not fitted', \
-     fe(x) lw 2 lc rgb 'black' t 'fit, Γ_c = 0.518'
+     fe(x) lw 2 lc rgb 'black' t 'fit, Γ_c = 0.507'
 unset arrow
 unset multiplot
 reset
