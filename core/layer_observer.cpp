@@ -27,16 +27,20 @@ void LayerObserver::add_interval(const KineticIntegrals& d, double duration, int
 LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool with_order) {
   const int n = s.size();
   LayerSample out;
-  double gas_energy = 0;
+  // Without branches (at Gamma = 2 whether a sphere moves with the plate is a coin toss for the predictor);
+  // a sphere on the plate adds +0.0 to the gas energy, which leaves the in-order sum unchanged.
+  double gas_energy = 0, with_plate = 0, immobile = 0;
   int gas = 0;
+  const double immobile2 = immobile_speed_ * immobile_speed_;
+  const double *z = s.z.data(), *vx = s.vx.data(), *vy = s.vy.data(), *vz = s.vz.data();
   for (int i = 0; i < n; ++i) {
-    bool on_plate = with_plate_test_(s.z[i] - R_ - zp, s.vz[i] - vp);
-    if (on_plate)
-      out.with_plate += 1;
-    else
-      gas_energy += 0.5 * s.vz[i] * s.vz[i], ++gas;
-    if (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] < immobile_speed_ * immobile_speed_) out.immobile += 1;
+    const bool on_plate = with_plate_test_(z[i] - R_ - zp, vz[i] - vp);
+    with_plate += on_plate ? 1.0 : 0.0;
+    gas_energy += on_plate ? 0.0 : 0.5 * vz[i] * vz[i];
+    gas += !on_plate;
+    immobile += vx[i] * vx[i] + vy[i] * vy[i] < immobile2 ? 1.0 : 0.0;
   }
+  out.with_plate = with_plate, out.immobile = immobile;
   if (with_order) {
     grid_.bin(s.x.data(), s.y.data(), n);
     const double reach2 = 6.25 * R_ * R_, half = 0.5 * s.box;

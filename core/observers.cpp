@@ -90,18 +90,22 @@ void VelocityObserver::add_interval(const KineticIntegrals& d, double duration, 
 void VelocityObserver::sample(const State& s, double plate_velocity) {
   if (n_total_ == 0) set_ranges(s, plate_velocity);
   const int n = s.size();
+  for (auto* counts : {&sample_vx_, &sample_vy_, &sample_vz_}) counts->assign(bins_, 0);
   double h2 = 0;
+  const int bins = bins_;
+  auto bin = [bins](double v, double range, int* counts) {
+    int k = static_cast<int>(std::floor((v + range) / (2 * range) * bins));
+    if (k >= 0 && k < bins) counts[k] += 1;
+  };
   for (int i = 0; i < n; ++i) {
     h2 += s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
-    auto bin = [&](double v, double range, std::vector<double>& counts) {
-      int k = static_cast<int>(std::floor((v + range) / (2 * range) * bins_));
-      if (k >= 0 && k < bins_) counts[k] += 1;
-    };
-    bin(s.vx[i], vx_range_, vx_counts_);
-    bin(s.vy[i], vx_range_, vx_counts_);
-    bin(s.vz[i], vz_range_, vz_counts_);
+    bin(s.vx[i], vx_range_, sample_vx_.data());
+    bin(s.vy[i], vx_range_, sample_vy_.data());
+    bin(s.vz[i], vz_range_, sample_vz_.data());
     z_max_ = std::max(z_max_, s.z[i]);
   }
+  for (int k = 0; k < bins; ++k)
+    vx_counts_[k] += sample_vx_[k] + sample_vy_[k], vz_counts_[k] += sample_vz_[k];
   vx2_sum_ += h2;
   n_total_ += 2.0 * n;
 }

@@ -49,6 +49,9 @@ class VelocityObserver {
   int bins_;
   double vx_range_ = 0, vz_range_ = 0;  // histograms span (-range, range)
   std::vector<double> vx_counts_, vz_counts_;
+  // One sample's counts, v_x, v_y and v_z apart: increments of one bin in a row would wait on each other's
+  // store. Whole numbers, so adding them to the double counts is exact.
+  std::vector<int> sample_vx_, sample_vy_, sample_vz_;
   double vx2_sum_ = 0, n_total_ = 0, z_max_ = -1e300;
 };
 

@@ -18,19 +18,31 @@ void VerletList::build(const double* x, const double* y, const double* z, int co
                        double box, double cutoff, int threads) {
   const double rc2 = cutoff * cutoff;
   set_box(box);
-  auto add = [&](Piece& out, int i, int j, double sx, double sy) {
-    if (i > j) std::swap(i, j), sx = -sx, sy = -sy;  // fixed orientation keeps the force sums reproducible
-    out.i.push_back(i), out.j.push_back(j), out.image.push_back(image_code(sx, sy));
-  };
+  // Candidates are written unconditionally and kept by advancing the count (no branch per candidate: about a
+  // quarter pass, at random). Within one pair of cells the orientation i < j is fixed: a cell's slots are all
+  // below or all above another's. The list is the one a test per candidate builds, pair for pair.
   auto search = [&](Piece& out, int a_begin, int a_end, int b_begin, int b_end, double sx, double sy,
                     bool same) {
+    const bool swapped = !same && b_begin < a_begin;  // fixed orientation keeps the force sums reproducible
+    const std::uint8_t code = swapped ? image_code(-sx, -sy) : image_code(sx, sy);
+    int k = out.count;
+    const int need = k + (a_end - a_begin) * (b_end - b_begin);
+    if (need > static_cast<int>(out.i.size())) {
+      // A sixteenth of slack: what a build leaves beyond the list is resident but unused.
+      const size_t grown = std::max<size_t>(need, out.i.size() + out.i.size() / 16 + 256);
+      out.i.resize(grown), out.j.resize(grown), out.image.resize(grown);
+    }
+    int* __restrict pi = out.i.data(), * __restrict pj = out.j.data();
+    std::uint8_t* __restrict pc = out.image.data();
     for (int a = a_begin; a < a_end; ++a) {
       const double xa = x[a] - sx, ya = y[a] - sy, za = z[a];
       for (int b = same ? a + 1 : b_begin; b < b_end; ++b) {
         double rx = x[b] - xa, ry = y[b] - ya, rz = z[b] - za;
-        if (rx * rx + ry * ry + rz * rz < rc2) add(out, a, b, sx, sy);
+        pi[k] = swapped ? b : a, pj[k] = swapped ? a : b, pc[k] = code;
+        k += rx * rx + ry * ry + rz * rz < rc2;
       }
     }
+    out.count = k;
   };
   const int n = grid.cells_per_side();
   pieces_.resize(threads);
@@ -38,7 +50,7 @@ void VerletList::build(const double* x, const double* y, const double* z, int co
   // not twice (54 bytes a sphere less), and a build allocates only when the list grows.
   if (threads == 1)
     std::swap(pair_i, pieces_[0].i), std::swap(pair_j, pieces_[0].j), std::swap(image, pieces_[0].image);
-  for (auto& piece : pieces_) piece.i.clear(), piece.j.clear(), piece.image.clear(), piece.row_start.clear();
+  for (auto& piece : pieces_) piece.count = 0, piece.row_start.clear();
   row_pairs.clear(), row_slots.clear();
   if (n >= 3) {
     // Half stencil: the cell itself and its E, NE, N, NW neighbours visit every close pair once. The periodic
@@ -56,7 +68,7 @@ void VerletList::build(const double* x, const double* y, const double* z, int co
 #endif
       Piece& out = pieces_[t];
       for (int cy = n * t / bands; cy < n * (t + 1) / bands; ++cy) {
-        out.row_start.push_back(static_cast<int>(out.i.size()));
+        out.row_start.push_back(out.count);
         for (int cx = 0; cx < n; ++cx) {
           const int c = cy * n + cx, begin = grid.start(c), end = grid.start(c + 1);
           if (begin == end) continue;
@@ -80,21 +92,28 @@ void VerletList::build(const double* x, const double* y, const double* z, int co
     int offset = 0;
     for (const auto& piece : pieces_) {
       for (int start : piece.row_start) row_pairs.push_back(offset + start);
-      offset += static_cast<int>(piece.i.size());
+      offset += piece.count;
     }
     row_pairs.push_back(offset);
     for (int row = 0; row <= n; ++row) row_slots.push_back(grid.start(row * n));
   } else {
     // Two cells per side (the backend refuses fewer): compare all pairs with the minimum image.
+    Piece& out = pieces_[0];
+    out.i.clear(), out.j.clear(), out.image.clear();
     for (int a = 0; a < count; ++a)
       for (int b = a + 1; b < count; ++b) {
         double rx = x[b] - x[a], ry = y[b] - y[a];
         double sx = -box * std::round(rx / box), sy = -box * std::round(ry / box);
         rx += sx, ry += sy;
         double rz = z[b] - z[a];
-        if (rx * rx + ry * ry + rz * rz < rc2) add(pieces_[0], a, b, sx, sy);
+        if (rx * rx + ry * ry + rz * rz < rc2) {
+          out.i.push_back(a), out.j.push_back(b), out.image.push_back(image_code(sx, sy));
+          ++out.count;
+        }
       }
   }
+  for (auto& piece : pieces_)
+    piece.i.resize(piece.count), piece.j.resize(piece.count), piece.image.resize(piece.count);
   if (threads == 1) {
     std::swap(pair_i, pieces_[0].i), std::swap(pair_j, pieces_[0].j), std::swap(image, pieces_[0].image);
     // Empty already, unless the last build ran on several threads: then its buffers are released here.

@@ -41,6 +41,7 @@ class VerletList {
   struct Piece {  // one thread's rows of the list during a build
     std::vector<int> i, j, row_start;
     std::vector<std::uint8_t> image;
+    int count = 0;  // pairs kept; the arrays beyond are scratch
   };
   std::vector<Piece> pieces_;
 };
