@@ -42,31 +42,44 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool wit
   }
   out.with_plate = with_plate, out.immobile = immobile;
   if (with_order) {
+    // Cell by cell: the 3x3 block's positions are gathered once into a contiguous buffer, in the order
+    // for_each_in_block visits them, and every sphere of the cell walks it. Each sphere's bonds are summed in
+    // the same order as a walk per sphere would, so psi_6 is the same number.
     grid_.bin(s.x.data(), s.y.data(), n);
     const double reach2 = 6.25 * R_ * R_, half = 0.5 * s.box;
-    for (int i = 0; i < n; ++i) {
-      double psi_re = 0, psi_im = 0;
-      int bonds = 0;
-      grid_.for_each_in_block(grid_.cell_of_particle()[i], [&](int j) {
-        if (j == i) return;
-        // minimum_image only where it can change something (its division and rounding cost).
-        double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
-        if (std::abs(dx) > half) dx = minimum_image(dx, s.box);
-        if (std::abs(dy) > half) dy = minimum_image(dy, s.box);
-        const double r2 = dx * dx + dy * dy;
-        if (r2 >= reach2) return;
-        ++bonds;
-        if (r2 == 0) {  // straight above: angle 0, as atan2(0, 0)
-          psi_re += 1;
-          return;
+    const std::vector<int>& order = grid_.order();
+    for (int c = 0; c < grid_.cell_count(); ++c) {
+      if (grid_.start(c) == grid_.start(c + 1)) continue;
+      block_x_.clear(), block_y_.clear(), block_id_.clear();
+      grid_.for_each_in_block(
+          c, [&](int j) { block_x_.push_back(s.x[j]), block_y_.push_back(s.y[j]), block_id_.push_back(j); });
+      const int m = static_cast<int>(block_id_.size());
+      for (int p = grid_.start(c); p < grid_.start(c + 1); ++p) {
+        const int i = order[p];
+        const double xi = s.x[i], yi = s.y[i];
+        double psi_re = 0, psi_im = 0;
+        int bonds = 0;
+        for (int k = 0; k < m; ++k) {
+          if (block_id_[k] == i) continue;
+          // minimum_image only where it can change something (its division and rounding cost).
+          double dx = block_x_[k] - xi, dy = block_y_[k] - yi;
+          if (std::abs(dx) > half) dx = minimum_image(dx, s.box);
+          if (std::abs(dy) > half) dy = minimum_image(dy, s.box);
+          const double r2 = dx * dx + dy * dy;
+          if (r2 >= reach2) continue;
+          ++bonds;
+          if (r2 == 0) {  // straight above: angle 0, as atan2(0, 0)
+            psi_re += 1;
+            continue;
+          }
+          // exp(6 i theta) = ((dx + i dy) / r)^6, without the angle: z^2, then z^6 = (z^2)^3.
+          const double a = dx * dx - dy * dy, b = 2 * dx * dy;  // z^2
+          const double e = a * a - b * b, d = 2 * a * b;        // z^4
+          const double inv = 1 / (r2 * r2 * r2);
+          psi_re += (e * a - d * b) * inv, psi_im += (e * b + d * a) * inv;
         }
-        // exp(6 i theta) = ((dx + i dy) / r)^6, without the angle: z^2, then z^6 = (z^2)^3.
-        const double a = dx * dx - dy * dy, b = 2 * dx * dy;  // z^2
-        const double c = a * a - b * b, d = 2 * a * b;        // z^4
-        const double inv = 1 / (r2 * r2 * r2);
-        psi_re += (c * a - d * b) * inv, psi_im += (c * b + d * a) * inv;
-      });
-      if (bonds >= 4 && std::hypot(psi_re, psi_im) / bonds > 0.7) out.hexagonal += 1;
+        if (bonds >= 4 && std::hypot(psi_re, psi_im) / bonds > 0.7) out.hexagonal += 1;
+      }
     }
   }
   out.with_plate /= n, out.immobile /= n, out.hexagonal /= n;

@@ -56,6 +56,8 @@ class LayerObserver {
   double R_, immobile_speed_, e1_;
   WithPlateTest with_plate_test_;
   CellGrid grid_;
+  std::vector<double> block_x_, block_y_;  // the bond order's scratch: one 3x3 block of cells
+  std::vector<int> block_id_;
   std::vector<double> with_plate_, immobile_, hexagonal_;
   std::vector<double> gas_energy_, gas_time_;  // per interval: the integral of vz^2 / 2, sphere-seconds
 };
