@@ -109,29 +109,22 @@ void SoftSphereBackend::reorder_by_cell() {
                                  vz_.data(), wx_.data(), wy_.data(), wz_.data()};
   for (auto* a : {&ax_, &ay_, &az_, &alpha_x_, &alpha_y_, &alpha_z_})
     for (auto& buffer : *a) arrays.push_back(buffer.data());
-  // The reference positions are the scratch: the rebuild overwrites them right after (8 B a sphere per
-  // thread not held). A fourth scratch array only for more than three threads.
   const int count = static_cast<int>(arrays.size()), threads = threads_;
-  std::array<double*, 3> reference = {x_ref_.data(), y_ref_.data(), z_ref_.data()};
-  if (threads > 3) reorder_scratch_.resize(static_cast<size_t>(threads - 3) * n_);
-  auto scratch_of = [&](int thread) {
-    return thread < 3 ? reference[thread] : reorder_scratch_.data() + static_cast<size_t>(thread - 3) * n_;
-  };
+  reorder_scratch_.resize(static_cast<size_t>(threads) * n_);
 #pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
   for (int k = 0; k < count; ++k) {
 #ifdef _OPENMP
-    double* scratch = scratch_of(omp_get_thread_num());
+    double* scratch = reorder_scratch_.data() + static_cast<size_t>(omp_get_thread_num()) * n_;
 #else
-    double* scratch = scratch_of(0);
+    double* scratch = reorder_scratch_.data();
 #endif
     double* a = arrays[k];
     for (int slot = 0; slot < n_; ++slot) scratch[slot] = a[order[slot]];
     std::copy(scratch, scratch + n_, a);
   }
-  // The sphere numbers through the first scratch array too (a double holds any int exactly).
-  double* numbers = reference[0];
-  for (int slot = 0; slot < n_; ++slot) numbers[slot] = id_[order[slot]];
-  for (int slot = 0; slot < n_; ++slot) id_[slot] = static_cast<int>(numbers[slot]);
+  id_scratch_.resize(n_);
+  for (int slot = 0; slot < n_; ++slot) id_scratch_[slot] = id_[order[slot]];
+  std::swap(id_, id_scratch_);
 }
 
 void SoftSphereBackend::prepare_bands() {

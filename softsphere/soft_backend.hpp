@@ -146,8 +146,8 @@ class SoftSphereBackend final : public Backend {
   std::vector<std::array<double, 5>> block_sums_;
   WithPlateTest with_plate_test_;
   std::vector<double> x_ref_, y_ref_, z_ref_;  // positions at the last list build
-  std::vector<int> id_;                        // original number of the sphere in each slot
-  std::vector<double> reorder_scratch_;        // threads beyond three only (reorder_by_cell)
+  std::vector<int> id_, id_scratch_;           // original number of the sphere in each slot
+  std::vector<double> reorder_scratch_;
   VerletList list_;
   double cutoff_, half_skin2_, reach_cap_;
   long long rebuilds_ = 0, pair_contact_steps_ = 0, wall_contact_steps_ = 0;

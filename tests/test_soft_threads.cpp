@@ -51,14 +51,12 @@ TEST_CASE("threaded soft-sphere runs are the serial run bit for bit", "[soft][th
     std::vector<std::string> overrides;
   };
   // A gas, a layer condensing into clusters (many lasting contacts), and the other physics instances.
-  const std::vector<Case> cases = {
-      Case{"gas, Gamma = 2", {"Gamma=2"}},
-      Case{"clusters, Gamma = 0.6", {"Gamma=0.6", "rho=0.6", "layout=lattice"}},
-      Case{"no rotation, clipped", {"Gamma=1", "gamma_s=0", "clip_normal_force=true"}},
-      Case{"translational slip", {"Gamma=1", "tangential_velocity=translational"}},
-      // 7 cell rows: bands of 2-3 rows, pairs reaching across bands and the periodic edge
-      Case{"small box", {"N=40", "Gamma=1"}}};
-  for (const Case& c : cases) {
+  for (const Case& c : {Case{"gas, Gamma = 2", {"Gamma=2"}},
+                        Case{"clusters, Gamma = 0.6", {"Gamma=0.6", "rho=0.6", "layout=lattice"}},
+                        Case{"no rotation, clipped", {"Gamma=1", "gamma_s=0", "clip_normal_force=true"}},
+                        Case{"translational slip", {"Gamma=1", "tangential_velocity=translational"}},
+                        // 7 cell rows: bands of 2-3 rows, pairs reaching across bands and the periodic edge
+                        Case{"small box", {"N=40", "Gamma=1"}}}) {
     INFO(c.name);
     std::vector<std::string> o = {"N=3000", "samples_per_cycle=4"};
     o.insert(o.end(), c.overrides.begin(), c.overrides.end());
@@ -72,8 +70,6 @@ TEST_CASE("threaded soft-sphere runs are the serial run bit for bit", "[soft][th
     }
     // Threads switched on mid-run (as a resumed run may) change nothing either.
     check_identical(serial, run(scene, 2, 6, 3));
-    // Beyond three threads the cell reorder needs scratch of its own (once: it is dear on two cores).
-    if (&c == &cases[0]) check_identical(run(scene, 1, 1), run(scene, 4, 1));
   }
 }
 
