@@ -6,4 +6,4 @@ set xlabel 'N'
 set ylabel 'CPU seconds per simulated cycle'
 set key top left
 set title 'Cost growth at the paper''s density, Gamma = 2.0'
-plot 'bench/results/cost_growth.csv' u 1:2 w lp pt 7 t 'soft (dt = t_c/50)', 'bench/results/cost_growth.csv' u 1:3 w lp pt 5 t 'event-driven', x*9.8962e-06 dt 2 t 'linear'
+plot 'bench/results/cost_growth.csv' u 1:2 w lp pt 7 t 'soft (dt = t_c/50)', 'bench/results/cost_growth.csv' u 1:3 w lp pt 5 t 'event-driven', x*8.57881e-06 dt 2 t 'linear'
