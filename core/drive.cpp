@@ -168,10 +168,8 @@ double linear_amplitude_speed_square(double a, double h, double P, double rate, 
 
 double Drive::plate_speed_square_integral(double a, double b) const {
   if (b <= a) return 0.0;
-  if (protocol_ != DriveProtocol::ramp) {
-    double A = amplitude(0.5 * (a + b)), w = omega_;
-    return A * A * w * w * (0.5 * (b - a) - (std::sin(2 * w * b) - std::sin(2 * w * a)) / (4 * w));
-  }
+  if (protocol_ != DriveProtocol::ramp)
+    return plate_speed_square_integral(a, b, double_phase_sine(a), double_phase_sine(b));
   // Closed form on each piece where A is linear: the hold, the ramp, and A = 0 after it (no contribution).
   // Simpson's rule over the whole interval cost a sphere resting for C cycles 128 C sines per sample.
   double sum = 0, from = a;

@@ -4,6 +4,7 @@
 // A stepwise Gamma schedule changes A only at t = (C + 1/4)/nu (C whole cycles), where cos(omega t) = 0, so
 // the plate height stays continuous and only its velocity jumps. The linear ramp A/A0 = 1 - (t - t_hold)/tau
 // is continuous; A stays 0 once it reaches it.
+#include <cmath>
 #include <vector>
 
 #include "core/scene.hpp"
@@ -47,6 +48,15 @@ class Drive {
   // Integral of the plate velocity squared over [a, b], m^2/s (a resting sphere's share of the vz^2
   // integral): closed form, piece by piece where A(t) is linear.
   double plate_speed_square_integral(double a, double b) const;
+  // Off the ramp the integral needs only sin(2 omega t) at both ends, which callers integrating many resting
+  // spheres to one time can share (the end) and keep (each rest's start): the same number as above.
+  bool speed_square_integral_from_sines() const { return protocol_ != DriveProtocol::ramp; }
+  double double_phase_sine(double t) const { return std::sin(2 * omega_ * t); }
+  double plate_speed_square_integral(double a, double b, double sine_a, double sine_b) const {
+    if (b <= a) return 0.0;
+    const double A = amplitude(0.5 * (a + b)), w = omega_;
+    return A * A * w * w * (0.5 * (b - a) - (sine_b - sine_a) / (4 * w));
+  }
   // End of the whole protocol for a schedule (sum of its steps), else 0.
   double schedule_end() const { return schedule_end_; }
 

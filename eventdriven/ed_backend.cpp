@@ -60,6 +60,7 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
   load(vx_, initial.vx), load(vy_, initial.vy), load(vz_, initial.vz);
   load(wx_, initial.wx), load(wy_, initial.wy), load(wz_, initial.wz);
   t0_.assign(n_, now_);
+  rest_sine_time_.assign(n_, NAN), rest_sine_.assign(n_, 0.0);
   last_collision_.assign(n_, -kInf);
   plate_clear_until_.assign(n_, -kInf);
   for (auto* a : {&vz2_integral_, &int_horizontal_, &int_fourth_, &int_rest_time_, &int_flight_vz2_})
@@ -127,8 +128,9 @@ KineticIntegrals EventDrivenBackend::segment_integrals(int i, double t) const {
   const double s = t - t0_[i], a2 = vx_[i] * vx_[i], b2 = vy_[i] * vy_[i];
   KineticIntegrals k;
   k.horizontal_square = (a2 + b2) * s, k.horizontal_fourth = (a2 * a2 + b2 * b2) * s;
+  double sine_t = NAN;
   if (resting_[i])
-    k.vertical_square = drive_.plate_speed_square_integral(t0_[i], t), k.with_plate_time = s;
+    k.vertical_square = resting_speed_square_integral(i, t, sine_t), k.with_plate_time = s;
   else
     k.vertical_square = k.gas_vertical_square = flight_vz2_integral(vz_[i], s, g_);
   return k;
@@ -565,6 +567,16 @@ const State& EventDrivenBackend::state() {
   return sync_;
 }
 
+double EventDrivenBackend::resting_speed_square_integral(int i, double t, double& sine_t) const {
+  if (!drive_.speed_square_integral_from_sines()) return drive_.plate_speed_square_integral(t0_[i], t);
+  // Off the ramp: sin(2 omega t) once per call, sin(2 omega t0) once per rest. In the cluster phase most of
+  // the layer rests, and these two sines at every slot end were an eighth of a run.
+  if (std::isnan(sine_t)) sine_t = drive_.double_phase_sine(t);
+  if (rest_sine_time_[i] != t0_[i])
+    rest_sine_time_[i] = t0_[i], rest_sine_[i] = drive_.double_phase_sine(t0_[i]);
+  return drive_.plate_speed_square_integral(t0_[i], t, rest_sine_[i], sine_t);
+}
+
 KineticIntegrals EventDrivenBackend::kinetic_integrals() const {
   // Each sphere's integral up to t0 plus its open segment to now, summed in sphere order. The terms are
   // formed a block at a time in a vectorised pass (flights; spheres on the plate patched after, their plate
@@ -573,6 +585,7 @@ KineticIntegrals EventDrivenBackend::kinetic_integrals() const {
   constexpr int kBlock = 64;
   double h2[kBlock], h4[kBlock], v2[kBlock], rest_time[kBlock], gas_v2[kBlock];
   const double t = now_, g = g_;
+  double sine_t = NAN;  // sin(2 omega t), once a sphere rests
   for (int start = 0; start < n_; start += kBlock) {
     const int count = std::min(kBlock, n_ - start);
     const double *__restrict t0 = t0_.data() + start, *__restrict vx = vx_.data() + start,
@@ -595,7 +608,7 @@ KineticIntegrals EventDrivenBackend::kinetic_integrals() const {
       resting += rests;
     }
     for (int b = 0; resting > 0 && b < count; ++b)
-      if (rest[b]) v2[b] = iv[b] + drive_.plate_speed_square_integral(t0[b], t), --resting;
+      if (rest[b]) v2[b] = iv[b] + resting_speed_square_integral(start + b, t, sine_t), --resting;
     for (int b = 0; b < count; ++b) {
       k.horizontal_square += h2[b], k.horizontal_fourth += h4[b], k.vertical_square += v2[b];
       k.with_plate_time += rest_time[b], k.gas_vertical_square += gas_v2[b];

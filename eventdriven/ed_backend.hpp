@@ -86,6 +86,9 @@ class EventDrivenBackend final : public Backend {
   bool mixed_pair_window(int i, const Here& here, int j, double& s_in, double& s_out) const;
   // After a collision that leaves sphere i off the plate: until when no plate impact can come (-inf: none).
   double plate_clearance(int i, double zp, double vp) const;
+  // A resting sphere's integral of the plate velocity squared from t0_[i] to t; sine_t caches sin(2 omega t)
+  // across the spheres of one call (NaN: not yet).
+  double resting_speed_square_integral(int i, double t, double& sine_t) const;
   void do_pair(int i, int j);
   void do_plate(int i);
   void do_cell(int i, int direction);
@@ -104,6 +107,8 @@ class EventDrivenBackend final : public Backend {
   double now_ = 0, start_time_ = 0;
 
   std::vector<double> t0_, x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_, last_collision_, plate_clear_until_;
+  // sin(2 omega t0) of each sphere's segment start, for the resting spheres' plate integral (NaN: not yet).
+  mutable std::vector<double> rest_sine_time_, rest_sine_;
   // Per sphere, the exact time integrals up to t0 (core/time_averages.hpp): vz^2 in all, vx^2 + vy^2,
   // vx^4 + vy^4, the time spent resting on the plate (the event-driven "with the plate") and vz^2 in flight.
   std::vector<double> vz2_integral_, int_horizontal_, int_fourth_, int_rest_time_, int_flight_vz2_;
