@@ -172,23 +172,26 @@ double EventDrivenBackend::plate_event(int i, Kind& kind, double band_entry) con
   return t;
 }
 
+void EventDrivenBackend::nearest_image_shift(double dx, double dy, double& sx, double& sy) const {
+  const double half = 0.5 * box_;  // positions stay within a cell of [0, L): one image shift at most
+  sx = dx > half ? -box_ : (dx < -half ? box_ : 0.0), sy = dy > half ? -box_ : (dy < -half ? box_ : 0.0);
+}
+
 bool EventDrivenBackend::mixed_pair_window(int i, const Here& here, int j, double& s_in,
                                            double& s_out) const {
-  double xj, yj, zj, vzj;
-  position_at(j, now_, xj, yj, zj, vzj);
-  const double half = 0.5 * box_;
-  double dx = xj - here.x, dy = yj - here.y;
-  dx += dx > half ? -box_ : (dx < -half ? box_ : 0.0), dy += dy > half ? -box_ : (dy < -half ? box_ : 0.0);
+  // Horizontal motion only: j's height (the plate's, if it rests) is not needed for the window.
+  const double s = now_ - t0_[j];
+  double dx = x_[j] + vx_[j] * s - here.x, dy = y_[j] + vy_[j] * s - here.y, sx, sy;
+  nearest_image_shift(dx, dy, sx, sy);
+  dx += sx, dy += sy;
   return horizontal_contact_window(dx, dy, vx_[j] - vx_[i], vy_[j] - vy_[i], 4 * R_ * R_, s_in, s_out);
 }
 
 double EventDrivenBackend::pair_event(int i, const Here& here, int j, double horizon) const {
-  double xj, yj, zj, vzj;
+  double xj, yj, zj, vzj, sx, sy;
   position_at(j, now_, xj, yj, zj, vzj);
   double dx = xj - here.x, dy = yj - here.y;
-  const double half = 0.5 * box_;  // positions stay within a cell of [0, L): one image shift at most
-  double sx = dx > half ? -box_ : (dx < -half ? box_ : 0.0),
-         sy = dy > half ? -box_ : (dy < -half ? box_ : 0.0);
+  nearest_image_shift(dx, dy, sx, sy);
   dx += sx, dy += sy;
   double dz = zj - here.z;
   double ux = vx_[j] - vx_[i], uy = vy_[j] - vy_[i], uz = vzj - here.vz;

@@ -82,6 +82,8 @@ class EventDrivenBackend final : public Backend {
   // band_entry: plate_band_entry at now_ when the caller has it (NaN: computed here).
   double plate_event(int i, Kind& kind, double band_entry = NAN) const;
   double pair_event(int i, const Here& here, int j, double horizon) const;
+  // The box translation (sx, sy) that brings a horizontal separation (dx, dy) to its nearest image.
+  void nearest_image_shift(double dx, double dy, double& sx, double& sy) const;
   // A resting and a flying sphere: when they are horizontally within contact reach (false: never, ahead).
   bool mixed_pair_window(int i, const Here& here, int j, double& s_in, double& s_out) const;
   // After a collision that leaves sphere i off the plate: until when no plate impact can come (-inf: none).
