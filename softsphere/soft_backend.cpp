@@ -243,19 +243,28 @@ void SoftSphereBackend::band_forces(const ThreadBand& band,
       oz = wz[i] + predictor * obz[i] + wz[j] + predictor * obz[j];
     }
     const PairContactForce f = law(rx, ry, rz, d2, ux, uy, uz, ox, oy, oz);
-    if (f.overlap <= 0 && f.fx == 0 && f.fy == 0 && f.fz == 0) return;  // within reach, not in the cell
-    if (own && f.overlap > 0) {
-      ++contacts;
-      if (f.overlap > deepest)
-        deepest = f.overlap, deepest_pair = p;  // the first of the deepest, as in order
-    }
+    // Selects, not branches: whether a pair within reach touches in the cell is a coin toss for the branch
+    // predictor. A pair within reach but not in the cell adds nothing (not even +0 to a -0).
+    const bool acts = !(f.overlap <= 0 && f.fx == 0 && f.fy == 0 && f.fz == 0);
+    const bool counted = own && f.overlap > 0;
+    contacts += counted;
+    const bool deeper = counted && f.overlap > deepest;  // the first of the deepest, as in order
+    deepest = deeper ? f.overlap : deepest, deepest_pair = deeper ? p : deepest_pair;
+    auto add = [acts](double* a, int k, double value) __attribute__((always_inline)) {
+      a[k] = acts ? a[k] + value : a[k];
+    };
+    auto subtract = [acts](double* a, int k, double value) __attribute__((always_inline)) {
+      a[k] = acts ? a[k] - value : a[k];
+    };
+    // Only the band's own spheres are written (another thread owns the rest): a branch, but a predictable
+    // one.
     if (i >= lo && i < hi) {
-      if constexpr (kRotation) bx[i] += f.tx, by[i] += f.ty, bz[i] += f.tz;
-      ax[i] += f.fx, ay[i] += f.fy, az[i] += f.fz;
+      if constexpr (kRotation) add(bx, i, f.tx), add(by, i, f.ty), add(bz, i, f.tz);
+      add(ax, i, f.fx), add(ay, i, f.fy), add(az, i, f.fz);
     }
     if (j >= lo && j < hi) {
-      if constexpr (kRotation) bx[j] += f.tx, by[j] += f.ty, bz[j] += f.tz;
-      ax[j] -= f.fx, ay[j] -= f.fy, az[j] -= f.fz;
+      if constexpr (kRotation) add(bx, j, f.tx), add(by, j, f.ty), add(bz, j, f.tz);
+      subtract(ax, j, f.fx), subtract(ay, j, f.fy), subtract(az, j, f.fz);
     }
   };
   for (int p : band.before) visit(p, false);

@@ -34,12 +34,16 @@ void VerletList::build(const double* x, const double* y, const double* z, int co
     }
     int* __restrict pi = out.i.data(), * __restrict pj = out.j.data();
     std::uint8_t* __restrict pc = out.image.data();
+    // Locals, not the captured references: a byte store may alias anything, so through a reference the
+    // positions' pointers and the cutoff would be reloaded after every candidate.
+    const double* __restrict px = x, * __restrict py = y, * __restrict pz = z;
+    const double cut2 = rc2;
     for (int a = a_begin; a < a_end; ++a) {
-      const double xa = x[a] - sx, ya = y[a] - sy, za = z[a];
+      const double xa = px[a] - sx, ya = py[a] - sy, za = pz[a];
       for (int b = same ? a + 1 : b_begin; b < b_end; ++b) {
-        double rx = x[b] - xa, ry = y[b] - ya, rz = z[b] - za;
+        double rx = px[b] - xa, ry = py[b] - ya, rz = pz[b] - za;
         pi[k] = swapped ? b : a, pj[k] = swapped ? a : b, pc[k] = code;
-        k += rx * rx + ry * ry + rz * rz < rc2;
+        k += rx * rx + ry * ry + rz * rz < cut2;
       }
     }
     out.count = k;
