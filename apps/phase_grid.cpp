@@ -14,7 +14,8 @@ namespace {
 
 // Keys whose values are words: a map needs numbers.
 const std::vector<std::string> word_keys = {"protocol",  "layout", "match",    "tangential_velocity",
-                                            "lever_arm", "plate",  "schedule", "clip_normal_force"};
+                                            "lever_arm", "plate",  "schedule", "clip_normal_force",
+                                            "precision"};
 
 // key and list as the user gave them in `shown` (--vary KEY=LIST, or --rho LIST), which every refusal quotes;
 // option names the list in number_list's refusals.

@@ -15,6 +15,7 @@
 
 #include "apps/backend_registry.hpp"
 #include "bench/bench_common.hpp"
+#include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/run.hpp"
 
@@ -43,11 +44,13 @@ int main(int argc, char** argv) {
     std::string label, backend;
     std::vector<std::string> overrides;
   };
-  const std::vector<Candidate> candidates = {{"soft t_c/10", "soft", {"dt_fraction=10"}},
-                                             {"soft t_c/20", "soft", {"dt_fraction=20"}},
-                                             {"soft t_c/50", "soft", {"dt_fraction=50"}},
-                                             {"soft t_c/100", "soft", {"dt_fraction=100"}},
-                                             {"ed matched", "ed", {"match=soft"}}};
+  const std::vector<Candidate> candidates = {
+      {"soft t_c/10", "soft", {"dt_fraction=10"}},
+      {"soft t_c/20", "soft", {"dt_fraction=20"}},
+      {"soft t_c/50", "soft", {"dt_fraction=50"}},
+      {"soft t_c/50 mixed", "soft", {"dt_fraction=50", "precision=mixed"}},
+      {"soft t_c/100", "soft", {"dt_fraction=100"}},
+      {"ed matched", "ed", {"match=soft"}}};
   std::ofstream out(csv);
   out << "Gamma,candidate,cpu_s_per_cycle,T_H_rel_err,T_H_sigma,T_V_rel_err,T_V_sigma,kappa_err,kappa_"
          "sigma\n";
@@ -77,13 +80,24 @@ int main(int argc, char** argv) {
     };
     double cpu_ref;
     RunSummary ref = measure("soft", {"dt_fraction=200"}, cpu_ref);
+    auto rel = [](const Estimate& a, const Estimate& b) { return (a.value - b.value) / b.value; };
+    auto sig = [](const Estimate& a, const Estimate& b) {
+      return (a.value - b.value) / std::hypot(a.error, b.error);
+    };
+    std::vector<RunSummary> at_default;  // soft t_c/50 in double, then mixed
     for (const auto& c : candidates) {
       double cpu;
-      RunSummary r = measure(c.backend, c.overrides, cpu);
-      auto rel = [](const Estimate& a, const Estimate& b) { return (a.value - b.value) / b.value; };
-      auto sig = [](const Estimate& a, const Estimate& b) {
-        return (a.value - b.value) / std::hypot(a.error, b.error);
-      };
+      RunSummary r;
+      try {
+        r = measure(c.backend, c.overrides, cpu);
+      } catch (const IntegrityError& stopped) {
+        // A watchdog stop is a result of the run (the paper's Y is soft for the fastest impacts at large
+        // Gamma): reported, not fatal to the table.
+        std::printf("| %.1f | %s | stopped: %s | | | |\n", gamma, c.label.c_str(), stopped.what());
+        out << gamma << "," << c.label << ",stopped,,,,,,\n";
+        continue;
+      }
+      if (c.label.rfind("soft t_c/50", 0) == 0) at_default.push_back(r);
       double eh = rel(r.T_H, ref.T_H), ev = rel(r.T_V, ref.T_V), ek = r.kurtosis.value - ref.kurtosis.value;
       out << gamma << "," << c.label << "," << cpu << "," << eh << "," << sig(r.T_H, ref.T_H) << "," << ev
           << "," << sig(r.T_V, ref.T_V) << "," << ek << "," << sig(r.kurtosis, ref.kurtosis) << "\n";
@@ -96,6 +110,14 @@ int main(int argc, char** argv) {
         "| %.1f | reference soft t_c/200 | %.3g | T_H = %.4g cm^2/s^2 | T_V = %.4g cm^2/s^2 | kappa = %.3f "
         "|\n",
         gamma, cpu_ref, ref.T_H.value * 1e4, ref.T_V.value * 1e4, ref.kurtosis.value);
+    // precision = mixed against double at the same step: the storage's own error.
+    if (at_default.size() < 2) continue;
+    const RunSummary &d = at_default[0], &m = at_default[1];
+    std::printf(
+        "| %.1f | mixed against double, t_c/50 | | %+.4f (%+.1f sigma) | %+.4f (%+.1f sigma) | %+.4f (%+.1f "
+        "sigma) |\n",
+        gamma, rel(m.T_H, d.T_H), sig(m.T_H, d.T_H), rel(m.T_V, d.T_V), sig(m.T_V, d.T_V),
+        m.kurtosis.value - d.kurtosis.value, sig(m.kurtosis, d.kurtosis));
   }
   out.close();
   if (!plot_dir.empty()) {

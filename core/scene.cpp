@@ -59,6 +59,9 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
       {"dt", "time step, s; 0 means t_c / dt_fraction (0)"},
       {"dt_fraction", "time step as a fraction of the pair contact duration, t_c / dt_fraction (50)"},
       {"skin", "Verlet-list skin in units of R (0.3)"},
+      {"precision",
+       "soft backend's storage of velocities, spins and accelerations: double (default) or mixed "
+       "(float storage, double positions and arithmetic; faster from N ~ 10^5)"},
       {"equilibrate_cycles", "cycles run before averaging (100)"},
       {"average_cycles", "cycles averaged over (100)"},
       {"samples_per_cycle",
@@ -263,6 +266,7 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   set.non_negative("dt", s.dt);
   set.range("dt_fraction", s.dt_fraction, 1, 1e7);
   set.range("skin", s.skin, 0.01, 10);
+  set.choice("precision", s.precision, {{"double", Precision::double_storage}, {"mixed", Precision::mixed}});
   set.whole("equilibrate_cycles", s.equilibrate_cycles, 0, 1e9);
   set.whole("average_cycles", s.average_cycles, 1, 1e9);
   set.integer("samples_per_cycle", s.samples_per_cycle, 1, 100000);

@@ -15,6 +15,10 @@ enum class TangentialVelocity { contact_point, translational };
 enum class LeverArm { contact, radius };
 enum class InitialLayout { random, lattice };
 enum class EdMatch { none, soft };
+// Storage of the soft backend's velocities, spins and accelerations: double, or float (mixed: positions and
+// all arithmetic stay double). Mixed halves the bytes a step streams, which pays where the layer outgrows the
+// cache; docs/BENCHMARKS.md has its error against double.
+enum class Precision { double_storage, mixed };
 
 struct ScheduleStep {
   double gamma;   // dimensionless acceleration held during this step
@@ -55,9 +59,10 @@ struct Scene {
   std::uint64_t seed = 1;
 
   // Integration and sampling.
-  double dt = 0;            // s; 0 means contact_duration_pair / dt_fraction
-  double dt_fraction = 50;  // dt = t_c / dt_fraction
-  double skin = 0.3;        // Verlet skin in units of R
+  double dt = 0;                                    // s; 0 means contact_duration_pair / dt_fraction
+  double dt_fraction = 50;                          // dt = t_c / dt_fraction
+  double skin = 0.3;                                // Verlet skin in units of R
+  Precision precision = Precision::double_storage;  // soft backend only
   double equilibrate_cycles = 100;
   double average_cycles = 100;
   int samples_per_cycle = 20;

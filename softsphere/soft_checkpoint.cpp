@@ -1,19 +1,28 @@
 // The soft backend's checkpoint: every array and counter the next step reads, bit for bit, and the
 // neighbour list in its order (the force sums follow it), each field tagged and checked on load.
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/archive.hpp"
-#include "softsphere/soft_backend.hpp"
+#include "softsphere/soft_engine.hpp"
 
 namespace shaker {
 
-void SoftSphereBackend::save(ArchiveWriter& a) const {
+// Real arrays are written as double, so a checkpoint has one format whatever the precision; a mixed run's
+// floats come back exactly.
+template <class Real>
+void SoftSphereEngine<Real>::save(ArchiveWriter& a) const {
   a.put("soft.n", n_);
   a.put("soft.time", time_);
   a.put("soft.pending_kick", pending_kick_);
   a.put("soft.steps", steps_);
-  for (auto [tag, v] : archived_arrays(*this, cur_)) a.put(tag, *v);
+  for_each_archived(*this, cur_, [&](const char* tag, const auto& v) {
+    if constexpr (std::is_same_v<typename std::decay_t<decltype(v)>::value_type, double>)
+      a.put(tag, v);
+    else
+      a.put(tag, std::vector<double>(v.begin(), v.end()));
+  });
   // The list's image shifts as their translations (the format before the one-byte codes).
   std::vector<double> shift_x(list_.image.size()), shift_y(list_.image.size());
   for (int p = 0; p < list_.size(); ++p) shift_x[p] = list_.shift_x(p), shift_y[p] = list_.shift_y(p);
@@ -32,7 +41,8 @@ void SoftSphereBackend::save(ArchiveWriter& a) const {
                                               integrals_.gas_vertical_square});
 }
 
-void SoftSphereBackend::load(ArchiveReader& a) {
+template <class Real>
+void SoftSphereEngine<Real>::load(ArchiveReader& a) {
   int n = 0;
   a.get("soft.n", n);
   if (n != n_) a.fail("sphere count differs from the scene's");
@@ -40,10 +50,12 @@ void SoftSphereBackend::load(ArchiveReader& a) {
   a.get("soft.pending_kick", pending_kick_);
   a.get("soft.steps", steps_);
   cur_ = 0;
-  for (auto [tag, v] : archived_arrays(*this, 0)) {
-    a.get(tag, *v);
-    if (static_cast<int>(v->size()) != n_) a.fail(std::string(tag) + " has the wrong length");
-  }
+  for_each_archived(*this, 0, [&](const char* tag, auto& v) {
+    std::vector<double> values;
+    a.get(tag, values);
+    if (static_cast<int>(values.size()) != n_) a.fail(std::string(tag) + " has the wrong length");
+    v.assign(values.begin(), values.end());
+  });
   std::vector<double> shift_x, shift_y;
   a.get("soft.shift_x", shift_x);
   a.get("soft.shift_y", shift_y);
@@ -97,5 +109,10 @@ void SoftSphereBackend::load(ArchiveReader& a) {
   if (threads_ > 1) prepare_bands();
   sync_time_ = -1;
 }
+
+template void SoftSphereEngine<double>::save(ArchiveWriter&) const;
+template void SoftSphereEngine<double>::load(ArchiveReader&);
+template void SoftSphereEngine<float>::save(ArchiveWriter&) const;
+template void SoftSphereEngine<float>::load(ArchiveReader&);
 
 }  // namespace shaker

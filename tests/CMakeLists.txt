@@ -1,7 +1,7 @@
 add_executable(shaker_tests
   main.cpp test_scene.cpp test_drive.cpp test_initial_state.cpp test_xyz_io.cpp test_observers.cpp
   test_run.cpp test_spring_dashpot.cpp test_soft_collisions.cpp test_soft_hard_cases.cpp test_cli.cpp
-  test_ed_rules.cpp test_ed_dynamics.cpp test_sweep.cpp test_resume.cpp test_fuzz.cpp test_scale.cpp test_soft_threads.cpp
+  test_ed_rules.cpp test_ed_dynamics.cpp test_sweep.cpp test_resume.cpp test_fuzz.cpp test_scale.cpp test_soft_threads.cpp test_soft_precision.cpp
   test_golden.cpp test_contact_force.cpp test_coulomb_friction.cpp test_collapse_remedies.cpp test_warm_start.cpp test_layer_observables.cpp
   test_contact_order.cpp test_time_averages.cpp test_ed_parameters.cpp test_bulk_regression.cpp
   test_event_calendar.cpp test_number_format.cpp)

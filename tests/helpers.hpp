@@ -59,4 +59,14 @@ inline double min_pair_distance(const State& s) {
   return best;
 }
 
+// Two spheres 0.2 R apart on the x axis, high above the plate, closing head on at relative speed v.
+inline State head_on(const Scene& s, double v) {
+  State st = empty_state(s);
+  st.x[0] = 0.5 * st.box - 1.1 * s.R, st.x[1] = 0.5 * st.box + 1.1 * s.R;
+  st.y[0] = st.y[1] = 0.5 * st.box;
+  st.z[0] = st.z[1] = 5 * s.R;
+  st.vx[0] = 0.5 * v, st.vx[1] = -0.5 * v;
+  return st;
+}
+
 }  // namespace shaker::test

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "core/drive.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/run.hpp"
@@ -13,20 +14,13 @@
 using namespace shaker;
 using shaker::test::empty_state;
 using shaker::test::free_scene;
+using shaker::test::head_on;
 
 namespace {
 bool finite(const State& s) {
   return (s.x.isFinite() && s.y.isFinite() && s.z.isFinite() && s.vx.isFinite() && s.vy.isFinite() &&
           s.vz.isFinite())
       .all();
-}
-State head_on(const Scene& s, double v) {
-  State st = empty_state(s);
-  st.x[0] = 0.5 * st.box - 1.1 * s.R, st.x[1] = 0.5 * st.box + 1.1 * s.R;
-  st.y[0] = st.y[1] = 0.5 * st.box;
-  st.z[0] = st.z[1] = 5 * s.R;
-  st.vx[0] = 0.5 * v, st.vx[1] = -0.5 * v;
-  return st;
 }
 }  // namespace
 

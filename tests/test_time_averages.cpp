@@ -9,6 +9,7 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "core/drive.hpp"
 #include "core/run.hpp"
@@ -196,4 +197,52 @@ TEST_CASE("the gas energy counts only the spheres not moving with the plate", "[
     CHECK(beside.gas_vertical_energy.value == Approx(alone.gas_vertical_energy.value).epsilon(1e-6));
     CHECK(beside.with_plate.value == Approx(0.5 * (1 + alone.with_plate.value)).epsilon(1e-3));
   }
+}
+
+TEST_CASE("event-driven gas energy of a sphere that rests and leaves every cycle equals its sampled value",
+          "[ed][average]") {
+  // At Gamma = 1.1 with e_wall = 0.3 the ball comes to rest on the plate, leaves it when the plate falls
+  // faster than g, lands and rests again: every cycle closes a rest and a flight. The exact integral of vz^2
+  // over the flights (resting excluded) must be what samples of the state at many irregular times give,
+  // counting vz^2 only when the ball is off the plate.
+  Scene s = ball_scene(1.1);
+  s.e_wall = 0.3;
+  EventDrivenBackend b(s, ball_start(s));
+  const Drive d(s);
+  const double period = 1 / s.nu;
+  b.advance_to(20 * period);
+  const KineticIntegrals start = b.kinetic_integrals();
+  const double t0 = b.time(), departures0 = b.counters()["plate_departures"];
+  // Samples at irregular times (a step incommensurate with the period), in blocks for the standard error.
+  constexpr int kBlocks = 20, kPerBlock = 1000;
+  const double step = 200 * period / (kBlocks * kPerBlock) * (1 + 1 / std::numbers::pi / 50);
+  std::vector<double> block_means;
+  double t = t0, resting_samples = 0;
+  for (int block = 0; block < kBlocks; ++block) {
+    double sum = 0;
+    for (int k = 0; k < kPerBlock; ++k) {
+      t += step;
+      b.advance_to(t);
+      const State& st = b.state();
+      const bool on_plate = std::abs(st.z[0] - d.plate_height(t) - s.R) < 1e-12 * s.R &&
+                            std::abs(st.vz[0] - d.plate_velocity(t)) < 1e-9;
+      resting_samples += on_plate;
+      sum += on_plate ? 0.0 : st.vz[0] * st.vz[0];
+    }
+    block_means.push_back(sum / kPerBlock);
+  }
+  const KineticIntegrals window = b.kinetic_integrals() - start;
+  const double exact = window.gas_vertical_square / (t - t0);
+  double mean = 0, var = 0;
+  for (double m : block_means) mean += m / kBlocks;
+  for (double m : block_means) var += (m - mean) * (m - mean) / (kBlocks - 1);
+  const double standard_error = std::sqrt(var / kBlocks);
+  INFO("exact " << exact << ", sampled " << mean << " +- " << standard_error);
+  CHECK(b.counters()["plate_departures"] - departures0 > 150);  // rests were closed, about one a cycle
+  CHECK(resting_samples > 0.3 * kBlocks * kPerBlock);           // and they take a good part of the time
+  CHECK(std::abs(exact - mean) < 4 * standard_error);
+  CHECK(standard_error < 0.02 * mean);  // the check resolves a few per cent
+  // The with-plate time agrees with the samples' share as well.
+  CHECK(window.with_plate_time / (t - t0) ==
+        Approx(resting_samples / (kBlocks * kPerBlock)).margin(4 / std::sqrt(kBlocks * kPerBlock)));
 }
