@@ -269,11 +269,9 @@ void SoftSphereEngine<Real>::band_forces(const ThreadBand& band,
     contacts += counted;
     const bool deeper = counted && f.overlap > deepest;  // the first of the deepest, as in order
     deepest = deeper ? f.overlap : deepest, deepest_pair = deeper ? p : deepest_pair;
+    // a - f and a + (-f) are the same IEEE operation, so j's side adds the negated force.
     auto add = [acts](Real * a, int k, double value) __attribute__((always_inline)) {
       a[k] = acts ? static_cast<Real>(a[k] + value) : a[k];
-    };
-    auto subtract = [acts](Real * a, int k, double value) __attribute__((always_inline)) {
-      a[k] = acts ? static_cast<Real>(a[k] - value) : a[k];
     };
     // Only the band's own spheres are written (another thread owns the rest): a branch, but a predictable
     // one.
@@ -283,7 +281,7 @@ void SoftSphereEngine<Real>::band_forces(const ThreadBand& band,
     }
     if (j >= lo && j < hi) {
       if constexpr (kRotation) add(bx, j, f.tx), add(by, j, f.ty), add(bz, j, f.tz);
-      subtract(ax, j, f.fx), subtract(ay, j, f.fy), subtract(az, j, f.fz);
+      add(ax, j, -f.fx), add(ay, j, -f.fy), add(az, j, -f.fz);
     }
   };
   for (int p : band.before) visit(p, false);
@@ -482,7 +480,7 @@ void SoftSphereEngine<Real>::step(double h) {
 template <class Real>
 void SoftSphereEngine<Real>::advance_to(double t) {
   if (t < time_ - 1e-12 * std::max(1.0, std::abs(t)))
-    throw std::logic_error("SoftSphereEngine<Real>::advance_to: time runs backwards");
+    throw std::logic_error("SoftSphereBackend::advance_to: time runs backwards");
   double span = t - time_;
   long long whole = static_cast<long long>(std::floor(span / dt_ + 1e-6));
   for (long long k = 0; k < whole; ++k) {
