@@ -417,8 +417,10 @@ TEST_CASE("without a plate the layer falls freely: T_V is free fall's, not a wat
   const double expected = 2 * g * g * (t2 * t2 * t2 - t1 * t1 * t1) / (3 * (t2 - t1));
   for (const char* backend : {"soft", "ed"}) {
     INFO(backend);
-    Result r =
-        shell(std::string("run default --backend ") + backend + " --set plate=false --set N=200 --json");
+    // --quiet: on a slow machine (the sanitizer build on Zen 1) the run outlasts the progress line's first
+    // print, which shell() merges into the output that is parsed as JSON.
+    Result r = shell(std::string("run default --backend ") + backend +
+                     " --set plate=false --set N=200 --json --quiet");
     REQUIRE(r.status == 0);
     const auto j = nlohmann::json::parse(r.output);
     CHECK(j["T_V"].get<double>() == Approx(expected).epsilon(1e-4));
