@@ -14,6 +14,11 @@ endif()
 if(SHAKER_OPENMP AND OpenMP_CXX_FOUND)
   target_compile_definitions(shaker_tests PRIVATE SHAKER_TEST_OPENMP)
 endif()
+# Under the sanitizers (5-10 times slower) a few long cases run shorter versions of themselves
+# (tests/sanitized.hpp), with the same assertions.
+if(SHAKER_SANITIZE)
+  target_compile_definitions(shaker_tests PRIVATE SHAKER_TEST_SANITIZED)
+endif()
 add_dependencies(shaker_tests shaker)
 include(Catch)
 # Every test case is a CTest test. Cases tagged [slow] form the labelled slow suite (README: ctest -L slow).

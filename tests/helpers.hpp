@@ -14,6 +14,14 @@
 
 namespace shaker::test {
 
+// The sanitizer build runs 5-10 times slower: there a few long cases run shorter versions of themselves,
+// with the same assertions (tests/CMakeLists.txt defines SHAKER_TEST_SANITIZED).
+#ifdef SHAKER_TEST_SANITIZED
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 // GSL's Mersenne twister with its default seed: random cases that are the same on every run.
 struct Rng {
   gsl_rng* r = gsl_rng_alloc(gsl_rng_mt19937);

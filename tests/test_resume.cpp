@@ -19,6 +19,7 @@
 #include "core/archive.hpp"
 #include "core/build_info.hpp"
 #include "core/xyz_io.hpp"
+#include "helpers.hpp"
 
 namespace fs = std::filesystem;
 
@@ -202,10 +203,10 @@ TEST_CASE("resume --more-cycles extends a finished run as if the cycles had been
 
 TEST_CASE("SIGINT, SIGTERM and SIGHUP write a checkpoint and exit cleanly, and resume finishes the run",
           "[resume]") {
+  const std::string reference = temp("signal_ref");  // one uninterrupted run for all three
+  REQUIRE(wait_for(spawn(run_args("soft", reference))) == 0);
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {  // SIGHUP used to kill the run without a checkpoint
-    std::string dir = temp("signal" + std::to_string(sig)),
-                reference = temp("signal_ref" + std::to_string(sig));
-    REQUIRE(wait_for(spawn(run_args("soft", reference))) == 0);
+    std::string dir = temp("signal" + std::to_string(sig));
     auto args = run_args("soft", dir);
     args.resize(args.size() - 2);  // no periodic checkpoints: the signal alone writes one
     pid_t pid = spawn(args);
@@ -295,9 +296,10 @@ TEST_CASE("a sweep point interrupted by SIGINT resumes at its own Gamma", "[resu
   // The point's checkpoint used to hold the scene as given (Gamma = 2 by default), not the point's: resume,
   // as the interrupted sweep suggests, ran on at Gamma = 2.
   const std::string dir = temp("sweep_point"), point = dir + "/seed_1/point_01_Gamma_0.800";
-  pid_t pid =
-      spawn({"sweep", "default", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set",
-             "average_cycles=400", "--gammas", "1.0,0.8", "--seeds", "1", "--jobs", "1", "--out", dir});
+  const int average_cycles = shaker::test::kSanitized ? 150 : 400;
+  pid_t pid = spawn({"sweep", "default", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set",
+                     "average_cycles=" + std::to_string(average_cycles), "--gammas", "1.0,0.8", "--seeds",
+                     "1", "--jobs", "1", "--out", dir});
   // Until the second point has begun (or the sweep has ended, which fails below).
   int early = 0;
   bool ended = false;
@@ -327,7 +329,7 @@ TEST_CASE("a sweep point interrupted by SIGINT resumes at its own Gamma", "[resu
     CHECK(std::stod(line.substr(b + 1, c - b - 1)) == 0.8);
     ++checked;
   }
-  CHECK(checked == 420);
+  CHECK(checked == 20 + average_cycles);
   CHECK(read(point + "/summary.json").find("\"Gamma\": 0.8,") != std::string::npos);
   fs::remove_all(dir);
 }
@@ -341,14 +343,15 @@ TEST_CASE("a run started from a state file too dense for the random layout resum
   for (const char* backend : {"soft", "ed"}) {
     INFO(backend);
     const std::string dir = temp(std::string("dense_") + backend), reference = dir + "_ref";
-    const std::vector<std::string> args = {"run",       "default",
-                                           "--backend", backend,
-                                           "--set",     "N=400",
-                                           "--set",     "rho=0.6",
-                                           "--set",     "equilibrate_cycles=20",
-                                           "--set",     "average_cycles=300",
-                                           "--initial", state,
-                                           "--quiet",   "--out"};
+    const std::vector<std::string> args = {
+        "run",       "default",
+        "--backend", backend,
+        "--set",     "N=400",
+        "--set",     "rho=0.6",
+        "--set",     "equilibrate_cycles=20",
+        "--set",     shaker::test::kSanitized ? "average_cycles=100" : "average_cycles=300",
+        "--initial", state,
+        "--quiet",   "--out"};
     REQUIRE(wait_for(spawn(with_arg(args, reference))) == 0);
     pid_t pid = spawn(with_arg(args, dir));
     for (int k = 0; k < 20000 && !fs::exists(dir); ++k)
@@ -415,14 +418,19 @@ TEST_CASE("an interrupted sweep resumes as a sweep, to the uninterrupted sweep's
     std::string second_point;  // exists once the first point has finished
   };
   const std::string ramp = std::string(SHAKER_SOURCE_DIR) + "/scenes/ramp.ini";
+  // Shorter under the sanitizers, where this case took 200-240 s at the release lengths, half of it the ramp.
+  const bool short_runs = shaker::test::kSanitized;
   const std::vector<Case> cases = {
-      {{"sweep", "default", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set", "average_cycles=150",
-        "--gammas", "1.0,0.8,0.7", "--seeds", "1", "--jobs", "1"},
+      {{"sweep", "default", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set",
+        short_runs ? "average_cycles=50" : "average_cycles=150", "--gammas", "1.0,0.8,0.7", "--seeds", "1",
+        "--jobs", "1"},
        "point_01_Gamma_0.800"},
       {{"sweep", "default", "--backend", "ed", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set",
-        "average_cycles=300", "--gammas", "1.0,0.8,0.7", "--seeds", "1", "--jobs", "1"},
+        short_runs ? "average_cycles=100" : "average_cycles=300", "--gammas", "1.0,0.8,0.7", "--seeds", "1",
+        "--jobs", "1"},
        "point_01_Gamma_0.800"},
-      {{"sweep", ramp, "--mode", "ramp", "--set", "N=300", "--seeds", "1", "--jobs", "1"},
+      {{"sweep", ramp, "--mode", "ramp", "--set", short_runs ? "N=120" : "N=300", "--seeds", "1", "--jobs",
+        "1"},
        "point_01_Gamma_0.942"}};
   for (const auto& c : cases) {
     INFO(c.args[2] + " " + c.args[3] + " " + c.args[4]);
@@ -525,11 +533,14 @@ TEST_CASE("a full disk during snapshots and checkpoints leaves nothing half-writ
 
 TEST_CASE("a signal inside a long cycle stops the run at the next slot, and resume is exact", "[resume]") {
   // A signal used to wait for the end of the cycle: at N = 10^6 that is many seconds. N = 5e4 makes a cycle
-  // last about a second here (longer under the sanitizers); the signal comes early in the first one.
+  // last about a second in the release build; under the sanitizers N = 1.5e4 lasts several. The signal comes
+  // early in the first one.
   const std::string dir = temp("slot_stop"), reference = dir + "_ref";
-  const std::vector<std::string> args = {
-      "run",   "default",          "--set",   "N=50000", "--set", "equilibrate_cycles=1",
-      "--set", "average_cycles=2", "--quiet", "--out"};
+  const std::vector<std::string> args = {"run",     "default",
+                                         "--set",   shaker::test::kSanitized ? "N=15000" : "N=50000",
+                                         "--set",   "equilibrate_cycles=1",
+                                         "--set",   "average_cycles=2",
+                                         "--quiet", "--out"};
   REQUIRE(wait_for(spawn(with_arg(args, reference))) == 0);
   pid_t pid = spawn(with_arg(args, dir));
   for (int k = 0; k < 60000 && !fs::exists(dir + "/observables.csv.partial"); ++k)

@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "helpers.hpp"
 #include "softsphere/soft_backend.hpp"
 
 using namespace shaker;
@@ -61,15 +62,18 @@ TEST_CASE("threaded soft-sphere runs are the serial run bit for bit", "[soft][th
     std::vector<std::string> o = {"N=3000", "samples_per_cycle=4"};
     o.insert(o.end(), c.overrides.begin(), c.overrides.end());
     Scene scene = default_scene(o);
-    Outcome serial = run(scene, 1, 6);
+    // Under the sanitizers 3 cycles, threads switched on after 2 (6 and 3 otherwise): still several list
+    // rebuilds, and every pair, band and instance path.
+    const int cycles = test::kSanitized ? 3 : 6, switch_at = test::kSanitized ? 2 : 3;
+    Outcome serial = run(scene, 1, cycles);
     CHECK(serial.counters.at("pair_contact_steps") > 0);  // the pair forces are exercised
     CHECK(serial.counters.at("neighbour_rebuilds") > 2);
     for (int threads : {2, 3}) {
       INFO("threads " << threads);
-      check_identical(serial, run(scene, threads, 6));
+      check_identical(serial, run(scene, threads, cycles));
     }
     // Threads switched on mid-run (as a resumed run may) change nothing either.
-    check_identical(serial, run(scene, 2, 6, 3));
+    check_identical(serial, run(scene, 2, cycles, switch_at));
   }
 }
 
