@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/build_info.hpp"
+#include "helpers.hpp"
 
 namespace {
 struct Result {
@@ -412,15 +413,18 @@ TEST_CASE("without a plate the layer falls freely: T_V is free fall's, not a wat
           "[cli]") {
   // The speed watchdog allowed only what the drive explains, and stopped a plate-less run after 0.44 s.
   // Averaged over [t1, t2], (g t)^2 gives T_V = 2 <v_z^2> = 2 g^2 (t2^3 - t1^3) / (3 (t2 - t1)); the initial
-  // speeds (0.05 m/s) add 5e-6 of it.
-  const double g = 9.8, t1 = 100 / 70.0, t2 = 200 / 70.0;
+  // speeds (0.05 m/s) add 1e-5 of it, 4e-5 over the sanitizers' half-length run (measured: soft 7.8e-6 and
+  // 3.4e-5, event-driven 1.05e-5 and 4.4e-5).
+  const int cycles = shaker::test::kSanitized ? 50 : 100;  // each of equilibration and averaging
+  const double g = 9.8, t1 = cycles / 70.0, t2 = 2 * cycles / 70.0;
   const double expected = 2 * g * g * (t2 * t2 * t2 - t1 * t1 * t1) / (3 * (t2 - t1));
   for (const char* backend : {"soft", "ed"}) {
     INFO(backend);
     // --quiet: on a slow machine (the sanitizer build on Zen 1) the run outlasts the progress line's first
     // print, which shell() merges into the output that is parsed as JSON.
-    Result r = shell(std::string("run default --backend ") + backend +
-                     " --set plate=false --set N=200 --json --quiet");
+    Result r = shell(std::string("run default --backend ") + backend + " --set plate=false --set N=200" +
+                     " --set equilibrate_cycles=" + std::to_string(cycles) +
+                     " --set average_cycles=" + std::to_string(cycles) + " --json --quiet");
     REQUIRE(r.status == 0);
     const auto j = nlohmann::json::parse(r.output);
     CHECK(j["T_V"].get<double>() == Approx(expected).epsilon(1e-4));
