@@ -15,7 +15,7 @@ if(SHAKER_OPENMP AND OpenMP_CXX_FOUND)
   target_compile_definitions(shaker_tests PRIVATE SHAKER_TEST_OPENMP)
 endif()
 # Under the sanitizers (5-10 times slower) a few long cases run shorter versions of themselves
-# (tests/sanitized.hpp), with the same assertions.
+# (test::kSanitized in tests/helpers.hpp), with the same assertions.
 if(SHAKER_SANITIZE)
   target_compile_definitions(shaker_tests PRIVATE SHAKER_TEST_SANITIZED)
 endif()

@@ -419,17 +419,17 @@ TEST_CASE("an interrupted sweep resumes as a sweep, to the uninterrupted sweep's
   };
   const std::string ramp = std::string(SHAKER_SOURCE_DIR) + "/scenes/ramp.ini";
   // Shorter under the sanitizers, where this case took 200-240 s at the release lengths, half of it the ramp.
-  const bool short_runs = shaker::test::kSanitized;
+  using shaker::test::kSanitized;
   const std::vector<Case> cases = {
       {{"sweep", "default", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set",
-        short_runs ? "average_cycles=50" : "average_cycles=150", "--gammas", "1.0,0.8,0.7", "--seeds", "1",
+        kSanitized ? "average_cycles=50" : "average_cycles=150", "--gammas", "1.0,0.8,0.7", "--seeds", "1",
         "--jobs", "1"},
        "point_01_Gamma_0.800"},
       {{"sweep", "default", "--backend", "ed", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set",
-        short_runs ? "average_cycles=100" : "average_cycles=300", "--gammas", "1.0,0.8,0.7", "--seeds", "1",
+        kSanitized ? "average_cycles=100" : "average_cycles=300", "--gammas", "1.0,0.8,0.7", "--seeds", "1",
         "--jobs", "1"},
        "point_01_Gamma_0.800"},
-      {{"sweep", ramp, "--mode", "ramp", "--set", short_runs ? "N=120" : "N=300", "--seeds", "1", "--jobs",
+      {{"sweep", ramp, "--mode", "ramp", "--set", kSanitized ? "N=120" : "N=300", "--seeds", "1", "--jobs",
         "1"},
        "point_01_Gamma_0.942"}};
   for (const auto& c : cases) {
