@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cfloat>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -310,6 +311,14 @@ struct RunLoop {
     const double speed_limit =
         std::max({1.0, 100 * drive.max_amplitude() * drive.omega(), 10 * initial_speed_bound}) + free_fall;
     const double floor = scene.plate ? drive.plate_height(t) - scene.R : -INFINITY;
+    // A branch-free count first (it vectorises); the loop that names the sphere runs only on a failure.
+    const double limit2 = speed_limit * speed_limit;
+    int failures = 0;
+    for (int i = 0; i < s.size(); ++i) {
+      const double v2 = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i];
+      failures += !(std::abs(v2 + s.x[i] + s.y[i] + s.z[i]) <= DBL_MAX && v2 <= limit2 && s.z[i] >= floor);
+    }
+    if (failures == 0) return;
     for (int i = 0; i < s.size(); ++i) {
       double v2 = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i];
       bool finite = std::isfinite(v2 + s.x[i] + s.y[i] + s.z[i]);

@@ -37,6 +37,7 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
   } else {
     e_ = scene.e, e_wall_ = scene.e_wall, beta_ = scene.beta, beta_wall_ = scene.beta_wall;
   }
+  spins_change_ = beta_ != -1 || beta_wall_ != -1;
   if (grid_.cells_per_side() < 4) {
     // With fewer cells the 3x3 block wraps onto itself and the nearest image is not the one a collision
     // comes from: spheres passed through each other. Four cells of a diameter make every neighbour's
@@ -543,14 +544,15 @@ void positions_now(int n, double t, double g, double R, double box, double plate
                    const double* __restrict y0, const double* __restrict z0, const double* __restrict vx,
                    const double* __restrict vy, const double* __restrict vz0,
                    const std::uint8_t* __restrict rest, double* __restrict x, double* __restrict y,
-                   double* __restrict z, double* __restrict vz) {
+                   double* __restrict z, double* __restrict vx_now, double* __restrict vy_now,
+                   double* __restrict vz) {
   for (int i = 0; i < n; ++i) {
     const double s = t - t0[i];
     const int rests = rest[i];
     const double zf = flight_height(z0[i], vz0[i], s, g), vzf = flight_vertical_velocity(vz0[i], s, g);
     x[i] = wrap_periodic(x0[i] + vx[i] * s, box), y[i] = wrap_periodic(y0[i] + vy[i] * s, box);
     z[i] = rests ? plate_height + R : zf;
-    vz[i] = rests ? plate_velocity : vzf;
+    vx_now[i] = vx[i], vy_now[i] = vy[i], vz[i] = rests ? plate_velocity : vzf;
   }
 }
 }  // namespace
@@ -561,10 +563,13 @@ const State& EventDrivenBackend::state() {
   if (scene_.plate) plate_at(now_, zp, vp);
   positions_now(n_, now_, g_, R_, box_, zp, vp, t0_.data(), x_.data(), y_.data(), z_.data(), vx_.data(),
                 vy_.data(), vz_.data(), resting_.data(), sync_.x.data(), sync_.y.data(), sync_.z.data(),
-                sync_.vz.data());
-  std::copy(vx_.begin(), vx_.end(), sync_.vx.data()), std::copy(vy_.begin(), vy_.end(), sync_.vy.data());
-  std::copy(wx_.begin(), wx_.end(), sync_.wx.data()), std::copy(wy_.begin(), wy_.end(), sync_.wy.data());
-  std::copy(wz_.begin(), wz_.end(), sync_.wz.data());
+                sync_.vx.data(), sync_.vy.data(), sync_.vz.data());
+  // Smooth spheres never change their spin (collision_rules.cpp), so their copy is made once.
+  if (spins_change_ || !spins_synced_) {
+    std::copy(wx_.begin(), wx_.end(), sync_.wx.data()), std::copy(wy_.begin(), wy_.end(), sync_.wy.data());
+    std::copy(wz_.begin(), wz_.end(), sync_.wz.data());
+    spins_synced_ = true;
+  }
   sync_.time = now_;
   sync_time_ = now_;
   return sync_;

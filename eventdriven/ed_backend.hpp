@@ -167,6 +167,7 @@ class EventDrivenBackend final : public Backend {
 
   State sync_;
   double sync_time_ = -1;
+  bool spins_change_ = true, spins_synced_ = false;  // spins_change_: a rough pair or wall law
   mutable double plate_memo_time_ = -INFINITY, plate_memo_height_ = 0, plate_memo_velocity_ = 0;
 };
 

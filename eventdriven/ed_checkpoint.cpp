@@ -106,7 +106,7 @@ void EventDrivenBackend::load(ArchiveReader& a) {
   a.get("ed.rate_time", rate_time_);
   a.get("ed.recent", recent_);
   check_loaded(a);
-  sync_time_ = -1;
+  sync_time_ = -1, spins_synced_ = false;
 }
 
 void EventDrivenBackend::check_loaded(ArchiveReader& a) const {

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "core/archive.hpp"
 #include "core/spring_dashpot.hpp"
 #include "eventdriven/ed_backend.hpp"
 #include "helpers.hpp"
@@ -138,4 +139,39 @@ TEST_CASE("minimum rebound: a tilted gentle contact parts at rest_speed, the kic
   CHECK(parting == Approx(s.rest_speed).epsilon(1e-9));
   CHECK(q.vx[0] + q.vx[1] == Approx(0.8 * approach).epsilon(1e-9));  // momentum kept
   CHECK(q.vz[0] + q.vz[1] == Approx(tilt * approach).epsilon(1e-9));
+}
+
+TEST_CASE("the sample state carries the spins a collision leaves, and a loaded checkpoint's",
+          "[ed][parameters]") {
+  // The state is synced once before the collision, so a sync that kept its earlier spins would show here.
+  const double v = 0.1, slip = 0.04;
+  for (double beta : {0.3, -1.0}) {
+    Scene s = ed_scene(2);
+    s.beta = s.beta_wall = beta;
+    const State before = pair_state(s, v, slip);
+    EventDrivenBackend b(s, before);
+    CHECK(b.state().wz[0] == before.wz[0]);
+    b.advance_to(1e-6);
+    REQUIRE(b.counters()["pair_collisions"] == 1);
+    const State& q = b.state();
+    // Rough: u_t -> -beta u_t, shared between spin and translation. Smooth: spins untouched.
+    const double slip_after = (q.vy[0] - q.vy[1]) + s.R * (q.wz[0] + q.wz[1]);
+    CHECK(slip_after == Approx(-beta * slip).epsilon(1e-8));
+    if (beta == -1.0)
+      CHECK(q.wz[0] == before.wz[0]);
+    else
+      CHECK(std::abs(q.wz[0] - before.wz[0]) > 1e-3 * before.wz[0]);
+
+    // Into a backend built from another state (spins zero), synced before the load.
+    ArchiveWriter writer;
+    b.save(writer);
+    State other = before;
+    other.wx.setZero(), other.wy.setZero(), other.wz.setZero();
+    EventDrivenBackend resumed(s, other);
+    CHECK(resumed.state().wz[0] == 0.0);
+    ArchiveReader reader(writer.bytes(), "in memory");
+    resumed.load(reader);
+    CHECK(resumed.state().wz[0] == q.wz[0]);
+    CHECK(resumed.state().wz[1] == q.wz[1]);
+  }
 }
