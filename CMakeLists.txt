@@ -58,8 +58,25 @@ endif()
 if(SHAKER_SANITIZE)
   # SHAKER_CHECKS: the debug-build invariant checks (event-driven consistency after every advance) run too.
   add_compile_definitions(SHAKER_CHECKS)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Eigen picks its allocator by __SANITIZE_ADDRESS__; instrumented and plain files share Eigen arrays, so
+  # every file is told the same (otherwise an array allocated in one is freed wrongly in the other).
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=0)
   add_link_options(-fsanitize=address,undefined)
+endif()
+# The sanitizers instrument shaker's own code (its libraries, the command and the in-process tests), not
+# Catch2's main or the tests that only drive the shaker process: those find nothing and cost build time.
+function(shaker_instrument target)
+  if(SHAKER_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=undefined)
+  endif()
+endfunction()
+
+# ccache when it is installed (a rebuild after a branch switch or a fresh clone of the same tree is then
+# mostly cache hits); never required.
+find_program(SHAKER_CCACHE ccache)
+if(SHAKER_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SHAKER_CCACHE})
 endif()
 
 # The git revision goes into every summary.json and checkpoint: read at every build, not at configure time
@@ -91,14 +108,21 @@ if(SHAKER_PYTHON AND NOT SHAKER_SANITIZE)
   endif()
 endif()
 
+enable_testing()
 add_subdirectory(core)
 add_subdirectory(softsphere)
 add_subdirectory(eventdriven)
 add_subdirectory(apps)
-add_subdirectory(bench)
+# The benchmarks are not in the default build: `cmake --build --preset release --target benchmarks`, or
+# SHAKER_BENCHMARKS=ON. Their smoke runs are the CTest label bench (ctest --preset bench).
+option(SHAKER_BENCHMARKS "Build the benchmarks with the default target" OFF)
+if(SHAKER_BENCHMARKS)
+  add_subdirectory(bench)
+else()
+  add_subdirectory(bench EXCLUDE_FROM_ALL)
+endif()
 if(SHAKER_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
-enable_testing()
 add_subdirectory(tests)

@@ -15,3 +15,6 @@ target_compile_definitions(shaker_commands PRIVATE SHAKER_FIGURES_DIR="${PROJECT
 add_executable(shaker shaker.cpp)
 target_link_libraries(shaker PRIVATE shaker_commands)
 set_target_properties(shaker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+foreach(target shaker_runtime shaker_commands shaker)
+  shaker_instrument(${target})
+endforeach()

@@ -4,7 +4,6 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "apps/backend_registry.hpp"
@@ -16,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/input_file.hpp"
+#include "core/json_records.hpp"
 #include "core/memory_budget.hpp"
 #include "core/number_format.hpp"
 #include "core/run_fields.hpp"
@@ -111,15 +111,6 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   if (!options.out_dir.empty()) lock = DirectoryLock(options.out_dir, "--out");
   RunSummary r = run_scene(*backend, scene, options);
   return report_run(r, *backend, scene, options, p.vm.count("json") > 0);
-}
-
-std::string run_summary_json(const RunSummary& r, const std::string& backend) {
-  nlohmann::json j = {{"backend", backend}, {"samples", r.samples}};
-  for (const RunField& f : run_fields())
-    if (f.json) j[f.json] = f.value(r);
-  for (auto& [k, v] : r.counters) j[k] = v;
-  for (const auto& [rate, value] : measured_rates(r.counters, r.wall_seconds)) j["speed"][rate.json] = value;
-  return j.dump(2);
 }
 
 int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, const RunOptions& options,

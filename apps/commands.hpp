@@ -19,8 +19,6 @@ int command_compare(const std::vector<std::string>& args);
 int command_phase_diagram(const std::vector<std::string>& args);
 int command_reproduce(const std::vector<std::string>& args);
 
-// What `run --json` prints, and the Python module's run() returns: the run's fields, counters and rates.
-std::string run_summary_json(const RunSummary& r, const std::string& backend);
 // What `laws --json` prints (with measure: also a pair collision and a plate impact integrated at dt).
 std::string laws_json(const Scene& scene, bool measure);
 

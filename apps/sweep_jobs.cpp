@@ -7,7 +7,6 @@
 #include <iomanip>
 #include <iostream>
 #include <mutex>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "apps/backend_registry.hpp"
@@ -18,6 +17,7 @@
 #include "core/directory_lock.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/json_records.hpp"
 #include "core/memory_budget.hpp"
 #include "core/number_format.hpp"
 #include "core/run.hpp"
@@ -257,13 +257,9 @@ int resume_sweep_directory(const std::string& dir, int threads) {
       const std::string seed_dir = e.path().string();
       if (!e.is_directory() || e.path().filename().string().rfind("seed_", 0) != 0) continue;
       if (!fs::exists(seed_dir + "/fit.json")) continue;
-      std::ifstream in(seed_dir + "/fit.json");
-      const auto j = nlohmann::json::parse(in);
-      std::vector<std::string> keys;
-      for (const auto& [key, value] : j.at("scene").items())
-        keys.push_back(key + "=" + value.get<std::string>());
-      const std::string backend = j.at("backend").get<std::string>();
-      SweepJob job{"", backend, default_scene(keys), {}, seed_dir};
+      const FitOrigin origin = read_fit_origin(seed_dir + "/fit.json");
+      const std::string backend = origin.backend;
+      SweepJob job{"", backend, default_scene(origin.scene_keys), {}, seed_dir};
       job.label = backend + " seed " + std::to_string(job.scene.seed);
       rows.push_back(read_finished_sweep(job));
       table.push_back(std::move(job));

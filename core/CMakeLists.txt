@@ -1,5 +1,5 @@
 add_library(shaker_core
-  atomic_file.cpp build_info.cpp cell_grid.cpp directory_lock.cpp drive.cpp fit.cpp initial_state.cpp layer_observer.cpp memory_budget.cpp number_format.cpp observers.cpp sweep.cpp progress.cpp run.cpp run_fields.cpp
+  atomic_file.cpp build_info.cpp cell_grid.cpp directory_lock.cpp drive.cpp fit.cpp initial_state.cpp json_records.cpp layer_observer.cpp memory_budget.cpp number_format.cpp observers.cpp sweep.cpp progress.cpp run.cpp run_fields.cpp
   phase_profile.cpp scene.cpp
   spring_dashpot.cpp xyz_io.cpp)
 target_include_directories(shaker_core PUBLIC ${PROJECT_SOURCE_DIR})
@@ -8,3 +8,4 @@ target_compile_definitions(shaker_core PRIVATE SHAKER_BUILD_TYPE="${CMAKE_BUILD_
 target_include_directories(shaker_core PRIVATE ${PROJECT_BINARY_DIR}/generated)
 add_dependencies(shaker_core shaker_revision)
 set_source_files_properties(build_info.cpp PROPERTIES COMPILE_DEFINITIONS "SHAKER_VERSION=\"${PROJECT_VERSION}\"")
+shaker_instrument(shaker_core)

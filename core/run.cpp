@@ -9,46 +9,21 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
 #include "core/build_info.hpp"
 #include "core/drive.hpp"
+#include "core/json_records.hpp"
 #include "core/phase_profile.hpp"
 #include "core/progress.hpp"
 #include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
 #include "core/xyz_io.hpp"
 
-#ifndef SHAKER_BUILD_TYPE
-#define SHAKER_BUILD_TYPE "unknown"
-#endif
-
 namespace shaker {
 
 namespace {
-
-// summary.json's "speed": the rates of core/run_fields over the run's wall time.
-// summary.json's layout; raised when a key is renamed or removed (adding one keeps it).
-constexpr int kSummarySchemaVersion = 1;
-
-// Counts as integers, measures as numbers (run_fields.hpp's is_count).
-nlohmann::json counters_json(const Counters& counters) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [name, value] : counters)
-    if (is_count(name) && value == std::floor(value) && std::abs(value) < 0x1p53)
-      j[name] = static_cast<long long>(value);
-    else
-      j[name] = value;
-  return j;
-}
-
-nlohmann::json speed_json(const RunSummary& r) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [rate, value] : measured_rates(r.counters, r.wall_seconds)) j[rate.json] = value;
-  return j;
-}
 
 struct CycleRow {
   double cycle, time, gamma, t_h, t_v, kurtosis, z_max;
@@ -88,10 +63,6 @@ std::ofstream open_trajectory(const std::string& path, long frames, int n) {
   return std::ofstream(path, std::ios::binary | std::ios::app);
 }
 
-nlohmann::json histogram_json(const Histogram& h) {
-  return {{"centres", h.centres}, {"density", h.density}};
-}
-
 void write_outputs(const std::string& dir, Backend& backend, const Scene& scene, const RunSummary& r,
                    const VelocityObserver& obs, const PhaseProfile& phases, const std::vector<CycleRow>& rows,
                    const RunOptions& options) {
@@ -108,46 +79,10 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
   write_atomically(dir + "/phase_resolved.csv", [&](std::ostream& out) { phases.write_csv(out); });
   write_xyz_file(dir + "/final.xyz", backend.state(), frame_comment(Drive(scene), scene.nu, backend.time()));
 
-  nlohmann::json j;
-  j["schema_version"] = kSummarySchemaVersion;
-  j["backend"] = backend.name();
-  for (const RunField& f : run_fields())
-    if (f.json) j[f.json] = f.value(r);
-  j["samples"] = r.samples;
-  const nlohmann::json counters = counters_json(r.counters);
-  for (auto& [k, v] : counters.items()) j[k] = v;
-  j["counters"] = counters;
-  j["speed"] = speed_json(r);
-  j["seed"] = scene.seed;
-  j["N"] = scene.N;
-  j["scene"] = scene.raw;
-  j["resolved"] = {{"R", scene.R},
-                   {"m", scene.m},
-                   {"g", scene.g},
-                   {"Y", scene.Y},
-                   {"gamma_n", scene.gamma_n},
-                   {"gamma_s", scene.gamma_s},
-                   {"nu", scene.nu},
-                   {"Gamma", scene.Gamma},
-                   {"A", scene.amplitude()},
-                   {"rho", scene.rho},
-                   {"L", scene.box_side()},
-                   {"dt", time_step(scene)},
-                   {"samples_per_cycle", scene.samples_per_cycle},
-                   {"e", scene.e},
-                   {"e_wall", scene.e_wall},
-                   {"beta", scene.beta},
-                   {"beta_wall", scene.beta_wall},
-                   {"mu", std::isfinite(scene.mu) ? nlohmann::json(scene.mu) : nlohmann::json(nullptr)}};
-  j["build"] = {{"version", program_version()},
-                {"revision", git_revision()},
-                {"type", SHAKER_BUILD_TYPE},
-                {"compiler", __VERSION__}};
-  j["command"] = options.command_line;
-  j["histogram_vx_over_vrms"] = histogram_json(obs.vx_histogram());
-  j["histogram_vz"] = histogram_json(obs.vz_histogram());
   // summary.json last: its presence marks a complete run directory.
-  write_atomically(dir + "/summary.json", [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+  const std::string summary =
+      summary_json(backend.name(), scene, r, obs.vx_histogram(), obs.vz_histogram(), options.command_line);
+  write_atomically(dir + "/summary.json", [&](std::ostream& out) { out << summary << "\n"; });
 }
 
 }  // namespace

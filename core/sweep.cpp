@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/archive.hpp"
@@ -15,6 +14,7 @@
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/input_file.hpp"
+#include "core/json_records.hpp"
 #include "core/run_fields.hpp"
 
 namespace shaker {
@@ -305,42 +305,8 @@ void write_sweep(const std::string& dir, const std::string& backend, const Scene
     out << sweep_csv_header();
     for (const auto& p : r.points) out << sweep_csv_row(p.gamma, p.run);
   });
-  nlohmann::json j = {{"backend", backend},
-                      {"N", scene.N},
-                      {"seed", scene.seed},
-                      {"gamma_c", r.fit.gamma_c},
-                      {"gamma_c_err", r.fit.gamma_c_err},
-                      {"slope", r.fit.slope},
-                      {"slope_err", r.fit.slope_err},
-                      {"reduced_chi2", r.fit.reduced_chi2},
-                      {"window", {r.fit.gamma_lo, r.fit.gamma_hi}},
-                      {"fit_points", r.fit.points},
-                      {"fit_ok", r.fit.ok},
-                      {"wall_seconds", r.wall_seconds},
-                      {"scene", scene.raw}};
-  write_atomically(dir + "/fit.json", [&](std::ostream& out) { out << j.dump(2) << "\n"; });
-}
-
-SweepResult read_fit_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot read " + path);
-  SweepResult r;
-  try {
-    auto j = nlohmann::json::parse(in);
-    CriticalFit& f = r.fit;
-    f.ok = j.at("fit_ok").get<bool>();
-    f.points = j.at("fit_points").get<int>();
-    if (f.ok) {
-      f.gamma_c = j.at("gamma_c").get<double>(), f.gamma_c_err = j.at("gamma_c_err").get<double>();
-      f.slope = j.at("slope").get<double>(), f.slope_err = j.at("slope_err").get<double>();
-      f.reduced_chi2 = j.at("reduced_chi2").get<double>();
-      f.gamma_lo = j.at("window").at(0).get<double>(), f.gamma_hi = j.at("window").at(1).get<double>();
-    }
-    r.wall_seconds = j.at("wall_seconds").get<double>();
-  } catch (const std::exception& e) {
-    throw InputError(path + ": not a fit.json of shaker (" + std::string(e.what()) + ")");
-  }
-  return r;
+  const std::string fit = fit_json(backend, scene, r);
+  write_atomically(dir + "/fit.json", [&](std::ostream& out) { out << fit << "\n"; });
 }
 
 }  // namespace shaker

@@ -69,8 +69,5 @@ SweepResult resume_sweep(const BackendFactory& make, const std::string& dir);
 // sweep.csv (one row per point) and fit.json into dir.
 void write_sweep(const std::string& dir, const std::string& backend, const Scene& scene,
                  const SweepResult& r);
-// The fit and wall time back from a fit.json that write_sweep wrote (points are not stored there); throws
-// InputError naming the file when it is not one.
-SweepResult read_fit_json(const std::string& path);
 
 }  // namespace shaker

@@ -16,6 +16,7 @@
 #include "core/drive.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/json_records.hpp"
 #include "core/run.hpp"
 #include "core/scene.hpp"
 #include "core/xyz_io.hpp"

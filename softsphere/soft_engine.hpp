@@ -113,11 +113,12 @@ class SoftSphereEngine final : public SoftSphereEngineBase {
     return {&SoftSphereEngine::template step<kRotation, kPlate, kClip, kSpinSlip, kCoulomb>,
             &SoftSphereEngine::template forces<kRotation, kPlate, kClip, kSpinSlip, kCoulomb>};
   }
-  // Entry k is the instance of the flags in k's bits (rotation, plate, clip, spin, Coulomb from the top);
-  // Coulomb without rotation folds onto the instance without it.
+  // Entry k is the instance of the flags in k's bits (rotation, plate, clip, spin, Coulomb from the top).
+  // Spin and Coulomb act only on the tangential force: without rotation they fold onto the instance without
+  // them, so 20 of the 32 entries are distinct instances.
   template <std::size_t... k>
   static constexpr std::array<Kernels, sizeof...(k)> kernel_table(std::index_sequence<k...>) {
-    return {kernels<(k & 16) != 0, (k & 8) != 0, (k & 4) != 0, (k & 2) != 0, (k & 17) == 17>()...};
+    return {kernels<(k & 16) != 0, (k & 8) != 0, (k & 4) != 0, (k & 18) == 18, (k & 17) == 17>()...};
   }
   Kernels kernels_{};
 

@@ -1,15 +1,43 @@
-add_executable(shaker_tests
-  main.cpp test_scene.cpp test_drive.cpp test_initial_state.cpp test_xyz_io.cpp test_observers.cpp
-  test_run.cpp test_spring_dashpot.cpp test_soft_collisions.cpp test_soft_hard_cases.cpp test_cli.cpp
-  test_ed_rules.cpp test_ed_dynamics.cpp test_sweep.cpp test_resume.cpp test_fuzz.cpp test_scale.cpp test_soft_threads.cpp test_soft_precision.cpp
-  test_golden.cpp test_contact_force.cpp test_coulomb_friction.cpp test_collapse_remedies.cpp test_warm_start.cpp test_layer_observables.cpp
-  test_contact_order.cpp test_time_averages.cpp test_ed_parameters.cpp test_bulk_regression.cpp
+# Two test executables on one Catch2 main:
+#   shaker_tests      the in-process tests (physics, readers, rules, the event calendar): built like the code
+#                     they test, and instrumented under the sanitizers;
+#   shaker_cli_tests  the tests that drive the shaker command as a process and read what it writes: -O1, not
+#                     instrumented (under the sanitizers the shaker process they drive is).
+# Every test case is a CTest test.
+include(Catch)
+
+# Catch2's runner, compiled once, unoptimised (it is most of the suite's build time at -O3 and never changes).
+add_library(shaker_catch_main OBJECT main.cpp)
+target_link_libraries(shaker_catch_main PRIVATE Catch2::Catch2)
+target_compile_options(shaker_catch_main PRIVATE -O0 -g0)
+
+set(in_process_tests
+  test_scene.cpp test_drive.cpp test_initial_state.cpp test_xyz_io.cpp test_observers.cpp test_run.cpp
+  test_spring_dashpot.cpp test_soft_collisions.cpp test_soft_hard_cases.cpp test_ed_rules.cpp
+  test_ed_dynamics.cpp test_sweep.cpp test_fuzz.cpp test_soft_threads.cpp test_soft_precision.cpp
+  test_contact_force.cpp test_coulomb_friction.cpp test_collapse_remedies.cpp test_warm_start.cpp
+  test_layer_observables.cpp test_contact_order.cpp test_time_averages.cpp test_ed_parameters.cpp
   test_event_calendar.cpp test_number_format.cpp)
+set(process_tests test_cli.cpp test_resume.cpp test_golden.cpp test_scale.cpp test_bulk_regression.cpp)
+
+add_executable(shaker_tests ${in_process_tests} $<TARGET_OBJECTS:shaker_catch_main>)
 target_link_libraries(shaker_tests PRIVATE shaker_commands Catch2::Catch2)
-target_compile_definitions(shaker_tests PRIVATE SHAKER_BINARY="$<TARGET_FILE:shaker>"
-                                                SHAKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_precompile_headers(shaker_tests PRIVATE <catch2/catch.hpp> <Eigen/Core> <gsl/gsl_rng.h> <cmath> <string>
+                          <vector>)
+shaker_instrument(shaker_tests)
+
+add_executable(shaker_cli_tests ${process_tests} $<TARGET_OBJECTS:shaker_catch_main>)
+target_link_libraries(shaker_cli_tests PRIVATE shaker_core Catch2::Catch2)
+target_compile_options(shaker_cli_tests PRIVATE -O1)
+target_precompile_headers(shaker_cli_tests PRIVATE <catch2/catch.hpp> <nlohmann/json.hpp> <string> <vector>)
+
+foreach(target shaker_tests shaker_cli_tests)
+  target_compile_definitions(${target} PRIVATE SHAKER_BINARY="$<TARGET_FILE:shaker>"
+                                               SHAKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${target} shaker)
+endforeach()
 if(SHAKER_MPI AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
-  target_compile_definitions(shaker_tests PRIVATE SHAKER_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  target_compile_definitions(shaker_cli_tests PRIVATE SHAKER_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 if(SHAKER_OPENMP AND OpenMP_CXX_FOUND)
   target_compile_definitions(shaker_tests PRIVATE SHAKER_TEST_OPENMP)
@@ -18,21 +46,39 @@ endif()
 # (test::kSanitized in tests/helpers.hpp), with the same assertions.
 if(SHAKER_SANITIZE)
   target_compile_definitions(shaker_tests PRIVATE SHAKER_TEST_SANITIZED)
+  target_compile_definitions(shaker_cli_tests PRIVATE SHAKER_TEST_SANITIZED)
 endif()
-add_dependencies(shaker_tests shaker)
-include(Catch)
-# Every test case is a CTest test. Cases tagged [slow] form the labelled slow suite (README: ctest -L slow).
+
+# Which cases each build runs.
+# - Release: everything but [slow] (the labelled slow suite, ctest --preset slow).
+# - Sanitizers: the in-process cases but the [long] ones (long runs checked for their numbers, whose code paths
+#   shorter cases take), and of the process-driving cases those where a memory or undefined-behaviour error
+#   would hide: [resume] (kill -9 and resume, signals, damaged checkpoints, a full disk) and [threads] (sweeps on
+#   two threads).
 # --warn NoTests: a CTest test whose filter matches no case (a name CMake cut at a ";") fails instead of
 # passing with nothing run.
-# Cases tagged [long] are long runs checked for their numbers, whose code paths shorter cases also take (the
-# bulk regressions, the golden reproduce --quick): the release suite runs them, the sanitizer suite, 5-10 times
-# slower, does not.
 if(SHAKER_SANITIZE)
-  set(default_spec "~[slow]~[long]")
+  set(spec_shaker_tests "~[slow]~[long]")
+  set(spec_shaker_cli_tests "~[slow]~[long][resume],~[slow]~[long][threads]")
 else()
-  set(default_spec "~[slow]")
+  set(spec_shaker_tests "~[slow]")
+  set(spec_shaker_cli_tests "~[slow]")
 endif()
-catch_discover_tests(shaker_tests TEST_SPEC "${default_spec}" EXTRA_ARGS --warn NoTests)
+# Cases tagged [two_cores] run two threads or processes: they reserve both processors, so that ctest -j2 does
+# not run a second case beside them on the project's 2-core machine.
+foreach(target shaker_tests shaker_cli_tests)
+  set(one_core "")
+  set(two_cores "")
+  string(REPLACE "," ";" alternatives "${spec_${target}}")
+  foreach(alternative ${alternatives})
+    list(APPEND one_core "${alternative}~[two_cores]")
+    list(APPEND two_cores "${alternative}[two_cores]")
+  endforeach()
+  string(REPLACE ";" "," one_core "${one_core}")
+  string(REPLACE ";" "," two_cores "${two_cores}")
+  catch_discover_tests(${target} TEST_SPEC "${one_core}" EXTRA_ARGS --warn NoTests)
+  catch_discover_tests(${target} TEST_SPEC "${two_cores}" EXTRA_ARGS --warn NoTests PROPERTIES PROCESSORS 2)
+endforeach()
 # Discovered only while some case carries the tag: Catch warns of an empty discovery at every build.
 file(GLOB test_sources "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 set(slow_cases "")
@@ -51,3 +97,8 @@ if(SHAKER_BUILD_PYTHON)
   set_tests_properties(python_module PROPERTIES ENVIRONMENT
                        "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SHAKER_BINARY=$<TARGET_FILE:shaker>;PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# The longest cases start first: CTest orders by COST, which tests/schedule.tsv gives from a measured run
+# (scripts/test-schedule writes it). A fresh clone has no cost history of its own, and CTest's own history
+# cannot hold names with spaces. Names the file does not know start after those it does.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/schedule.cmake)

@@ -150,7 +150,7 @@ TEST_CASE("laws --json has the keys scripts rely on", "[cli]") {
 TEST_CASE(
     "reproduce --quick on a tiny layer writes the report, the ramps, the maps and every figure with its "
     "caption",
-    "[cli][sweep]") {
+    "[cli][sweep][two_cores]") {
   std::string dir = temp("reproduce");
   Result r = shell(
       "reproduce --quick --jobs 2 --set N=64 --set equilibrate_cycles=2 --set average_cycles=3 --out " + dir);

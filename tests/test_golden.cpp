@@ -1,11 +1,12 @@
 // Golden outputs: every shipped scene on both backends, the laws, a sweep of each kind, a phase diagram and
-// `reproduce --quick`, compared byte for byte with the files under tests/golden/. A refactor must leave them
+// `reproduce --quick`, compared byte for byte with the files under tests/golden/; a failure names the file
+// and shows its first differing lines. A refactor must leave them
 // alone; a change meant to move numbers regenerates them (scripts/update_golden) and says why in its commit.
 //
 // What legitimately differs between two runs is normalised away before comparing: wall-clock times, the
 // command line, the build block, summary.json's speed, a CSV's wall_seconds column, and the temporary
-// directory's name. Files over 24 KiB are compared by a 64-bit FNV-1a digest and their size, so that the
-// repository holds no megabytes of coordinates.
+// directory's name. Files over 24 KiB are compared by 64-bit FNV-1a digests of 16-line blocks and their size,
+// so that the repository holds no megabytes of coordinates.
 #include <unistd.h>
 
 #include <algorithm>
@@ -115,17 +116,65 @@ std::string normalise(const fs::path& file, const std::string& content, const st
   return content;
 }
 
-std::string digest(const std::string& bytes) {
-  unsigned long long h = 1469598103934665603ull;
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "fnv1a64 %016llx size %zu\n", h, bytes.size());
-  return buf;
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
 }
 
+// A large file's digest: one line per block of kDigestBlock lines, so that a failure can say where the
+// file first differs and show those lines.
+constexpr size_t kDigestBlock = 16;
+std::string digest(const std::string& text) {
+  const auto lines = lines_of(text);
+  std::string out;
+  for (size_t first = 0; first < lines.size(); first += kDigestBlock) {
+    const size_t last = std::min(lines.size(), first + kDigestBlock);
+    unsigned long long h = 1469598103934665603ull;
+    for (size_t k = first; k < last; ++k)
+      for (unsigned char c : lines[k] + "\n") h = (h ^ c) * 1099511628211ull;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "lines %zu-%zu fnv1a64 %016llx\n", first + 1, last, h);
+    out += buf;
+  }
+  return out + "size " + std::to_string(text.size()) + "\n";
+}
+
+// Where a produced file first departs from its golden copy, with the lines around it. For a digest, the
+// golden lines are not stored: the block's range and the produced lines in it.
+std::string first_difference(const std::string& expected, const std::string& produced,
+                             const std::string* produced_text) {
+  const auto want = lines_of(expected), got = lines_of(produced);
+  size_t k = 0;
+  while (k < want.size() && k < got.size() && want[k] == got[k]) ++k;
+  auto line = [](const std::vector<std::string>& v, size_t at) {
+    return at < v.size() ? v[at] : std::string("(end of file)");
+  };
+  std::ostringstream out;
+  if (produced_text) {
+    const auto text = lines_of(*produced_text);
+    const size_t first = k * kDigestBlock, last = std::min(text.size(), first + kDigestBlock);
+    out << "first differing block: lines " << first + 1 << "-" << last << " (golden " << line(want, k)
+        << "); produced lines there:\n";
+    for (size_t m = first; m < last; ++m) out << "  " << m + 1 << ": " << text[m] << "\n";
+    return out.str();
+  }
+  out << "first difference at line " << k + 1 << "\n";
+  for (size_t m = k >= 2 ? k - 2 : 0; m < k; ++m) out << "    " << m + 1 << ": " << want[m] << "\n";
+  out << "  golden   " << k + 1 << ": " << line(want, k) << "\n";
+  out << "  produced " << k + 1 << ": " << line(got, k) << "\n";
+  return out.str();
+}
+
+struct Tree {
+  std::map<std::string, std::string> files;  // relative path -> normalised text, or its digest
+  std::map<std::string, std::string> large;  // digested files' normalised text, for the failure message
+};
+
 // Every comparable file under root, by relative path, normalised (large ones as digests).
-std::map<std::string, std::string> comparable_tree(const fs::path& root, bool skip_point_dirs) {
-  std::map<std::string, std::string> files;
+Tree comparable_tree(const fs::path& root, bool skip_point_dirs) {
+  Tree tree;
   for (const auto& entry : fs::recursive_directory_iterator(root)) {
     if (!entry.is_regular_file()) continue;
     const fs::path rel = fs::relative(entry.path(), root);
@@ -137,12 +186,14 @@ std::map<std::string, std::string> comparable_tree(const fs::path& root, bool sk
       continue;
     if (skip_point_dirs && rel.string().find("point_") != std::string::npos) continue;
     std::string text = normalise(rel, read(entry.path()), root.string());
-    if (text.size() > 24 * 1024)
-      files[rel.string() + ".digest"] = digest(text);
-    else
-      files[rel.string()] = text;
+    if (text.size() > 24 * 1024) {
+      tree.files[rel.string() + ".digest"] = digest(text);
+      tree.large[rel.string() + ".digest"] = std::move(text);
+    } else {
+      tree.files[rel.string()] = std::move(text);
+    }
   }
-  return files;
+  return tree;
 }
 
 std::map<std::string, std::string> golden_tree(const fs::path& root) {
@@ -181,7 +232,8 @@ void check_golden(const GoldenCase& c) {
   }
   write(out / "stdout.txt", stdout_text);
 
-  const auto produced = comparable_tree(out, c.skip_point_dirs);
+  const Tree tree = comparable_tree(out, c.skip_point_dirs);
+  const auto& produced = tree.files;
   const fs::path golden_dir = fs::path(SHAKER_SOURCE_DIR) / "tests" / "golden" / c.name;
   if (const char* update = std::getenv("SHAKER_UPDATE_GOLDEN"); update && std::string(update) == "1") {
     fs::remove_all(golden_dir);
@@ -194,15 +246,22 @@ void check_golden(const GoldenCase& c) {
   for (const auto& [rel, text] : expected) golden_names.insert(rel);
   CHECK(names == golden_names);
   for (const auto& [rel, text] : produced) {
-    INFO("file " << rel);
     auto it = expected.find(rel);
-    if (it != expected.end()) CHECK(text == it->second);
+    if (it == expected.end() || text == it->second) continue;
+    auto large = tree.large.find(rel);
+    FAIL_CHECK(
+        "file " << rel << " differs from tests/golden/" << c.name << "/" << rel << "\n"
+                << first_difference(it->second, text, large == tree.large.end() ? nullptr : &large->second));
   }
   fs::remove_all(out);
 }
 
-const std::vector<std::string> kScenes = {"default",     "paper", "paper_e095", "ramp",
-                                          "single_ball", "tiny",  "cluster"};
+// Only what differs: paper.ini is the built-in default field for field (test_scene), paper_e095 places the
+// default's layer, and every scene but paper_e095 keeps the default's contact law and time step.
+const std::vector<std::string> kRunScenes = {"default",     "paper_e095", "ramp",
+                                             "single_ball", "tiny",       "cluster"};
+const std::vector<std::string> kLayerScenes = {"default", "ramp", "single_ball", "tiny", "cluster"};
+const std::vector<std::string> kLawScenes = {"default", "paper_e095"};
 
 std::string scene_path(const std::string& scene) {
   return scene == "default" ? "default" : "{SCENES}/" + scene + ".ini";
@@ -211,7 +270,7 @@ std::string scene_path(const std::string& scene) {
 }  // namespace
 
 TEST_CASE("golden: a short run of every shipped scene on both backends", "[golden]") {
-  for (const std::string& scene : kScenes)
+  for (const std::string& scene : kRunScenes)
     for (const char* backend : {"soft", "ed"}) {
       // N = 200 keeps the files small; single_ball keeps its one sphere; tiny also writes snapshots.
       std::string n = scene == "single_ball" ? "" : " --set N=200";
@@ -224,9 +283,11 @@ TEST_CASE("golden: a short run of every shipped scene on both backends", "[golde
 }
 
 TEST_CASE("golden: initial states and contact laws of every shipped scene", "[golden]") {
-  for (const std::string& scene : kScenes) {
+  for (const std::string& scene : kLayerScenes) {
     std::string n = scene == "single_ball" ? "" : " --set N=200";
     check_golden({"init_" + scene, "init " + scene_path(scene) + n + " -o {OUT}/initial.xyz"});
+  }
+  for (const std::string& scene : kLawScenes) {
     check_golden({"laws_" + scene, "laws " + scene_path(scene) + " --json --measure"});
     check_golden({"laws_text_" + scene, "laws " + scene_path(scene)});
   }
@@ -252,6 +313,6 @@ TEST_CASE("golden: compare and a small phase diagram", "[golden]") {
                 true});
 }
 
-TEST_CASE("golden: reproduce --quick (N = 400)", "[golden][long]") {
+TEST_CASE("golden: reproduce --quick (N = 400)", "[golden][long][two_cores]") {
   check_golden({"reproduce_quick", "reproduce --quick --jobs 2 --set N=400 --out {OUT}/rq", true, true});
 }

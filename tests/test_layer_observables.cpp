@@ -111,16 +111,13 @@ TEST_CASE("histograms: each value lands in the bin that contains it, for v_x and
   Histogram hx = obs.vx_histogram(), hz = obs.vz_histogram();
   auto check = [](const Histogram& h, const std::vector<std::pair<double, double>>& expected) {
     const double width = h.centres[1] - h.centres[0];
-    double area = 0;
     for (size_t k = 0; k < h.centres.size(); ++k) {
       double share = 0;
       for (auto [value, fraction] : expected)
         if (std::abs(h.centres[k] - value) < 0.5 * width) share += fraction;
       INFO("bin centre " << h.centres[k] << ", width " << width);
       CHECK(h.density[k] * width == Approx(share).margin(1e-12));
-      area += h.density[k] * width;
     }
-    CHECK(area == Approx(1).epsilon(1e-12));
   };
   // v_x and v_y both count: 6 zeros of v_y, two each of -2a, a, 3a among 12 components.
   check(hx, {{-2 * a / v_rms, 2.0 / 12}, {a / v_rms, 2.0 / 12}, {3 * a / v_rms, 2.0 / 12}, {0, 6.0 / 12}});

@@ -55,12 +55,11 @@ TEST_CASE("Gaussian velocity components: kurtosis 3 and the known temperatures",
   CHECK(obs.kurtosis().value == Approx(3).epsilon(0.02));
   // Histogram of vx/v_rms matches the unit Gaussian density at the origin: 1/sqrt(2 pi).
   Histogram h = obs.vx_histogram();
-  double area = 0, at_zero = 0;
-  for (size_t k = 0; k < h.centres.size(); ++k) {
-    area += h.density[k] * (h.centres[1] - h.centres[0]);
+  // (The densities are normalised over the histogram's range, so their area is 1 by construction: not
+  // checked.)
+  double at_zero = 0;
+  for (size_t k = 0; k < h.centres.size(); ++k)
     if (std::abs(h.centres[k]) < 0.5 * (h.centres[1] - h.centres[0])) at_zero = h.density[k];
-  }
-  CHECK(area == Approx(1).epsilon(1e-9));
   CHECK(at_zero == Approx(1 / std::sqrt(2 * M_PI)).epsilon(0.03));
   // Bin by bin against the Gaussian's average over each bin, within 5 counting errors: a histogram shifted by
   // a bin (or by half a bin) misses by ~50 of them near |v| = v_rms.

@@ -100,7 +100,8 @@ std::vector<std::string> run_args(const std::string& backend, const std::string&
 }
 }  // namespace
 
-TEST_CASE("SIGKILL at a random moment, then resume: bit-identical to the uninterrupted run", "[resume]") {
+TEST_CASE("SIGKILL at a random moment, then resume: bit-identical to the uninterrupted run",
+          "[resume][two_cores]") {
   std::mt19937 rng(12345);
   for (const char* backend : {"soft", "ed"}) {
     INFO(backend);
@@ -217,7 +218,9 @@ TEST_CASE("SIGINT, SIGTERM and SIGHUP write a checkpoint and exit cleanly, and r
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     kill(pid, sig);
     int status = wait_for(pid);
-    if (status == 0) continue;  // finished before the signal
+    // A run that ended before the signal checks nothing: it must not pass as a checked one.
+    INFO("signal " << sig << ": exit status " << status);
+    REQUIRE(status != 0);
     CHECK(status == 128 + sig);
     REQUIRE(fs::exists(dir + "/checkpoint.bin"));
     CHECK_FALSE(fs::exists(dir + "/summary.json"));
@@ -311,7 +314,7 @@ TEST_CASE("a sweep point interrupted by SIGINT resumes at its own Gamma", "[resu
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   kill(pid, SIGINT);
   const int status = wait_for(pid);
-  if (status == 0) return;        // finished before the signal
+  REQUIRE(status != 0);  // the sweep must still have been running: otherwise nothing below is checked
   CHECK(status == 128 + SIGINT);  // as run exits on a signal; it used to exit 3, as for a watchdog
   REQUIRE(fs::exists(point + "/checkpoint.bin"));
   // The sweep's table holds the finished point already, marked incomplete: the header and Gamma = 1.
@@ -340,6 +343,7 @@ TEST_CASE("a run started from a state file too dense for the random layout resum
   const std::string state = temp("dense_state.xyz");
   REQUIRE(wait_for(spawn({"init", "default", "--set", "N=400", "--set", "rho=0.6", "--set", "layout=lattice",
                           "-o", state})) == 0);
+  int interrupted = 0;
   for (const char* backend : {"soft", "ed"}) {
     INFO(backend);
     const std::string dir = temp(std::string("dense_") + backend), reference = dir + "_ref";
@@ -358,13 +362,15 @@ TEST_CASE("a run started from a state file too dense for the random layout resum
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     kill(pid, SIGINT);
-    if (wait_for(pid) == 0) continue;  // finished before the signal
+    REQUIRE(wait_for(pid) == 128 + SIGINT);  // interrupted, not finished before the signal
+    ++interrupted;
     REQUIRE(fs::exists(dir + "/checkpoint.bin"));
     REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
     CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
     CHECK(comparable_summary(dir) == comparable_summary(reference));
     fs::remove_all(dir), fs::remove_all(reference);
   }
+  CHECK(interrupted == 2);
   fs::remove(state);
 }
 
@@ -432,6 +438,7 @@ TEST_CASE("an interrupted sweep resumes as a sweep, to the uninterrupted sweep's
       {{"sweep", ramp, "--mode", "ramp", "--set", kSanitized ? "N=120" : "N=300", "--seeds", "1", "--jobs",
         "1"},
        "point_01_Gamma_0.942"}};
+  int interrupted = 0;
   for (const auto& c : cases) {
     INFO(c.args[2] + " " + c.args[3] + " " + c.args[4]);
     const std::string dir = temp("sweep_resume"), reference = dir + "_ref";
@@ -447,7 +454,8 @@ TEST_CASE("an interrupted sweep resumes as a sweep, to the uninterrupted sweep's
     REQUIRE_FALSE(ended);
     std::this_thread::sleep_for(std::chrono::milliseconds(30));
     kill(pid, SIGINT);
-    if (wait_for(pid) == 0) continue;  // finished before the signal
+    REQUIRE(wait_for(pid) == 128 + SIGINT);  // interrupted, not finished before the signal
+    ++interrupted;
     REQUIRE(fs::exists(dir + "/seed_1/sweep_checkpoint.bin"));
     CHECK_FALSE(fs::exists(dir + "/seed_1/fit.json"));
     REQUIRE(wait_for(spawn({"resume", dir})) == 0);
@@ -470,6 +478,7 @@ TEST_CASE("an interrupted sweep resumes as a sweep, to the uninterrupted sweep's
     CHECK(wait_for(spawn({"resume", dir})) == 2);
     fs::remove_all(dir), fs::remove_all(reference);
   }
+  CHECK(interrupted == static_cast<int>(cases.size()));
 }
 
 TEST_CASE("a full disk during snapshots and checkpoints leaves nothing half-written, and resume is exact",

@@ -107,7 +107,8 @@ const std::string sweep_args =
 
 }  // namespace
 
-TEST_CASE("sweep --jobs 2 writes the serial command's output, seed for seed bit for bit", "[scale]") {
+TEST_CASE("sweep --jobs 2 writes the serial command's output, seed for seed bit for bit",
+          "[scale][two_cores][threads]") {
   std::string serial = temp("serial"), parallel = temp("jobs2");
   Result a = shell(shaker(sweep_args + " --jobs 1 --out " + serial));
   Result b = shell(shaker(sweep_args + " --jobs 2 --out " + parallel));
@@ -126,7 +127,7 @@ TEST_CASE("sweep --jobs 2 writes the serial command's output, seed for seed bit 
 const std::string mpirun =
     std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") + SHAKER_MPIEXEC + " -np 2 ";
 
-TEST_CASE("mpirun -np 2 sweep: rank 0 writes the serial command's output", "[scale][mpi]") {
+TEST_CASE("mpirun -np 2 sweep: rank 0 writes the serial command's output", "[scale][mpi][two_cores]") {
   std::string serial = temp("mpi_serial"), ranks = temp("mpi_ranks");
   Result a = shell(shaker(sweep_args + " --jobs 1 --out " + serial));
   Result b = shell(mpirun + shaker(sweep_args + " --jobs 1 --out " + ranks));
@@ -140,7 +141,7 @@ TEST_CASE("mpirun -np 2 sweep: rank 0 writes the serial command's output", "[sca
   fs::remove_all(ranks);
 }
 
-TEST_CASE("mpirun -np 2 phase-diagram equals the serial one", "[scale][mpi]") {
+TEST_CASE("mpirun -np 2 phase-diagram equals the serial one", "[scale][mpi][two_cores]") {
   std::string grid = std::string("phase-diagram ") + SHAKER_SOURCE_DIR + "/scenes/tiny.ini " +
                      GENERATE(std::string("--rho 0.3,0.45 --nu 60,80"),
                               std::string("--vary gamma_n=150,300 --vary gamma_s=0,100")) +
@@ -159,7 +160,7 @@ TEST_CASE("mpirun -np 2 phase-diagram equals the serial one", "[scale][mpi]") {
 }
 #endif
 
-TEST_CASE("phase-diagram on a tiny grid writes its table, JSON and map", "[scale]") {
+TEST_CASE("phase-diagram on a tiny grid writes its table, JSON and map", "[scale][two_cores]") {
   std::string out = temp("pd");
   Result r = shell(shaker(std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
                           "/scenes/tiny.ini --rho 0.3,0.6 --nu 50,70 --seeds 1,2 --gammas 2,1.2,1,0.8,0.6 "
@@ -204,7 +205,7 @@ TEST_CASE("phase-diagram on a tiny grid writes its table, JSON and map", "[scale
 }
 
 TEST_CASE("a failing grid point is reported with its parameters and the others keep their results",
-          "[scale]") {
+          "[scale][two_cores]") {
   // At 5 Hz, Gamma = 6 means 6 cm amplitude: impacts too fast for Y = 1e7, the overlap watchdog stops it.
   std::string out = temp("pd_fail");
   Result r =
@@ -221,7 +222,7 @@ TEST_CASE("a failing grid point is reported with its parameters and the others k
 }
 
 TEST_CASE("phase-diagram --vary: a map over any two keys, each point the sweep with its keys set",
-          "[scale]") {
+          "[scale][two_cores]") {
   const std::string tiny = std::string(SHAKER_SOURCE_DIR) + "/scenes/tiny.ini",
                     gammas = " --seeds 1 --gammas 2,1.2,1,0.8,0.6 --jobs 1";
   std::string out = temp("pd_vary"), single = temp("pd_single");
@@ -301,16 +302,17 @@ void check_units_written_as_they_finish(const std::string& launcher, const std::
   fs::remove_all(out), fs::remove(pid_file);
 }
 
-TEST_CASE("each sweep's results are on disk as soon as it finishes (two threads)", "[scale]") {
+TEST_CASE("each sweep's results are on disk as soon as it finishes (two threads)",
+          "[scale][two_cores][threads]") {
   check_units_written_as_they_finish("", "--jobs 2");
 }
 #ifdef SHAKER_MPIEXEC
-TEST_CASE("each rank writes its sweeps as they finish (mpirun -np 2)", "[scale][mpi]") {
+TEST_CASE("each rank writes its sweeps as they finish (mpirun -np 2)", "[scale][mpi][two_cores]") {
   check_units_written_as_they_finish(mpirun, "--jobs 1");
 }
 #endif
 
-TEST_CASE("a job array's parts and --collect give the single command's phase diagram", "[scale]") {
+TEST_CASE("a job array's parts and --collect give the single command's phase diagram", "[scale][two_cores]") {
   const std::string grid = std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
                            "/scenes/tiny.ini --rho 0.3,0.45 --nu 60,80 --seeds 1,2 --gammas 2,1,0.8,0.6";
   std::string whole = temp("array_whole"), parts = temp("array_parts");
@@ -332,7 +334,7 @@ TEST_CASE("a job array's parts and --collect give the single command's phase dia
   fs::remove_all(parts);
 }
 
-TEST_CASE("a job array over --vary keys collects to the single command's map", "[scale]") {
+TEST_CASE("a job array over --vary keys collects to the single command's map", "[scale][two_cores]") {
   const std::string grid =
       std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
       "/scenes/tiny.ini --vary gamma_s=0,100 --vary nu=60,80 --seeds 1 --gammas 2,1,0.8,0.6";

@@ -50,12 +50,47 @@ TEST_CASE("default scene carries the paper's parameters in SI units", "[scene]")
 TEST_CASE("shipped paper scene parses to the default", "[scene]") {
   Scene s = load_scene(std::string(SHAKER_SOURCE_DIR) + "/scenes/paper.ini");
   Scene d = default_scene();
+  // Every resolved field: the golden files hold the default scene's outputs only, on this equality.
   CHECK(s.R == d.R);
+  CHECK(s.m == d.m);
+  CHECK(s.g == d.g);
   CHECK(s.Y == d.Y);
   CHECK(s.gamma_n == d.gamma_n);
+  CHECK(s.gamma_s == d.gamma_s);
+  CHECK(s.restitution_target == d.restitution_target);
+  CHECK(s.clip_normal_force == d.clip_normal_force);
+  CHECK(s.tangential_velocity == d.tangential_velocity);
+  CHECK(s.lever_arm == d.lever_arm);
+  CHECK(s.mu == d.mu);
+  CHECK(s.plate == d.plate);
+  CHECK(s.nu == d.nu);
+  CHECK(s.Gamma == d.Gamma);
+  CHECK(s.protocol == d.protocol);
+  CHECK(s.tau == d.tau);
+  CHECK(s.ramp_hold_cycles == d.ramp_hold_cycles);
+  CHECK(s.schedule.empty() == d.schedule.empty());
   CHECK(s.N == d.N);
   CHECK(s.rho == d.rho);
-  CHECK(s.nu == d.nu);
+  CHECK(s.layout == d.layout);
+  CHECK(s.initial_speed == d.initial_speed);
+  CHECK(s.seed == d.seed);
+  CHECK(s.dt == d.dt);
+  CHECK(s.dt_fraction == d.dt_fraction);
+  CHECK(s.skin == d.skin);
+  CHECK(s.precision == d.precision);
+  CHECK(s.equilibrate_cycles == d.equilibrate_cycles);
+  CHECK(s.average_cycles == d.average_cycles);
+  CHECK(s.samples_per_cycle == d.samples_per_cycle);
+  CHECK(s.e == d.e);
+  CHECK(s.e_wall == d.e_wall);
+  CHECK(s.beta == d.beta);
+  CHECK(s.beta_wall == d.beta_wall);
+  CHECK(s.match == d.match);
+  CHECK(s.tc_model == d.tc_model);
+  CHECK(s.tc_model_contact == d.tc_model_contact);
+  CHECK(s.rest_speed == d.rest_speed);
+  CHECK(s.leaning_nz == d.leaning_nz);
+  CHECK(s.parting_fraction == d.parting_fraction);
 }
 
 TEST_CASE("mu: none (the default) is no Coulomb cap, a number is the cap", "[scene]") {

@@ -62,7 +62,7 @@ TEST_CASE("mixed precision: a head-on collision is the double engine's to float 
 }
 
 TEST_CASE("mixed precision: threads are bit-identical to one thread, checkpoints exact",
-          "[soft][precision]") {
+          "[soft][precision][two_cores]") {
   Scene s = default_scene({"N=3000", "Gamma=2", "samples_per_cycle=4", "precision=mixed"});
   auto cycles = [&](SoftSphereBackend& b, int count) {
     for (int k = 0; k < count; ++k) b.advance_to(b.time() + 1 / s.nu);

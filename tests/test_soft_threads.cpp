@@ -46,7 +46,7 @@ void check_identical(const Outcome& a, const Outcome& b) {
 
 }  // namespace
 
-TEST_CASE("threaded soft-sphere runs are the serial run bit for bit", "[soft][threads]") {
+TEST_CASE("threaded soft-sphere runs are the serial run bit for bit", "[soft][threads][two_cores]") {
   struct Case {
     const char* name;
     std::vector<std::string> overrides;

@@ -76,7 +76,8 @@ TEST_CASE("the Gamma_c fit scales its errors by the reduced chi^2 when the point
   gsl_rng_free(rng);
 }
 
-TEST_CASE("a tiny layer through the sweep: T_H falls with Gamma, P_0 in [0, 1], files complete", "[sweep]") {
+TEST_CASE("a tiny layer through the sweep: T_H falls with Gamma, soft spheres settle, files complete",
+          "[sweep]") {
   auto dir = (std::filesystem::temp_directory_path() / ("shaker_sweep_" + std::to_string(getpid()))).string();
   std::filesystem::remove_all(dir);
   for (const char* backend : {"soft", "ed"}) {
@@ -91,11 +92,14 @@ TEST_CASE("a tiny layer through the sweep: T_H falls with Gamma, P_0 in [0, 1], 
     INFO(backend);
     CHECK(r.points[0].run.T_H.value > r.points[3].run.T_H.value);
     CHECK(r.points[0].run.T_H.value > r.points[2].run.T_H.value);
-    for (const auto& p : r.points) {
-      CHECK(p.run.with_plate.value >= 0);
-      CHECK(p.run.with_plate.value <= 1);
-      CHECK(p.gamma == Approx(p.run.gamma));
-    }
+    // Soft spheres: below their Gamma_c (about 0.9) far more of the layer rides the plate at 0.6 than in the
+    // gas at 3 (0.42 against 0.001, as `shaker sweep` prints for this scene). Hard spheres still fly at 0.6
+    // (0.003; their Gamma_c is about 0.5).
+    INFO("P_0 at Gamma = 3: " << r.points[0].run.with_plate.value
+                              << ", at 0.6: " << r.points[3].run.with_plate.value);
+    if (std::string(backend) == "soft")
+      CHECK(r.points[3].run.with_plate.value > r.points[0].run.with_plate.value + 0.1);
+    for (const auto& p : r.points) CHECK(p.gamma == Approx(p.run.gamma));
     CHECK(std::filesystem::exists(o.out_dir + "/sweep.csv"));
     std::ifstream in(o.out_dir + "/fit.json");
     nlohmann::json j = nlohmann::json::parse(in);
