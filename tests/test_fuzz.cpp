@@ -97,6 +97,45 @@ TEST_CASE("scene reader: 10^4 mutated scene files give a valid scene or a one-li
   CHECK(refused > 3000);
 }
 
+namespace {
+// One whitespace-separated field of one line replaced by a value at or just past a limit of the format: the
+// count and the ids at N - 1, N and N + 1, signs, non-numbers. Byte-level mutations almost never write such a
+// value, and an off-by-one in a range check reads past the end of a table only with one.
+std::string mutate_field(const std::string& text, std::mt19937& rng, int n) {
+  const std::vector<std::string> limits = {std::to_string(n - 1),
+                                           std::to_string(n),
+                                           std::to_string(n + 1),
+                                           "0",
+                                           "-1",
+                                           "-0",
+                                           "1e308",
+                                           "nan",
+                                           "inf",
+                                           "2147483648",
+                                           "x"};
+  std::vector<size_t> starts = {0};
+  for (size_t at = text.find('\n'); at != std::string::npos && at + 1 < text.size();
+       at = text.find('\n', at + 1))
+    starts.push_back(at + 1);
+  auto pick = [&](size_t count) { return std::uniform_int_distribution<size_t>(0, count - 1)(rng); };
+  const size_t line = pick(starts.size());
+  const size_t begin = starts[line], end = std::min(text.find('\n', begin), text.size());
+  std::vector<std::pair<size_t, size_t>> fields;
+  for (size_t at = begin; at < end;) {
+    while (at < end && text[at] == ' ') ++at;
+    size_t stop = at;
+    while (stop < end && text[stop] != ' ') ++stop;
+    if (stop > at) fields.emplace_back(at, stop - at);
+    at = stop;
+  }
+  if (fields.empty()) return text;
+  const auto [at, length] = fields[line >= 2 && fields.size() > 1 && pick(2) ? 1 : pick(fields.size())];
+  std::string out = text;
+  out.replace(at, length, limits[pick(limits.size())]);
+  return out;
+}
+}  // namespace
+
 TEST_CASE("state reader: 10^4 mutated state files give a valid state or a one-line InputError", "[fuzz]") {
   Scene scene = default_scene({"N=20", "rho=0.2"});
   std::ostringstream good;
@@ -105,7 +144,8 @@ TEST_CASE("state reader: 10^4 mutated state files give a valid state or a one-li
   std::mt19937 rng(99);
   int accepted = 0, refused = 0;
   for (int k = 0; k < kInputs; ++k) {
-    std::string text = mutate(base, rng);
+    // A third of the inputs change one field to a limit (half the time a sphere's id), the rest bytes.
+    std::string text = k % 3 == 1 ? mutate_field(base, rng, scene.N) : mutate(base, rng);
     if (k % 10 == 0) text = "50000000\n" + text.substr(text.find('\n') + 1);  // claims a huge count
     std::istringstream in(text);
     try {
