@@ -3,6 +3,7 @@
 #include <functional>
 
 #include "core/error.hpp"
+#include "eventdriven/collapse_remedies.hpp"
 #include "eventdriven/ed_backend.hpp"
 #include "softsphere/soft_backend.hpp"
 
@@ -60,6 +61,13 @@ double run_memory_estimate(const std::string& name, const Scene& scene) {
 BackendFactory backend_factory(const std::string& name) {
   Maker make = find(name);
   return [make](const Scene& scene, const State& state) { return make(scene, state); };
+}
+
+std::vector<RemedyKey> remedy_keys(const std::string& name, const Scene& scene) {
+  std::vector<RemedyKey> keys;
+  if (name == "ed")
+    for (const RemedyThreshold& t : remedy_thresholds(scene)) keys.push_back({t.key, t.value});
+  return keys;
 }
 
 }  // namespace shaker

@@ -30,7 +30,6 @@
 #include "core/run_fields.hpp"
 #include "core/spring_dashpot.hpp"
 #include "core/xyz_io.hpp"
-#include "eventdriven/collapse_remedies.hpp"
 
 namespace po = boost::program_options;
 
@@ -252,7 +251,7 @@ int command_reproduce(const std::vector<std::string>& args) {
   };
   // Remedy sensitivity: each event-driven collapse threshold at a tenth and at ten times its default.
   {
-    for (const RemedyThreshold& t : remedy_thresholds(default_scene()))
+    for (const RemedyKey& t : remedy_keys("ed", default_scene()))
       for (double factor : {0.1, 10.0}) {
         std::ostringstream value, tag;
         value.precision(17);

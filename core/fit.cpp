@@ -10,9 +10,8 @@
 
 namespace shaker {
 
-CriticalFit fit_critical_point(const std::vector<double>& gamma, const std::vector<double>& t_h,
-                               const std::vector<double>& t_h_err, double gamma_max, double floor_fraction) {
-  CriticalFit fit;
+std::vector<size_t> critical_window(const std::vector<double>& gamma, const std::vector<double>& t_h,
+                                    double gamma_max, double floor_fraction) {
   const size_t n = gamma.size();
   std::vector<size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -25,6 +24,13 @@ CriticalFit fit_critical_point(const std::vector<double>& gamma, const std::vect
     if (gamma[k] <= gamma_max && t_h[k] >= floor_fraction * t_max) window.push_back(k);
   for (size_t k : order)  // widen upwards to at least 3 points
     if (window.size() < 3 && gamma[k] > gamma_max) window.push_back(k);
+  return window;
+}
+
+CriticalFit fit_critical_point(const std::vector<double>& gamma, const std::vector<double>& t_h,
+                               const std::vector<double>& t_h_err, double gamma_max, double floor_fraction) {
+  CriticalFit fit;
+  const std::vector<size_t> window = critical_window(gamma, t_h, gamma_max, floor_fraction);
   if (window.size() < 3) return fit;
   std::vector<double> x, y, w;
   for (size_t k : window) {

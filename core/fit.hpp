@@ -6,6 +6,7 @@
 // i.e. the gas side of the transition without the collapsed cluster-phase points; widened to the next higher
 // Gamma points until it holds at least 3. Weights are 1/err^2 (errors floored at 1% of the value); when the
 // scatter exceeds the errors (reduced chi^2 > 1) the covariance is scaled by it.
+#include <cstddef>
 #include <vector>
 
 namespace shaker {
@@ -18,6 +19,10 @@ struct CriticalFit {
   int points = 0;
   bool ok = false;
 };
+
+// The indices of the window's points (as above), by increasing Gamma; fewer than 3 when there is no window.
+std::vector<size_t> critical_window(const std::vector<double>& gamma, const std::vector<double>& t_h,
+                                    double gamma_max = 1.2, double floor_fraction = 0.05);
 
 CriticalFit fit_critical_point(const std::vector<double>& gamma, const std::vector<double>& t_h,
                                const std::vector<double>& t_h_err, double gamma_max = 1.2,

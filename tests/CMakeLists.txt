@@ -17,7 +17,7 @@ set(in_process_tests
   test_ed_dynamics.cpp test_sweep.cpp test_fuzz.cpp test_soft_threads.cpp test_soft_precision.cpp
   test_contact_force.cpp test_coulomb_friction.cpp test_collapse_remedies.cpp test_warm_start.cpp
   test_layer_observables.cpp test_contact_order.cpp test_time_averages.cpp test_ed_parameters.cpp
-  test_event_calendar.cpp test_number_format.cpp)
+  test_event_calendar.cpp test_number_format.cpp test_transition_markers.cpp)
 set(process_tests test_cli.cpp test_resume.cpp test_golden.cpp test_scale.cpp test_bulk_regression.cpp)
 
 add_executable(shaker_tests ${in_process_tests} $<TARGET_OBJECTS:shaker_catch_main>)
@@ -88,6 +88,13 @@ foreach(source ${test_sources})
 endforeach()
 if(slow_cases)
   catch_discover_tests(shaker_tests TEST_SPEC "[slow]" TEST_PREFIX "slow:" EXTRA_ARGS --warn NoTests PROPERTIES LABELS slow)
+endif()
+
+# The rooms guard: no source file past 450 lines or function past 80 beyond tests/room_limits.txt, no include
+# that docs/ARCHITECTURE.md forbids; and its self-test, that each of those checks fails on a tree that breaks it.
+if(NOT SHAKER_SANITIZE)
+  add_test(NAME rooms COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-rooms)
+  add_test(NAME rooms_self_test COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-rooms --self-test)
 endif()
 
 # The Python module's tests (pytest), with the release suite: the module is not built under the sanitizers.
