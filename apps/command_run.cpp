@@ -193,8 +193,8 @@ int command_resume(const std::vector<std::string>& args) {
   ArchiveReader archive(read_sealed_file(path, "a checkpoint"), path);
   CheckpointHeader header = read_checkpoint_header(archive);
   Scene scene = default_scene(header.scene_overrides);
-  // Extended: the same run with more averaged cycles; its scene says so, and so does every checkpoint from
-  // here.
+  // Extended: the same run with more averaged cycles; its scene says so, and so does
+  // every checkpoint from here.
   if (extend) scene = with_keys(scene, {"average_cycles=" + exact_value(scene.average_cycles + more)});
   refuse_unless_memory_fits(run_memory_estimate(header.backend, scene),
                             "resume (N = " + std::to_string(scene.N) + ")");

@@ -38,10 +38,10 @@ const char* default_nu = "30,50,70,100";
 // Random sequential addition jams near rho = 0.547; denser grid points start from a lattice, which the
 // Gamma = 6 gas at the top of every schedule melts long before the averaging starts.
 constexpr double rsa_limit = 0.5;
-// From Gamma = 1.4, not 6: with Y = 1e7 s^-2 the hot sparse gas at low frequency drives plate overlaps past
-// the 0.5 R watchdog (Gamma = 6 fails at 30-50 Hz; Gamma = 2 at rho = 0.2, 30 Hz, for one seed in two).
-// Gamma = 1.4 is a gas at every grid point, well above Gamma_c. Down to 0.4: sparse layers lose their gas
-// below 0.5.
+// From Gamma = 1.4, not 6: with Y = 1e7 s^-2 the hot sparse gas at low frequency drives plate overlaps
+// past the 0.5 R watchdog (Gamma = 6 fails at 30-50 Hz; Gamma = 2 at rho = 0.2, 30 Hz, for one seed in
+// two). Gamma = 1.4 is a gas at every grid point, well above Gamma_c. Down to 0.4: sparse layers lose
+// their gas below 0.5.
 const char* default_gammas =
     "1.4,1.2,1.1,1,0.95,0.9,0.86,0.83,0.8,0.78,0.76,0.74,0.72,0.7,0.65,0.6,0.55,0.5,0.45,0.4";
 

@@ -9,9 +9,8 @@ const char* git_revision();
 const char* program_version();
 // The dynamics' version: raised by every change that moves a number of either backend (every deliberate
 // regeneration of tests/golden), so that a checkpoint is refused exactly when resuming it would not continue
-// the same trajectory, and accepted across revisions that leave the numbers alone.
-// 2: event-driven plate clearance after a slow touch; 3: plate departures on the ramp; 4: the resting-flying
-// pair screen.
+// the same trajectory, and accepted across revisions that leave the numbers alone. 2: event-driven plate
+// clearance after a slow touch; 3: plate departures on the ramp; 4: the resting-flying pair screen.
 constexpr int kPhysicsVersion = 4;
 
 }  // namespace shaker

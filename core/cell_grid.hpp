@@ -46,9 +46,9 @@ class CellGrid {
     return {cell_at(cx + 1, cy), cell_at(cx + 1, cy + 1), cell_at(cx, cy + 1), cell_at(cx - 1, cy + 1)};
   }
 
-  // f(j) for every particle j binned (by bin()) in the 3x3 block of cells around `cell`, cell by cell in
-  // neighbour_cells' order and within a cell in the grid's order: the one neighbour walk over binned
-  // particles.
+  // f(j) for every particle j binned (by bin()) in the 3x3 block of cells around `cell`, cell
+  // by cell in neighbour_cells' order and within a cell in the grid's order: the one neighbour
+  // walk over binned particles.
   template <class F>
   void for_each_in_block(int cell, F&& f) const {
     int count;

@@ -1,11 +1,11 @@
 #pragma once
-// Observables computed identically for every backend. T_H = <vx^2 + vy^2>, T_V = 2 <vz^2> and the kurtosis of
-// the horizontal velocity components are time averages, from the backend's exact integrals over each sample
-// interval (core/time_averages.hpp); histograms of vx / v_rms and of vz, and the highest sphere, come from
-// state samples at dithered phases. Errors come from block averaging: the interval series is cut into
-// `blocks` equal consecutive blocks and the error is the standard deviation of the block means over
-// sqrt(blocks) (blocks of >= 1 cycle are long against the velocity correlation time of a few collisions;
-// docs/MODEL.md).
+// Observables computed identically for every backend. T_H = <vx^2 + vy^2>, T_V = 2 <vz^2> and the
+// kurtosis of the horizontal velocity components are time averages, from the backend's exact integrals
+// over each sample interval (core/time_averages.hpp); histograms of vx / v_rms and of vz, and the
+// highest sphere, come from state samples at dithered phases. Errors come from block averaging: the
+// interval series is cut into `blocks` equal consecutive blocks and the error is the standard deviation
+// of the block means over sqrt(blocks) (blocks of >= 1 cycle are long against the velocity correlation
+// time of a few collisions; docs/MODEL.md).
 #include <vector>
 
 #include "core/archive.hpp"

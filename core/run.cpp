@@ -97,8 +97,8 @@ std::string serialize_scene(const Scene& s) {
   return out;
 }
 
-// Format 5: the layout below (4 had no slot within the cycle). The physics version and the writer's revision
-// follow it in the header.
+// Format 6: the layout below (5 had no rate counters from before the run, 4 no slot within the cycle). The
+// physics version and the writer's revision follow it in the header.
 constexpr int kCheckpointFormat = 6;
 std::string checkpoint_format() {
   return "shaker checkpoint " + std::to_string(kCheckpointFormat);

@@ -19,8 +19,8 @@ inline double temperature_ratio(const RunSummary& r) {
 // their unit or ratio in the name (_fraction, _over_R, _s, restitution, dt).
 bool is_count(const std::string& counter);
 
-// Each collapse remedy's share of the collisions it could touch (counters named remedy_NAME_fraction), by
-// NAME.
+// Each collapse remedy's share of the collisions it could touch (counters
+// named remedy_NAME_fraction), by NAME.
 std::vector<std::pair<std::string, double>> remedy_fractions(const Counters& counters);
 
 // One line per collapse remedy that touched more than 1% of the events it could (counters named

@@ -260,8 +260,8 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
     set.fail("rho", "allowed range (0, 0.9069), the close packing of discs");
   set.choice("layout", s.layout, {{"random", InitialLayout::random}, {"lattice", InitialLayout::lattice}});
   set.non_negative("initial_speed", s.initial_speed);
-  // GSL's mt19937 keeps 32 bits of its seed and takes 0 as 4357: a wider range would give equal runs under
-  // different seeds.
+  // GSL's mt19937 keeps 32 bits of its seed and takes 0 as 4357: a wider range would give equal
+  // runs under different seeds.
   set.integer("seed", s.seed, 1, 4294967295LL);
   set.non_negative("dt", s.dt);
   set.range("dt_fraction", s.dt_fraction, 1, 1e7);

@@ -243,8 +243,8 @@ SweepResult sweep_from(const BackendFactory& make, const Scene& base, const Swee
       RunOptions run;
       run.quiet = o.quiet;
       if (!backend) {
-        // Resuming into window `index`: its directory (named by a Gamma only the run knew) holds a
-        // checkpoint.
+        // Resuming into window `index`: its directory (named by a Gamma only the run
+        // knew) holds a checkpoint.
         run.out_dir = window_with_checkpoint(o.out_dir, index);
         if (run.out_dir.empty())
           throw InputError(o.out_dir + ": the ramp's window " + std::to_string(index) +

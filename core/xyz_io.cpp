@@ -57,8 +57,8 @@ void write_xyz(std::ostream& out, const State& s, const std::string& extra_comme
   out << s.size() << "\n";
   std::string header = "Lattice=\"";
   char buf[128];
-  // No ceiling: a cell just above the highest sphere (in whole 10 R, at least 10 R) frames the layer in a
-  // viewer.
+  // No ceiling: a cell just above the highest sphere (in whole 10 R, at least 10 R) frames the
+  // layer in a viewer.
   const double top = s.size() > 0 ? s.z.maxCoeff() + s.radius : 0.0, step = 10 * s.radius;
   const double height = std::max(step, std::ceil(top / step) * step);
   std::snprintf(buf, sizeof buf, "%.17g 0 0 0 %.17g 0 0 0 %.17g", s.box, s.box, height);

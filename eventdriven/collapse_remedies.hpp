@@ -66,8 +66,8 @@ inline double min_rebound_boost(double n_z, double parting_speed, double rest_sp
 // Horizontal parting: putting a sphere on the plate removes its vertical speed and can leave a gentle pair
 // still approaching; it parts horizontally at parting_fraction (scene key, default 1e-6) of rest_speed.
 
-// Every threshold above as a scene key with the value a scene resolves it to: what a sensitivity study
-// varies.
+// Every threshold above as a scene key with the value a scene resolves it to: what
+// a sensitivity study varies.
 struct RemedyThreshold {
   const char* key;
   double value;

@@ -1,11 +1,11 @@
 #pragma once
-// Hard spheres cannot overlap, but a state written by the soft backend carries the overlaps of its contacts
-// (up to its watchdog's 0.5 R). Before the event-driven backend starts from such a state it moves the spheres
-// apart by the smallest means at hand: each overlapping pair is pushed apart symmetrically along its centre
-// line to contact, and a sphere below the plate is lifted onto it, repeated (Gauss-Seidel) until no pair
-// overlaps by more than 1e-10 of the contact distance. A compressed cluster relaxes slowly (its overlaps
-// spread out sweep by sweep), hence the generous budget. Velocities are left alone. What it did is counted in
-// summary.json.
+// Hard spheres cannot overlap, but a state written by the soft backend carries the overlaps of its
+// contacts (up to its watchdog's 0.5 R). Before the event-driven backend starts from such a state it moves
+// the spheres apart by the smallest means at hand: each overlapping pair is pushed apart symmetrically
+// along its centre line to contact, and a sphere below the plate is lifted onto it, repeated
+// (Gauss-Seidel) until no pair overlaps by more than 1e-10 of the contact distance. A compressed cluster
+// relaxes slowly (its overlaps spread out sweep by sweep), hence the generous budget. Velocities are left
+// alone. What it did is counted in summary.json.
 #include <vector>
 
 namespace shaker {

@@ -2,7 +2,7 @@
 // The paper's contact law as two evaluators, pair and plate, sharing one parameter set: a linear spring
 // Y delta and a normal dashpot gamma_n on the approach speed, a viscous tangential force gamma_s on the slip,
 // all per unit mass of one sphere. core/spring_dashpot.hpp has the law's closed forms (restitution, contact
-// time); the loops in soft_backend.cpp gather positions and predicted velocities and hand them here, so the
+// time); the loops in soft_engine.cpp gather positions and predicted velocities and hand them here, so the
 // law never sees an array, the neighbour list or the integrator.
 //
 // Second order through contact onset and end. The integrator applies the force at step t_k as the impulse of

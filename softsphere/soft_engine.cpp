@@ -273,8 +273,8 @@ void SoftSphereEngine<Real>::band_forces(const ThreadBand& band,
     auto add = [acts](Real * a, int k, double value) __attribute__((always_inline)) {
       a[k] = acts ? static_cast<Real>(a[k] + value) : a[k];
     };
-    // Only the band's own spheres are written (another thread owns the rest): a branch, but a predictable
-    // one.
+    // Only the band's own spheres are written (another thread owns the rest): a branch,
+    // but a predictable one.
     if (i >= lo && i < hi) {
       if constexpr (kRotation) add(bx, i, f.tx), add(by, i, f.ty), add(bz, i, f.tz);
       add(ax, i, f.fx), add(ay, i, f.fy), add(az, i, f.fz);

@@ -1,10 +1,10 @@
-// Bulk regression: the gas at Gamma = 2 (T_H, T_V, kurtosis) on both backends and a small layer's Gamma_c,
-// against references measured over other seeds (tests/bulk_reference.json, written by
-// scripts/bulk_reference). The test's own seeds are disjoint from the reference's, so the difference of the
-// two means scatters by sd sqrt(1/n_test + 1/n_reference), sd the measured scatter over seeds; 4 of those is
-// the tolerance. It is below 3% of every quantity (checked here), so a 3% change of the physics fails. The
-// matched event-driven gas is also held against the soft one: its T_H within the gap the accuracy benchmark
-// measures.
+// Bulk regression: the gas at Gamma = 2 (T_H, T_V, kurtosis) on both backends and a small layer's
+// Gamma_c, against references measured over other seeds (tests/bulk_reference.json, written by
+// scripts/bulk_reference). The test's own seeds are disjoint from the reference's, so the difference of
+// the two means scatters by sd sqrt(1/n_test + 1/n_reference), sd the measured scatter over seeds; 4 of
+// those is the tolerance. It is below 3% of every quantity (checked here), so a 3% change of the
+// physics fails. The matched event-driven gas is also held against the soft one: its T_H within the gap
+// the accuracy benchmark measures.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>

@@ -41,8 +41,8 @@ PairOutcome collide_pair_through_backend(const Scene& s) {
   return {(q.vx[1] - q.vx[0]) / v, ((q.vy[0] - q.vy[1]) + s.R * (q.wz[0] + q.wz[1])) / slip};
 }
 
-// One sphere a hair above the still plate, falling at 0.5 m/s and slipping along x at 0.1 m/s (half from
-// spin).
+// One sphere a hair above the still plate, falling at 0.5 m/s and slipping along x at 0.1
+// m/s (half from spin).
 PairOutcome bounce_on_plate_through_backend(Scene s) {
   s.plate = true, s.g = 9.8, s.Gamma = 0;
   State st = empty_state(s);

@@ -55,8 +55,8 @@ TEST_CASE("Gaussian velocity components: kurtosis 3 and the known temperatures",
   CHECK(obs.kurtosis().value == Approx(3).epsilon(0.02));
   // Histogram of vx/v_rms matches the unit Gaussian density at the origin: 1/sqrt(2 pi).
   Histogram h = obs.vx_histogram();
-  // (The densities are normalised over the histogram's range, so their area is 1 by construction: not
-  // checked.)
+  // (The densities are normalised over the histogram's range, so their area is 1
+  // by construction: not checked.)
   double at_zero = 0;
   for (size_t k = 0; k < h.centres.size(); ++k)
     if (std::abs(h.centres[k]) < 0.5 * (h.centres[1] - h.centres[0])) at_zero = h.density[k];

@@ -119,9 +119,9 @@ TEST_CASE("run driver: a run continued on the same backend averages over its own
 }
 
 TEST_CASE("run driver: one state sample per slot at a phase spread uniformly over the slot", "[run]") {
-  // Every slot [k/K, (k+1)/K) of a cycle is entered once for the state sample and left at its end: the
-  // samples' positions within their slots are uniform on [0, 1) (mean 1/2, half in each half), not a fixed
-  // phase.
+  // Every slot [k/K, (k+1)/K) of a cycle is entered once for the state sample and left at its end:
+  // the samples' positions within their slots are uniform on [0, 1) (mean 1/2, half in each half),
+  // not a fixed phase.
   Scene s = default_scene(
       {"N=10", "equilibrate_cycles=2", "average_cycles=20", "samples_per_cycle=20", "plate=false"});
   BallisticBackend b(s, initial_state(s));

@@ -22,8 +22,8 @@ using shaker::test::empty_state;
 using shaker::test::free_scene;
 
 namespace {
-// The protocol: one sphere at the plate's top moving up at 0.07 m/s, 600 cycles to settle, 240
-// averaged.
+// The protocol: one sphere at the plate's top moving up at 0.07 m/s, 600 cycles
+// to settle, 240 averaged.
 Scene ball_scene(double gamma) {
   Scene s = free_scene(1);
   s.plate = true, s.g = 9.8, s.nu = 70, s.Gamma = gamma, s.e_wall = 0.95;
@@ -47,9 +47,9 @@ RunSummary run_quietly(Backend& b, const Scene& s) {
   return run_scene(b, s, quiet);
 }
 
-// <vz^2>/2 of the soft law for one sphere on the plate (no spin: the 1D problem), over the run's averaging
-// window, integrated by GSL rk8pd with contact onset and end bisected on the smooth continuation of each
-// phase.
+// <vz^2>/2 of the soft law for one sphere on the plate (no spin: the 1D problem), over the run's
+// averaging window, integrated by GSL rk8pd with contact onset and end bisected on the smooth
+// continuation of each phase.
 struct BallOde {
   const Scene* s;
   Drive drive;
