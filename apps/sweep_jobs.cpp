@@ -258,9 +258,8 @@ int resume_sweep_directory(const std::string& dir, int threads) {
       if (!e.is_directory() || e.path().filename().string().rfind("seed_", 0) != 0) continue;
       if (!fs::exists(seed_dir + "/fit.json")) continue;
       const FitOrigin origin = read_fit_origin(seed_dir + "/fit.json");
-      const std::string backend = origin.backend;
-      SweepJob job{"", backend, default_scene(origin.scene_keys), {}, seed_dir};
-      job.label = backend + " seed " + std::to_string(job.scene.seed);
+      SweepJob job{"", origin.backend, default_scene(origin.scene_keys), {}, seed_dir};
+      job.label = origin.backend + " seed " + std::to_string(job.scene.seed);
       rows.push_back(read_finished_sweep(job));
       table.push_back(std::move(job));
     }

@@ -114,12 +114,23 @@ std::string fit_json(const std::string& backend, const Scene& scene, const Sweep
   return j.dump(2);
 }
 
-SweepResult read_fit_json(const std::string& path) {
+namespace {
+// A fit.json's document handed to `read`; any file that is not one is an InputError naming it.
+template <class Read>
+auto read_fit_file(const std::string& path, Read read) {
   std::ifstream in(path);
   if (!in) throw InputError("cannot read " + path);
-  SweepResult r;
   try {
-    auto j = nlohmann::json::parse(in);
+    return read(nlohmann::json::parse(in));
+  } catch (const std::exception& e) {
+    throw InputError(path + ": not a fit.json of shaker (" + std::string(e.what()) + ")");
+  }
+}
+}  // namespace
+
+SweepResult read_fit_json(const std::string& path) {
+  return read_fit_file(path, [](const nlohmann::json& j) {
+    SweepResult r;
     CriticalFit& f = r.fit;
     f.ok = j.at("fit_ok").get<bool>();
     f.points = j.at("fit_points").get<int>();
@@ -130,25 +141,18 @@ SweepResult read_fit_json(const std::string& path) {
       f.gamma_lo = j.at("window").at(0).get<double>(), f.gamma_hi = j.at("window").at(1).get<double>();
     }
     r.wall_seconds = j.at("wall_seconds").get<double>();
-  } catch (const std::exception& e) {
-    throw InputError(path + ": not a fit.json of shaker (" + std::string(e.what()) + ")");
-  }
-  return r;
+    return r;
+  });
 }
 
 FitOrigin read_fit_origin(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot read " + path);
-  FitOrigin origin;
-  try {
-    const auto j = nlohmann::json::parse(in);
+  return read_fit_file(path, [](const nlohmann::json& j) {
+    FitOrigin origin;
     for (const auto& [key, value] : j.at("scene").items())
       origin.scene_keys.push_back(key + "=" + value.get<std::string>());
     origin.backend = j.at("backend").get<std::string>();
-  } catch (const std::exception& e) {
-    throw InputError(path + ": not a fit.json of shaker (" + std::string(e.what()) + ")");
-  }
-  return origin;
+    return origin;
+  });
 }
 
 }  // namespace shaker
