@@ -92,8 +92,15 @@ SweepOptions sweep_options_from(const boost::program_options::variables_map& vm)
   std::string mode = vm["mode"].as<std::string>();
   if (mode == "ramp")
     o.mode = SweepMode::ramp;
+  else if (mode == "up_ramp")
+    o.mode = SweepMode::up_ramp;
   else if (mode != "quasistatic")
-    throw InputError("--mode " + mode + ": allowed values: quasistatic, ramp");
+    throw InputError("--mode " + mode + ": allowed values: quasistatic, ramp, up_ramp");
+  if (vm.count("ramp-low")) {
+    o.gamma_min = vm["ramp-low"].as<double>();
+    if (!(o.gamma_min >= 0 && o.gamma_min <= 100))
+      throw InputError("--ramp-low " + exact_value(o.gamma_min) + ": allowed range [0, 100]");
+  }
   o.gammas = vm.count("gammas") ? number_list(vm["gammas"].as<std::string>(), "--gammas")
                                 : (vm.count("quick") ? quick_sweep_gammas() : default_sweep_gammas());
   for (double g : o.gammas)
@@ -113,7 +120,10 @@ void add_sweep_options(boost::program_options::options_description& desc,
                        const std::string& default_schedule) {
   desc.add_options()("backend,b", po::value<std::string>()->default_value("soft"), "soft or ed")(
       "mode", po::value<std::string>()->default_value("quasistatic"),
-      "quasistatic (each Gamma from the previous state) or ramp (the paper's A/A0 = 1 - t/tau)")(
+      "quasistatic (each Gamma from the previous state), ramp (the paper's A/A0 = 1 - t/tau) or up_ramp "
+      "(Gamma rising from --ramp-low to the scene's Gamma at the rate Gamma/tau)")(
+      "ramp-low", po::value<double>(),
+      "the ramps' low end: the ramp stops below it, the up_ramp starts from it (0.5)")(
       "gammas", po::value<std::string>(),
       ("comma-separated Gamma schedule, descending (default: " + default_schedule + ")").c_str())(
       "quick", "the short schedule (13 points)")(

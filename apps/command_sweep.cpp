@@ -21,6 +21,35 @@ namespace po = boost::program_options;
 
 namespace shaker {
 
+namespace {
+// Gamma_c with its statistical and window-systematic errors and chi^2, then the markers that need no window.
+void print_transition(const SweepResult& r) {
+  const WindowSystematic& w = r.markers.window;
+  if (!r.fit.ok) {
+    std::cout << "  Gamma_c: no linear window found\n";
+  } else {
+    std::cout << "  Gamma_c = " << with_error(r.fit.gamma_c, r.fit.gamma_c_err) << " (stat)";
+    if (w.ok && w.fits > 1)
+      std::cout << " +- " << std::setprecision(2) << w.systematic << std::setprecision(4) << " (sys, "
+                << w.fits << " windows: " << w.low << " .. " << w.high << ")";
+    std::cout << ", linear fit of " << r.fit.points << " points, Gamma " << r.fit.gamma_lo << " .. "
+              << r.fit.gamma_hi << ", chi2_red " << std::setprecision(3) << r.fit.reduced_chi2
+              << std::setprecision(4) << "\n";
+  }
+  const PowerLawFit& p = r.markers.power_law;
+  if (p.ok)
+    std::cout << "  free exponent T_H = B (Gamma - Gamma_c)^b: Gamma_c = "
+              << with_error(p.gamma_c, p.gamma_c_err) << ", b = " << with_error(p.exponent, p.exponent_err)
+              << ", chi2_red " << std::setprecision(3) << p.reduced_chi2 << std::setprecision(4) << "\n";
+  const CollapsePoint& c = r.markers.collapse;
+  if (c.ok)
+    std::cout << "  collapse (P_0 at half its low-Gamma value " << with_error(c.low_value, c.low_value_err)
+              << "): Gamma = " << with_error(c.gamma, c.gamma_err) << "\n";
+  else
+    std::cout << "  collapse: none marked on this schedule\n";
+}
+}  // namespace
+
 int command_sweep(const std::vector<std::string>& args) {
   po::options_description desc("shaker sweep options");
   add_scene_options(desc);
@@ -28,7 +57,9 @@ int command_sweep(const std::vector<std::string>& args) {
   desc.add_options()("seeds", po::value<std::string>()->default_value("1"),
                      "comma-separated seeds, run in parallel")(
       "out,o", po::value<std::string>()->default_value(""),
-      "directory: sweeps.csv (one row per seed), seed_K/sweep.csv, fit.json, point_*/");
+      "directory: sweeps.csv (one row per seed), seed_K/sweep.csv, fit.json, point_*/")(
+      "initial", po::value<std::string>(),
+      "start every seed from this extended-XYZ state (a ramp's final state.xyz, for an up_ramp after it)");
   auto p = parse(args, desc,
                  "usage: shaker sweep SCENE [--backend soft|ed] [--seeds 1,2,3] [--out DIR]\n"
                  "       mpirun -np K shaker sweep ... spreads the seeds over K ranks");
@@ -44,6 +75,14 @@ int command_sweep(const std::vector<std::string>& args) {
       at_once * run_memory_estimate(backend, scene),
       "sweep (" + std::to_string(at_once) + " at a time, N = " + std::to_string(scene.N) + ")");
   auto plan = seed_jobs(backend, scene, seeds, o, out);
+  if (p.vm.count("initial")) {
+    auto initial = std::make_shared<const State>(initial_from(p.vm, scene));
+    for (auto& job : plan) job.initial = initial;
+  }
+  if (o.mode == SweepMode::up_ramp && !(o.gamma_min < scene.Gamma))
+    throw InputError("--ramp-low " + exact_value(o.gamma_min) +
+                     ": the up_ramp rises to the scene's Gamma = " + exact_value(scene.Gamma) +
+                     ", so allowed range [0, " + exact_value(scene.Gamma) + ")");
   DirectoryLock lock;  // rank 0's: the other ranks write their seeds into it by design
   if (!out.empty() && world::rank() == 0) lock = DirectoryLock(out, "--out");
   auto outcomes = run_sweep_jobs(plan, jobs, seeds.size() > 1 && isatty(STDERR_FILENO));
@@ -80,11 +119,7 @@ int command_sweep(const std::vector<std::string>& args) {
       std::cout << row.back() << "\n";
     }
     std::cout << std::right;
-    if (r.fit.ok)
-      std::cout << "  Gamma_c = " << with_error(r.fit.gamma_c, r.fit.gamma_c_err) << " (fit of "
-                << r.fit.points << " points, Gamma " << r.fit.gamma_lo << " .. " << r.fit.gamma_hi << ")\n";
-    else
-      std::cout << "  Gamma_c: no linear window found\n";
+    print_transition(r);
   }
   return sweep_exit_status("sweep", failures);
 }

@@ -247,7 +247,7 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   // vanished: flagged, since only a longer schedule (--gammas) can confirm it.
   double lowest =
       options.gammas.empty() ? 0 : *std::min_element(options.gammas.begin(), options.gammas.end());
-  if (options.mode == SweepMode::ramp) lowest = options.gamma_min;
+  if (options.mode != SweepMode::quasistatic) lowest = options.gamma_min;
   std::cout << std::setprecision(4) << " ";
   for (const auto& key : keys) std::cout << std::setw(9) << heading(key);
   std::cout << "   Gamma_c          seeds fitted\n";

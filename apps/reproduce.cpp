@@ -190,7 +190,7 @@ std::vector<std::pair<std::string, std::string>> figure_captions(const Scene& sc
 double sweep_cost_estimate(const SweepJob& job) {
   const Scene& s = job.scene;
   double cycles = 0;
-  if (job.options.mode == SweepMode::ramp)
+  if (job.options.mode != SweepMode::quasistatic)  // either ramp covers Gamma_min .. Gamma at Gamma/tau
     cycles = s.equilibrate_cycles + s.nu * s.tau * (1 - job.options.gamma_min / s.Gamma);
   else
     cycles = static_cast<double>(job.options.gammas.size()) * (s.equilibrate_cycles + s.average_cycles);

@@ -65,6 +65,7 @@ SweepOutcome unpack(const std::string& bytes) {
   a.get("fit", o.result.fit);
   a.get("wall_seconds", o.result.wall_seconds);
   if (!a.at_end()) a.fail("trailing bytes");
+  analyse_sweep(o.result);  // the markers again (the fit too, to the same bits)
   return o;
 }
 
@@ -99,8 +100,8 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
       return;
     }
     try {
-      outcomes[k].result =
-          run_sweep(backend_factory(job.backend), job.scene, initial_state(job.scene), job.options);
+      outcomes[k].result = run_sweep(backend_factory(job.backend), job.scene,
+                                     job.initial ? *job.initial : initial_state(job.scene), job.options);
       // On disk as soon as it is done, by whichever rank or part ran it: a rank killed later loses only
       // its unfinished units.
       if (!job.dir.empty()) write_sweep(job.dir, job.backend, job.scene, outcomes[k].result);
@@ -177,12 +178,29 @@ SweepReport sweep_seeds(const std::string& backend, const Scene& scene, const st
   return report;
 }
 
+namespace {
+// A marker's columns: its numbers, or empty cells where it failed.
+void marker_cells(std::ostream& out, const TransitionMarkers& m) {
+  const auto cell = [&](bool ok, double v) {
+    out << ",";
+    if (ok) out << v;
+  };
+  cell(m.window.ok, m.window.systematic);
+  const PowerLawFit& p = m.power_law;
+  for (double v : {p.gamma_c, p.gamma_c_err, p.exponent, p.exponent_err}) cell(p.ok, v);
+  const CollapsePoint& c = m.collapse;
+  for (double v : {c.gamma, c.gamma_err}) cell(c.ok, v);
+}
+}  // namespace
+
 void write_sweep_table(const std::string& path, const std::vector<SweepJob>& jobs,
                        const std::vector<SweepOutcome>& outcomes, const std::vector<std::string>& keys) {
   write_atomically(path, [&](std::ostream& out) {
     out << "label,backend";
     for (const auto& key : keys) out << "," << key;
-    out << ",status,Gamma_c,Gamma_c_err,slope,reduced_chi2,fit_points,window_lo,window_hi,error\n"
+    out << ",status,Gamma_c,Gamma_c_err,slope,reduced_chi2,fit_points,window_lo,window_hi,Gamma_c_sys,"
+           "power_Gamma_c,power_Gamma_c_err,power_exponent,power_exponent_err,collapse_Gamma,"
+           "collapse_Gamma_err,error\n"
         << std::setprecision(10);
     for (size_t k = 0; k < jobs.size(); ++k) {
       const CriticalFit& f = outcomes[k].result.fit;
@@ -190,13 +208,17 @@ void write_sweep_table(const std::string& path, const std::vector<SweepJob>& job
       for (const auto& key : keys) out << "," << jobs[k].scene.raw.at(key);
       std::string error = outcomes[k].error;
       std::replace(error.begin(), error.end(), '"', '\'');
-      if (!error.empty())
-        out << ",failed,,,,,,,,\"" << error << "\"\n";
-      else if (!f.ok)
-        out << ",no_fit,,,,,,,,\n";
+      if (!error.empty()) {
+        out << ",failed,,,,,,,,,,,,,,,\"" << error << "\"\n";
+        continue;
+      }
+      if (!f.ok)
+        out << ",no_fit,,,,,,,";
       else
         out << ",ok," << f.gamma_c << "," << f.gamma_c_err << "," << f.slope << "," << f.reduced_chi2 << ","
-            << f.points << "," << f.gamma_lo << "," << f.gamma_hi << ",\n";
+            << f.points << "," << f.gamma_lo << "," << f.gamma_hi;
+      marker_cells(out, outcomes[k].result.markers);
+      out << ",\n";
     }
   });
 }

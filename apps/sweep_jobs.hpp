@@ -2,6 +2,7 @@
 // Independent sweeps (seeds, scene variants, grid points) spread over MPI ranks and, within a rank, over
 // threads. Each sweep is deterministic from its scene's seed, so its numbers are the same bit for bit on
 // whichever rank or thread it runs. A quasi-static schedule stays sequential inside its sweep.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@ struct SweepJob {
   Scene scene;
   SweepOptions options;  // options.out_dir gets the point directories, written by the rank that runs the job
   std::string dir;       // sweep.csv and fit.json, written by rank 0; empty: none
+  std::shared_ptr<const State> initial =
+      nullptr;  // where the sweep starts (an earlier run's end); null: the seeded layer
 };
 
 struct SweepOutcome {

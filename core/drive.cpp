@@ -2,51 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+
+#include "core/drive_protocols.hpp"
 
 namespace shaker {
 
-Drive::Drive(const Scene& s)
-    : omega_(s.omega()),
-      g_(s.g),
-      protocol_(s.protocol),
-      A0_(s.amplitude()),
-      tau_(s.tau),
-      t_hold_(s.ramp_hold_cycles / s.nu) {
-  if (protocol_ == DriveProtocol::ramp) changes_ = {t_hold_, t_hold_ + tau_};
-  if (protocol_ == DriveProtocol::schedule) {
-    double cycles = 0;
-    for (const auto& step : s.schedule) {
-      step_start_.push_back(step_start_.empty() ? 0.0 : (cycles + 0.25) / s.nu);
-      step_amplitude_.push_back(step.gamma * s.g / (omega_ * omega_));
-      cycles += step.cycles;
-    }
-    schedule_end_ = (cycles + 0.25) / s.nu;
-    changes_.assign(step_start_.begin() + 1, step_start_.end());
-  }
+namespace {
+DriveEnvelope lay_out(const Scene& s) {
+  const DriveProtocolEntry* protocol = find_drive_protocol(s.protocol);
+  if (!protocol) throw std::logic_error("Drive: unknown protocol '" + s.protocol + "'");
+  return protocol->lay_out(s);
 }
+}  // namespace
 
-int Drive::segment(double t) const {
-  auto it = std::upper_bound(step_start_.begin(), step_start_.end(), t);
-  return std::max(0, static_cast<int>(it - step_start_.begin()) - 1);
-}
-
-double Drive::amplitude(double t) const {
-  switch (protocol_) {
-    case DriveProtocol::constant:
-      return A0_;
-    case DriveProtocol::ramp:
-      if (t <= t_hold_) return A0_;
-      return A0_ * std::max(0.0, 1.0 - (t - t_hold_) / tau_);
-    case DriveProtocol::schedule:
-      return step_amplitude_[segment(t)];
-  }
-  return A0_;
-}
-
-double Drive::amplitude_rate(double t) const {
-  if (protocol_ == DriveProtocol::ramp && t > t_hold_ && t < t_hold_ + tau_) return -A0_ / tau_;
-  return 0.0;
-}
+Drive::Drive(const Scene& s) : omega_(s.omega()), g_(s.g), envelope_(lay_out(s)) {}
 
 double Drive::gamma(double t) const {
   return amplitude(t) * omega_ * omega_ / g_;
@@ -74,16 +44,11 @@ void Drive::plate_motion(double t, double& height, double& velocity) const {
 }
 
 double Drive::max_amplitude() const {
-  double a_max = A0_;
-  for (double a : step_amplitude_) a_max = std::max(a_max, a);
-  return a_max;
+  return envelope_.max_amplitude();
 }
 
 double Drive::max_plate_acceleration() const {
-  double a_max = A0_;
-  for (double a : step_amplitude_) a_max = std::max(a_max, a);
-  double rate = protocol_ == DriveProtocol::ramp ? A0_ / tau_ : 0.0;
-  return a_max * omega_ * omega_ + 2 * rate * omega_;
+  return envelope_.max_amplitude() * omega_ * omega_ + 2 * envelope_.max_rate() * omega_;
 }
 
 bool Drive::falls_faster_than_gravity(double t) const {
@@ -102,36 +67,51 @@ double Drive::window_edge_by_bisection(double outside, double inside) const {
 
 double Drive::next_departure(double t) const {
   constexpr double kTwoPi = 2 * 3.14159265358979323846;
+  if (envelope_.has_slopes()) return next_departure_where_amplitude_changes(t);
   double gamma = this->gamma(t);
   if (gamma <= 1) return INFINITY;
   double w = omega_, phi_c = std::acos(1 / gamma);
-  if (protocol_ == DriveProtocol::ramp) {
-    // On the ramp the acceleration has a part -2 (dA/dt) omega sin(omega t): the window shifts by about
-    // 2 (dA/dt) / (omega A) rad and narrows as A falls, so the constant-amplitude edges are estimates only.
-    // A sphere resting between the estimated and the true window's end was released by neither and asked
-    // again at once, forever. The window's start is found from the acceleration itself.
-    if (falls_faster_than_gravity(t)) return t;
-    const double shift = std::atan2(2 * amplitude_rate(t) / w, amplitude(t));
-    const double middle = (std::ceil((w * t - shift) / kTwoPi) * kTwoPi + shift) / w;
-    if (!falls_faster_than_gravity(middle)) return INFINITY;  // A only falls: no later window either
-    double outside = t, inside = middle;
-    const double estimate = middle - phi_c / w, margin = 1e-3 * period();
-    if (estimate - margin > outside && !falls_faster_than_gravity(estimate - margin))
-      outside = estimate - margin;
-    if (estimate + margin < inside && falls_faster_than_gravity(estimate + margin))
-      inside = estimate + margin;
-    return window_edge_by_bisection(outside, inside);
-  }
   double phase = std::fmod(w * t, kTwoPi);
   if (phase > kTwoPi - phi_c || phase < phi_c) return t;
   return t + (kTwoPi - phi_c - phase) / w;
+}
+
+double Drive::next_departure_where_amplitude_changes(double t) const {
+  // The acceleration has a part -2 (dA/dt) omega sin(omega t): the window shifts by about 2 (dA/dt) /
+  // (omega A) rad and changes width with A, so the constant-amplitude edges are estimates only. A sphere
+  // resting between the estimated and the true window's end was released by neither and asked again at once,
+  // forever. The window's start is found from the acceleration itself.
+  constexpr double kTwoPi = 2 * 3.14159265358979323846;
+  const double w = omega_;
+  if (!(gamma(t) > 1)) {
+    // Only a continuous rise can lift Gamma past 1 before the next change time: go to where it does.
+    t = envelope_.first_rise_above(g_ / (w * w), t);
+    if (!std::isfinite(t)) return INFINITY;
+  }
+  if (falls_faster_than_gravity(t)) return t;
+  for (;;) {
+    const double shift = std::atan2(2 * amplitude_rate(t) / w, amplitude(t));
+    const double middle = (std::ceil((w * t - shift) / kTwoPi) * kTwoPi + shift) / w;
+    if (falls_faster_than_gravity(middle)) {
+      double outside = t, inside = middle;
+      const double estimate = middle - std::acos(1 / gamma(t)) / w, margin = 1e-3 * period();
+      if (estimate - margin > outside && !falls_faster_than_gravity(estimate - margin))
+        outside = estimate - margin;
+      if (estimate + margin < inside && falls_faster_than_gravity(estimate + margin))
+        inside = estimate + margin;
+      return window_edge_by_bisection(outside, inside);
+    }
+    // Past the peak without a window: none later either, unless A still rises (then the next cycle's).
+    if (!envelope_.rises_after(middle)) return INFINITY;
+    t = std::max(middle, t) + 0.5 * period();
+  }
 }
 
 double Drive::departure_window_end(double t) const {
   constexpr double kPi = 3.14159265358979323846;
   const double gamma = this->gamma(t);
   if (gamma <= 1) return t;
-  if (protocol_ == DriveProtocol::ramp) {  // as in next_departure: from the acceleration itself
+  if (envelope_.has_slopes()) {  // as in next_departure: from the acceleration itself
     if (!falls_faster_than_gravity(t)) return t;
     // Half a period on is past the end: a window is shorter than that. The edge's outer side is returned.
     const double inside = window_edge_by_bisection(t + 0.5 * period(), t);
@@ -168,18 +148,20 @@ double linear_amplitude_speed_square(double a, double h, double P, double rate, 
 
 double Drive::plate_speed_square_integral(double a, double b) const {
   if (b <= a) return 0.0;
-  if (protocol_ != DriveProtocol::ramp)
+  if (!envelope_.has_slopes())
     return plate_speed_square_integral(a, b, double_phase_sine(a), double_phase_sine(b));
-  // Closed form on each piece where A is linear: the hold, the ramp, and A = 0 after it (no contribution).
+  // Closed form on each piece where A is linear, between the change times (A = 0 contributes nothing).
   // Simpson's rule over the whole interval cost a sphere resting for C cycles 128 C sines per sample.
   double sum = 0, from = a;
-  for (double edge : {t_hold_, t_hold_ + tau_, b}) {
+  auto add_piece_to = [&](double edge) {
     const double to = std::min(b, edge);
     if (to > from)
       sum += linear_amplitude_speed_square(from, to - from, amplitude(from),
                                            amplitude_rate(0.5 * (from + to)), omega_);
     from = std::max(from, to);
-  }
+  };
+  for (double edge : envelope_.change_times()) add_piece_to(edge);
+  add_piece_to(b);
   return sum;
 }
 

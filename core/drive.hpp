@@ -1,12 +1,9 @@
 #pragma once
-// Plate kinematics z_p(t) = A(t) cos(omega t) for the three protocols.
-//
-// A stepwise Gamma schedule changes A only at t = (C + 1/4)/nu (C whole cycles), where cos(omega t) = 0, so
-// the plate height stays continuous and only its velocity jumps. The linear ramp A/A0 = 1 - (t - t_hold)/tau
-// is continuous; A stays 0 once it reaches it.
+// Plate kinematics z_p(t) = A(t) cos(omega t), for any protocol's envelope A(t) (core/drive_protocols.cpp).
 #include <cmath>
 #include <vector>
 
+#include "core/drive_envelope.hpp"
 #include "core/scene.hpp"
 
 namespace shaker {
@@ -17,11 +14,11 @@ class Drive {
 
   double omega() const { return omega_; }
   double period() const { return 2 * 3.14159265358979323846 / omega_; }
-  double amplitude(double t) const;           // A(t), m
-  double amplitude_rate(double t) const;      // dA/dt, m/s
-  double gamma(double t) const;               // A(t) omega^2 / g
-  double plate_height(double t) const;        // m
-  double plate_velocity(double t) const;      // m/s
+  double amplitude(double t) const { return envelope_.amplitude(t); }            // A(t), m
+  double amplitude_rate(double t) const { return envelope_.amplitude_rate(t); }  // dA/dt, m/s
+  double gamma(double t) const;                                                  // A(t) omega^2 / g
+  double plate_height(double t) const;                                           // m
+  double plate_velocity(double t) const;                                         // m/s
   double plate_acceleration(double t) const;  // m/s^2 (the impulse at a schedule step is not included)
   // Height and velocity together (one sincos): the event-driven root searches call this in their inner loop.
   void plate_motion(double t, double& height, double& velocity) const;
@@ -30,10 +27,11 @@ class Drive {
   // Upper bound of |plate acceleration| over all time (for root bracketing).
   double max_plate_acceleration() const;
   // Times where A(t) or its slope changes (schedule steps, ramp start and end), ascending.
-  const std::vector<double>& change_times() const { return changes_; }
+  const std::vector<double>& change_times() const { return envelope_.change_times(); }
   // A sphere resting on the plate leaves it when the plate accelerates downward faster than g: for
-  // A cos(omega t) the phases where cos(omega t) > 1/Gamma (on the ramp, where the acceleration says so). The
-  // earliest such time from t on (t itself when inside the window), +inf when Gamma(t) <= 1.
+  // A cos(omega t) the phases where cos(omega t) > 1/Gamma (where A changes, where the acceleration says so).
+  // The earliest such time from t on (t itself when inside the window); +inf when there is none, or none
+  // before a change time (where the backend asks again).
   double next_departure(double t) const;
   // The release test itself: Gamma(t) > 1 and the plate falling faster than g, to a part in 1e9. The
   // event-driven backend lets a resting sphere leave where it holds; next_departure's edges on the ramp are
@@ -48,29 +46,26 @@ class Drive {
   // Integral of the plate velocity squared over [a, b], m^2/s (a resting sphere's share of the vz^2
   // integral): closed form, piece by piece where A(t) is linear.
   double plate_speed_square_integral(double a, double b) const;
-  // Off the ramp the integral needs only sin(2 omega t) at both ends, which callers integrating many resting
-  // spheres to one time can share (the end) and keep (each rest's start): the same number as above.
-  bool speed_square_integral_from_sines() const { return protocol_ != DriveProtocol::ramp; }
+  // Where A is piecewise constant the integral needs only sin(2 omega t) at both ends, which callers
+  // integrating many resting spheres to one time can share (the end) and keep (each rest's start): the same
+  // number as above.
+  bool speed_square_integral_from_sines() const { return !envelope_.has_slopes(); }
   double double_phase_sine(double t) const { return std::sin(2 * omega_ * t); }
   double plate_speed_square_integral(double a, double b, double sine_a, double sine_b) const {
     if (b <= a) return 0.0;
     const double A = amplitude(0.5 * (a + b)), w = omega_;
     return A * A * w * w * (0.5 * (b - a) - (sine_b - sine_a) / (4 * w));
   }
-  // End of the whole protocol for a schedule (sum of its steps), else 0.
-  double schedule_end() const { return schedule_end_; }
+  // End of the whole protocol (a schedule's steps, an up-ramp's rise), 0 when it has none.
+  double protocol_end() const { return envelope_.end(); }
 
  private:
   static constexpr double kReleaseSlack = 1e-9;
-  int segment(double t) const;
   bool falls_faster_than_gravity(double t) const;
   double window_edge_by_bisection(double outside, double inside) const;
+  double next_departure_where_amplitude_changes(double t) const;
   double omega_, g_;
-  DriveProtocol protocol_;
-  double A0_, tau_, t_hold_;
-  std::vector<double> step_start_, step_amplitude_;
-  std::vector<double> changes_;
-  double schedule_end_ = 0;
+  DriveEnvelope envelope_;
 };
 
 }  // namespace shaker

@@ -97,6 +97,57 @@ std::string run_summary_json(const RunSummary& r, const std::string& backend) {
   return j.dump(2);
 }
 
+namespace {
+// Gamma_c's systematic over the window family, the free-exponent fit and the collapse point (core/
+// transition_markers.hpp); a marker that failed says so and has no numbers.
+void add_markers(nlohmann::json& j, const TransitionMarkers& m) {
+  const WindowSystematic& w = m.window;
+  j["gamma_c_systematic"] = w.ok ? nlohmann::json(w.systematic) : nlohmann::json();
+  j["window_family"] = {
+      {"gamma_c_low", w.low}, {"gamma_c_high", w.high}, {"fits", w.fits}, {"windows", w.windows}};
+  const PowerLawFit& p = m.power_law;
+  j["power_law"] = {{"ok", p.ok}};
+  if (p.ok)
+    j["power_law"].update({{"gamma_c", p.gamma_c},
+                           {"gamma_c_err", p.gamma_c_err},
+                           {"exponent", p.exponent},
+                           {"exponent_err", p.exponent_err},
+                           {"amplitude", p.amplitude},
+                           {"reduced_chi2", p.reduced_chi2},
+                           {"points", p.points}});
+  const CollapsePoint& c = m.collapse;
+  j["collapse"] = {{"ok", c.ok}};
+  if (c.ok)
+    j["collapse"].update({{"gamma", c.gamma},
+                          {"gamma_err", c.gamma_err},
+                          {"p0_low", c.low_value},
+                          {"p0_low_err", c.low_value_err}});
+}
+// add_markers' inverse; a fit.json from before the markers has none (each marker not ok).
+void read_markers(const nlohmann::json& j, TransitionMarkers& m) {
+  if (j.contains("gamma_c_systematic") && !j.at("gamma_c_systematic").is_null()) {
+    m.window.ok = true, m.window.systematic = j.at("gamma_c_systematic").get<double>();
+    const auto& f = j.at("window_family");
+    m.window.low = f.at("gamma_c_low").get<double>(), m.window.high = f.at("gamma_c_high").get<double>();
+    m.window.fits = f.at("fits").get<int>(), m.window.windows = f.at("windows").get<int>();
+  }
+  if (j.contains("power_law") && j.at("power_law").at("ok").get<bool>()) {
+    const auto& p = j.at("power_law");
+    PowerLawFit& f = m.power_law;
+    f.ok = true, f.gamma_c = p.at("gamma_c").get<double>(), f.gamma_c_err = p.at("gamma_c_err").get<double>();
+    f.exponent = p.at("exponent").get<double>(), f.exponent_err = p.at("exponent_err").get<double>();
+    f.amplitude = p.at("amplitude").get<double>(), f.reduced_chi2 = p.at("reduced_chi2").get<double>();
+    f.points = p.at("points").get<int>();
+  }
+  if (j.contains("collapse") && j.at("collapse").at("ok").get<bool>()) {
+    const auto& c = j.at("collapse");
+    CollapsePoint& p = m.collapse;
+    p.ok = true, p.gamma = c.at("gamma").get<double>(), p.gamma_err = c.at("gamma_err").get<double>();
+    p.low_value = c.at("p0_low").get<double>(), p.low_value_err = c.at("p0_low_err").get<double>();
+  }
+}
+}  // namespace
+
 std::string fit_json(const std::string& backend, const Scene& scene, const SweepResult& r) {
   nlohmann::json j = {{"backend", backend},
                       {"N", scene.N},
@@ -111,6 +162,7 @@ std::string fit_json(const std::string& backend, const Scene& scene, const Sweep
                       {"fit_ok", r.fit.ok},
                       {"wall_seconds", r.wall_seconds},
                       {"scene", scene.raw}};
+  add_markers(j, r.markers);
   return j.dump(2);
 }
 
@@ -141,6 +193,7 @@ SweepResult read_fit_json(const std::string& path) {
       f.gamma_lo = j.at("window").at(0).get<double>(), f.gamma_hi = j.at("window").at(1).get<double>();
     }
     r.wall_seconds = j.at("wall_seconds").get<double>();
+    read_markers(j, r.markers);
     return r;
   });
 }

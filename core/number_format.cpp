@@ -7,7 +7,8 @@ namespace shaker {
 
 std::string with_error(double value, double error) {
   char text[96];
-  if (!(error > 0) || !std::isfinite(error) || !std::isfinite(value)) {
+  // An error below a double's precision of the value (an exact mean, say) has no digit to round to either.
+  if (!(error > 1e-12 * std::abs(value)) || !std::isfinite(error) || !std::isfinite(value)) {
     std::snprintf(text, sizeof text, "%.4g +- %.2g", value, error);
     return text;
   }

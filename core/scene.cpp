@@ -10,6 +10,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/drive_protocols.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 #include "core/spring_dashpot.hpp"
@@ -47,9 +48,10 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
       {"nu", "plate frequency, Hz (70)"},
       {"Gamma", "dimensionless acceleration A omega^2 / g (2); give Gamma or A"},
       {"A", "plate amplitude, m; give Gamma or A"},
-      {"protocol", "constant | ramp | schedule (constant)"},
-      {"tau", "ramp decay time of A/A0 = 1 - t/tau, s (1000)"},
-      {"ramp_hold_cycles", "cycles at A0 before the ramp starts (0)"},
+      {"protocol", drive_protocol_names() + " (constant)"},
+      {"tau", "ramp time: A/A0 = 1 - t/tau down, Gamma rising at Gamma/tau up, s (1000)"},
+      {"ramp_hold_cycles", "cycles at the starting amplitude before the ramp starts (0)"},
+      {"ramp_from_Gamma", "up_ramp: the Gamma it rises from, [0, Gamma) (0)"},
       {"schedule", "Gamma:cycles list for protocol = schedule, e.g. 6:200, 2:200, 1:200"},
       {"N", "number of spheres (2000)"},
       {"rho", "filling fraction N pi R^2 / L^2, (0, 0.9069) (0.463)"},
@@ -207,6 +209,40 @@ std::vector<ScheduleStep> parse_schedule(const Setter& set, const std::string& t
   return steps;
 }
 
+// The plate's drive: frequency, amplitude and the protocol with its keys.
+void read_drive_keys(const Setter& set, const std::map<std::string, std::string>& raw,
+                     const std::map<std::string, std::string>& origin, const std::string& source, Scene& s) {
+  set.positive("nu", s.nu, 1e6);
+  if (raw.count("Gamma") && raw.count("A"))
+    throw InputError(origin.at("A") + ": A = " + raw.at("A") + ": give either Gamma or A, not both");
+  set.range("Gamma", s.Gamma, 0, 100);
+  if (raw.count("A")) {
+    double A = 0;
+    set.non_negative("A", A);
+    s.Gamma = A * s.omega() * s.omega() / s.g;
+    if (s.Gamma > 100) set.fail("A", "gives Gamma > 100");
+  }
+  if (raw.count("protocol")) {
+    s.protocol = trim(raw.at("protocol"));
+    if (!find_drive_protocol(s.protocol)) set.fail("protocol", "allowed values: " + drive_protocol_names());
+  }
+  set.positive("tau", s.tau, 1e9);
+  set.range("ramp_hold_cycles", s.ramp_hold_cycles, 0, 1e9);
+  if (raw.count("schedule")) s.schedule = parse_schedule(set, raw.at("schedule"));
+  if (raw.count("schedule") && s.protocol != "schedule")
+    set.fail("schedule",
+             "is read only with protocol = schedule (it would be ignored); set protocol = schedule");
+  if (s.protocol == "schedule" && s.schedule.empty())
+    throw InputError(source + ": protocol = schedule needs a schedule = Gamma:cycles, ... key");
+  if (s.protocol == "schedule") s.Gamma = s.schedule.front().gamma;
+  set.range("ramp_from_Gamma", s.ramp_from_Gamma, 0, 100);
+  if (raw.count("ramp_from_Gamma") && s.protocol != "up_ramp")
+    set.fail("ramp_from_Gamma",
+             "is read only with protocol = up_ramp (it would be ignored); set protocol = up_ramp");
+  if (raw.count("ramp_from_Gamma") && !(s.ramp_from_Gamma < s.Gamma))
+    set.fail("ramp_from_Gamma", "allowed range [0, Gamma), Gamma = " + exact_value(s.Gamma));
+}
+
 Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, std::string> origin,
                   const std::string& source) {
   Scene s;
@@ -231,29 +267,7 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
     if (!(s.mu >= 0 && s.mu <= 1e6)) set.fail("mu", allowed);
   }
   set.boolean("plate", s.plate);
-  set.positive("nu", s.nu, 1e6);
-  if (raw.count("Gamma") && raw.count("A"))
-    throw InputError(origin.at("A") + ": A = " + raw.at("A") + ": give either Gamma or A, not both");
-  set.range("Gamma", s.Gamma, 0, 100);
-  if (raw.count("A")) {
-    double A = 0;
-    set.non_negative("A", A);
-    s.Gamma = A * s.omega() * s.omega() / s.g;
-    if (s.Gamma > 100) set.fail("A", "gives Gamma > 100");
-  }
-  set.choice("protocol", s.protocol,
-             {{"constant", DriveProtocol::constant},
-              {"ramp", DriveProtocol::ramp},
-              {"schedule", DriveProtocol::schedule}});
-  set.positive("tau", s.tau, 1e9);
-  set.range("ramp_hold_cycles", s.ramp_hold_cycles, 0, 1e9);
-  if (raw.count("schedule")) s.schedule = parse_schedule(set, raw.at("schedule"));
-  if (raw.count("schedule") && s.protocol != DriveProtocol::schedule)
-    set.fail("schedule",
-             "is read only with protocol = schedule (it would be ignored); set protocol = schedule");
-  if (s.protocol == DriveProtocol::schedule && s.schedule.empty())
-    throw InputError(source + ": protocol = schedule needs a schedule = Gamma:cycles, ... key");
-  if (s.protocol == DriveProtocol::schedule) s.Gamma = s.schedule.front().gamma;
+  read_drive_keys(set, raw, origin, source, s);
   set.integer("N", s.N, 1, 10'000'000);  // ~1 KiB per sphere across the backends: 10^7 fits this machine
   set.number("rho", s.rho);
   if (raw.count("rho") && !(s.rho > 0 && s.rho < 0.9069))

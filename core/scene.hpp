@@ -8,7 +8,6 @@
 
 namespace shaker {
 
-enum class DriveProtocol { constant, ramp, schedule };
 enum class TangentialVelocity { contact_point, translational };
 // Lever arm of the tangential force (slip and torque): to the contact point (d/2 for a pair, z - z_p on the
 // plate; exact angular momentum) or the sphere radius R (LAMMPS gran/hooke and wall/gran).
@@ -44,11 +43,12 @@ struct Scene {
   bool plate = true;  // false: no plate (free gas tests)
 
   // Drive.
-  double nu = 70;      // Hz
-  double Gamma = 2.0;  // A omega^2 / g at the start of the drive
-  DriveProtocol protocol = DriveProtocol::constant;
-  double tau = 1000;            // s, ramp decay time of A/A0 = 1 - t/tau
-  double ramp_hold_cycles = 0;  // cycles at A0 before the ramp starts
+  double nu = 70;                     // Hz
+  double Gamma = 2.0;                 // A omega^2 / g at the start of the drive
+  std::string protocol = "constant";  // a name in core/drive_protocols.cpp's table
+  double tau = 1000;                  // s, ramp decay time of A/A0 = 1 - t/tau
+  double ramp_hold_cycles = 0;        // cycles at A0 before the ramp starts
+  double ramp_from_Gamma = 0;         // up_ramp: the Gamma it rises from
   std::vector<ScheduleStep> schedule;
 
   // Layer.

@@ -125,7 +125,7 @@ SweepCheckpointHeader read_progress(const std::string& dir, SweepProgress* progr
   h.scene = default_scene(get_overrides(a, "scene"));
   int mode = 0;
   a.get("mode", mode);
-  if (mode != 0 && mode != 1) a.fail("unknown sweep mode");
+  if (mode < 0 || mode > 2) a.fail("unknown sweep mode");
   h.options.mode = static_cast<SweepMode>(mode);
   a.get("gammas", h.options.gammas);
   a.get("gamma_min", h.options.gamma_min);
@@ -183,6 +183,16 @@ bool has_checkpoint_like(const std::string& out, int index) {
   return !window_with_checkpoint(out, index).empty();
 }
 
+// The ramp's scene, from a state at `time`: held at its starting amplitude until `equilibrate_cycles` have
+// passed, ending at a three-quarter cycle where cos(omega t) = 0.
+Scene ramp_scene(const Scene& base, const SweepOptions& o, double time) {
+  const std::string hold =
+      "ramp_hold_cycles=" + exact_value((std::floor(time * base.nu) - 0.25) + base.equilibrate_cycles);
+  if (o.mode == SweepMode::up_ramp)
+    return with_keys(base, {"protocol=up_ramp", "ramp_from_Gamma=" + exact_value(o.gamma_min), hold});
+  return with_keys(base, {"protocol=ramp", hold});
+}
+
 SweepResult sweep_from(const BackendFactory& make, const Scene& base, const SweepOptions& o,
                        SweepProgress progress) {
   auto start = std::chrono::steady_clock::now();
@@ -223,11 +233,8 @@ SweepResult sweep_from(const BackendFactory& make, const Scene& base, const Swee
       if (!o.quiet) std::fprintf(stderr, "  Gamma = %.3f  T_H = %.4g m^2/s^2\n", gamma, summary.T_H.value);
     }
   } else {
-    if (!progress.resuming)
-      progress.ramp_scene = with_keys(
-          base, {"protocol=ramp",
-                 "ramp_hold_cycles=" + exact_value((std::floor(progress.state.time * base.nu) - 0.25) +
-                                                   base.equilibrate_cycles)});
+    const bool up = o.mode == SweepMode::up_ramp;
+    if (!progress.resuming) progress.ramp_scene = ramp_scene(base, o, progress.state.time);
     const Scene& scene = progress.ramp_scene;
     save_progress(base, o, progress, elapsed());
     std::unique_ptr<Backend> backend;
@@ -256,7 +263,8 @@ SweepResult sweep_from(const BackendFactory& make, const Scene& base, const Swee
         first = false;
         continue;
       }
-      if (!(drive.gamma(backend->time()) > o.gamma_min)) break;
+      const double gamma_now = drive.gamma(backend->time());
+      if (up ? !(gamma_now < scene.Gamma) : !(gamma_now > o.gamma_min)) break;
       double gamma_mid =
           drive.gamma(backend->time() + (window.equilibrate_cycles + 0.5 * window.average_cycles) / scene.nu);
       run.out_dir = point_dir(o.out_dir, index++, gamma_mid);
@@ -266,17 +274,24 @@ SweepResult sweep_from(const BackendFactory& make, const Scene& base, const Swee
       first = false;
     }
   }
-  std::vector<double> g, th, err;
   result.points = progress.points;
-  for (const auto& p : result.points)
-    g.push_back(p.gamma), th.push_back(p.run.T_H.value), err.push_back(p.run.T_H.error);
-  result.fit = fit_critical_point(g, th, err);
+  analyse_sweep(result);
   result.wall_seconds = elapsed();
   if (!o.out_dir.empty()) std::filesystem::remove(o.out_dir + "/" + kSweepCheckpointFile);
   return result;
 }
 
 }  // namespace
+
+void analyse_sweep(SweepResult& result) {
+  std::vector<double> g, th, err, p0, p0_err;
+  for (const auto& p : result.points) {
+    g.push_back(p.gamma), th.push_back(p.run.T_H.value), err.push_back(p.run.T_H.error);
+    p0.push_back(p.run.with_plate.value), p0_err.push_back(p.run.with_plate.error);
+  }
+  result.fit = fit_critical_point(g, th, err);
+  result.markers = transition_markers(g, th, err, p0, p0_err);
+}
 
 SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State& initial,
                       const SweepOptions& o) {

@@ -11,6 +11,10 @@
 
 namespace shaker {
 
+namespace {
+constexpr double kCollapseLowest = 1e-3;
+}  // namespace
+
 WindowSystematic window_systematic(const std::vector<double>& gamma, const std::vector<double>& t_h,
                                    const std::vector<double>& t_h_err, const WindowFamily& family) {
   WindowSystematic s;
@@ -131,7 +135,9 @@ CollapsePoint collapse_point(const std::vector<double>& gamma, const std::vector
   }
   c.low_value = sum_wy / sum_w;
   c.low_value_err = std::sqrt(1 / sum_w);
-  if (!(c.low_value > 0)) return c;
+  // No collapse to mark unless the low-Gamma value stands clear of zero: of its error, and of a
+  // thousandth (a layer of 1000 spheres with one at rest).
+  if (!(c.low_value > std::max(3 * c.low_value_err, kCollapseLowest))) return c;
   const double half = 0.5 * c.low_value, half_err = 0.5 * c.low_value_err;
   // From the gas (highest Gamma) down: the first pair with y below half above and at or over half below.
   for (size_t k = n - 1; k > 0; --k) {
@@ -149,6 +155,16 @@ CollapsePoint collapse_point(const std::vector<double>& gamma, const std::vector
     return c;
   }
   return c;
+}
+
+TransitionMarkers transition_markers(const std::vector<double>& gamma, const std::vector<double>& t_h,
+                                     const std::vector<double>& t_h_err, const std::vector<double>& p0,
+                                     const std::vector<double>& p0_err) {
+  TransitionMarkers m;
+  m.window = window_systematic(gamma, t_h, t_h_err);
+  m.power_law = fit_power_law(gamma, t_h, t_h_err);
+  m.collapse = collapse_point(gamma, p0, p0_err);
+  return m;
 }
 
 }  // namespace shaker

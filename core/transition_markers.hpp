@@ -44,7 +44,8 @@ PowerLawFit fit_power_law(const std::vector<double>& gamma, const std::vector<do
 // reaches half of its low-Gamma value, coming down from the gas: linear interpolation between the two
 // bracketing points. The low-Gamma value is the weighted mean of the `low_points` lowest-Gamma points. The
 // error propagates the bracketing points' and the low value's errors (taken as independent); the
-// interpolation's own error, which falls with the grid spacing squared, is not in it.
+// interpolation's own error, which falls with the grid spacing squared, is not in it. No point is marked
+// when the low-Gamma value is within 3 errors of zero or below 1e-3 (nothing collapsed).
 struct CollapsePoint {
   double gamma = 0, gamma_err = 0;
   double low_value = 0, low_value_err = 0;
@@ -52,5 +53,16 @@ struct CollapsePoint {
 };
 CollapsePoint collapse_point(const std::vector<double>& gamma, const std::vector<double>& y,
                              const std::vector<double>& y_err, int low_points = 2);
+
+// All of the above for one sweep, as fit.json, sweeps.csv and the console report them: T_H for the fits,
+// the with-plate fraction P_0 for the collapse point.
+struct TransitionMarkers {
+  WindowSystematic window;
+  PowerLawFit power_law;
+  CollapsePoint collapse;
+};
+TransitionMarkers transition_markers(const std::vector<double>& gamma, const std::vector<double>& t_h,
+                                     const std::vector<double>& t_h_err, const std::vector<double>& p0,
+                                     const std::vector<double>& p0_err);
 
 }  // namespace shaker

@@ -14,35 +14,9 @@
 
 #include "core/build_info.hpp"
 #include "helpers.hpp"
+#include "process_harness.hpp"
 
-namespace {
-struct Result {
-  int status;
-  std::string output;
-};
-// A shell line (its stderr with its stdout).
-Result shell_line(const std::string& line) {
-  std::string cmd = "(" + line + ") 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
-Result shell(const std::string& args) {
-  return shell_line(std::string(SHAKER_BINARY) + " " + args);
-}
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-std::string temp(const std::string& name) {
-  auto p = std::filesystem::temp_directory_path() / ("shaker_cli_" + std::to_string(getpid()) + "_" + name);
-  std::filesystem::remove_all(p);
-  return p.string();
-}
-}  // namespace
+using namespace shaker::test;
 
 TEST_CASE("bad input: exit status 2, one line naming the problem, no output directory", "[cli]") {
   std::string out = temp("bad");
@@ -224,20 +198,6 @@ TEST_CASE(
     }
 }
 
-TEST_CASE("reproduce stopped by SIGINT starts no further sweep and says what finished", "[cli][sweep]") {
-  const std::string dir = temp("reproduce_interrupted");
-  // One sweep at a time: the signal lands in the first, the queued ones must not start.
-  Result r = shell_line("timeout --preserve-status -s INT 2 " + std::string(SHAKER_BINARY) +
-                        " reproduce --quick --jobs 1 --set N=400 --out " + dir);
-  INFO(r.output);
-  CHECK(r.status == 130);
-  CHECK(r.output.find("sweeps finished, ") != std::string::npos);
-  CHECK(r.output.find(" not started; no report written") != std::string::npos);
-  CHECK(r.output.find("placing the initial layer") == std::string::npos);  // no queued sweep was begun
-  CHECK(r.output.find("FAILED: not started") == std::string::npos);        // nor listed one by one
-  CHECK_FALSE(std::filesystem::exists(dir + "/docs/RESULTS.md"));
-}
-
 TEST_CASE("a scene that cannot fit in memory is refused up front with the estimate", "[cli]") {
 #if defined(__SANITIZE_ADDRESS__)
   WARN("not under AddressSanitizer, which reserves more address space than the limit below");
@@ -284,13 +244,6 @@ TEST_CASE("compare prints both collision laws and says when they differ", "[cli]
   Result matched = shell(args + " --set match=soft");
   REQUIRE(matched.status == 0);
   CHECK(matched.output.find("the two laws differ") == std::string::npos);
-}
-
-TEST_CASE("sweep and compare answer bad input with status 2", "[cli][sweep]") {
-  CHECK(shell("sweep default --gammas 2,x").status == 2);
-  CHECK(shell("sweep default --backend nope").status == 2);
-  CHECK(shell("sweep default --mode zigzag").status == 2);
-  CHECK(shell("compare default --set N=-1").status == 2);
 }
 
 TEST_CASE("laws --measure integrates the law and agrees with the closed forms", "[cli][law]") {
@@ -343,51 +296,6 @@ TEST_CASE("a scene path that names no regular file is refused: directory, FIFO, 
     CHECK_FALSE(std::filesystem::exists(out));
   }
   std::filesystem::remove_all(dir), std::filesystem::remove(fifo);
-}
-
-TEST_CASE("seeds the generator cannot tell apart, and repeated seeds or grid values, are refused", "[cli]") {
-  // GSL's mt19937 keeps 32 bits: seed 4294967297 ran as seed 1, and 0 as 4357. A repeated seed is one run
-  // counted twice (the error over seeds shrinks) and two jobs in one directory.
-  for (const std::string& args :
-       {std::string("run default --set seed=0 --quiet"),
-        std::string("run default --set seed=4294967297 --quiet"),
-        std::string("sweep default --seeds 1,4294967297 --gammas 2"),
-        std::string("sweep default --seeds 1,1"), std::string("sweep default --seeds 0"),
-        std::string("phase-diagram default --rho 0.3,0.3"),
-        std::string("phase-diagram default --nu 70,70")}) {
-    INFO(args);
-    Result r = shell(args);
-    CHECK(r.status == 2);
-    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
-  }
-}
-
-TEST_CASE("phase-diagram --vary refuses what cannot be mapped, naming it, before any work", "[cli]") {
-  const std::string out = temp("vary_bad");
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--vary frobs=1,2", "frobs is not a scene key"},
-      {"--vary Gamma=1,2", "its schedule is --gammas"},
-      {"--vary A=1e-4,2e-4", "its schedule is --gammas"},
-      {"--vary seed=1,2", "--seeds"},
-      {"--vary layout=1,2", "takes a word"},
-      {"--vary gamma_n=", "--vary gamma_n: empty list"},
-      {"--vary gamma_n=100,abc", "'abc' is not a number"},
-      {"--vary gamma_n=100,100", "100 is given twice"},
-      {"--vary gamma_n", "expected KEY=LIST"},
-      {"--vary gamma_n=100 --vary gamma_n=200", "vary two different keys"},
-      {"--vary gamma_n=100 --vary gamma_s=0 --vary e=0.9", "at most two keys"},
-      {"--vary gamma_n=100,200 --rho 0.3", "--vary replaces them"},
-      {"--vary gamma_n=100,200 --set gamma_n=300", "varied or set, not both"},
-      {"--vary gamma_n=100,-5", "--vary gamma_n: gamma_n = -5"},
-      {"--vary N=100,-5", "--vary N: N = -5"}};
-  for (const auto& [args, says] : cases) {
-    INFO(args);
-    Result r = shell("phase-diagram default " + args + " --seeds 1 --out " + out);
-    CHECK(r.status == 2);
-    CHECK(r.output.find(says) != std::string::npos);
-    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
-    CHECK_FALSE(std::filesystem::exists(out));
-  }
 }
 
 TEST_CASE("event-driven: a slow sphere touching a falling plate leaves it, and a storm names its remedy",

@@ -42,7 +42,7 @@ TEST_CASE("constant drive: z_p = A cos(omega t) and its derivatives", "[drive]")
 TEST_CASE("linear ramp: A/A0 = 1 - (t - t_hold)/tau, derivatives include dA/dt", "[drive]") {
   Scene s;
   s.Gamma = 3;
-  s.protocol = DriveProtocol::ramp;
+  s.protocol = "ramp";
   s.tau = 0.05;  // short, so dA/dt matters
   s.ramp_hold_cycles = 2;
   Drive d(s);
@@ -55,9 +55,31 @@ TEST_CASE("linear ramp: A/A0 = 1 - (t - t_hold)/tau, derivatives include dA/dt",
   CHECK(std::abs(d.plate_acceleration(t_hold + 0.01)) <= d.max_plate_acceleration());
 }
 
+TEST_CASE("up-ramp: Gamma rises from ramp_from_Gamma at Gamma/tau after the hold, then stays at Gamma",
+          "[drive]") {
+  Scene s =
+      default_scene({"protocol=up_ramp", "Gamma=3", "ramp_from_Gamma=0.6", "tau=0.05", "ramp_hold_cycles=2"});
+  Drive d(s);
+  const double t_hold = 2 / s.nu, A0 = s.amplitude(), rise = 0.05 * (1 - 0.6 / 3);  // 0.04 s
+  CHECK(d.gamma(0.5 * t_hold) == Approx(0.6));
+  CHECK(d.gamma(t_hold + 0.01) == Approx(0.6 + 3 * 0.01 / 0.05));  // dGamma/dt = Gamma/tau
+  CHECK(d.amplitude_rate(t_hold + 0.01) == Approx(A0 / 0.05));
+  CHECK(d.gamma(t_hold + rise + 1e-3) == Approx(3));
+  CHECK(d.amplitude_rate(t_hold + rise + 1e-3) == 0);
+  CHECK(std::abs(d.amplitude(t_hold + rise * (1 - 1e-12)) - A0) < 1e-9 * A0);  // continuous at the top
+  REQUIRE(d.change_times().size() == 2);
+  CHECK(d.change_times()[0] == Approx(t_hold));
+  CHECK(d.change_times()[1] == Approx(t_hold + rise));
+  CHECK(d.protocol_end() == Approx(t_hold + rise));
+  CHECK(d.max_amplitude() == Approx(A0));
+  check_derivatives(d, t_hold + 1e-4, t_hold + rise - 1e-4);
+  for (double t : {0.001, t_hold + 0.003, t_hold + 0.039, t_hold + 0.2})
+    CHECK(std::abs(d.plate_acceleration(t)) <= d.max_plate_acceleration());
+}
+
 TEST_CASE("Gamma schedule changes A where cos(omega t) = 0: plate height continuous", "[drive]") {
   Scene s;
-  s.protocol = DriveProtocol::schedule;
+  s.protocol = "schedule";
   s.schedule = {{4, 3}, {1, 2}, {0.5, 5}};
   s.Gamma = 4;
   Drive d(s);
@@ -67,7 +89,7 @@ TEST_CASE("Gamma schedule changes A where cos(omega t) = 0: plate height continu
   CHECK(d.gamma(t1 - 1e-9) == Approx(4));
   CHECK(d.gamma(t1 + 1e-9) == Approx(1));
   CHECK(std::abs(d.plate_height(t1 - 1e-12) - d.plate_height(t1 + 1e-12)) < 1e-12);
-  CHECK(d.schedule_end() == Approx(10.25 / s.nu));
+  CHECK(d.protocol_end() == Approx(10.25 / s.nu));
   check_derivatives(d, 0.001, t1 - 1e-4);
   check_derivatives(d, t1 + 1e-4, d.change_times()[1] - 1e-4);
 }
@@ -76,15 +98,16 @@ TEST_CASE("the integral of v_p^2 over any interval equals a fine quadrature of t
           "[drive]") {
   // Over parts of a period (where the oscillating term does not cancel), constant and ramped; on the ramp
   // also across its start and its end, and over the whole protocol.
-  for (const char* protocol : {"constant", "ramp"}) {
+  for (const char* protocol : {"constant", "ramp", "up_ramp"}) {
     INFO(protocol);
-    Scene s =
-        default_scene({std::string("protocol=") + protocol, "tau=0.5", "Gamma=2", "ramp_hold_cycles=7"});
+    const std::string name = protocol;
+    Scene s = default_scene({"tau=0.5", "Gamma=2", "ramp_hold_cycles=7", "protocol=" + name});
+    if (name == "up_ramp") s = with_keys(s, {"ramp_from_Gamma=0.5"});
     Drive d(s);
     const double T = d.period(), start = 7 * T, end = start + 0.5;
     std::vector<std::pair<double, double>> intervals = {
         {0.0, T / 8}, {0.3 * T, 0.75 * T}, {2.1 * T, 5.6 * T}};
-    if (std::string(protocol) == "ramp")
+    if (name != "constant")
       intervals.insert(intervals.end(), {{start - 0.3 * T, start + 0.45 * T},
                                          {start + 3.2 * T, start + 3.2 * T + 1e-6},
                                          {end - 1.7 * T, end + 0.6 * T},
@@ -120,12 +143,15 @@ TEST_CASE("a sphere resting on the plate leaves when the plate first falls faste
           "[drive]") {
   // Brute force: walk from t in steps of T/20000 to the first time where Gamma > 1 and the plate's
   // acceleration is below -g. The ramps are fast (tau of a few cycles), so that dA/dt shifts the window by up
-  // to 0.03 rad; the second crosses Gamma = 1 on the way.
-  for (std::vector<std::string> keys : {std::vector<std::string>{"Gamma=1.05"},
-                                        {"Gamma=2"},
-                                        {"Gamma=6"},
-                                        {"protocol=ramp", "Gamma=2", "tau=0.3", "ramp_hold_cycles=2"},
-                                        {"protocol=ramp", "Gamma=1.2", "tau=0.15", "ramp_hold_cycles=2"}}) {
+  // to 0.03 rad; the second crosses Gamma = 1 on the way down, the last on the way up.
+  for (std::vector<std::string> keys :
+       {std::vector<std::string>{"Gamma=1.05"},
+        {"Gamma=2"},
+        {"Gamma=6"},
+        {"protocol=ramp", "Gamma=2", "tau=0.3", "ramp_hold_cycles=2"},
+        {"protocol=ramp", "Gamma=1.2", "tau=0.15", "ramp_hold_cycles=2"},
+        {"protocol=up_ramp", "Gamma=2", "ramp_from_Gamma=1.1", "tau=0.3", "ramp_hold_cycles=2"},
+        {"protocol=up_ramp", "Gamma=1.6", "ramp_from_Gamma=0.7", "tau=0.15", "ramp_hold_cycles=2"}}) {
     INFO(keys.back());
     Scene s = default_scene(keys);
     Drive d(s);
@@ -136,7 +162,9 @@ TEST_CASE("a sphere resting on the plate leaves when the plate first falls faste
       const double t = 0.5 * T + k * T / 31.7;
       const double leave = d.next_departure(t);
       double walk = t;
-      while (!departs(walk) && walk < t + 1.5 * T) walk += step;
+      // Up to the prediction and past it (an up-ramp from below Gamma = 1 can be cycles away), else 1.5 T.
+      const double horizon = std::isfinite(leave) ? leave + 2 * step : t + 1.5 * T;
+      while (!departs(walk) && walk < horizon) walk += step;
       if (!std::isfinite(leave)) {
         CHECK(!departs(walk));  // none within a period and a half
         ++none;

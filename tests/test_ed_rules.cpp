@@ -199,17 +199,19 @@ TEST_CASE("touching pairs: collide now when approaching, no event when separatin
 }
 
 TEST_CASE(
-    "plate contact time equals brute force over 1e5 random phases, speeds, Gamma up to 10, ramp on and off",
+    "plate contact time equals brute force over 1e5 random phases, speeds, Gamma up to 10, ramps up, down, "
+    "off",
     "[ed][prediction]") {
   Rng rng;
   int hits = 0;
   for (int k = 0; k < 100000; ++k) {
     Scene s;
     s.Gamma = rng.uniform(0, 10);
-    if (k % 2) {
-      s.protocol = DriveProtocol::ramp;
+    if (k % 2) {  // half of them down the ramp, half up it
+      s.protocol = k % 4 == 1 ? "ramp" : "up_ramp";
       s.tau = rng.uniform(0.05, 2);
       s.ramp_hold_cycles = rng.uniform(0, 3);
+      s.ramp_from_Gamma = rng.uniform(0, s.Gamma);
     }
     Drive d(s);
     double t0 = rng.uniform(0, 0.1), zp0 = d.plate_height(t0);

@@ -21,4 +21,6 @@ TEST_CASE("a value is printed to the decimal place of its error's second digit",
   CHECK(with_error(2.5e8, 1e6) == "(2.500 +- 0.010)e+08");
   // No error to round to: four significant digits.
   CHECK(with_error(3.0, 0.0) == "3 +- 0");
+  // Nor an error below the value's last digits: asked for 150 decimals, it gave a line of zeros.
+  CHECK(with_error(1.5, 1e-152) == "1.5 +- 1e-152");
 }

@@ -20,39 +20,13 @@
 #include "core/build_info.hpp"
 #include "core/xyz_io.hpp"
 #include "helpers.hpp"
+#include "process_harness.hpp"
 
 namespace fs = std::filesystem;
 
+using namespace shaker::test;
+
 namespace {
-std::string temp(const std::string& name) {
-  auto p = fs::temp_directory_path() / ("shaker_resume_" + std::to_string(getpid()) + "_" + name);
-  fs::remove_all(p);
-  return p.string();
-}
-
-pid_t spawn(const std::vector<std::string>& args) {
-  pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    std::string binary = SHAKER_BINARY;
-    argv.push_back(binary.data());
-    std::vector<std::string> copy = args;
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    int devnull = ::open("/dev/null", O_WRONLY);
-    dup2(devnull, 1), dup2(devnull, 2);
-    execv(binary.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int wait_for(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
 // SIGKILL at a random moment after the run's first checkpoint. Waiting for the checkpoint instead of a fixed
 // delay keeps the test meaningful on a slow machine (ASan under a parallel ctest can take longer than any
 // fixed delay to reach it, and then every attempt came too early).
@@ -62,30 +36,6 @@ void kill_at_random_after_first_checkpoint(pid_t pid, const std::string& dir, st
   std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, max_ms)(rng)));
   kill(pid, SIGKILL);
   wait_for(pid);
-}
-
-std::string read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// summary.json without the lines that legitimately differ (wall time, the rates of "speed", command line).
-// args with one more argument at the end (an --out's directory).
-std::vector<std::string> with_arg(std::vector<std::string> args, const std::string& last) {
-  args.push_back(last);
-  return args;
-}
-
-std::string comparable_summary(const std::string& dir) {
-  std::istringstream in(read(dir + "/summary.json"));
-  std::string out;
-  for (std::string line; std::getline(in, line);)
-    if (line.find("wall_seconds") == std::string::npos && line.find("_per_second") == std::string::npos &&
-        line.find("\"command\"") == std::string::npos)
-      out += line + "\n";
-  return out;
 }
 
 std::vector<std::string> run_args(const std::string& backend, const std::string& dir) {
@@ -116,16 +66,16 @@ TEST_CASE("SIGKILL at a random moment, then resume: bit-identical to the uninter
       // An interrupted directory is never taken for a complete one.
       CHECK_FALSE(fs::exists(dir + "/summary.json"));
       // The rows made so far are on disk, marked incomplete, and are the start of the finished table.
-      const std::string live = read(dir + "/observables.csv.partial"),
-                        whole = read(reference + "/observables.csv");
+      const std::string live = read_file(dir + "/observables.csv.partial"),
+                        whole = read_file(reference + "/observables.csv");
       CHECK(std::count(live.begin(), live.end(), '\n') >= 2);  // the header and at least one cycle
       CHECK(whole.compare(0, live.size(), live) == 0);
       // The first soft resume runs on two threads: the numbers must not notice.
       const std::string threads = std::string(backend) == "soft" && resumed == 0 ? "2" : "1";
       REQUIRE(wait_for(spawn({"resume", dir, "--quiet", "--threads", threads})) == 0);
-      CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
-      CHECK(read(dir + "/observables.csv") == read(reference + "/observables.csv"));
-      CHECK(read(dir + "/histograms.csv") == read(reference + "/histograms.csv"));
+      CHECK(read_file(dir + "/final.xyz") == read_file(reference + "/final.xyz"));
+      CHECK(read_file(dir + "/observables.csv") == read_file(reference + "/observables.csv"));
+      CHECK(read_file(dir + "/histograms.csv") == read_file(reference + "/histograms.csv"));
       CHECK(comparable_summary(dir) == comparable_summary(reference));
       CHECK_FALSE(fs::exists(dir + "/checkpoint.bin"));
       ++resumed;
@@ -151,9 +101,9 @@ TEST_CASE("a multi-frame trajectory survives SIGKILL and resume, frame for frame
   for (int c = 1; c <= 60; ++c) {
     char name[32];
     std::snprintf(name, sizeof name, "/snapshot_%07d.xyz", c);
-    frames += read(separate + name);
+    frames += read_file(separate + name);
   }
-  CHECK(read(reference + "/trajectory.xyz") == frames);
+  CHECK(read_file(reference + "/trajectory.xyz") == frames);
   std::mt19937 rng(99);
   int resumed = 0;
   for (int attempt = 0; attempt < 12 && resumed < 2; ++attempt) {
@@ -161,7 +111,7 @@ TEST_CASE("a multi-frame trajectory survives SIGKILL and resume, frame for frame
     kill_at_random_after_first_checkpoint(spawn(args(dir, true)), dir, rng, 150);
     if (fs::exists(dir + "/summary.json") || !fs::exists(dir + "/checkpoint.bin")) continue;
     REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
-    CHECK(read(dir + "/trajectory.xyz") == read(reference + "/trajectory.xyz"));
+    CHECK(read_file(dir + "/trajectory.xyz") == read_file(reference + "/trajectory.xyz"));
     ++resumed;
   }
   CHECK(resumed >= 1);
@@ -178,17 +128,17 @@ TEST_CASE("resume --more-cycles extends a finished run as if the cycles had been
     for (auto& arg : shorter)
       if (arg == "average_cycles=60") arg = "average_cycles=40";
     REQUIRE(wait_for(spawn(shorter)) == 0);
-    CHECK(read(dir + "/observables.csv") != read(reference + "/observables.csv"));
+    CHECK(read_file(dir + "/observables.csv") != read_file(reference + "/observables.csv"));
     CHECK(wait_for(spawn({"resume", dir, "--quiet"})) == 2);  // complete: nothing to resume
     CHECK(wait_for(spawn({"resume", dir, "--quiet", "--more-cycles", "0"})) == 2);
     CHECK(wait_for(spawn({"resume", dir, "--quiet", "--more-cycles", "2.5"})) == 2);
     // Two extensions in a row: 40 + 10 + 10.
     REQUIRE(wait_for(spawn({"resume", dir, "--quiet", "--more-cycles", "10"})) == 0);
     REQUIRE(wait_for(spawn({"resume", dir, "--quiet", "--more-cycles", "10"})) == 0);
-    CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
-    CHECK(read(dir + "/observables.csv") == read(reference + "/observables.csv"));
-    CHECK(read(dir + "/histograms.csv") == read(reference + "/histograms.csv"));
-    CHECK(read(dir + "/phase_resolved.csv") == read(reference + "/phase_resolved.csv"));
+    CHECK(read_file(dir + "/final.xyz") == read_file(reference + "/final.xyz"));
+    CHECK(read_file(dir + "/observables.csv") == read_file(reference + "/observables.csv"));
+    CHECK(read_file(dir + "/histograms.csv") == read_file(reference + "/histograms.csv"));
+    CHECK(read_file(dir + "/phase_resolved.csv") == read_file(reference + "/phase_resolved.csv"));
     CHECK(comparable_summary(dir) == comparable_summary(reference));
     CHECK_FALSE(fs::exists(dir + "/checkpoint.bin"));
   }
@@ -225,7 +175,7 @@ TEST_CASE("SIGINT, SIGTERM and SIGHUP write a checkpoint and exit cleanly, and r
     REQUIRE(fs::exists(dir + "/checkpoint.bin"));
     CHECK_FALSE(fs::exists(dir + "/summary.json"));
     REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
-    CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
+    CHECK(read_file(dir + "/final.xyz") == read_file(reference + "/final.xyz"));
   }
 }
 
@@ -238,7 +188,7 @@ TEST_CASE("damaged, foreign or misplaced checkpoints are refused with status 2",
   kill(pid, SIGKILL);
   wait_for(pid);
   REQUIRE(fs::exists(dir + "/checkpoint.bin"));
-  std::string good = read(dir + "/checkpoint.bin");
+  std::string good = read_file(dir + "/checkpoint.bin");
   // A new run into a directory holding an unfinished one is refused.
   CHECK(wait_for(spawn(run_args("soft", dir))) == 2);
   auto write = [&](const std::string& bytes) {
@@ -295,48 +245,6 @@ TEST_CASE("damaged, foreign or misplaced checkpoints are refused with status 2",
   CHECK(fs::exists(dir + "/summary.json"));
 }
 
-TEST_CASE("a sweep point interrupted by SIGINT resumes at its own Gamma", "[resume]") {
-  // The point's checkpoint used to hold the scene as given (Gamma = 2 by default), not the point's: resume,
-  // as the interrupted sweep suggests, ran on at Gamma = 2.
-  const std::string dir = temp("sweep_point"), point = dir + "/seed_1/point_01_Gamma_0.800";
-  const int average_cycles = shaker::test::kSanitized ? 150 : 400;
-  pid_t pid = spawn({"sweep", "default", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set",
-                     "average_cycles=" + std::to_string(average_cycles), "--gammas", "1.0,0.8", "--seeds",
-                     "1", "--jobs", "1", "--out", dir});
-  // Until the second point has begun (or the sweep has ended, which fails below).
-  int early = 0;
-  bool ended = false;
-  for (int k = 0; k < 120000 && !fs::exists(point) && !ended; ++k) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    ended = waitpid(pid, &early, WNOHANG) == pid;
-  }
-  REQUIRE_FALSE(ended);
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  kill(pid, SIGINT);
-  const int status = wait_for(pid);
-  REQUIRE(status != 0);  // the sweep must still have been running: otherwise nothing below is checked
-  CHECK(status == 128 + SIGINT);  // as run exits on a signal; it used to exit 3, as for a watchdog
-  REQUIRE(fs::exists(point + "/checkpoint.bin"));
-  // The sweep's table holds the finished point already, marked incomplete: the header and Gamma = 1.
-  const std::string table = read(dir + "/seed_1/sweep.csv.partial");
-  CHECK(std::count(table.begin(), table.end(), '\n') == 2);
-  CHECK(table.find("\n1,") != std::string::npos);
-  CHECK_FALSE(fs::exists(dir + "/seed_1/sweep.csv"));
-  REQUIRE(wait_for(spawn({"resume", point, "--quiet"})) == 0);
-  std::istringstream rows(read(point + "/observables.csv"));
-  std::string line;
-  std::getline(rows, line);  // cycle,time_s,Gamma,...
-  int checked = 0;
-  while (std::getline(rows, line)) {
-    const auto a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
-    CHECK(std::stod(line.substr(b + 1, c - b - 1)) == 0.8);
-    ++checked;
-  }
-  CHECK(checked == 20 + average_cycles);
-  CHECK(read(point + "/summary.json").find("\"Gamma\": 0.8,") != std::string::npos);
-  fs::remove_all(dir);
-}
-
 TEST_CASE("a run started from a state file too dense for the random layout resumes bit for bit", "[resume]") {
   // Resume used to place the scene's seeded random layer before loading the checkpoint; at rho = 0.6 that
   // layer cannot be placed, so the checkpoint of a run started from a lattice could never be resumed.
@@ -366,7 +274,7 @@ TEST_CASE("a run started from a state file too dense for the random layout resum
     ++interrupted;
     REQUIRE(fs::exists(dir + "/checkpoint.bin"));
     REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
-    CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
+    CHECK(read_file(dir + "/final.xyz") == read_file(reference + "/final.xyz"));
     CHECK(comparable_summary(dir) == comparable_summary(reference));
     fs::remove_all(dir), fs::remove_all(reference);
   }
@@ -386,7 +294,7 @@ TEST_CASE("two processes never share an output directory", "[resume]") {
       std::string(SHAKER_BINARY) + " run default --set N=400 --out " + dir + " > " + message + " 2>&1";
   const int status = std::system(second.c_str());
   CHECK(WEXITSTATUS(status) == 2);
-  CHECK(read(message).find("in use by another shaker process (pid " + std::to_string(first) + ")") !=
+  CHECK(read_file(message).find("in use by another shaker process (pid " + std::to_string(first) + ")") !=
         std::string::npos);
   kill(first, SIGKILL);
   wait_for(first);
@@ -402,83 +310,10 @@ TEST_CASE("compare refuses a directory that holds a comparison", "[resume]") {
       "compare", "default",          "--set",   "N=200", "--set", "equilibrate_cycles=2",
       "--set",   "average_cycles=2", "--quiet", "--out", dir};
   REQUIRE(wait_for(spawn(args)) == 0);
-  const std::string before = read(dir + "/soft/summary.json");
+  const std::string before = read_file(dir + "/soft/summary.json");
   CHECK(wait_for(spawn(args)) == 2);
-  CHECK(read(dir + "/soft/summary.json") == before);
+  CHECK(read_file(dir + "/soft/summary.json") == before);
   fs::remove_all(dir);
-}
-
-// A sweep's table without its last column (the points' wall times).
-std::string without_wall_column(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string out;
-  for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
-
-TEST_CASE("an interrupted sweep resumes as a sweep, to the uninterrupted sweep's results", "[resume]") {
-  // Resume used to continue only the interrupted point; the sweep's later points, its table and its fit
-  // were lost. Now shaker resume on the sweep's --out continues it from the point it reached.
-  struct Case {
-    std::vector<std::string> args;
-    std::string second_point;  // exists once the first point has finished
-  };
-  const std::string ramp = std::string(SHAKER_SOURCE_DIR) + "/scenes/ramp.ini";
-  // Shorter under the sanitizers, where this case took 200-240 s at the release lengths, half of it the ramp.
-  using shaker::test::kSanitized;
-  const std::vector<Case> cases = {
-      {{"sweep", "default", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set",
-        kSanitized ? "average_cycles=50" : "average_cycles=150", "--gammas", "1.0,0.8,0.7", "--seeds", "1",
-        "--jobs", "1"},
-       "point_01_Gamma_0.800"},
-      {{"sweep", "default", "--backend", "ed", "--set", "N=200", "--set", "equilibrate_cycles=20", "--set",
-        kSanitized ? "average_cycles=100" : "average_cycles=300", "--gammas", "1.0,0.8,0.7", "--seeds", "1",
-        "--jobs", "1"},
-       "point_01_Gamma_0.800"},
-      {{"sweep", ramp, "--mode", "ramp", "--set", kSanitized ? "N=120" : "N=300", "--seeds", "1", "--jobs",
-        "1"},
-       "point_01_Gamma_0.942"}};
-  int interrupted = 0;
-  for (const auto& c : cases) {
-    INFO(c.args[2] + " " + c.args[3] + " " + c.args[4]);
-    const std::string dir = temp("sweep_resume"), reference = dir + "_ref";
-    const auto args = with_arg(c.args, "--out");
-    REQUIRE(wait_for(spawn(with_arg(args, reference))) == 0);
-    pid_t pid = spawn(with_arg(args, dir));
-    int raw = 0;
-    bool ended = false;
-    for (int k = 0; k < 120000 && !fs::exists(dir + "/seed_1/" + c.second_point) && !ended; ++k) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      ended = waitpid(pid, &raw, WNOHANG) == pid;
-    }
-    REQUIRE_FALSE(ended);
-    std::this_thread::sleep_for(std::chrono::milliseconds(30));
-    kill(pid, SIGINT);
-    REQUIRE(wait_for(pid) == 128 + SIGINT);  // interrupted, not finished before the signal
-    ++interrupted;
-    REQUIRE(fs::exists(dir + "/seed_1/sweep_checkpoint.bin"));
-    CHECK_FALSE(fs::exists(dir + "/seed_1/fit.json"));
-    REQUIRE(wait_for(spawn({"resume", dir})) == 0);
-    CHECK(read(dir + "/sweeps.csv") == read(reference + "/sweeps.csv"));
-    CHECK(without_wall_column(read(dir + "/seed_1/sweep.csv")) ==
-          without_wall_column(read(reference + "/seed_1/sweep.csv")));
-    int points = 0;
-    for (const auto& e : fs::directory_iterator(reference + "/seed_1")) {
-      if (!e.is_directory()) continue;
-      const std::string name = e.path().filename().string(), here = dir + "/seed_1/" + name;
-      INFO(name);
-      ++points;
-      CHECK(read(here + "/final.xyz") == read(e.path().string() + "/final.xyz"));
-      CHECK(read(here + "/observables.csv") == read(e.path().string() + "/observables.csv"));
-      CHECK(comparable_summary(here) == comparable_summary(e.path().string()));
-    }
-    CHECK(points >= 3);
-    CHECK_FALSE(fs::exists(dir + "/seed_1/sweep_checkpoint.bin"));
-    // A finished sweep has nothing to resume.
-    CHECK(wait_for(spawn({"resume", dir})) == 2);
-    fs::remove_all(dir), fs::remove_all(reference);
-  }
-  CHECK(interrupted == static_cast<int>(cases.size()));
 }
 
 TEST_CASE("a full disk during snapshots and checkpoints leaves nothing half-written, and resume is exact",
@@ -521,7 +356,7 @@ TEST_CASE("a full disk during snapshots and checkpoints leaves nothing half-writ
     INFO(name);
     if (name.rfind("snapshot_", 0) == 0) {
       CHECK_NOTHROW(shaker::read_xyz_file(e.path().string()));
-      CHECK(read(e.path().string()) == read(reference + "/" + name));
+      CHECK(read_file(e.path().string()) == read_file(reference + "/" + name));
       ++snapshots;
     }
     if (name.size() > 8 && name.substr(name.size() - 8) == ".partial")
@@ -532,11 +367,11 @@ TEST_CASE("a full disk during snapshots and checkpoints leaves nothing half-writ
   // Room again: resume ends where the uninterrupted run ended, every snapshot and the summary included.
   REQUIRE(std::system(("mount -o remount,size=64m '" + mount_point + "'").c_str()) == 0);
   REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
-  CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
+  CHECK(read_file(dir + "/final.xyz") == read_file(reference + "/final.xyz"));
   CHECK(comparable_summary(dir) == comparable_summary(reference));
   for (const auto& e : fs::directory_iterator(reference))
     if (e.path().filename().string().rfind("snapshot_", 0) == 0)
-      CHECK(read(dir + "/" + e.path().filename().string()) == read(e.path().string()));
+      CHECK(read_file(dir + "/" + e.path().filename().string()) == read_file(e.path().string()));
   fs::remove_all(reference);
 }
 
@@ -559,11 +394,11 @@ TEST_CASE("a signal inside a long cycle stops the run at the next slot, and resu
   REQUIRE(wait_for(pid) == 128 + SIGINT);
   REQUIRE(fs::exists(dir + "/checkpoint.bin"));
   // Stopped inside the first cycle: no cycle's row yet (the table holds its header only).
-  const std::string rows = read(dir + "/observables.csv.partial");
+  const std::string rows = read_file(dir + "/observables.csv.partial");
   CHECK(std::count(rows.begin(), rows.end(), '\n') == 1);
   REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
-  CHECK(read(dir + "/final.xyz") == read(reference + "/final.xyz"));
-  CHECK(read(dir + "/observables.csv") == read(reference + "/observables.csv"));
+  CHECK(read_file(dir + "/final.xyz") == read_file(reference + "/final.xyz"));
+  CHECK(read_file(dir + "/observables.csv") == read_file(reference + "/observables.csv"));
   CHECK(comparable_summary(dir) == comparable_summary(reference));
   fs::remove_all(dir), fs::remove_all(reference);
 }

@@ -147,7 +147,10 @@ TEST_CASE("every validation error names file, line, key, value and range", "[sce
   CHECK(error_of("N = 3\nN = 4\n").find("set twice") != std::string::npos);
   CHECK(error_of("[section]\n").find("sections") != std::string::npos);
   CHECK(error_of("just words\n").find("expected KEY = VALUE") != std::string::npos);
-  CHECK(error_of("protocol = wobble\n").find("allowed values: constant, ramp, schedule") !=
+  CHECK(error_of("protocol = wobble\n").find("allowed values: constant | ramp | up_ramp | schedule") !=
+        std::string::npos);
+  CHECK(error_of("ramp_from_Gamma = 0.3\n").find("read only with protocol = up_ramp") != std::string::npos);
+  CHECK(error_of("protocol = up_ramp\nGamma = 1\nramp_from_Gamma = 1\n").find("allowed range [0, Gamma)") !=
         std::string::npos);
   CHECK(error_of("protocol = schedule\n").find("needs a schedule") != std::string::npos);
   CHECK(error_of("protocol = schedule\nschedule = 2:10, 1\n").find("Gamma:cycles") != std::string::npos);

@@ -13,6 +13,7 @@
 #include "apps/sweep_jobs.hpp"
 #include "core/fit.hpp"
 #include "core/initial_state.hpp"
+#include "core/json_records.hpp"
 #include "core/sweep.hpp"
 
 using namespace shaker;
@@ -119,6 +120,68 @@ TEST_CASE("the ramp protocol gives points at falling Gamma from one continuous r
   for (size_t k = 1; k < r.points.size(); ++k) CHECK(r.points[k].gamma < r.points[k - 1].gamma);
   // A/A0 = 1 - t/tau: each 5-cycle window lowers Gamma by 2 * (5/70)/0.5.
   CHECK(r.points[0].gamma - r.points[1].gamma == Approx(2 * 5 / 70.0 / 0.5).epsilon(1e-6));
+}
+
+TEST_CASE("the up-ramp gives points at rising Gamma, from gamma_min to the scene's Gamma, on both backends",
+          "[sweep]") {
+  // It starts where another run ended (a state at t = 0.3 s, moved to the quarter cycle 21.25), holds at
+  // gamma_min, then rises at Gamma/tau. As on the down-ramp, the hold ends at the three-quarter cycle before
+  // the first window's equilibration does (22.75 cycles), and the last window is the one that starts
+  // below the top.
+  Scene s = default_scene({"N=64", "equilibrate_cycles=2", "average_cycles=5", "Gamma=2", "tau=0.5"});
+  State start = initial_state(s);
+  start.time = 0.3;
+  for (const char* backend : {"soft", "ed"}) {
+    INFO(backend);
+    SweepOptions o;
+    o.mode = SweepMode::up_ramp;
+    o.gamma_min = 1.0;
+    SweepResult r = run_sweep(backend_factory(backend), s, start, o);
+    REQUIRE(r.points.size() >= 3);
+    for (size_t k = 1; k < r.points.size(); ++k) CHECK(r.points[k].gamma > r.points[k - 1].gamma);
+    // The first window's middle (25.75 cycles) is 3 cycles up the ramp; each 5-cycle window raises Gamma by
+    // 2 * (5/70)/0.5. The rise from 1 to 2 takes 0.25 s = 17.5 cycles, to 40.25: windows start at 23.25,
+    // 28.25, 33.25 and 38.25, and the last one's middle is past the top.
+    CHECK(r.points[0].gamma == Approx(1 + 2 * 3.0 / 70 / 0.5).epsilon(1e-9));
+    CHECK(r.points[1].gamma - r.points[0].gamma == Approx(2 * 5 / 70.0 / 0.5).epsilon(1e-6));
+    CHECK(r.points.size() == 4);
+    CHECK(r.points.back().gamma == Approx(2).epsilon(1e-12));
+    for (const auto& p : r.points) CHECK(p.gamma == Approx(p.run.gamma));
+  }
+}
+
+TEST_CASE("a sweep's transition markers are its points' markers, and fit.json gives them back exactly",
+          "[sweep][transition]") {
+  Scene s = default_scene({"N=64", "equilibrate_cycles=2", "average_cycles=3"});
+  SweepOptions o;
+  o.gammas = {2, 1.5, 1.2, 1, 0.9, 0.8, 0.7, 0.6};
+  SweepResult r = run_sweep(backend_factory("soft"), s, initial_state(s), o);
+  std::vector<double> g, th, err, p0, p0_err;
+  for (const auto& p : r.points) {
+    g.push_back(p.gamma), th.push_back(p.run.T_H.value), err.push_back(p.run.T_H.error);
+    p0.push_back(p.run.with_plate.value), p0_err.push_back(p.run.with_plate.error);
+  }
+  const WindowSystematic w = window_systematic(g, th, err);
+  const PowerLawFit power = fit_power_law(g, th, err);
+  const CollapsePoint c = collapse_point(g, p0, p0_err);
+  REQUIRE(r.markers.window.ok == w.ok);
+  CHECK(r.markers.window.systematic == w.systematic);
+  CHECK(r.markers.power_law.gamma_c == power.gamma_c);
+  CHECK(r.markers.collapse.gamma == c.gamma);
+  REQUIRE(c.ok);  // the layer collapses on this schedule: P_0 rises past half its low-Gamma value
+  const std::string dir = (std::filesystem::temp_directory_path() / "shaker_markers_fit").string();
+  write_sweep(dir, "soft", s, r);
+  const SweepResult back = read_fit_json(dir + "/fit.json");
+  std::filesystem::remove_all(dir);
+  CHECK(back.markers.window.ok == w.ok);
+  CHECK(back.markers.window.systematic == w.systematic);
+  CHECK(back.markers.window.low == w.low);
+  CHECK(back.markers.window.fits == w.fits);
+  CHECK(back.markers.power_law.ok == power.ok);
+  if (power.ok) CHECK(back.markers.power_law.exponent_err == power.exponent_err);
+  CHECK(back.markers.collapse.ok);
+  CHECK(back.markers.collapse.gamma == c.gamma);
+  CHECK(back.markers.collapse.low_value_err == c.low_value_err);
 }
 
 TEST_CASE("parallel sweeps give each seed exactly its serial numbers", "[sweep]") {

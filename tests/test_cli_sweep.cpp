@@ -1,0 +1,92 @@
+// The sweep-running commands (sweep, phase-diagram, reproduce) as a user meets them: bad input, seeds,
+// signals.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/build_info.hpp"
+#include "helpers.hpp"
+#include "process_harness.hpp"
+
+using namespace shaker::test;
+
+TEST_CASE("reproduce stopped by SIGINT starts no further sweep and says what finished", "[cli][sweep]") {
+  const std::string dir = temp("reproduce_interrupted");
+  // One sweep at a time: the signal lands in the first, the queued ones must not start.
+  Result r = shell_line("timeout --preserve-status -s INT 2 " + std::string(SHAKER_BINARY) +
+                        " reproduce --quick --jobs 1 --set N=400 --out " + dir);
+  INFO(r.output);
+  CHECK(r.status == 130);
+  CHECK(r.output.find("sweeps finished, ") != std::string::npos);
+  CHECK(r.output.find(" not started; no report written") != std::string::npos);
+  CHECK(r.output.find("placing the initial layer") == std::string::npos);  // no queued sweep was begun
+  CHECK(r.output.find("FAILED: not started") == std::string::npos);        // nor listed one by one
+  CHECK_FALSE(std::filesystem::exists(dir + "/docs/RESULTS.md"));
+}
+
+TEST_CASE("sweep and compare answer bad input with status 2", "[cli][sweep]") {
+  CHECK(shell("sweep default --gammas 2,x").status == 2);
+  CHECK(shell("sweep default --backend nope").status == 2);
+  CHECK(shell("sweep default --mode zigzag").status == 2);
+  // The up-ramp rises to the scene's Gamma (2 here): a low end at or above it is no ramp.
+  Result high = shell("sweep default --mode up_ramp --ramp-low 2");
+  CHECK(high.status == 2);
+  CHECK(high.output.find("--ramp-low 2: the up_ramp rises to the scene's Gamma = 2") != std::string::npos);
+  CHECK(shell("sweep default --mode up_ramp --ramp-low -1").status == 2);
+  CHECK(shell("sweep default --initial /nonexistent.xyz").status == 2);
+  CHECK(shell("compare default --set N=-1").status == 2);
+}
+
+TEST_CASE("phase-diagram --vary refuses what cannot be mapped, naming it, before any work", "[cli]") {
+  const std::string out = temp("vary_bad");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--vary frobs=1,2", "frobs is not a scene key"},
+      {"--vary Gamma=1,2", "its schedule is --gammas"},
+      {"--vary A=1e-4,2e-4", "its schedule is --gammas"},
+      {"--vary seed=1,2", "--seeds"},
+      {"--vary layout=1,2", "takes a word"},
+      {"--vary gamma_n=", "--vary gamma_n: empty list"},
+      {"--vary gamma_n=100,abc", "'abc' is not a number"},
+      {"--vary gamma_n=100,100", "100 is given twice"},
+      {"--vary gamma_n", "expected KEY=LIST"},
+      {"--vary gamma_n=100 --vary gamma_n=200", "vary two different keys"},
+      {"--vary gamma_n=100 --vary gamma_s=0 --vary e=0.9", "at most two keys"},
+      {"--vary gamma_n=100,200 --rho 0.3", "--vary replaces them"},
+      {"--vary gamma_n=100,200 --set gamma_n=300", "varied or set, not both"},
+      {"--vary gamma_n=100,-5", "--vary gamma_n: gamma_n = -5"},
+      {"--vary N=100,-5", "--vary N: N = -5"}};
+  for (const auto& [args, says] : cases) {
+    INFO(args);
+    Result r = shell("phase-diagram default " + args + " --seeds 1 --out " + out);
+    CHECK(r.status == 2);
+    CHECK(r.output.find(says) != std::string::npos);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+}
+
+TEST_CASE("seeds the generator cannot tell apart, and repeated seeds or grid values, are refused", "[cli]") {
+  // GSL's mt19937 keeps 32 bits: seed 4294967297 ran as seed 1, and 0 as 4357. A repeated seed is one run
+  // counted twice (the error over seeds shrinks) and two jobs in one directory.
+  for (const std::string& args :
+       {std::string("run default --set seed=0 --quiet"),
+        std::string("run default --set seed=4294967297 --quiet"),
+        std::string("sweep default --seeds 1,4294967297 --gammas 2"),
+        std::string("sweep default --seeds 1,1"), std::string("sweep default --seeds 0"),
+        std::string("phase-diagram default --rho 0.3,0.3"),
+        std::string("phase-diagram default --nu 70,70")}) {
+    INFO(args);
+    Result r = shell(args);
+    CHECK(r.status == 2);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+  }
+}
