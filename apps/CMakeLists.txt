@@ -8,7 +8,21 @@ if(SHAKER_MPI AND MPI_CXX_FOUND)
   target_compile_definitions(shaker_runtime PRIVATE SHAKER_MPI)
   target_link_libraries(shaker_runtime PRIVATE MPI::MPI_CXX)
 endif()
-add_library(shaker_commands cli_options.cpp command_compare.cpp command_init.cpp command_laws.cpp figure_templates.cpp phase_grid.cpp reproduce_claims.cpp
+# scenes/*.ini compiled in (apps/shipped_scenes.hpp); rewritten only when a scene changes.
+file(GLOB shipped_scene_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.ini)
+set(shipped "// Generated from scenes/*.ini by apps/CMakeLists.txt.\n#include \"apps/shipped_scenes.hpp\"\n\n")
+string(APPEND shipped "namespace shaker {\nconst std::vector<ShippedScene>& shipped_scenes() {\n")
+string(APPEND shipped "  static const std::vector<ShippedScene> scenes = {\n")
+foreach(file ${shipped_scene_files})
+  get_filename_component(name ${file} NAME_WE)
+  file(READ ${file} body)
+  string(APPEND shipped "      {\"${name}\", R\"shaker_scene(${body})shaker_scene\"},\n")
+endforeach()
+string(APPEND shipped "  };\n  return scenes;\n}\n}  // namespace shaker\n")
+file(WRITE ${PROJECT_BINARY_DIR}/generated/shipped_scenes.cpp.new "${shipped}")
+configure_file(${PROJECT_BINARY_DIR}/generated/shipped_scenes.cpp.new
+               ${PROJECT_BINARY_DIR}/generated/shipped_scenes.cpp COPYONLY)
+add_library(shaker_commands ${PROJECT_BINARY_DIR}/generated/shipped_scenes.cpp cli_options.cpp command_compare.cpp command_init.cpp command_laws.cpp figure_templates.cpp phase_grid.cpp reproduce_claims.cpp
                             command_run.cpp command_sweep.cpp phase_diagram.cpp reproduce.cpp)
 target_link_libraries(shaker_commands PUBLIC shaker_runtime)
 target_compile_definitions(shaker_commands PRIVATE SHAKER_FIGURES_DIR="${PROJECT_SOURCE_DIR}/scripts/figures")

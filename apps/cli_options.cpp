@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 
+#include "apps/shipped_scenes.hpp"
 #include "apps/sweep_jobs.hpp"
 #include "apps/world.hpp"
 #include "core/error.hpp"
@@ -16,7 +18,17 @@ namespace shaker {
 
 Scene scene_from_argument(const std::string& path, const std::vector<std::string>& overrides) {
   if (path == "default") return default_scene(overrides);
+  // A shipped scene's name, unless a file of that name is here.
+  if (!std::filesystem::exists(path))
+    for (const auto& shipped : shipped_scenes())
+      if (path == shipped.name) return scene_from_text(shipped.text, path + ".ini (shipped)", overrides);
   return load_scene(path, overrides);
+}
+
+std::string shipped_scene_names() {
+  std::string names = "default";
+  for (const auto& shipped : shipped_scenes()) names += std::string(", ") + shipped.name;
+  return names;
 }
 
 Parsed parse(const std::vector<std::string>& args, po::options_description& desc, const std::string& usage) {
@@ -34,9 +46,11 @@ Parsed parse(const std::vector<std::string>& args, po::options_description& desc
 }
 
 void add_scene_options(po::options_description& desc) {
-  desc.add_options()("help,h", "show this help")("scene", po::value<std::string>()->default_value("default"),
-                                                 "scene file, or 'default' (the paper's)")(
-      "set", po::value<std::vector<std::string>>()->composing(), "override a scene key: --set KEY=VALUE");
+  desc.add_options()("help,h", "show this help")(
+      "scene", po::value<std::string>()->default_value("default"),
+      ("scene file, or a shipped scene's name: " + shipped_scene_names() + " (default: the paper's)")
+          .c_str())("set", po::value<std::vector<std::string>>()->composing(),
+                    "override a scene key: --set KEY=VALUE");
 }
 
 std::vector<std::string> overrides_of(const po::variables_map& vm) {

@@ -20,7 +20,10 @@ void add_scene_options(boost::program_options::options_description& desc);
 Parsed parse(const std::vector<std::string>& args, boost::program_options::options_description& desc,
              const std::string& usage);
 std::vector<std::string> overrides_of(const boost::program_options::variables_map& vm);
+// A scene file, `default`, or a shipped scene's name (scenes/*.ini, compiled in) when no such file is here.
 Scene scene_from_argument(const std::string& path, const std::vector<std::string>& overrides);
+// "default, cluster, paper, ...", for help.
+std::string shipped_scene_names();
 // --initial FILE (checked against the scene), or the seeded layer.
 State initial_from(const boost::program_options::variables_map& vm, const Scene& scene);
 

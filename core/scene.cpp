@@ -382,6 +382,11 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     text.erase(0, 3);  // a UTF-8 byte-order mark (it hid in "unknown key")
   if (text.find('\0') != std::string::npos) throw InputError(path + ": binary data in scene file");
 
+  return scene_from_text(text, path, overrides);
+}
+
+Scene scene_from_text(const std::string& text, const std::string& path,
+                      const std::vector<std::string>& overrides) {
   // Line of each key, for messages (Boost.Program_options does not report lines).
   std::map<std::string, std::string> origin;
   {

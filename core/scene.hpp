@@ -91,6 +91,9 @@ struct Scene {
 
 // Reads an INI scene file (Boost.Program_options) then applies KEY=VALUE overrides. Throws InputError.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// A scene file's text (`path` names it in messages), then the overrides.
+Scene scene_from_text(const std::string& text, const std::string& path,
+                      const std::vector<std::string>& overrides = {});
 // The built-in default: the paper's monolayer, parameters as printed.
 Scene default_scene(const std::vector<std::string>& overrides = {});
 // `scene` with KEY=VALUE overrides applied and everything resolved again. The one way to derive a scene from

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <numbers>
 
+#include "apps/cli_options.hpp"
+#include "apps/shipped_scenes.hpp"
 #include "core/error.hpp"
 #include "core/scene.hpp"
 #include "core/spring_dashpot.hpp"
@@ -91,6 +93,27 @@ TEST_CASE("shipped paper scene parses to the default", "[scene]") {
   CHECK(s.rest_speed == d.rest_speed);
   CHECK(s.leaning_nz == d.leaning_nz);
   CHECK(s.parting_fraction == d.parting_fraction);
+}
+
+TEST_CASE("a shipped scene by its name is its file, byte for byte and key for key", "[scene]") {
+  // The compiled-in copies are generated at configure time: a scene edited since would differ here.
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(SHAKER_SOURCE_DIR) + "/scenes")) {
+    if (entry.path().extension() != ".ini") continue;
+    ++files;
+    const std::string name = entry.path().stem().string();
+    INFO(name);
+    std::ifstream in(entry.path(), std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    const shaker::ShippedScene* found = nullptr;
+    for (const auto& shipped : shaker::shipped_scenes())
+      if (name == shipped.name) found = &shipped;
+    REQUIRE(found);
+    CHECK(found->text == text);
+    CHECK(shaker::scene_from_argument(name, {"N=77"}).raw == shaker::load_scene(entry.path(), {"N=77"}).raw);
+  }
+  CHECK(files == static_cast<int>(shaker::shipped_scenes().size()));
+  CHECK(files > 0);  // the directory was read
 }
 
 TEST_CASE("mu: none (the default) is no Coulomb cap, a number is the cap", "[scene]") {
