@@ -15,7 +15,7 @@ struct Entry {
   const char* name;
   Maker make;
   // Peak resident bytes per sphere, rounded up from `/usr/bin/time -f %M shaker run default --set N=200000`
-  // over one cycle (soft 489, event-driven 584; docs/RELIABILITY.md).
+  // over one averaged cycle (soft 559, event-driven 683, with the cluster observer; docs/RELIABILITY.md).
   double bytes_per_sphere;
 };
 constexpr Entry kBackends[] = {
@@ -23,12 +23,12 @@ constexpr Entry kBackends[] = {
      [](const Scene& s, const State& st) -> std::unique_ptr<Backend> {
        return std::make_unique<SoftSphereBackend>(s, st);
      },
-     550},
+     600},
     {"ed",
      [](const Scene& s, const State& st) -> std::unique_ptr<Backend> {
        return std::make_unique<EventDrivenBackend>(s, st);
      },
-     650},
+     720},
 };
 
 const Entry& find_entry(const std::string& name) {

@@ -128,7 +128,7 @@ std::string positions_script(const std::string& data, const std::string& figures
                         {"box", number(scene.box_side())},
                         {"cycles", number(scene.average_cycles)},
                         {"radius", number(scene.R)},
-                        {"immobile_speed", number(LayerObserver(scene).immobile_speed())}});
+                        {"slow_speed", number(LayerObserver(scene).slow_speed())}});
 }
 
 // Copies the Fig. 1 inputs of a sweep (final state and traced positions at 1.0 and 0.6) to flat names.
@@ -153,13 +153,13 @@ std::vector<std::pair<std::string, std::string>> figure_captions(const Scene& sc
   const std::string cycles = std::to_string(static_cast<long long>(scene.average_cycles));
   const std::string fig1 =
       ": the layer at Γ = 1.0 (top) and 0.6 (bottom). Left, the last state: every sphere a disc of radius R "
-      "in the axes' units, coloured by its horizontal speed on a log scale, blue below the immobile "
-      "threshold "
+      "in the axes' units, coloured by its horizontal speed on a log scale, blue below the slow threshold "
       "(5% of √(2E₁)), orange above. Right, as in the paper's Fig. 1: every sphere's position once a cycle "
       "over the " +
       cycles +
-      " averaged cycles. Read off: at 1.0 the gas fills the box and its traces smear; at 0.6 the blue "
-      "hexagonal islands are immobile clusters, whose traces stay sharp dots.";
+      " averaged cycles. Read off: at 1.0 the gas fills the box and its traces smear; at 0.6, whether the "
+      "slow spheres gather into islands, and whether their traces stay dots (a slow sphere is not "
+      "necessarily an immobile one: summary.json's immobile_fraction and clusters count displacements).";
   return {
       {"fig1_positions_soft", "Fig. 1, soft spheres" + fig1},
       {"fig1_positions_ed", "Fig. 1, hard spheres (event-driven)" + fig1},

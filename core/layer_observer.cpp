@@ -7,12 +7,11 @@
 namespace shaker {
 
 LayerObserver::LayerObserver(const Scene& s, int expected_samples)
-    : R_(s.R), with_plate_test_(WithPlateTest::of(s)), grid_(s.box_side(), 2.5 * s.R) {
+    : R_(s.R), with_plate_test_(WithPlateTest::of(s)), grid_(s.box_side(), 2.5 * s.R), clusters_(s) {
   const double omega = s.omega();
   e1_ = std::pow(std::numbers::pi * s.g / omega, 2) / 6;
-  immobile_speed_ = 0.05 * std::sqrt(2 * e1_);
-  for (auto* v : {&with_plate_, &immobile_, &hexagonal_, &gas_energy_, &gas_time_})
-    v->reserve(expected_samples);
+  slow_speed_ = 0.05 * std::sqrt(2 * e1_);
+  for (auto* v : {&with_plate_, &slow_, &hexagonal_, &gas_energy_, &gas_time_}) v->reserve(expected_samples);
 }
 
 void LayerObserver::add_interval(const KineticIntegrals& d, double duration, int n) {
@@ -29,18 +28,18 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool wit
   LayerSample out;
   // Without branches (at Gamma = 2 whether a sphere moves with the plate is a coin toss for the predictor);
   // a sphere on the plate adds +0.0 to the gas energy, which leaves the in-order sum unchanged.
-  double gas_energy = 0, with_plate = 0, immobile = 0;
+  double gas_energy = 0, with_plate = 0, slow = 0;
   int gas = 0;
-  const double immobile2 = immobile_speed_ * immobile_speed_;
+  const double slow2 = slow_speed_ * slow_speed_;
   const double *z = s.z.data(), *vx = s.vx.data(), *vy = s.vy.data(), *vz = s.vz.data();
   for (int i = 0; i < n; ++i) {
     const bool on_plate = with_plate_test_(z[i] - R_ - zp, vz[i] - vp);
     with_plate += on_plate ? 1.0 : 0.0;
     gas_energy += on_plate ? 0.0 : 0.5 * vz[i] * vz[i];
     gas += !on_plate;
-    immobile += vx[i] * vx[i] + vy[i] * vy[i] < immobile2 ? 1.0 : 0.0;
+    slow += vx[i] * vx[i] + vy[i] * vy[i] < slow2 ? 1.0 : 0.0;
   }
-  out.with_plate = with_plate, out.immobile = immobile;
+  out.with_plate = with_plate, out.slow = slow;
   if (with_order) {
     // Cell by cell: the 3x3 block's positions are gathered once into a contiguous buffer, in the order
     // for_each_in_block visits them, and every sphere of the cell walks it. Each sphere's bonds are summed in
@@ -82,9 +81,10 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool wit
       }
     }
   }
-  out.with_plate /= n, out.immobile /= n, out.hexagonal /= n;
+  out.with_plate /= n, out.slow /= n, out.hexagonal /= n;
   out.gas_vertical_energy = gas > 0 ? gas_energy / gas : 0;
-  immobile_.push_back(out.immobile);
+  slow_.push_back(out.slow);
+  clusters_.sample(s, with_order);
   if (with_order) hexagonal_.push_back(out.hexagonal);
   return out;
 }

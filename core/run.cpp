@@ -33,9 +33,9 @@ std::string serialize_scene(const Scene& s) {
   return out;
 }
 
-// Format 6: the layout below (5 had no rate counters from before the run, 4 no slot within the cycle). The
-// physics version and the writer's revision follow it in the header.
-constexpr int kCheckpointFormat = 6;
+// Format 7: the layout below (6 had no cluster observer, 5 no rate counters from before the run, 4 no slot
+// within the cycle). The physics version and the writer's revision follow it in the header.
+constexpr int kCheckpointFormat = 7;
 std::string checkpoint_format() {
   return "shaker checkpoint " + std::to_string(kCheckpointFormat);
 }
@@ -51,6 +51,24 @@ double slot_dither(std::uint64_t seed, std::uint64_t slot) {
 }
 
 // The loop of a run, with everything it accumulates, so that a checkpoint can carry it.
+// What the layer's observers give a run's summary.
+void read_layer(const LayerObserver& layer, RunSummary& r) {
+  r.with_plate = layer.with_plate_fraction();
+  r.slow = layer.slow_fraction();
+  r.hexagonal = layer.hexagonal_fraction();
+  r.gas_vertical_energy = layer.gas_vertical_energy();
+  r.single_ball_energy = layer.single_ball_energy();
+  const ClusterObserver& c = layer.clusters();
+  r.immobile = c.immobile_fraction();
+  r.largest_cluster = c.largest_cluster_fraction();
+  r.in_clusters = c.cluster_fraction();
+  r.clusters = c.cluster_count();
+  r.immobile_persistence = c.persistence();
+  r.cluster_windows = c.windows();
+  r.msd = c.msd();
+  r.cluster_sizes = c.size_counts();
+}
+
 struct RunLoop {
   const Scene& scene;
   Backend& backend;
@@ -350,11 +368,7 @@ struct RunLoop {
     r.kurtosis = obs.kurtosis();
     r.max_height = obs.max_height();
     r.samples = obs.samples();
-    r.with_plate = layer.with_plate_fraction();
-    r.immobile = layer.immobile_fraction();
-    r.hexagonal = layer.hexagonal_fraction();
-    r.gas_vertical_energy = layer.gas_vertical_energy();
-    r.single_ball_energy = layer.single_ball_energy();
+    read_layer(layer, r);
     r.vx_histogram = obs.vx_histogram();
     r.vz_histogram = obs.vz_histogram();
     if (trace.is_open()) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/backend.hpp"
+#include "core/cluster_observer.hpp"
 #include "core/layer_observer.hpp"
 #include "core/observers.hpp"
 #include "core/scene.hpp"
@@ -25,8 +26,14 @@ struct RunOptions {
 
 struct RunSummary {
   Estimate T_H, T_V, kurtosis;
-  Estimate with_plate, immobile, hexagonal, gas_vertical_energy;  // see layer_observer.hpp
-  double single_ball_energy = 0;                                  // E_1, m^2/s^2
+  Estimate with_plate, slow, hexagonal, gas_vertical_energy;  // see layer_observer.hpp
+  // From displacements over windows (cluster_observer.hpp): immobile, the largest cluster's share, the share
+  // in clusters, clusters per window, and the persistence of immobility from one window to the next.
+  Estimate immobile, largest_cluster, in_clusters, clusters, immobile_persistence;
+  int cluster_windows = 0;
+  std::vector<MsdPoint> msd;          // horizontal, from the averaging window's start, once a cycle
+  std::vector<double> cluster_sizes;  // clusters of each size summed over the windows
+  double single_ball_energy = 0;      // E_1, m^2/s^2
   Histogram vx_histogram, vz_histogram;
   double gamma = 0;       // Gamma at the middle of the averaging window
   double max_height = 0;  // m, highest sphere centre seen in any sample

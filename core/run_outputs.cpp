@@ -56,6 +56,16 @@ void write_outputs(const std::string& dir, Backend& backend, const Scene& scene,
       out << hx.centres[k] << "," << hx.density[k] << "," << hz.centres[k] << "," << hz.density[k] << "\n";
   });
   write_atomically(dir + "/phase_resolved.csv", [&](std::ostream& out) { phases.write_csv(out); });
+  write_atomically(dir + "/msd.csv", [&](std::ostream& out) {
+    out << "lag_s,msd_m2,msd_err_m2\n" << std::setprecision(10);
+    for (const MsdPoint& p : r.msd) out << p.lag_s << "," << p.msd_m2 << "," << p.error_m2 << "\n";
+  });
+  write_atomically(dir + "/cluster_sizes.csv", [&](std::ostream& out) {
+    out << "size,clusters_per_window\n" << std::setprecision(10);
+    for (size_t k = 0; k < r.cluster_sizes.size(); ++k)
+      if (r.cluster_sizes[k] > 0)
+        out << k << "," << r.cluster_sizes[k] / std::max(1, r.cluster_windows) << "\n";
+  });
   write_xyz_file(dir + "/final.xyz", backend.state(), frame_comment(Drive(scene), scene.nu, backend.time()));
 
   // summary.json last: its presence marks a complete run directory.

@@ -66,6 +66,8 @@ struct Scene {
   double equilibrate_cycles = 100;
   double average_cycles = 100;
   int samples_per_cycle = 20;
+  double immobile_window_cycles = 20;   // cycles over which an immobile sphere stays put (cluster_observer)
+  double immobile_displacement = 0.25;  // R: how far it may move within them (docs/MODEL.md argues both)
 
   // Event-driven collision law.
   double e = 0.95;        // pair normal restitution

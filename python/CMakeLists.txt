@@ -4,6 +4,15 @@ pybind11_add_module(_shaker NO_EXTRAS shaker_module.cpp)  # NO_EXTRAS: no LTO (i
 target_link_libraries(_shaker PRIVATE shaker_commands)
 set(package_dir ${PROJECT_BINARY_DIR}/python/shaker)
 set_target_properties(_shaker PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
-add_custom_command(TARGET _shaker POST_BUILD
-                   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/shaker/__init__.py
-                           ${CMAKE_CURRENT_SOURCE_DIR}/shaker/reader.py ${package_dir})
+# The pure-Python files, copied whenever one changes (a step after the extension's link missed an edit of
+# reader.py alone).
+set(python_files "")
+foreach(name __init__.py reader.py)
+  add_custom_command(OUTPUT ${package_dir}/${name}
+                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/shaker/${name}
+                             ${package_dir}/${name}
+                     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaker/${name})
+  list(APPEND python_files ${package_dir}/${name})
+endforeach()
+add_custom_target(shaker_python_files ALL DEPENDS ${python_files})
+add_dependencies(_shaker shaker_python_files)

@@ -45,7 +45,7 @@ TEST_CASE("moving with the plate: gap below 0.05 R and speed within 5% of gT/2, 
   CHECK(out.gas_vertical_energy == Approx(gas).epsilon(1e-12));
 }
 
-TEST_CASE("immobile: horizontal speed below 5% of sqrt(2 E_1), E_1 = (1/6)(pi g / omega)^2",
+TEST_CASE("slow: horizontal speed below 5% of sqrt(2 E_1), E_1 = (1/6)(pi g / omega)^2",
           "[observers][layer]") {
   Scene s = layer_scene();
   LayerObserver obs(s);
@@ -55,7 +55,7 @@ TEST_CASE("immobile: horizontal speed below 5% of sqrt(2 E_1), E_1 = (1/6)(pi g 
   State st = patch(s, {{0, 0}, {10 * s.R, 0}, {20 * s.R, 0}, {30 * s.R, 0}}, 5 * s.R);
   st.vx[0] = 0.96 * v, st.vy[1] = -0.98 * v, st.vx[2] = 0.8 * v, st.vy[2] = 0.8 * v;  // |v| = 1.13 v
   st.vx[3] = 1.02 * v;
-  CHECK(obs.sample(st, 0, 0, false).immobile == Approx(0.5).epsilon(1e-12));
+  CHECK(obs.sample(st, 0, 0, false).slow == Approx(0.5).epsilon(1e-12));
 }
 
 TEST_CASE("hexagonal order: a triangular patch's centre is hexagonal, a square patch's is not",

@@ -16,9 +16,10 @@ def table(path):
 
 
 def read_run(directory):
-    """A finished run directory: summary (dict), observables (per cycle), phase_resolved, histograms, final."""
+    """A finished run directory: summary (dict), observables (per cycle), phase_resolved, histograms, msd,
+    cluster_sizes, final."""
     out = {"summary": json.load(open(os.path.join(directory, "summary.json")))}
-    for name in ("observables", "phase_resolved", "histograms"):
+    for name in ("observables", "phase_resolved", "histograms", "msd", "cluster_sizes"):
         path = os.path.join(directory, name + ".csv")
         if os.path.exists(path):
             out[name] = table(path)

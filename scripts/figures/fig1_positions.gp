@@ -1,7 +1,7 @@
-## shaker reproduce: {{data}}, {{figures}}, {{tag}}, {{box}}, {{cycles}}, {{radius}} (R, m) and {{immobile_speed}}
-## (m/s, below which a sphere counts as immobile) are filled in by C++; edit the rest freely.
+## shaker reproduce: {{data}}, {{figures}}, {{tag}}, {{box}}, {{cycles}}, {{radius}} (R, m) and {{slow_speed}}
+## (m/s, below which a sphere counts as slow) are filled in by C++; edit the rest freely.
 ## Left: the layer at the end of the averaging, each sphere a disc of radius R in the axes' units, coloured by its
-## horizontal speed (log scale): blues below the immobile threshold, oranges above it. Right: every sphere's position
+## horizontal speed (log scale): blues below the slow threshold, oranges above it. Right: every sphere's position
 ## once per cycle over the averaging window, as in the paper's Fig. 1: a gas smears, a cluster stays put.
 ## The state files are extended XYZ: species, id, x, y, z, radius, vx, vy, ... (columns 3, 4, 6, 7, 8).
 reset
@@ -25,9 +25,9 @@ set logscale cb
 set cbrange [1e-5:1e-1]
 set format cb '10^{%L}'
 set cblabel 'horizontal speed [m/s]'
-set cbtics add ('immobile' {{immobile_speed}})
+set cbtics add ('slow' {{slow_speed}})
 # The threshold's place on the log colour axis [1e-5, 1e-1]: blues below it, oranges above.
-t = (log10({{immobile_speed}}) + 5) / 4
+t = (log10({{slow_speed}}) + 5) / 4
 set palette defined (0 '#08306b', t '#6baed6', t + 0.002 '#fdd0a2', 1 '#a63603')
 speed(vx, vy) = sqrt(vx**2 + vy**2) > 1e-5 ? sqrt(vx**2 + vy**2) : 1e-5
 do for [g in '1.000 0.600'] {

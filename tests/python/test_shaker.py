@@ -105,6 +105,9 @@ def test_reader_reads_a_run_and_a_sweep():
         assert len(run["observables"]) == 15
         assert run["observables"]["T_H"].dtype == float
         assert run["final"]["x"].shape == (200,)
+        # One MSD row an averaged cycle, from 0 at the window's first sample; and the cluster keys.
+        assert run["msd"]["msd_m2"][0] == 0 and len(run["msd"]) == SMALL["average_cycles"]
+        assert "immobile_fraction" in run["summary"] and "slow_fraction" in run["summary"]
         sweep_dir = os.path.join(d, "sweep")
         cli("sweep", "default", *SMALL_SET, "--gammas", "2,1", "--seeds", "1,2", "--jobs", "1",
             "--out", sweep_dir)

@@ -125,7 +125,7 @@ set logscale cb
 set cbrange [1e-5:1e-1]
 set format cb '10^{%L}'
 set cblabel 'horizontal speed [m/s]'
-set cbtics add ('immobile' 0.00202073)
+set cbtics add ('slow' 0.00202073)
 # The threshold's place on the log colour axis [1e-5, 1e-1]: blues below it, oranges above.
 t = (log10(0.00202073) + 5) / 4
 set palette defined (0 '#08306b', t '#6baed6', t + 0.002 '#fdd0a2', 1 '#a63603')
@@ -162,7 +162,7 @@ set logscale cb
 set cbrange [1e-5:1e-1]
 set format cb '10^{%L}'
 set cblabel 'horizontal speed [m/s]'
-set cbtics add ('immobile' 0.00202073)
+set cbtics add ('slow' 0.00202073)
 # The threshold's place on the log colour axis [1e-5, 1e-1]: blues below it, oranges above.
 t = (log10(0.00202073) + 5) / 4
 set palette defined (0 '#08306b', t '#6baed6', t + 0.002 '#fdd0a2', 1 '#a63603')

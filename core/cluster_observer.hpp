@@ -1,0 +1,71 @@
+#pragma once
+// The paper's immobile clusters, from displacements rather than speeds (docs/MODEL.md argues the numbers):
+//  - immobile: over a window of `immobile_window_cycles` cycles, a sphere's horizontal displacement
+//    (periodic images unwrapped) never exceeds `immobile_displacement` R from where the window found it;
+//  - a cluster: immobile spheres joined by horizontal centre distances below (1 + 5%) 2R, found by
+//    union-find over a cell grid (O(N) a window), counted from kMinClusterSize spheres (one sphere and
+//    its hexagonal shell);
+//  - persistence: of the spheres immobile over one window, the fraction immobile over the next; a
+//    sphere's immobility then lasts W / (1 - persistence) on average, if its windows are independent;
+//  - the horizontal mean squared displacement from the averaging window's first sample, once a cycle.
+// Every state sample of the averaging window goes to sample(), in time order.
+#include <cmath>
+#include <vector>
+
+#include "core/archive.hpp"
+#include "core/cell_grid.hpp"
+#include "core/observers.hpp"
+#include "core/scene.hpp"
+#include "core/state.hpp"
+
+namespace shaker {
+
+inline constexpr int kMinClusterSize = 7;
+inline constexpr double kClusterContactTolerance = 0.05;
+
+struct MsdPoint {
+  double lag_s = 0, msd_m2 = 0, error_m2 = 0;  // error: the spread over spheres / sqrt(N)
+};
+
+class ClusterObserver {
+ public:
+  explicit ClusterObserver(const Scene& scene);
+  void sample(const State& state, bool cycle_start);
+
+  Estimate immobile_fraction() const { return block_average(immobile_, 10); }
+  Estimate largest_cluster_fraction() const { return block_average(largest_, 10); }
+  Estimate cluster_fraction() const { return block_average(in_clusters_, 10); }  // in clusters
+  Estimate cluster_count() const { return block_average(clusters_, 10); }
+  // NaN (null in summary.json) when no window had an immobile sphere to persist.
+  Estimate persistence() const {
+    return persistence_.empty() ? Estimate{NAN, NAN} : block_average(persistence_, 10);
+  }
+  int windows() const { return static_cast<int>(immobile_.size()); }
+  const std::vector<MsdPoint>& msd() const { return msd_; }
+  // Clusters of each size (index = spheres) summed over the windows; sizes below kMinClusterSize are 0.
+  const std::vector<double>& size_counts() const { return size_counts_; }
+  // The last window's cluster sizes, largest first.
+  const std::vector<int>& last_cluster_sizes() const { return last_sizes_; }
+
+  void save(ArchiveWriter& a) const;
+  void load(ArchiveReader& a);
+
+ private:
+  void close_window(const State& s);
+  int root(int i);
+  double R_, box_, reach2_, limit2_;
+  int samples_per_window_;
+  CellGrid grid_;
+  int in_window_ = 0;
+  double origin_time_ = 0;
+  // Unwrapped positions (the wrapped ones are the state's), where the window and the run started, m.
+  std::vector<double> ux_, uy_, ref_x_, ref_y_, origin_x_, origin_y_;
+  std::vector<float> max_d2_;                // m^2, the window's largest squared displacement
+  std::vector<unsigned char> was_immobile_;  // the previous window's verdicts; empty before it
+  std::vector<unsigned char> is_immobile_;   // this window's (scratch)
+  std::vector<int> parent_, count_, last_sizes_;
+  std::vector<double> immobile_, largest_, in_clusters_, clusters_, persistence_, size_counts_;
+  std::vector<MsdPoint> msd_;
+};
+
+}  // namespace shaker
