@@ -313,7 +313,7 @@ struct RunLoop {
         const KineticIntegrals now = backend.kinetic_integrals(), slot = now - integrals_before;
         integrals_before = now;
         cycle.horizontal_square += slot.horizontal_square, cycle.vertical_square += slot.vertical_square;
-        cycle.horizontal_fourth += slot.horizontal_fourth;
+        cycle.horizontal_fourth += slot.horizontal_fourth, cycle.with_plate_time += slot.with_plate_time;
         if (averaging) {
           const double duration = slot_end - slot_start;
           obs.add_interval(slot, duration, n);
@@ -329,7 +329,8 @@ struct RunLoop {
       const double m2 = cycle.horizontal_square / components, m4 = cycle.horizontal_fourth / components;
       rows.push_back({double(c), t0 + c * period, drive.gamma(t0 + c * period),
                       cycle.horizontal_square / sphere_seconds, 2 * cycle.vertical_square / sphere_seconds,
-                      m2 > 0 ? m4 / (m2 * m2) : 0.0, zmax, averaging});
+                      m2 > 0 ? m4 / (m2 * m2) : 0.0, cycle.with_plate_time / sphere_seconds, zmax,
+                      averaging});
       if (live_rows.is_open()) write_observables_row(live_rows, rows.back()), live_rows.flush();
       if (!options.out_dir.empty() && snapshot_every && (c + 1) % snapshot_every == 0) {
         if (trajectory.is_open()) {

@@ -15,11 +15,12 @@ namespace shaker {
 // observables.csv, one row per cycle: written whole at the end, and grown cycle by cycle while the run goes
 // (observables.csv.partial), so that a batch job's progress can be read and plotted.
 void write_observables_header(std::ostream& out) {
-  out << "cycle,time_s,Gamma,T_H,T_V,kurtosis,max_height_m,window\n" << std::setprecision(10);
+  out << "cycle,time_s,Gamma,T_H,T_V,kurtosis,P0_with_plate,max_height_m,window\n" << std::setprecision(10);
 }
 void write_observables_row(std::ostream& out, const CycleRow& row) {
   out << row.cycle << "," << row.time << "," << row.gamma << "," << row.t_h << "," << row.t_v << ","
-      << row.kurtosis << "," << row.z_max << "," << (row.averaging ? "average" : "equilibrate") << "\n";
+      << row.kurtosis << "," << row.with_plate << "," << row.z_max << ","
+      << (row.averaging ? "average" : "equilibrate") << "\n";
 }
 
 std::string frame_comment(const Drive& drive, double nu, double t) {

@@ -18,7 +18,7 @@ namespace shaker {
 
 // One row of observables.csv.
 struct CycleRow {
-  double cycle, time, gamma, t_h, t_v, kurtosis, z_max;
+  double cycle, time, gamma, t_h, t_v, kurtosis, with_plate, z_max;
   bool averaging;
 };
 void write_observables_header(std::ostream& out);

@@ -7,7 +7,7 @@ set_target_properties(_shaker PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir}
 # The pure-Python files, copied whenever one changes (a step after the extension's link missed an edit of
 # reader.py alone).
 set(python_files "")
-foreach(name __init__.py reader.py)
+foreach(name __init__.py reader.py analysis.py)
   add_custom_command(OUTPUT ${package_dir}/${name}
                      COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/shaker/${name}
                              ${package_dir}/${name}

@@ -7,8 +7,8 @@
 Each DIR is a `shaker phase-diagram --out` over one or two keys. For each it prints, as markdown:
   - Gamma_c at every grid point (the fit T_H = B (Gamma - Gamma_c), mean over seeds, its error);
   - cluster stability below Gamma_c, measured directly and not through Gamma_c: the immobile fraction
-    (horizontal speed below 5% of sqrt(2 E_1)) and the hexagonal fraction (|psi_6| > 0.7) at each Gamma of
-    --at, from every grid point's sweep tables (mean over seeds);
+    (within 0.25 R over 20 cycles, core/cluster_observer) and the hexagonal fraction (|psi_6| > 0.7) at each
+    Gamma of --at, from every grid point's sweep tables (mean over seeds);
   - where Gamma_c crosses --target along the first key, by linear interpolation between neighbouring grid
     points, for each value of the second key.
 A one-key map run at a fixed value of another key (`--set beta=0.5`) is named DIR:beta=0.5; --csv then

@@ -204,6 +204,37 @@ TEST_CASE("a run directory holds a complete summary.json, CSV and final state", 
   CHECK(lines == 1 + 3);  // header + one row per cycle
 }
 
+TEST_CASE("observables.csv's P_0 a cycle averages, over the averaged cycles, to the run's P_0", "[run]") {
+  // A settled layer at Gamma = 0.6, where P_0 is large and varies from cycle to cycle; the per-cycle values
+  // come from the same integrals as the run's, so their mean is its value.
+  auto dir = (std::filesystem::temp_directory_path() / "shaker_run_p0_cycles").string();
+  std::filesystem::remove_all(dir);
+  Scene s = default_scene({"N=200", "Gamma=0.6", "equilibrate_cycles=20", "average_cycles=10"});
+  SoftSphereBackend b(s, initial_state(s));
+  RunOptions options;
+  options.out_dir = dir;
+  options.quiet = true;
+  const RunSummary r = run_scene(b, s, options);
+  std::ifstream csv(dir + "/observables.csv");
+  std::string line;
+  std::getline(csv, line);
+  REQUIRE(line.find(",kurtosis,P0_with_plate,") != std::string::npos);
+  double sum = 0, lowest = 1, highest = 0;
+  int averaged = 0;
+  while (std::getline(csv, line)) {
+    double v[7];
+    REQUIRE(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5],
+                        &v[6]) == 7);
+    if (line.find("average") == std::string::npos) continue;
+    sum += v[6], ++averaged, lowest = std::min(lowest, v[6]), highest = std::max(highest, v[6]);
+  }
+  REQUIRE(averaged == 10);
+  CHECK(r.with_plate.value > 0.1);
+  CHECK(sum / averaged == Approx(r.with_plate.value).epsilon(1e-9));
+  CHECK(highest > lowest);  // a value a cycle, not the run's repeated
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("same scene and seed give bit-identical results", "[run][soft]") {
   Scene s = default_scene({"N=200", "equilibrate_cycles=1", "average_cycles=2"});
   auto once = [&] {
