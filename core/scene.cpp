@@ -208,6 +208,10 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   set.positive("Y", s.Y, 1e16);
   set.non_negative("gamma_n", s.gamma_n, 1e9);
   set.non_negative("gamma_s", s.gamma_s, 1e9);
+  // The contact law stiffened s times faster: t_c / s, every restitution and dt = t_c/dt_fraction with it.
+  set.range("stiffness_scale", s.stiffness_scale, 1e-3, 1e4);
+  s.Y *= s.stiffness_scale * s.stiffness_scale, s.gamma_n *= s.stiffness_scale,
+      s.gamma_s *= s.stiffness_scale;
   set.number("restitution_target", s.restitution_target);
   if (raw.count("restitution_target") && !(s.restitution_target > 0 && s.restitution_target <= 1))
     set.fail("restitution_target", "allowed range (0, 1]");

@@ -34,6 +34,7 @@ struct Scene {
   double gamma_n = 200;            // s^-1, normal dashpot per unit mass
   double gamma_s = 100;            // s^-1, tangential viscous friction per unit mass
   double restitution_target = 0;   // if > 0, gamma_n is chosen so that the pair restitution equals it
+  double stiffness_scale = 1;      // s: Y, gamma_n, gamma_s as given become s^2 Y, s gamma_n, s gamma_s
   bool clip_normal_force = false;  // false: the paper's law as written (may turn attractive)
   TangentialVelocity tangential_velocity = TangentialVelocity::contact_point;
   LeverArm lever_arm = LeverArm::contact;

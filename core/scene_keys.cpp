@@ -16,6 +16,10 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
       {"Y", "contact stiffness per unit mass, s^-2 (1e7)"},
       {"gamma_n", "normal dashpot per unit mass, s^-1 (200)"},
       {"gamma_s", "tangential viscous friction per unit mass, s^-1 (100)"},
+      {"stiffness_scale",
+       "s: the contact law as given scaled to Y s^2, gamma_n s, gamma_s s (pair and plate): every "
+       "restitution "
+       "kept, contact times and dt divided by s; [1e-3, 1e4] (1)"},
       {"restitution_target", "if set, choose gamma_n so the pair restitution equals this, (0,1]"},
       {"clip_normal_force", "true: normal force never attractive; false: the paper's law as written (false)"},
       {"tangential_velocity", "contact_point (spin included, default) or translational (paper's text)"},

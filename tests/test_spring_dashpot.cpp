@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "core/scene.hpp"
 #include "core/spring_dashpot.hpp"
 
 using namespace shaker;
@@ -72,6 +73,29 @@ TEST_CASE("pair and wall restitution and contact duration match the ODE", "[law]
         if (clipped && gamma_n > 0) CHECK(law.force_zero_time() == Approx(c.force_zero).epsilon(1e-3));
       }
     }
+}
+
+TEST_CASE("stiffness_scale s keeps every restitution and divides contact times and dt by s", "[law]") {
+  // Y s^2, gamma_n s, gamma_s s: the ODE in units of t s is the same, so the integrated contact restitutes as
+  // at s = 1 and lasts 1/s as long; pair and wall, clipped or not.
+  for (bool clipped : {false, true}) {
+    const Scene one = default_scene({clipped ? "clip_normal_force=true" : "clip_normal_force=false"});
+    for (double scale : {2.0, 4.0, 16.0}) {
+      Scene s = with_keys(one, {"stiffness_scale=" + std::to_string(scale)});
+      CHECK(s.Y == Approx(one.Y * scale * scale).epsilon(1e-15));
+      for (auto geometry : {ContactGeometry::pair, ContactGeometry::wall}) {
+        INFO("s = " << scale << " clipped " << clipped << " wall " << (geometry == ContactGeometry::wall));
+        const NormalLaw a = normal_law(one, geometry), b = normal_law(s, geometry);
+        const Contact ca = integrate(a.damping, a.natural_freq, clipped),
+                      cb = integrate(b.damping, b.natural_freq, clipped);
+        CHECK(cb.restitution == Approx(ca.restitution).epsilon(1e-7));
+        CHECK(cb.duration * scale == Approx(ca.duration).epsilon(1e-6));
+        CHECK(tangential_restitution(s, geometry) ==
+              Approx(tangential_restitution(one, geometry)).epsilon(1e-12));
+      }
+      CHECK(time_step(s) * scale == Approx(time_step(one)).epsilon(1e-12));  // dt = t_c / dt_fraction
+    }
+  }
 }
 
 TEST_CASE("the paper's parameters do not give its stated r = 0.95", "[law]") {
