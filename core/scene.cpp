@@ -150,6 +150,30 @@ std::vector<ScheduleStep> parse_schedule(const Setter& set, const std::string& t
   return steps;
 }
 
+// The soft contact law (pair and plate alike).
+void read_contact_keys(const Setter& set, const std::map<std::string, std::string>& raw, Scene& s) {
+  set.positive("Y", s.Y, 1e16);
+  set.non_negative("gamma_n", s.gamma_n, 1e9);
+  set.non_negative("gamma_s", s.gamma_s, 1e9);
+  // The contact law stiffened s times faster: t_c / s, every restitution and dt = t_c/dt_fraction with it.
+  set.range("stiffness_scale", s.stiffness_scale, 1e-3, 1e4);
+  s.Y *= s.stiffness_scale * s.stiffness_scale, s.gamma_n *= s.stiffness_scale,
+      s.gamma_s *= s.stiffness_scale;
+  set.number("restitution_target", s.restitution_target);
+  if (raw.count("restitution_target") && !(s.restitution_target > 0 && s.restitution_target <= 1))
+    set.fail("restitution_target", "allowed range (0, 1]");
+  set.boolean("clip_normal_force", s.clip_normal_force);
+  set.choice("tangential_velocity", s.tangential_velocity,
+             {{"contact_point", TangentialVelocity::contact_point},
+              {"translational", TangentialVelocity::translational}});
+  set.choice("lever_arm", s.lever_arm, {{"contact", LeverArm::contact}, {"radius", LeverArm::radius}});
+  if (raw.count("mu") && trim(raw.at("mu")) != "none") {
+    const std::string allowed = "allowed values: none, or a number in [0, 1e6]";
+    set.number("mu", s.mu, allowed);
+    if (!(s.mu >= 0 && s.mu <= 1e6)) set.fail("mu", allowed);
+  }
+}
+
 // How long a run lasts and how it samples the layer.
 void read_sampling_keys(const Setter& set, const std::map<std::string, std::string>& raw, Scene& s) {
   set.whole("equilibrate_cycles", s.equilibrate_cycles, 0, 1e9);
@@ -205,26 +229,7 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   set.positive("R", s.R, 1);
   set.positive("m", s.m, 1e6);
   set.positive("g", s.g, 1e4);
-  set.positive("Y", s.Y, 1e16);
-  set.non_negative("gamma_n", s.gamma_n, 1e9);
-  set.non_negative("gamma_s", s.gamma_s, 1e9);
-  // The contact law stiffened s times faster: t_c / s, every restitution and dt = t_c/dt_fraction with it.
-  set.range("stiffness_scale", s.stiffness_scale, 1e-3, 1e4);
-  s.Y *= s.stiffness_scale * s.stiffness_scale, s.gamma_n *= s.stiffness_scale,
-      s.gamma_s *= s.stiffness_scale;
-  set.number("restitution_target", s.restitution_target);
-  if (raw.count("restitution_target") && !(s.restitution_target > 0 && s.restitution_target <= 1))
-    set.fail("restitution_target", "allowed range (0, 1]");
-  set.boolean("clip_normal_force", s.clip_normal_force);
-  set.choice("tangential_velocity", s.tangential_velocity,
-             {{"contact_point", TangentialVelocity::contact_point},
-              {"translational", TangentialVelocity::translational}});
-  set.choice("lever_arm", s.lever_arm, {{"contact", LeverArm::contact}, {"radius", LeverArm::radius}});
-  if (raw.count("mu") && trim(raw.at("mu")) != "none") {
-    const std::string allowed = "allowed values: none, or a number in [0, 1e6]";
-    set.number("mu", s.mu, allowed);
-    if (!(s.mu >= 0 && s.mu <= 1e6)) set.fail("mu", allowed);
-  }
+  read_contact_keys(set, raw, s);
   set.boolean("plate", s.plate);
   read_drive_keys(set, raw, origin, source, s);
   set.integer("N", s.N, 1, 10'000'000);  // ~1 KiB per sphere across the backends: 10^7 fits this machine
