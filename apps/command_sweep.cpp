@@ -47,6 +47,12 @@ void print_transition(const SweepResult& r) {
               << "): Gamma = " << with_error(c.gamma, c.gamma_err) << "\n";
   else
     std::cout << "  collapse: none marked on this schedule\n";
+  const FluctuationPeak& f = r.markers.susceptibility_peak;
+  if (f.ok)
+    std::cout << "  P_0 susceptibility N var(P_0) peaks at Gamma = " << with_error(f.gamma, f.gamma_err)
+              << " (resolution), height " << std::setprecision(3) << f.height << std::setprecision(4) << "\n";
+  else
+    std::cout << "  P_0 susceptibility: no bracketed peak on this schedule\n";
 }
 }  // namespace
 

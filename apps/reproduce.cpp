@@ -121,14 +121,13 @@ std::string gnuplot_script(const std::string& data, const std::string& figures, 
 // Fig. 1: instantaneous and accumulated positions at Gamma = 1.0 and 0.6.
 std::string positions_script(const std::string& data, const std::string& figures, const std::string& tag,
                              const Scene& scene) {
-  return figure_script("fig1_positions.gp",
-                       {{"data", data},
-                        {"figures", figures},
-                        {"tag", tag},
-                        {"box", number(scene.box_side())},
-                        {"cycles", number(scene.average_cycles)},
-                        {"radius", number(scene.R)},
-                        {"slow_speed", number(LayerObserver(scene).slow_speed())}});
+  return figure_script("fig1_positions.gp", {{"data", data},
+                                             {"figures", figures},
+                                             {"tag", tag},
+                                             {"box", number(scene.box_side())},
+                                             {"cycles", number(scene.average_cycles)},
+                                             {"radius", number(scene.R)},
+                                             {"slow_speed", number(LayerObserver(scene).slow_speed())}});
 }
 
 // Copies the Fig. 1 inputs of a sweep (final state and traced positions at 1.0 and 0.6) to flat names.

@@ -190,6 +190,8 @@ void marker_cells(std::ostream& out, const TransitionMarkers& m) {
   for (double v : {p.gamma_c, p.gamma_c_err, p.exponent, p.exponent_err}) cell(p.ok, v);
   const CollapsePoint& c = m.collapse;
   for (double v : {c.gamma, c.gamma_err}) cell(c.ok, v);
+  const FluctuationPeak& f = m.susceptibility_peak;
+  for (double v : {f.gamma, f.gamma_err}) cell(f.ok, v);
 }
 }  // namespace
 
@@ -200,7 +202,7 @@ void write_sweep_table(const std::string& path, const std::vector<SweepJob>& job
     for (const auto& key : keys) out << "," << key;
     out << ",status,Gamma_c,Gamma_c_err,slope,reduced_chi2,fit_points,window_lo,window_hi,Gamma_c_sys,"
            "power_Gamma_c,power_Gamma_c_err,power_exponent,power_exponent_err,collapse_Gamma,"
-           "collapse_Gamma_err,error\n"
+           "collapse_Gamma_err,susceptibility_peak_Gamma,susceptibility_peak_Gamma_err,error\n"
         << std::setprecision(10);
     for (size_t k = 0; k < jobs.size(); ++k) {
       const CriticalFit& f = outcomes[k].result.fit;
@@ -209,7 +211,7 @@ void write_sweep_table(const std::string& path, const std::vector<SweepJob>& job
       std::string error = outcomes[k].error;
       std::replace(error.begin(), error.end(), '"', '\'');
       if (!error.empty()) {
-        out << ",failed,,,,,,,,,,,,,,,\"" << error << "\"\n";
+        out << ",failed,,,,,,,,,,,,,,,,,\"" << error << "\"\n";
         continue;
       }
       if (!f.ok)

@@ -115,6 +115,10 @@ void add_markers(nlohmann::json& j, const TransitionMarkers& m) {
                            {"amplitude", p.amplitude},
                            {"reduced_chi2", p.reduced_chi2},
                            {"points", p.points}});
+  const FluctuationPeak& f = m.susceptibility_peak;
+  j["susceptibility_peak"] = {{"ok", f.ok}};
+  if (f.ok)
+    j["susceptibility_peak"].update({{"gamma", f.gamma}, {"gamma_err", f.gamma_err}, {"height", f.height}});
   const CollapsePoint& c = m.collapse;
   j["collapse"] = {{"ok", c.ok}};
   if (c.ok)
@@ -138,6 +142,12 @@ void read_markers(const nlohmann::json& j, TransitionMarkers& m) {
     f.exponent = p.at("exponent").get<double>(), f.exponent_err = p.at("exponent_err").get<double>();
     f.amplitude = p.at("amplitude").get<double>(), f.reduced_chi2 = p.at("reduced_chi2").get<double>();
     f.points = p.at("points").get<int>();
+  }
+  if (j.contains("susceptibility_peak") && j.at("susceptibility_peak").at("ok").get<bool>()) {
+    const auto& f = j.at("susceptibility_peak");
+    FluctuationPeak& p = m.susceptibility_peak;
+    p.ok = true, p.gamma = f.at("gamma").get<double>(), p.gamma_err = f.at("gamma_err").get<double>();
+    p.height = f.at("height").get<double>();
   }
   if (j.contains("collapse") && j.at("collapse").at("ok").get<bool>()) {
     const auto& c = j.at("collapse");

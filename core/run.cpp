@@ -14,6 +14,7 @@
 #include "core/atomic_file.hpp"
 #include "core/build_info.hpp"
 #include "core/drive.hpp"
+#include "core/layer_summary.hpp"
 #include "core/phase_profile.hpp"
 #include "core/progress.hpp"
 #include "core/run_fields.hpp"
@@ -51,24 +52,6 @@ double slot_dither(std::uint64_t seed, std::uint64_t slot) {
 }
 
 // The loop of a run, with everything it accumulates, so that a checkpoint can carry it.
-// What the layer's observers give a run's summary.
-void read_layer(const LayerObserver& layer, RunSummary& r) {
-  r.with_plate = layer.with_plate_fraction();
-  r.slow = layer.slow_fraction();
-  r.hexagonal = layer.hexagonal_fraction();
-  r.gas_vertical_energy = layer.gas_vertical_energy();
-  r.single_ball_energy = layer.single_ball_energy();
-  const ClusterObserver& c = layer.clusters();
-  r.immobile = c.immobile_fraction();
-  r.largest_cluster = c.largest_cluster_fraction();
-  r.in_clusters = c.cluster_fraction();
-  r.clusters = c.cluster_count();
-  r.immobile_persistence = c.persistence();
-  r.cluster_windows = c.windows();
-  r.msd = c.msd();
-  r.cluster_sizes = c.size_counts();
-}
-
 struct RunLoop {
   const Scene& scene;
   Backend& backend;
@@ -369,7 +352,7 @@ struct RunLoop {
     r.kurtosis = obs.kurtosis();
     r.max_height = obs.max_height();
     r.samples = obs.samples();
-    read_layer(layer, r);
+    read_layer(layer, rows, n, r);
     r.vx_histogram = obs.vx_histogram();
     r.vz_histogram = obs.vz_histogram();
     if (trace.is_open()) {

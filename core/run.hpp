@@ -27,6 +27,7 @@ struct RunOptions {
 struct RunSummary {
   Estimate T_H, T_V, kurtosis;
   Estimate with_plate, slow, hexagonal, gas_vertical_energy;  // see layer_observer.hpp
+  Estimate with_plate_susceptibility;                         // N var(P_0 a cycle) over the averaged cycles
   // From displacements over windows (cluster_observer.hpp): immobile, the largest cluster's share, the share
   // in clusters, clusters per window, and the persistence of immobility from one window to the next.
   Estimate immobile, largest_cluster, in_clusters, clusters, immobile_persistence;

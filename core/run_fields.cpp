@@ -30,6 +30,8 @@ const std::vector<RunField>& run_fields() {
       SHAKER_STORED("P0_with_plate", "P0_with_plate", with_plate.value),
       SHAKER_STORED("P0_with_plate_err", "P0_err", with_plate.error),
       SHAKER_DERIVED("gas_fraction", "gas_fraction", 1 - r.with_plate.value),
+      SHAKER_STORED("P0_susceptibility", "P0_susceptibility", with_plate_susceptibility.value),
+      SHAKER_STORED("P0_susceptibility_err", "P0_susceptibility_err", with_plate_susceptibility.error),
       SHAKER_STORED("slow_fraction", "slow_fraction", slow.value),
       SHAKER_STORED("immobile_fraction", "immobile_fraction", immobile.value),
       SHAKER_STORED("immobile_fraction_err", "immobile_fraction_err", immobile.error),

@@ -284,13 +284,15 @@ SweepResult sweep_from(const BackendFactory& make, const Scene& base, const Swee
 }  // namespace
 
 void analyse_sweep(SweepResult& result) {
-  std::vector<double> g, th, err, p0, p0_err;
+  std::vector<double> g, th, err, p0, p0_err, chi, chi_err;
   for (const auto& p : result.points) {
     g.push_back(p.gamma), th.push_back(p.run.T_H.value), err.push_back(p.run.T_H.error);
     p0.push_back(p.run.with_plate.value), p0_err.push_back(p.run.with_plate.error);
+    chi.push_back(p.run.with_plate_susceptibility.value),
+        chi_err.push_back(p.run.with_plate_susceptibility.error);
   }
   result.fit = fit_critical_point(g, th, err);
-  result.markers = transition_markers(g, th, err, p0, p0_err);
+  result.markers = transition_markers(g, th, err, p0, p0_err, chi, chi_err);
 }
 
 SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State& initial,

@@ -159,12 +159,41 @@ CollapsePoint collapse_point(const std::vector<double>& gamma, const std::vector
 
 TransitionMarkers transition_markers(const std::vector<double>& gamma, const std::vector<double>& t_h,
                                      const std::vector<double>& t_h_err, const std::vector<double>& p0,
-                                     const std::vector<double>& p0_err) {
+                                     const std::vector<double>& p0_err, const std::vector<double>& chi,
+                                     const std::vector<double>& chi_err) {
   TransitionMarkers m;
   m.window = window_systematic(gamma, t_h, t_h_err);
   m.power_law = fit_power_law(gamma, t_h, t_h_err);
   m.collapse = collapse_point(gamma, p0, p0_err);
+  m.susceptibility_peak = fluctuation_peak(gamma, chi, chi_err);
   return m;
+}
+
+FluctuationPeak fluctuation_peak(const std::vector<double>& gamma, const std::vector<double>& y,
+                                 const std::vector<double>& y_err) {
+  FluctuationPeak f;
+  std::vector<size_t> order;
+  for (size_t i = 0; i < gamma.size(); ++i)
+    if (std::isfinite(y[i])) order.push_back(i);
+  if (order.size() < 3) return f;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return gamma[a] < gamma[b]; });
+  size_t k = 0;
+  for (size_t j = 1; j < order.size(); ++j)
+    if (y[order[j]] > y[order[k]]) k = j;
+  const size_t top = order[k];
+  f.height = y[top];
+  if (k == 0 || k + 1 == order.size() || !(y[top] > 2 * (std::isfinite(y_err[top]) ? y_err[top] : 0.0)))
+    return f;
+  const double g0 = gamma[order[k - 1]], g1 = gamma[top], g2 = gamma[order[k + 1]];
+  const double y0 = y[order[k - 1]], y1 = y[top], y2 = y[order[k + 1]];
+  // The vertex of the parabola through the three points (divided differences).
+  const double d01 = (y1 - y0) / (g1 - g0), d12 = (y2 - y1) / (g2 - g1), curvature = (d12 - d01) / (g2 - g0);
+  double vertex = g1;
+  if (curvature < 0) vertex = 0.5 * (g0 + g1) - d01 / (2 * curvature);
+  f.gamma = std::clamp(vertex, g0, g2);
+  f.gamma_err = 0.5 * std::min(g1 - g0, g2 - g1);
+  f.ok = true;
+  return f;
 }
 
 }  // namespace shaker

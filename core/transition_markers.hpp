@@ -54,15 +54,29 @@ struct CollapsePoint {
 CollapsePoint collapse_point(const std::vector<double>& gamma, const std::vector<double>& y,
                              const std::vector<double>& y_err, int low_points = 2);
 
+// Where a fluctuation (P_0's susceptibility N var(P_0) across cycles, core/run.cpp) peaks: the vertex of the
+// parabola through the largest point and its two neighbours in Gamma, kept between those neighbours. Its
+// error is the grid's resolution there, half the spacing to the nearer neighbour. No peak is marked at either
+// end of the schedule (not bracketed) or when the largest value is within 2 errors of zero.
+struct FluctuationPeak {
+  double gamma = 0, gamma_err = 0;
+  double height = 0;  // the largest value
+  bool ok = false;
+};
+FluctuationPeak fluctuation_peak(const std::vector<double>& gamma, const std::vector<double>& y,
+                                 const std::vector<double>& y_err);
+
 // All of the above for one sweep, as fit.json, sweeps.csv and the console report them: T_H for the fits,
-// the with-plate fraction P_0 for the collapse point.
+// the with-plate fraction P_0 for the collapse point, its susceptibility chi for the peak.
 struct TransitionMarkers {
   WindowSystematic window;
   PowerLawFit power_law;
   CollapsePoint collapse;
+  FluctuationPeak susceptibility_peak;
 };
 TransitionMarkers transition_markers(const std::vector<double>& gamma, const std::vector<double>& t_h,
                                      const std::vector<double>& t_h_err, const std::vector<double>& p0,
-                                     const std::vector<double>& p0_err);
+                                     const std::vector<double>& p0_err, const std::vector<double>& chi,
+                                     const std::vector<double>& chi_err);
 
 }  // namespace shaker

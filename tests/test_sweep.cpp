@@ -156,18 +156,23 @@ TEST_CASE("a sweep's transition markers are its points' markers, and fit.json gi
   SweepOptions o;
   o.gammas = {2, 1.5, 1.2, 1, 0.9, 0.8, 0.7, 0.6};
   SweepResult r = run_sweep(backend_factory("soft"), s, initial_state(s), o);
-  std::vector<double> g, th, err, p0, p0_err;
+  std::vector<double> g, th, err, p0, p0_err, chi, chi_err;
   for (const auto& p : r.points) {
     g.push_back(p.gamma), th.push_back(p.run.T_H.value), err.push_back(p.run.T_H.error);
     p0.push_back(p.run.with_plate.value), p0_err.push_back(p.run.with_plate.error);
+    chi.push_back(p.run.with_plate_susceptibility.value),
+        chi_err.push_back(p.run.with_plate_susceptibility.error);
   }
   const WindowSystematic w = window_systematic(g, th, err);
   const PowerLawFit power = fit_power_law(g, th, err);
   const CollapsePoint c = collapse_point(g, p0, p0_err);
+  const FluctuationPeak peak = fluctuation_peak(g, chi, chi_err);
   REQUIRE(r.markers.window.ok == w.ok);
   CHECK(r.markers.window.systematic == w.systematic);
   CHECK(r.markers.power_law.gamma_c == power.gamma_c);
   CHECK(r.markers.collapse.gamma == c.gamma);
+  CHECK(r.markers.susceptibility_peak.ok == peak.ok);
+  CHECK(r.markers.susceptibility_peak.gamma == peak.gamma);
   REQUIRE(c.ok);  // the layer collapses on this schedule: P_0 rises past half its low-Gamma value
   const std::string dir = (std::filesystem::temp_directory_path() / "shaker_markers_fit").string();
   write_sweep(dir, "soft", s, r);
@@ -182,6 +187,8 @@ TEST_CASE("a sweep's transition markers are its points' markers, and fit.json gi
   CHECK(back.markers.collapse.ok);
   CHECK(back.markers.collapse.gamma == c.gamma);
   CHECK(back.markers.collapse.low_value_err == c.low_value_err);
+  CHECK(back.markers.susceptibility_peak.ok == peak.ok);
+  if (peak.ok) CHECK(back.markers.susceptibility_peak.gamma == peak.gamma);
 }
 
 TEST_CASE("parallel sweeps give each seed exactly its serial numbers", "[sweep]") {

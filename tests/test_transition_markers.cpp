@@ -127,3 +127,22 @@ TEST_CASE("collapse point: none when the quantity never reaches half its low-Gam
   const std::vector<double> zero = {0, 0, 0, 0};
   CHECK_FALSE(collapse_point(gammas, zero, err).ok);
 }
+
+TEST_CASE("fluctuation peak: recovers a known peak within the grid's resolution, and refuses an edge",
+          "[transition]") {
+  // chi = 100 / (1 + ((Gamma - 0.83) / 0.05)^2) on the quick schedule's Gamma values near the transition.
+  const std::vector<double> gamma = {1.1, 1.0, 0.9, 0.85, 0.8, 0.76, 0.72, 0.65, 0.6};
+  std::vector<double> chi, err;
+  for (double g : gamma) chi.push_back(100 / (1 + std::pow((g - 0.83) / 0.05, 2))), err.push_back(1);
+  FluctuationPeak f = fluctuation_peak(gamma, chi, err);
+  REQUIRE(f.ok);
+  CHECK(std::abs(f.gamma - 0.83) <= f.gamma_err);  // the vertex, within half the spacing
+  CHECK(f.gamma_err == Approx(0.025));             // half of 0.85 - 0.80
+  CHECK(f.height == Approx(chi[3]));
+  // Rising to the lowest Gamma: no peak is bracketed.
+  std::vector<double> rising;
+  for (double g : gamma) rising.push_back(1 / g);
+  CHECK_FALSE(fluctuation_peak(gamma, rising, err).ok);
+  // A "peak" within two errors of zero is noise.
+  CHECK_FALSE(fluctuation_peak(gamma, chi, std::vector<double>(gamma.size(), 60)).ok);
+}
