@@ -14,7 +14,7 @@ ClusterObserver::ClusterObserver(const Scene& s)
       samples_per_window_(static_cast<int>(std::lround(s.immobile_window_cycles)) * s.samples_per_cycle),
       grid_(s.box_side(), 2 * s.R * (1 + kClusterContactTolerance)) {}
 
-void ClusterObserver::sample(const State& s, bool cycle_start) {
+void ClusterObserver::sample(const State& s, bool cycle_start, const std::vector<unsigned char>& on_plate) {
   const int n = s.size();
   if (ux_.size() != static_cast<size_t>(n)) {  // the first sample (or a layer of another size: afresh)
     in_window_ = 0, was_immobile_.clear();
@@ -32,7 +32,7 @@ void ClusterObserver::sample(const State& s, bool cycle_start) {
       max_d2_[i] = std::max(max_d2_[i], static_cast<float>(dx * dx + dy * dy));
     }
     if (++in_window_ == samples_per_window_) {
-      close_window(s);
+      close_window(s, on_plate);
       in_window_ = 0;
       ref_x_ = ux_, ref_y_ = uy_;
       std::fill(max_d2_.begin(), max_d2_.end(), 0.0f);
@@ -53,17 +53,19 @@ int ClusterObserver::root(int i) {
   return i;
 }
 
-void ClusterObserver::close_window(const State& s) {
+void ClusterObserver::close_window(const State& s, const std::vector<unsigned char>& on_plate) {
   const int n = s.size();
   std::vector<unsigned char>& immobile = is_immobile_;
   immobile.resize(n);
-  long count = 0, kept = 0, before = 0;
+  long count = 0, kept = 0, before = 0, riding = 0;
   for (int i = 0; i < n; ++i) {
     immobile[i] = max_d2_[i] < limit2_;
     count += immobile[i];
+    riding += immobile[i] & on_plate[i];
     if (!was_immobile_.empty()) before += was_immobile_[i], kept += was_immobile_[i] & immobile[i];
   }
   immobile_.push_back(static_cast<double>(count) / n);
+  immobile_with_plate_.push_back(static_cast<double>(riding) / n);
   if (before > 0) persistence_.push_back(static_cast<double>(kept) / before);
   std::iota(parent_.begin(), parent_.end(), 0);
   grid_.bin(s.x.data(), s.y.data(), n);
@@ -101,7 +103,7 @@ void ClusterObserver::close_window(const State& s) {
 void ClusterObserver::save(ArchiveWriter& a) const {
   a.put("clusters.in_window", in_window_), a.put("clusters.origin_time", origin_time_);
   for (const auto* v : {&ux_, &uy_, &ref_x_, &ref_y_, &origin_x_, &origin_y_, &immobile_, &largest_,
-                        &in_clusters_, &clusters_, &persistence_, &size_counts_})
+                        &in_clusters_, &clusters_, &persistence_, &size_counts_, &immobile_with_plate_})
     a.put("clusters.series", *v);
   a.put("clusters.max_d2", max_d2_), a.put("clusters.was_immobile", was_immobile_);
   std::vector<double> msd;
@@ -112,7 +114,7 @@ void ClusterObserver::save(ArchiveWriter& a) const {
 void ClusterObserver::load(ArchiveReader& a) {
   a.get("clusters.in_window", in_window_), a.get("clusters.origin_time", origin_time_);
   for (auto* v : {&ux_, &uy_, &ref_x_, &ref_y_, &origin_x_, &origin_y_, &immobile_, &largest_, &in_clusters_,
-                  &clusters_, &persistence_, &size_counts_})
+                  &clusters_, &persistence_, &size_counts_, &immobile_with_plate_})
     a.get("clusters.series", *v);
   a.get("clusters.max_d2", max_d2_), a.get("clusters.was_immobile", was_immobile_);
   std::vector<double> msd;

@@ -7,6 +7,8 @@
 //    its hexagonal shell);
 //  - persistence: of the spheres immobile over one window, the fraction immobile over the next; a
 //    sphere's immobility then lasts W / (1 - persistence) on average, if its windows are independent;
+//  - the share of the layer immobile and moving with the plate at the window's end (against P_0: whether
+//    the immobile spheres ride the plate or bounce);
 //  - the horizontal mean squared displacement from the averaging window's first sample, once a cycle.
 // Every state sample of the averaging window goes to sample(), in time order.
 #include <cmath>
@@ -30,13 +32,16 @@ struct MsdPoint {
 class ClusterObserver {
  public:
   explicit ClusterObserver(const Scene& scene);
-  void sample(const State& state, bool cycle_start);
+  // on_plate: each sphere moving with the plate at this sample (core/time_averages.hpp's test).
+  void sample(const State& state, bool cycle_start, const std::vector<unsigned char>& on_plate);
 
   Estimate immobile_fraction() const { return block_average(immobile_, 10); }
   Estimate largest_cluster_fraction() const { return block_average(largest_, 10); }
   Estimate cluster_fraction() const { return block_average(in_clusters_, 10); }  // in clusters
   Estimate cluster_count() const { return block_average(clusters_, 10); }
   // NaN (null in summary.json) when no window had an immobile sphere to persist.
+  // Immobile over the window and with the plate at its end: the cross of immobility and P_0.
+  Estimate immobile_with_plate_fraction() const { return block_average(immobile_with_plate_, 10); }
   Estimate persistence() const {
     return persistence_.empty() ? Estimate{NAN, NAN} : block_average(persistence_, 10);
   }
@@ -51,7 +56,7 @@ class ClusterObserver {
   void load(ArchiveReader& a);
 
  private:
-  void close_window(const State& s);
+  void close_window(const State& s, const std::vector<unsigned char>& on_plate);
   int root(int i);
   double R_, box_, reach2_, limit2_;
   int samples_per_window_;
@@ -65,6 +70,7 @@ class ClusterObserver {
   std::vector<unsigned char> is_immobile_;   // this window's (scratch)
   std::vector<int> parent_, count_, last_sizes_;
   std::vector<double> immobile_, largest_, in_clusters_, clusters_, persistence_, size_counts_;
+  std::vector<double> immobile_with_plate_;
   std::vector<MsdPoint> msd_;
 };
 

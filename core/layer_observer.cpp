@@ -32,8 +32,10 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool wit
   int gas = 0;
   const double slow2 = slow_speed_ * slow_speed_;
   const double *z = s.z.data(), *vx = s.vx.data(), *vy = s.vy.data(), *vz = s.vz.data();
+  on_plate_.resize(n);
   for (int i = 0; i < n; ++i) {
     const bool on_plate = with_plate_test_(z[i] - R_ - zp, vz[i] - vp);
+    on_plate_[i] = on_plate;
     with_plate += on_plate ? 1.0 : 0.0;
     gas_energy += on_plate ? 0.0 : 0.5 * vz[i] * vz[i];
     gas += !on_plate;
@@ -84,7 +86,7 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool wit
   out.with_plate /= n, out.slow /= n, out.hexagonal /= n;
   out.gas_vertical_energy = gas > 0 ? gas_energy / gas : 0;
   slow_.push_back(out.slow);
-  clusters_.sample(s, with_order);
+  clusters_.sample(s, with_order, on_plate_);
   if (with_order) hexagonal_.push_back(out.hexagonal);
   return out;
 }

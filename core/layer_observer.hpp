@@ -65,6 +65,7 @@ class LayerObserver {
   std::vector<double> block_x_, block_y_;  // the bond order's scratch: one 3x3 block of cells
   std::vector<int> block_id_;
   std::vector<double> with_plate_, slow_, hexagonal_;
+  std::vector<unsigned char> on_plate_;  // this sample's verdicts (scratch)
   ClusterObserver clusters_;
   std::vector<double> gas_energy_, gas_time_;  // per interval: the integral of vz^2 / 2, sphere-seconds
 };

@@ -35,6 +35,7 @@ void read_layer(const LayerObserver& layer, const std::vector<CycleRow>& rows, i
   r.in_clusters = c.cluster_fraction();
   r.clusters = c.cluster_count();
   r.immobile_persistence = c.persistence();
+  r.immobile_with_plate = c.immobile_with_plate_fraction();
   r.cluster_windows = c.windows();
   r.msd = c.msd();
   r.cluster_sizes = c.size_counts();

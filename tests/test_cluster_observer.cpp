@@ -20,8 +20,11 @@ struct Motion {
   std::vector<double> x0, y0, vx, vy, moving_from;
 };
 
-void feed(ClusterObserver& obs, const Scene& s, const Motion& m, int samples) {
+// on_plate: each sphere's with-the-plate verdict at every sample (none with the plate when empty).
+void feed(ClusterObserver& obs, const Scene& s, const Motion& m, int samples,
+          std::vector<unsigned char> on_plate = {}) {
   const int n = static_cast<int>(m.x0.size());
+  if (on_plate.empty()) on_plate.assign(n, 0);
   State st = test::empty_state(s);
   st.resize(n);
   st.box = s.box_side();
@@ -34,7 +37,7 @@ void feed(ClusterObserver& obs, const Scene& s, const Motion& m, int samples) {
       st.x[i] = wrap_periodic(m.x0[i] + m.vx[i] * moved, st.box);
       st.y[i] = wrap_periodic(m.y0[i] + m.vy[i] * moved, st.box);
     }
-    obs.sample(st, k % s.samples_per_cycle == 0);
+    obs.sample(st, k % s.samples_per_cycle == 0, on_plate);
   }
 }
 }  // namespace
@@ -66,7 +69,11 @@ TEST_CASE(
   }
   gsl_rng_free(rng);
   ClusterObserver obs(s);
-  feed(obs, s, m, 3 * 4 * 5 + 1);  // three whole windows
+  // The patch rides the plate, and so do 20 of the gas spheres (hopping ones at the sample): only the
+  // patch is immobile with the plate.
+  std::vector<unsigned char> on_plate(237, 0);
+  for (int i = 0; i < 57; ++i) on_plate[i] = 1;
+  feed(obs, s, m, 3 * 4 * 5 + 1, on_plate);  // three whole windows
   REQUIRE(obs.windows() == 3);
   REQUIRE(obs.last_cluster_sizes().size() == 1);
   CHECK(obs.last_cluster_sizes()[0] == 37);
@@ -76,6 +83,7 @@ TEST_CASE(
   CHECK(obs.cluster_count().value == 1);
   CHECK(obs.persistence().value == 1);
   CHECK(obs.size_counts()[37] == 3);  // one cluster of 37 in each window
+  CHECK(obs.immobile_with_plate_fraction().value == Approx(37.0 / 237).epsilon(1e-12));
 }
 
 TEST_CASE("the MSD is v^2 t^2 for straight lines, across the periodic boundary too, and 0 for a still sphere",
