@@ -333,8 +333,7 @@ int command_reproduce(const std::vector<std::string>& args) {
       if (j.variant->key == key && j.seed == seed && !j.result.points.empty()) return &j;
     return nullptr;
   };
-  const VariantSweep* soft = find("soft", 1);
-  const VariantSweep* ed = find("ed", 1);
+  const VariantSweep *soft = find("soft", 1), *ed = find("ed", 1);
   if (!soft || !ed) throw std::runtime_error("the main sweeps failed; see above");
 
   namespace fs = std::filesystem;
@@ -347,13 +346,14 @@ int command_reproduce(const std::vector<std::string>& args) {
   collect_positions(ed->dir, data, "ed");
   const std::string data_path = gnuplot_path(data), figures_path = gnuplot_path(figures);
   QuasiStatic quasi;
-  {
+  {  // the main sweeps over seeds, which the ramps are held against
     auto over_seeds = [&](const std::string& key) {
       std::vector<CriticalFit> fits;
       for (long long seed : seeds)
         if (const VariantSweep* j = find(key, seed); j && j->result.fit.ok) fits.push_back(j->result.fit);
       return combine_fits(fits);
     };
+    quasi.cycles_per_point = soft->scene.equilibrate_cycles + soft->scene.average_cycles;
     quasi.soft = over_seeds("soft"), quasi.ed = over_seeds("ed");
     quasi.soft_sweep_csv = soft->dir + "/sweep.csv", quasi.ed_sweep_csv = ed->dir + "/sweep.csv";
   }

@@ -256,20 +256,20 @@ std::string ramp_section(const ClaimsPlan& plan, const std::vector<SweepOutcome>
          << " (τ = " << number(rows[k].first) << " s)";
     md << "; at the slowest ramp " << fixed(std::abs(gap) / std::max(sigma, 1e-300), 1)
        << "σ from the quasi-static sweep (" << combined_text(qs) << "): "
-       << (std::abs(gap) <= 2 * sigma ? "no hysteresis is resolved." : "ramp and quasi-static differ.")
+       << (std::abs(gap) <= 2 * sigma ? "they agree: rate, not hysteresis (scripts/hysteresis_loop)."
+                                      : "they differ with the rate.")
        << "\n";
   }
   md << "\n";
   {
     std::string list;
     for (double tau : taus) list += (list.empty() ? "" : " ") + number(tau);
-    if (fs::exists(quasi.soft_sweep_csv))
-      fs::copy_file(quasi.soft_sweep_csv, data + "/quasistatic_soft.csv",
-                    fs::copy_options::overwrite_existing);
-    if (fs::exists(quasi.ed_sweep_csv))
-      fs::copy_file(quasi.ed_sweep_csv, data + "/quasistatic_ed.csv", fs::copy_options::overwrite_existing);
+    for (const auto& [csv, name] : {std::pair{quasi.soft_sweep_csv, "soft"}, {quasi.ed_sweep_csv, "ed"}})
+      if (fs::exists(csv))
+        fs::copy_file(csv, data + "/quasistatic_" + name + ".csv", fs::copy_options::overwrite_existing);
     script += "reset\ndir = '" + gnuplot_path(data) + "'\npng = '" + gnuplot_path(figures) +
-              "/ramp_tau.png'\ntaus = '" + list + "'\n" + figure_script("ramp_tau.gp", {});
+              "/ramp_tau.png'\ntaus = '" + list + "'\ncycles = " + number(quasi.cycles_per_point) + "\n" +
+              figure_script("ramp_tau.gp", {});
   }
   md << "![T_H through the transition at each ramp rate and quasi-static](figures/ramp_tau.png)\n\n"
      << "*T_H against Γ for each ramp (lines, one point per " << plan.window_cycles

@@ -36,6 +36,7 @@ ClaimsPlan plan_claims(const std::vector<std::string>& user, bool quick, const s
 struct QuasiStatic {
   CombinedFit soft, ed;
   std::string soft_sweep_csv, ed_sweep_csv;  // seed 1's table, drawn beside the ramps
+  double cycles_per_point = 0;               // equilibrated and averaged, for the figure's legend
 };
 
 // Writes the maps' and ramps' data under data/, appends their gnuplot commands (figures into figures/) to

@@ -10,5 +10,7 @@ set ylabel 'P_0 (fraction moving with the plate)'
 set title 'Fig. 6: fraction P_0 moving with the plate (dashed: Γ_c)'
 set arrow 1 from soft_gc, graph 0 to soft_gc, graph 1 nohead dt 2 lc rgb '#9400d3'
 set arrow 2 from ed_gc, graph 0 to ed_gc, graph 1 nohead dt 2 lc rgb '#56b4e9'
+@mark_paper
 plot S.'_sweep.dat' u 1:9:10 w yerrorlines lc rgb '#9400d3' t 'soft', E.'_sweep.dat' u 1:9:10 w yerrorlines lc rgb '#56b4e9' t 'hard'
 unset arrow
+unset label 10

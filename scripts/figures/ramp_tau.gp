@@ -12,12 +12,17 @@ set multiplot layout 1,2 title 'T_H through the transition: the ramp at each τ 
 set logscale y
 set format y '10^{%L}'
 set xlabel 'Γ = A ω^2 / g'
-set ylabel 'T_H [m^2/s^2]'
+set ylabel 'T_H [cm^2/s^2]'
 set xrange [0.4:1.6]
 set key left top
+# The paper's Γ_c = 0.763 and its experiment's 0.77.
+set arrow 10 from 0.763, graph 0 to 0.763, graph 1 nohead dt 3 lc rgb 'gray40'
+set arrow 11 from 0.77, graph 0 to 0.77, graph 1 nohead lw 0.5 lc rgb 'gray60'
+if (!exists("cycles")) cycles = 150
 do for [b in 'soft ed'] {
   set title (b eq 'soft' ? 'soft spheres (paper γ_n = 200 s^{-1})' : 'hard spheres (e = 0.95, smooth)')
-  plot for [t in taus] dir . '/ramp_' . b . '_tau' . t . '.csv' skip 1 u 1:2 w l lw 1.5 title 'ramp, τ = ' . t . ' s', \
-       dir . '/quasistatic_' . b . '.csv' skip 1 u 1:2:3 w yerrorbars pt 7 ps 0.8 lc rgb 'black' title 'quasi-static, 150 cycles a point'
+  plot for [t in taus] dir . '/ramp_' . b . '_tau' . t . '.csv' skip 1 u 1:($2 * 1e4) w l lw 1.5 title 'ramp, τ = ' . t . ' s', \
+       dir . '/quasistatic_' . b . '.csv' skip 1 u 1:($2 * 1e4):($3 * 1e4) w yerrorbars pt 7 ps 0.8 lc rgb 'black' \
+       title sprintf('quasi-static, %d cycles a point', cycles)
 }
 unset multiplot

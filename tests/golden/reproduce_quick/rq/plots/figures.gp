@@ -5,6 +5,8 @@ E = 'OUT/rq/plots/ed'
 # Γ_c of each backend, marked on every figure against Γ.
 soft_gc = 0.879799
 ed_gc = 0.507451
+# The paper's Γ_c = 0.763 and its experiment's 0.77 (grey, dotted and thin), on every figure against Γ: @mark_paper.
+mark_paper = "set arrow 10 from 0.763, graph 0 to 0.763, graph 1 nohead dt 3 lc rgb 'gray40'; set arrow 11 from 0.77, graph 0 to 0.77, graph 1 nohead lw 0.5 lc rgb 'gray60'; set label 10 'paper 0.763, experiment 0.77' at 0.77, graph 0.04 left offset 0.5,0 tc rgb 'gray40' font ',9'"
 reset
 set key top left
 set output 'OUT/rq/docs/figures/fig2_temperatures.png'
@@ -15,6 +17,7 @@ set ylabel 'temperature [cm^2/s^2]'
 set title 'Fig. 2: T_H and T_V against Γ (dashed: Γ_c of each backend)'
 set arrow 1 from soft_gc, graph 0 to soft_gc, graph 1 nohead dt 2 lc rgb '#9400d3'
 set arrow 2 from ed_gc, graph 0 to ed_gc, graph 1 nohead dt 2 lc rgb '#56b4e9'
+@mark_paper
 set label 1 sprintf('Γ_c soft %.3f', soft_gc) at soft_gc, graph 0.06 offset 0.5, 0 font ',10'
 set label 2 sprintf('Γ_c ed %.3f', ed_gc) at ed_gc, graph 0.12 offset 0.5, 0 font ',10'
 plot S.'_sweep.dat' u 1:2:3 w yerrorlines lc rgb '#9400d3' t 'T_H soft', \
@@ -23,6 +26,7 @@ plot S.'_sweep.dat' u 1:2:3 w yerrorlines lc rgb '#9400d3' t 'T_H soft', \
      E.'_sweep.dat' u 1:4:5 w yerrorlines lc rgb '#e69f00' t 'T_V ed'
 unset logscale y
 unset arrow
+unset label 10
 unset label
 set format y '%g'
 reset
@@ -40,15 +44,18 @@ in_s(g) = g >= 0.9 - 1e-9 && g <= 1.1 + 1e-9
 in_e(g) = g >= 0.6 - 1e-9 && g <= 1.1 + 1e-9
 set title 'soft'
 set arrow 1 from soft_gc, graph 0 to soft_gc, graph 1 nohead dt 2
+@mark_paper
 plot S.'_sweep.dat' u 1:($1 <= 1.3 && in_s($1) ? $2 : 1/0):3 w yerrorbars pt 7 lc rgb '#9400d3' t 'T_H, fitted', \
      S.'_sweep.dat' u 1:($1 <= 1.3 && !in_s($1) ? $2 : 1/0):3 w yerrorbars pt 6 lc rgb '#9400d3' t 'T_H, not fitted', \
      fs(x) lw 2 lc rgb 'black' t 'fit, Γ_c = 0.88'
 set title 'event-driven'
 set arrow 1 from ed_gc, graph 0 to ed_gc, graph 1 nohead dt 2
+@mark_paper
 plot E.'_sweep.dat' u 1:($1 <= 1.3 && in_e($1) ? $2 : 1/0):3 w yerrorbars pt 5 lc rgb '#56b4e9' t 'T_H, fitted', \
      E.'_sweep.dat' u 1:($1 <= 1.3 && !in_e($1) ? $2 : 1/0):3 w yerrorbars pt 4 lc rgb '#56b4e9' t 'T_H, not fitted', \
      fe(x) lw 2 lc rgb 'black' t 'fit, Γ_c = 0.507'
 unset arrow
+unset label 10
 unset multiplot
 reset
 set key bottom center font ',10'
@@ -102,8 +109,10 @@ set ylabel 'P_0 (fraction moving with the plate)'
 set title 'Fig. 6: fraction P_0 moving with the plate (dashed: Γ_c)'
 set arrow 1 from soft_gc, graph 0 to soft_gc, graph 1 nohead dt 2 lc rgb '#9400d3'
 set arrow 2 from ed_gc, graph 0 to ed_gc, graph 1 nohead dt 2 lc rgb '#56b4e9'
+@mark_paper
 plot S.'_sweep.dat' u 1:9:10 w yerrorlines lc rgb '#9400d3' t 'soft', E.'_sweep.dat' u 1:9:10 w yerrorlines lc rgb '#56b4e9' t 'hard'
 unset arrow
+unset label 10
 reset
 set terminal pngcairo size 1100,1000 font 'Sans,11'
 set output 'OUT/rq/docs/figures/fig1_positions_soft.png'
@@ -224,6 +233,7 @@ reset
 dir = 'OUT/rq/plots'
 png = 'OUT/rq/docs/figures/ramp_tau.png'
 taus = '30'
+cycles = 60
 if (!exists("dir")) dir = 'docs/claims'
 if (!exists("png")) png = dir . '/ramp_tau.png'
 if (!exists("taus")) taus = '100 300 1000'
@@ -234,12 +244,17 @@ set multiplot layout 1,2 title 'T_H through the transition: the ramp at each τ 
 set logscale y
 set format y '10^{%L}'
 set xlabel 'Γ = A ω^2 / g'
-set ylabel 'T_H [m^2/s^2]'
+set ylabel 'T_H [cm^2/s^2]'
 set xrange [0.4:1.6]
 set key left top
+# The paper's Γ_c = 0.763 and its experiment's 0.77.
+set arrow 10 from 0.763, graph 0 to 0.763, graph 1 nohead dt 3 lc rgb 'gray40'
+set arrow 11 from 0.77, graph 0 to 0.77, graph 1 nohead lw 0.5 lc rgb 'gray60'
+if (!exists("cycles")) cycles = 150
 do for [b in 'soft ed'] {
   set title (b eq 'soft' ? 'soft spheres (paper γ_n = 200 s^{-1})' : 'hard spheres (e = 0.95, smooth)')
-  plot for [t in taus] dir . '/ramp_' . b . '_tau' . t . '.csv' skip 1 u 1:2 w l lw 1.5 title 'ramp, τ = ' . t . ' s', \
-       dir . '/quasistatic_' . b . '.csv' skip 1 u 1:2:3 w yerrorbars pt 7 ps 0.8 lc rgb 'black' title 'quasi-static, 150 cycles a point'
+  plot for [t in taus] dir . '/ramp_' . b . '_tau' . t . '.csv' skip 1 u 1:($2 * 1e4) w l lw 1.5 title 'ramp, τ = ' . t . ' s', \
+       dir . '/quasistatic_' . b . '.csv' skip 1 u 1:($2 * 1e4):($3 * 1e4) w yerrorbars pt 7 ps 0.8 lc rgb 'black' \
+       title sprintf('quasi-static, %d cycles a point', cycles)
 }
 unset multiplot
