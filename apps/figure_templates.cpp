@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/error.hpp"
+
 namespace shaker {
 
 std::string figure_script(const std::string& name, const std::map<std::string, std::string>& values) {
@@ -41,8 +43,24 @@ std::string figure_script(const std::string& name, const std::map<std::string, s
   return out;
 }
 
-std::string gnuplot_path(const std::string& path) {
-  return std::filesystem::absolute(path).lexically_normal().string();
+std::string gnuplot_path(const std::string& path, const std::string& option) {
+  const std::string absolute = std::filesystem::absolute(path).lexically_normal().string();
+  for (unsigned char c : absolute)
+    if (c < 0x20 || c == 0x7f)
+      throw InputError(option + " " + path + ": contains a control character (code " + std::to_string(c) +
+                       "), which a gnuplot script cannot hold; allowed: printable characters");
+  return absolute;
+}
+
+std::string gnuplot_assignment(const std::string& name, const std::string& path) {
+  std::string quoted = name + " = '";
+  for (char c : gnuplot_path(path)) quoted += c == '\'' ? std::string("''") : std::string(1, c);
+  return quoted + "'\n";
+}
+
+std::string plottable_path(const std::string& option, const std::string& path) {
+  gnuplot_path(path, option);
+  return path;
 }
 
 bool run_gnuplot(const std::string& script, const std::string& log) {

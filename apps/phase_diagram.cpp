@@ -126,7 +126,8 @@ int command_phase_diagram(const std::vector<std::string>& args) {
             "--collect, over a job array.\n");
   if (parsed.help) return 0;
   const po::variables_map& vm = parsed.vm;
-  const std::string scene_path = vm["scene"].as<std::string>(), out = vm["out"].as<std::string>();
+  const std::string scene_path = vm["scene"].as<std::string>(),
+                    out = plottable_path("--out", vm["out"].as<std::string>());
   const std::string backend = vm["backend"].as<std::string>();
   backend_factory(backend);
   std::vector<std::string> common = overrides_of(vm);
@@ -210,8 +211,7 @@ int command_phase_diagram(const std::vector<std::string>& args) {
       grid.push_back(g);
     }
   // Rank 0's lock, and none for a job array's part: ranks and parts share the directory by design.
-  DirectoryLock lock;
-  if (world::rank() == 0 && !part.count) lock = DirectoryLock(out, "--out");
+  const DirectoryLock lock = world::rank() || part.count ? DirectoryLock() : DirectoryLock(out, "--out");
   std::vector<SweepOutcome> outcomes;
   if (collect) {
     for (const auto& job : plan) outcomes.push_back(read_finished_sweep(job));

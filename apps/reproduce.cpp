@@ -217,9 +217,10 @@ int command_reproduce(const std::vector<std::string>& args) {
   }
   const bool quick = vm.count("quick") > 0;
   const int jobs = jobs_from(vm);
-  const std::string out =
-      vm.count("out") ? vm["out"].as<std::string>() : (quick ? "reproduce-quick" : "reproduce");
-  const std::string docs = vm.count("docs") ? vm["docs"].as<std::string>() : (quick ? out + "/docs" : "docs");
+  const std::string out = plottable_path(
+      "--out", vm.count("out") ? vm["out"].as<std::string>() : (quick ? "reproduce-quick" : "reproduce"));
+  const std::string docs = plottable_path(
+      "--docs", vm.count("docs") ? vm["docs"].as<std::string>() : (quick ? out + "/docs" : "docs"));
   std::vector<std::string> common = overrides_of(vm);
   const std::vector<std::string> cycles =
       quick ? std::vector<std::string>{"equilibrate_cycles=20", "average_cycles=40"}
@@ -303,8 +304,7 @@ int command_reproduce(const std::vector<std::string>& args) {
   std::vector<SweepJob> pool;
   for (size_t k : order) pool.push_back(sweeps[k]);
   auto start = std::chrono::steady_clock::now();
-  DirectoryLock lock;  // rank 0's: the other ranks write their sweeps into it by design
-  if (world::rank() == 0) lock = DirectoryLock(out, "--out");
+  const DirectoryLock lock = world::rank() ? DirectoryLock() : DirectoryLock(out, "--out");  // ranks share it
   if (world::rank() == 0)
     std::cerr << "shaker reproduce: " << sweeps.size() << " sweeps on " << world::size() << " rank(s) x "
               << jobs << " thread(s)\n";

@@ -267,9 +267,9 @@ std::string ramp_section(const ClaimsPlan& plan, const std::vector<SweepOutcome>
     for (const auto& [csv, name] : {std::pair{quasi.soft_sweep_csv, "soft"}, {quasi.ed_sweep_csv, "ed"}})
       if (fs::exists(csv))
         fs::copy_file(csv, data + "/quasistatic_" + name + ".csv", fs::copy_options::overwrite_existing);
-    script += "reset\ndir = '" + gnuplot_path(data) + "'\npng = '" + gnuplot_path(figures) +
-              "/ramp_tau.png'\ntaus = '" + list + "'\ncycles = " + number(quasi.cycles_per_point) + "\n" +
-              figure_script("ramp_tau.gp", {});
+    script += "reset\n" + gnuplot_assignment("dir", data) +
+              gnuplot_assignment("png", figures + "/ramp_tau.png") + "taus = '" + list +
+              "'\ncycles = " + number(quasi.cycles_per_point) + "\n" + figure_script("ramp_tau.gp", {});
   }
   md << "![T_H through the transition at each ramp rate and quasi-static](figures/ramp_tau.png)\n\n"
      << "*T_H against Γ for each ramp (lines, one point per " << plan.window_cycles
@@ -445,9 +445,9 @@ std::string map_section(const ClaimsPlan& plan, const std::vector<SweepOutcome>&
           }
       }
   }
-  script += "reset\nsoft = '" + gnuplot_path(data + "/soft_map.csv") + "'\ned = '" +
-            gnuplot_path(data + "/ed_map.csv") + "'\npng = '" + gnuplot_path(figures) +
-            "/claims_maps.png'\n" + figure_script("claims_maps.gp", {});
+  script += "reset\n" + gnuplot_assignment("soft", data + "/soft_map.csv") +
+            gnuplot_assignment("ed", data + "/ed_map.csv") +
+            gnuplot_assignment("png", figures + "/claims_maps.png") + figure_script("claims_maps.gp", {});
   md << "![the claims as maps](figures/claims_maps.png)\n\n"
      << "*Top: Γ_c over the normal and the tangential dissipation, soft spheres (γ_n, γ_s; left) and hard "
         "spheres (e, β; right), on one colour scale. Bottom: the immobile fraction at Γ = "

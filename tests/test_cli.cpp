@@ -282,6 +282,34 @@ TEST_CASE("paths reach no shell: an --out with quotes and semicolons runs nothin
   std::filesystem::remove_all(here);
 }
 
+TEST_CASE("a control character in a plotting command's --out or --docs is refused before any work", "[cli]") {
+  // A newline ends a gnuplot single-quoted string and starts a command: this name ran `touch INJECTED`.
+  // Every control character is refused by phase-diagram and reproduce alike, with nothing written.
+  const std::string here = temp("control");
+  std::filesystem::create_directories(here);
+  for (int code = 1; code < 32; ++code) {
+    std::string name = "nl";
+    name.push_back(static_cast<char>(code));
+    name.append("system \"touch INJECTED\"");
+    INFO("code " << code);
+    auto run = [&](const std::string& command, const std::string& option) {
+      const std::string script = here + "/args";
+      std::ofstream(script) << name;  // the name through a file: no shell quoting can alter it
+      return shell_line("cd '" + here + "' && " + SHAKER_BINARY + " " + command + " " + option +
+                        " \"$(cat args)\"");
+    };
+    const Result pd = run("phase-diagram tiny --rho 0.3 --nu 70 --seeds 1 --gammas 2,0.8 --jobs 1", "--out");
+    CHECK(pd.status == 2);
+    CHECK(pd.output.find("control character") != std::string::npos);
+    CHECK(run("reproduce --quick --set N=64", "--docs").status == 2);
+    CHECK_FALSE(std::filesystem::exists(std::filesystem::path(here) / "INJECTED"));
+  }
+  int entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(here)) entries += e.path().filename() != "args";
+  CHECK(entries == 0);  // no output directory was made
+  std::filesystem::remove_all(here);
+}
+
 TEST_CASE("a scene path that names no regular file is refused: directory, FIFO, device", "[cli]") {
   // A directory used to read as an empty scene and run the defaults with exit 0; /dev/zero was read whole
   // before the size check.
