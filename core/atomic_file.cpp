@@ -6,9 +6,12 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <ext/stdio_filebuf.h>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+
+#include "core/error.hpp"
 
 namespace shaker {
 
@@ -28,14 +31,19 @@ void sync_path(const std::string& path, bool directory) {
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& writer) {
   std::string tmp = path + ".partial";
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp + " (" + std::strerror(errno) + ")");
+    // Opened without following a link: one planted as the .partial name would receive the file.
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd < 0 && errno == ELOOP)
+      throw InputError(tmp + ": a symbolic link, which shaker does not write through; remove it");
+    if (fd < 0) throw std::runtime_error("cannot write " + tmp + " (" + std::strerror(errno) + ")");
+    __gnu_cxx::stdio_filebuf<char> buffer(fd, std::ios::out | std::ios::binary);  // closes fd at the end
+    std::ostream out(&buffer);
     writer(out);
     out.flush();
     if (!out) {
       // A full disk, most often: the half-written file goes, the previous complete one (a checkpoint) stays.
       const std::string why = std::strerror(errno);
-      out.close();
+      buffer.close();
       std::remove(tmp.c_str());
       throw std::runtime_error(
           "error while writing " + path + " (" + why + "); " +

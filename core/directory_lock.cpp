@@ -18,7 +18,12 @@ DirectoryLock::DirectoryLock(const std::string& dir, const std::string& option) 
   std::filesystem::create_directories(dir, error);
   if (error) throw InputError(option + " " + dir + ": cannot create the directory (" + error.message() + ")");
   const std::string path = dir + "/" + file_name;
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // Never through a link: one planted here would have the PID written into whatever it points at.
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd_ < 0 && errno == ELOOP)
+    throw InputError(
+        option + " " + dir + ": " + file_name +
+        " is a symbolic link, which shaker does not follow; remove it or choose another directory");
   if (fd_ < 0)
     throw InputError(option + " " + dir + ": cannot write in the directory (" + std::strerror(errno) + ")");
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
