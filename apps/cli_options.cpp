@@ -57,6 +57,12 @@ std::vector<std::string> overrides_of(const po::variables_map& vm) {
   return vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
 }
 
+std::string overrides_note(const po::variables_map& vm) {
+  std::string keys;
+  for (const std::string& kv : overrides_of(vm)) keys += (keys.empty() ? " except --set " : ", ") + kv;
+  return keys;
+}
+
 State initial_from(const po::variables_map& vm, const Scene& scene) {
   if (!vm.count("initial")) return initial_state(scene);
   std::string file = vm["initial"].as<std::string>();

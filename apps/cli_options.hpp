@@ -24,6 +24,8 @@ std::vector<std::string> overrides_of(const boost::program_options::variables_ma
 Scene scene_from_argument(const std::string& path, const std::vector<std::string>& overrides);
 // "default, cluster, paper, ...", for help.
 std::string shipped_scene_names();
+// " except --set K=V, K=V" for a report that names the paper's parameters; "" without --set.
+std::string overrides_note(const boost::program_options::variables_map& vm);
 // --initial FILE (checked against the scene), or the seeded layer.
 State initial_from(const boost::program_options::variables_map& vm, const Scene& scene);
 

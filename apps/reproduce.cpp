@@ -391,11 +391,10 @@ int command_reproduce(const std::vector<std::string>& args) {
      << (world::size() > 1 ? std::to_string(world::size()) + " MPI ranks x " : std::string()) << jobs
      << " threads). Quasi-static sweeps over Gamma = " << (quick ? "13" : "25") << " points from 6 to "
      << (quick ? "0.6" : "0.5") << ", each from the previous state, " << paper.equilibrate_cycles
-     << " cycles to equilibrate and " << paper.average_cycles
-     << " averaged, N = 2000, rho = 0.463, the paper's parameters; the event-driven backend with the paper's "
-        "stated "
-        "e = 0.95. Errors are block-averaging errors (one sweep) or, over seeds, the larger of the standard "
-        "error and the fits' combined errors.\n\n";
+     << " cycles to equilibrate and " << paper.average_cycles << " averaged, N = " << paper.N
+     << ", rho = " << exact_value(paper.rho) << ", the paper's parameters" << overrides_note(vm)
+     << "; the event-driven backend with the paper's stated e = 0.95. Errors are block-averaging errors (one "
+        "sweep) or, over seeds, the larger of the standard error and the fits' combined errors.\n\n";
   md << std::setprecision(6);
   md.unsetf(std::ios::fixed);
   const auto& fs_ = soft->result.fit;

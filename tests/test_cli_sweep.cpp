@@ -90,3 +90,15 @@ TEST_CASE("seeds the generator cannot tell apart, and repeated seeds or grid val
     CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
   }
 }
+
+TEST_CASE("reproduce's report states the parameters it ran with, every --set named", "[cli][sweep]") {
+  // It said "N = 2000, the paper's parameters" whatever --set said.
+  const std::string dir = temp("report_parameters");
+  const Result r = shell("reproduce --quick --jobs 2 --set N=64 --set average_cycles=20 --out '" + dir + "'");
+  REQUIRE(r.status == 0);
+  const std::string report = read_file(dir + "/docs/RESULTS.md");
+  CHECK(report.find("N = 64, rho = 0.463, the paper's parameters except --set N=64, average_cycles=20") !=
+        std::string::npos);
+  CHECK(report.find("N = 2000") == std::string::npos);
+  std::filesystem::remove_all(dir);
+}
