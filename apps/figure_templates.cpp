@@ -17,6 +17,15 @@
 
 namespace shaker {
 
+namespace {
+// Text for inside a gnuplot single-quoted string, where '' is the one escape.
+std::string with_quotes_doubled(const std::string& text) {
+  std::string out;
+  for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out;
+}
+}  // namespace
+
 std::string figure_script(const std::string& name, const std::map<std::string, std::string>& values) {
   const char* env = std::getenv("SHAKER_FIGURES_DIR");
   const std::string path = std::string(env && *env ? env : SHAKER_FIGURES_DIR) + "/" + name;
@@ -33,8 +42,7 @@ std::string figure_script(const std::string& name, const std::map<std::string, s
       const std::string key = line.substr(at + 2, end - at - 2);
       auto it = values.find(key);
       if (it == values.end()) throw std::runtime_error(path + ": no value for {{" + key + "}}");
-      std::string value;
-      for (char c : it->second) value += c == '\'' ? std::string("''") : std::string(1, c);
+      const std::string value = with_quotes_doubled(it->second);
       line.replace(at, end + 2 - at, value);
       at += value.size();
     }
@@ -53,9 +61,7 @@ std::string gnuplot_path(const std::string& path, const std::string& option) {
 }
 
 std::string gnuplot_assignment(const std::string& name, const std::string& path) {
-  std::string quoted = name + " = '";
-  for (char c : gnuplot_path(path)) quoted += c == '\'' ? std::string("''") : std::string(1, c);
-  return quoted + "'\n";
+  return name + " = '" + with_quotes_doubled(gnuplot_path(path)) + "'\n";
 }
 
 std::string plottable_path(const std::string& option, const std::string& path) {
