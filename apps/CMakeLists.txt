@@ -23,6 +23,7 @@ file(WRITE ${PROJECT_BINARY_DIR}/generated/shipped_scenes.cpp.new "${shipped}")
 configure_file(${PROJECT_BINARY_DIR}/generated/shipped_scenes.cpp.new
                ${PROJECT_BINARY_DIR}/generated/shipped_scenes.cpp COPYONLY)
 add_library(shaker_commands ${PROJECT_BINARY_DIR}/generated/shipped_scenes.cpp cli_options.cpp command_compare.cpp command_init.cpp command_laws.cpp figure_templates.cpp phase_grid.cpp reproduce_claims.cpp
+                            report_text.cpp reproduce_figures.cpp reproduce_maps.cpp reproduce_ramps.cpp reproduce_report.cpp
                             command_run.cpp command_sweep.cpp phase_diagram.cpp reproduce.cpp)
 target_link_libraries(shaker_commands PUBLIC shaker_runtime)
 target_compile_definitions(shaker_commands PRIVATE SHAKER_FIGURES_DIR="${PROJECT_SOURCE_DIR}/scripts/figures")

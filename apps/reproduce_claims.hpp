@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/reproduce_report.hpp"
 #include "apps/sweep_jobs.hpp"
 #include "core/fit.hpp"
 
@@ -35,6 +36,7 @@ ClaimsPlan plan_claims(const std::vector<std::string>& user, bool quick, const s
 // The main quasi-static sweeps over seeds, which the ramps are compared with.
 struct QuasiStatic {
   CombinedFit soft, ed;
+  OverSeeds soft_collapse, ed_collapse;      // the collapse point (core/transition_markers.hpp)
   std::string soft_sweep_csv, ed_sweep_csv;  // seed 1's table, drawn beside the ramps
   double cycles_per_point = 0;               // equilibrated and averaged, for the figure's legend
 };

@@ -12,7 +12,7 @@ ClusterObserver::ClusterObserver(const Scene& s)
       reach2_(std::pow(2 * s.R * (1 + kClusterContactTolerance), 2)),
       limit2_(std::pow(s.immobile_displacement * s.R, 2)),
       samples_per_window_(static_cast<int>(std::lround(s.immobile_window_cycles)) * s.samples_per_cycle),
-      grid_(s.box_side(), 2 * s.R * (1 + kClusterContactTolerance)) {}
+      grid_(s.box_side(), 2.5 * s.R) {}  // a block holds both the bonds (2.1 R) and psi_6's 2.5 R
 
 void ClusterObserver::sample(const State& s, bool cycle_start, const std::vector<unsigned char>& on_plate) {
   const int n = s.size();
@@ -97,13 +97,46 @@ void ClusterObserver::close_window(const State& s, const std::vector<unsigned ch
   largest_.push_back(static_cast<double>(largest) / n);
   in_clusters_.push_back(members / n);
   clusters_.push_back(static_cast<double>(last_sizes_.size()));
+  if (members > 0) local_order(s);
   std::swap(was_immobile_, is_immobile_);
+}
+
+void ClusterObserver::local_order(const State& s) {
+  const int n = s.size();
+  const double reach2 = 6.25 * R_ * R_;
+  const std::vector<int>& cell = grid_.cell_of_particle();
+  double psi_in = 0, psi_out = 0, area = 0;
+  long in = 0, out = 0;
+  for (int i = 0; i < n; ++i) {
+    double re = 0, im = 0, length = 0;
+    int bonds = 0;
+    grid_.for_each_in_block(cell[i], [&](int j) {
+      if (j == i) return;
+      const double dx = minimum_image(s.x[j] - s.x[i], box_), dy = minimum_image(s.y[j] - s.y[i], box_);
+      const double r2 = dx * dx + dy * dy;
+      if (r2 >= reach2) return;
+      const double angle = 6 * std::atan2(dy, dx);
+      re += std::cos(angle), im += std::sin(angle), length += std::sqrt(r2), ++bonds;
+    });
+    if (bonds == 0) continue;
+    const double psi = std::hypot(re, im) / bonds;
+    if (is_immobile_[i] && count_[root(i)] >= kMinClusterSize) {
+      psi_in += psi, ++in;
+      const double d = length / bonds;
+      area += std::acos(-1.0) / (2 * std::sqrt(3.0)) * (2 * R_ / d) * (2 * R_ / d);
+    } else {
+      psi_out += psi, ++out;
+    }
+  }
+  if (in > 0) psi6_in_.push_back(psi_in / in), area_in_.push_back(area / in);
+  if (out > 0) psi6_out_.push_back(psi_out / out);
 }
 
 void ClusterObserver::save(ArchiveWriter& a) const {
   a.put("clusters.in_window", in_window_), a.put("clusters.origin_time", origin_time_);
-  for (const auto* v : {&ux_, &uy_, &ref_x_, &ref_y_, &origin_x_, &origin_y_, &immobile_, &largest_,
-                        &in_clusters_, &clusters_, &persistence_, &size_counts_, &immobile_with_plate_})
+  for (const auto* v :
+       {&ux_, &uy_, &ref_x_, &ref_y_, &origin_x_, &origin_y_, &immobile_, &largest_, &in_clusters_,
+        &clusters_, &persistence_, &size_counts_, &immobile_with_plate_, &psi6_in_, &psi6_out_, &area_in_})
     a.put("clusters.series", *v);
   a.put("clusters.max_d2", max_d2_), a.put("clusters.was_immobile", was_immobile_);
   std::vector<double> msd;
@@ -113,8 +146,9 @@ void ClusterObserver::save(ArchiveWriter& a) const {
 
 void ClusterObserver::load(ArchiveReader& a) {
   a.get("clusters.in_window", in_window_), a.get("clusters.origin_time", origin_time_);
-  for (auto* v : {&ux_, &uy_, &ref_x_, &ref_y_, &origin_x_, &origin_y_, &immobile_, &largest_, &in_clusters_,
-                  &clusters_, &persistence_, &size_counts_, &immobile_with_plate_})
+  for (auto* v :
+       {&ux_, &uy_, &ref_x_, &ref_y_, &origin_x_, &origin_y_, &immobile_, &largest_, &in_clusters_,
+        &clusters_, &persistence_, &size_counts_, &immobile_with_plate_, &psi6_in_, &psi6_out_, &area_in_})
     a.get("clusters.series", *v);
   a.get("clusters.max_d2", max_d2_), a.get("clusters.was_immobile", was_immobile_);
   std::vector<double> msd;

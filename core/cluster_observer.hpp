@@ -9,6 +9,9 @@
 //    sphere's immobility then lasts W / (1 - persistence) on average, if its windows are independent;
 //  - the share of the layer immobile and moving with the plate at the window's end (against P_0: whether
 //    the immobile spheres ride the plate or bounce);
+//  - the local order of the cluster members against the other spheres: |psi_6| over the horizontal
+//    neighbours within 2.5 R (as the layer's hexagonal fraction counts them), and the members' local area
+//    fraction, pi / (2 sqrt 3) (2R / d)^2 with d their mean bond length (exact on a hexagonal lattice);
 //  - the horizontal mean squared displacement from the averaging window's first sample, once a cycle.
 // Every state sample of the averaging window goes to sample(), in time order.
 #include <cmath>
@@ -45,6 +48,11 @@ class ClusterObserver {
   Estimate persistence() const {
     return persistence_.empty() ? Estimate{NAN, NAN} : block_average(persistence_, 10);
   }
+  // Over the windows that had a cluster (NaN without one): mean |psi_6| of members and of the others, and
+  // the members' local area fraction (against the layer's rho).
+  Estimate cluster_psi6() const { return over_windows(psi6_in_); }
+  Estimate outside_psi6() const { return over_windows(psi6_out_); }
+  Estimate cluster_area_fraction() const { return over_windows(area_in_); }
   int windows() const { return static_cast<int>(immobile_.size()); }
   const std::vector<MsdPoint>& msd() const { return msd_; }
   // Clusters of each size (index = spheres) summed over the windows; sizes below kMinClusterSize are 0.
@@ -57,6 +65,10 @@ class ClusterObserver {
 
  private:
   void close_window(const State& s, const std::vector<unsigned char>& on_plate);
+  void local_order(const State& s);  // of the window's clusters, after count_ holds their sizes
+  static Estimate over_windows(const std::vector<double>& v) {
+    return v.empty() ? Estimate{NAN, NAN} : block_average(v, 10);
+  }
   int root(int i);
   double R_, box_, reach2_, limit2_;
   int samples_per_window_;
@@ -70,7 +82,7 @@ class ClusterObserver {
   std::vector<unsigned char> is_immobile_;   // this window's (scratch)
   std::vector<int> parent_, count_, last_sizes_;
   std::vector<double> immobile_, largest_, in_clusters_, clusters_, persistence_, size_counts_;
-  std::vector<double> immobile_with_plate_;
+  std::vector<double> immobile_with_plate_, psi6_in_, psi6_out_, area_in_;
   std::vector<MsdPoint> msd_;
 };
 

@@ -36,6 +36,8 @@ void read_layer(const LayerObserver& layer, const std::vector<CycleRow>& rows, i
   r.clusters = c.cluster_count();
   r.immobile_persistence = c.persistence();
   r.immobile_with_plate = c.immobile_with_plate_fraction();
+  r.cluster_psi6 = c.cluster_psi6(), r.outside_psi6 = c.outside_psi6();
+  r.cluster_area_fraction = c.cluster_area_fraction();
   r.cluster_windows = c.windows();
   r.msd = c.msd();
   r.cluster_sizes = c.size_counts();

@@ -36,7 +36,7 @@ std::string serialize_scene(const Scene& s) {
 
 // Format 7: the layout below (6 had no cluster observer, 5 no rate counters from before the run, 4 no slot
 // within the cycle). The physics version and the writer's revision follow it in the header.
-constexpr int kCheckpointFormat = 7;
+constexpr int kCheckpointFormat = 8;
 std::string checkpoint_format() {
   return "shaker checkpoint " + std::to_string(kCheckpointFormat);
 }

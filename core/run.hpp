@@ -31,6 +31,7 @@ struct RunSummary {
   // From displacements over windows (cluster_observer.hpp): immobile, the largest cluster's share, the share
   // in clusters, clusters per window, and the persistence of immobility from one window to the next.
   Estimate immobile, largest_cluster, in_clusters, clusters, immobile_persistence, immobile_with_plate;
+  Estimate cluster_psi6, outside_psi6, cluster_area_fraction;  // local order inside clusters and out
   int cluster_windows = 0;
   std::vector<MsdPoint> msd;          // horizontal, from the averaging window's start, once a cycle
   std::vector<double> cluster_sizes;  // clusters of each size summed over the windows

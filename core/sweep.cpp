@@ -45,7 +45,7 @@ bool traced(const SweepOptions& o, double gamma) {
 
 namespace {
 
-constexpr const char* kSweepFormat = "shaker sweep checkpoint 2";
+constexpr const char* kSweepFormat = "shaker sweep checkpoint 3";
 
 std::vector<std::string> overrides_of(const Scene& scene) {
   std::vector<std::string> o;
@@ -282,6 +282,13 @@ SweepResult sweep_from(const BackendFactory& make, const Scene& base, const Swee
 }
 
 }  // namespace
+
+const SweepPoint* nearest_point(const SweepResult& r, double gamma) {
+  const SweepPoint* best = nullptr;
+  for (const auto& p : r.points)
+    if (!best || std::abs(p.gamma - gamma) < std::abs(best->gamma - gamma)) best = &p;
+  return best;
+}
 
 void analyse_sweep(SweepResult& result) {
   std::vector<double> g, th, err, p0, p0_err, chi, chi_err;

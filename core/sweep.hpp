@@ -52,6 +52,9 @@ struct SweepResult {
 std::vector<double> default_sweep_gammas();
 std::vector<double> quick_sweep_gammas();
 
+// The point whose Gamma is nearest `gamma`; null for an empty sweep.
+const SweepPoint* nearest_point(const SweepResult& r, double gamma);
+
 // The fit and the markers of `points` (the sweep computes them at its end; a reader of packed points again).
 void analyse_sweep(SweepResult& result);
 

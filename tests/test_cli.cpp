@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/build_info.hpp"
+#include "core/number_format.hpp"
 #include "helpers.hpp"
 #include "process_harness.hpp"
 
@@ -121,6 +122,44 @@ TEST_CASE("laws --json has the keys scripts rely on", "[cli]") {
     CHECK(r.output.find(key) != std::string::npos);
 }
 
+namespace {
+// The report's marker rows carry each backend's fit and collapse point from its own fit.json, printed as
+// core/number_format prints a value with its error. Returns how many backends had a fit.
+int marker_rows_from_fit_json(const std::string& dir, const std::string& text) {
+  auto cells_of = [&](const std::string& row_prefix) {
+    std::vector<std::string> cells;
+    const auto start = text.find(row_prefix);
+    if (start == std::string::npos) return cells;
+    std::istringstream row(text.substr(start, text.find('\n', start) - start));
+    for (std::string cell; std::getline(row, cell, '|');) cells.push_back(cell);
+    return cells;
+  };
+  const auto linear = cells_of("| linear fit T_H = B(Γ − Γ_c), default window");
+  const auto collapse = cells_of("| collapse point: P_0 at half");
+  REQUIRE(linear.size() >= 4);  // "", marker, soft, ed
+  REQUIRE(collapse.size() >= 4);
+  auto printed = [](double value, double error) {
+    std::string s = " " + shaker::with_error(value, error) + " (1 seed)";
+    return s.replace(s.find("+-"), 2, "±");
+  };
+  int fitted = 0;
+  for (auto [backend, column] : {std::pair{"soft", 2}, std::pair{"ed", 3}}) {
+    std::ifstream in(dir + "/" + backend + "/seed_1/fit.json");
+    REQUIRE(in);
+    const auto fit = nlohmann::json::parse(in);
+    INFO(backend << " cells: " << linear[column] << " / " << collapse[column]);
+    if (fit["collapse"]["ok"].get<bool>())
+      CHECK(collapse[column] ==
+            printed(fit["collapse"]["gamma"].get<double>(), fit["collapse"]["gamma_err"].get<double>()) +
+                " ");
+    if (!fit["fit_ok"].get<bool>()) continue;
+    CHECK(linear[column] == printed(fit["gamma_c"].get<double>(), fit["gamma_c_err"].get<double>()) + " ");
+    ++fitted;
+  }
+  return fitted;
+}
+}  // namespace
+
 TEST_CASE(
     "reproduce --quick on a tiny layer writes the report, the ramps, the maps and every figure with its "
     "caption",
@@ -132,29 +171,11 @@ TEST_CASE(
   REQUIRE(r.status == 0);
   std::ifstream md(dir + "/docs/RESULTS.md");
   std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  // The report's Gamma_c row carries each backend's fit from its own fit.json (3 significant digits).
-  const auto row_start = text.find("| Gamma_c (fit");
-  REQUIRE(row_start != std::string::npos);
-  std::vector<std::string> cells;
-  std::istringstream row(text.substr(row_start, text.find('\n', row_start) - row_start));
-  for (std::string cell; std::getline(row, cell, '|');) cells.push_back(cell);
-  REQUIRE(cells.size() >= 5);  // "", quantity, paper, soft, ed
-  int fitted = 0;
-  for (auto [backend, column] : {std::pair{"soft", 3}, std::pair{"ed", 4}}) {
-    std::ifstream in(dir + "/" + backend + "/seed_1/fit.json");
-    REQUIRE(in);
-    const auto fit = nlohmann::json::parse(in);
-    INFO(backend << " cell: " << cells[column]);
-    if (!fit["fit_ok"].get<bool>()) continue;
-    char expected[32];
-    std::snprintf(expected, sizeof expected, " %.3g ± ", fit["gamma_c"].get<double>());
-    CHECK(cells[column].rfind(expected, 0) == 0);
-    ++fitted;
-  }
-  CHECK(fitted > 0);
+  CHECK(marker_rows_from_fit_json(dir, text) > 0);
   // The paper's protocol and claims: a ramp per backend and a 2 x 2 map per backend, each grid point's
   // Gamma_c in the map table from that point's own fit.json.
-  for (const char* section : {"## The paper's ramp", "## The paper's two claims", "## Where the paper's"})
+  for (const char* section : {"## Γ_c, four ways", "## Near and below Γ_c", "## The paper's ramp",
+                              "## The paper's two claims", "## Where the paper's"})
     CHECK(text.find(section) != std::string::npos);
   for (const char* backend : {"soft", "ed"}) {
     INFO(backend);

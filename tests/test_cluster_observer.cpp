@@ -40,6 +40,16 @@ void feed(ClusterObserver& obs, const Scene& s, const Motion& m, int samples,
     obs.sample(st, k % s.samples_per_cycle == 0, on_plate);
   }
 }
+// A still hexagonal patch: three rings around a centre (1 + 6 + 12 + 18) at `spacing`, in the box's middle.
+void add_still_patch(Motion& m, double L, double spacing) {
+  for (int a = -3; a <= 3; ++a)
+    for (int b = -3; b <= 3; ++b) {
+      if (std::abs(a + b) > 3) continue;
+      m.x0.push_back(0.5 * L + spacing * (a + 0.5 * b)),
+          m.y0.push_back(0.5 * L + spacing * b * std::sqrt(3) / 2);
+      m.vx.push_back(0), m.vy.push_back(0), m.moving_from.push_back(0);
+    }
+}
 }  // namespace
 
 TEST_CASE(
@@ -48,14 +58,7 @@ TEST_CASE(
   Scene s = default_scene({"N=237", "samples_per_cycle=5", "immobile_window_cycles=4"});
   const double L = s.box_side(), R = s.R, spacing = 2 * R * 1.02;  // within the 5% contact tolerance
   Motion m;
-  // Three hexagonal rings around a centre (1 + 6 + 12 + 18), in the box's middle.
-  for (int a = -3; a <= 3; ++a)
-    for (int b = -3; b <= 3; ++b) {
-      if (std::abs(a + b) > 3) continue;
-      m.x0.push_back(0.5 * L + spacing * (a + 0.5 * b)),
-          m.y0.push_back(0.5 * L + spacing * b * std::sqrt(3) / 2);
-      m.vx.push_back(0), m.vy.push_back(0), m.moving_from.push_back(0);
-    }
+  add_still_patch(m, L, spacing);
   REQUIRE(m.x0.size() == 37);
   gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, 7);
@@ -84,6 +87,43 @@ TEST_CASE(
   CHECK(obs.persistence().value == 1);
   CHECK(obs.size_counts()[37] == 3);  // one cluster of 37 in each window
   CHECK(obs.immobile_with_plate_fraction().value == Approx(37.0 / 237).epsilon(1e-12));
+}
+
+TEST_CASE(
+    "inside a still hexagonal patch psi_6 is 1 and the area fraction the lattice's, and outside L-shaped "
+    "trios give 2/3",
+    "[observers][clusters]") {
+  // The box of 400 spheres at the paper's rho, holding 61.
+  Scene s = default_scene({"N=400", "samples_per_cycle=5", "immobile_window_cycles=4"});
+  const double L = s.box_side(), R = s.R, spacing = 2 * R * 1.02;
+  Motion m;
+  add_still_patch(m, L, spacing);
+  // Eight rigid L-shaped trios far from the patch, gliding together along x: the corner's two bonds at 0
+  // and 90 degrees give |psi_6| = |1 + e^{i 3 pi}| / 2 = 0, each end's single bond 1 (the ends are 2.2 R
+  // sqrt 2 > 2.5 R apart).
+  for (int k = 0; k < 8; ++k) {
+    const double x = k * L / 8, y = 0.08 * L, d = 2.2 * R;
+    for (auto [dx, dy] : {std::pair{0.0, 0.0}, std::pair{d, 0.0}, std::pair{0.0, d}}) {
+      m.x0.push_back(x + dx), m.y0.push_back(y + dy);
+      m.vx.push_back(0.05), m.vy.push_back(0), m.moving_from.push_back(0);
+    }
+  }
+  REQUIRE(m.x0.size() == 61);
+  REQUIRE(0.5 * L - 7 * spacing > 0.08 * L + 2.2 * R + 2.5 * R);  // the bands never meet the patch
+  ClusterObserver obs(s);
+  feed(obs, s, m, 2 * 4 * 5 + 1);
+  REQUIRE(obs.last_cluster_sizes() == std::vector<int>{37});
+  CHECK(obs.cluster_psi6().value == Approx(1).epsilon(1e-12));
+  CHECK(obs.cluster_area_fraction().value ==
+        Approx(std::numbers::pi / (2 * std::sqrt(3.0)) / (1.02 * 1.02)).epsilon(1e-12));
+  CHECK(obs.outside_psi6().value == Approx(2.0 / 3).epsilon(1e-12));
+  // Without a cluster there is nothing to say inside (NaN), and outside is not sampled either.
+  ClusterObserver gas_only(s);
+  Motion moving = m;
+  for (auto& v : moving.vx) v = 0.05;
+  feed(gas_only, s, moving, 2 * 4 * 5 + 1);
+  CHECK(std::isnan(gas_only.cluster_psi6().value));
+  CHECK(std::isnan(gas_only.cluster_area_fraction().value));
 }
 
 TEST_CASE("the MSD is v^2 t^2 for straight lines, across the periodic boundary too, and 0 for a still sphere",

@@ -1,12 +1,15 @@
 ## The paper's two claims as maps (docs/CLAIMS.md): Gamma_c over the normal and tangential dissipation of
-## each backend (top), and the immobile fraction at Gamma = 0.5, a direct measure of cluster stability
-## (bottom). Both Gamma_c maps share one colour scale, both stability maps another.
+## each backend (top), and a measure of cluster stability below it (bottom): column `stability_column`
+## (default 7, the immobile fraction at Gamma = 0.5; shaker reproduce sets 9, the largest cluster's share).
+## Both Gamma_c maps share one colour scale, both stability maps another.
 ##   gnuplot -e "soft='soft_map.csv'; ed='ed_map.csv'; png='claims_maps.png'" scripts/figures/claims_maps.gp
 ## The tables come from scripts/claims_report.py --csv (columns: first key, second key, Gamma_c, its error,
 ## immobile and hexagonal fractions at each Gamma of --at; column 7 is the immobile fraction at 0.5).
 if (!exists("soft")) soft = 'soft_map.csv'
 if (!exists("ed")) ed = 'ed_map.csv'
 if (!exists("png")) png = 'claims_maps.png'
+if (!exists("stability_column")) stability_column = 7
+if (!exists("stability_label")) stability_label = 'immobile fraction at Γ = 0.5'
 set terminal pngcairo size 1300,1000 font 'sans,11'
 set output png
 set datafile separator ','
@@ -30,15 +33,15 @@ plot ed skip 1 using 1:2:3 with points pt 5 ps 8 lc palette, \
      '' skip 1 using 1:2:(sprintf('%.3f\n±%.3f', $3, $4)) with labels font 'sans,8'
 
 set cbrange [0:1]
-set cblabel 'immobile fraction at Γ = 0.5'
-set title 'soft spheres: immobile fraction at Γ = 0.5'
+set cblabel stability_label
+set title 'soft spheres: '.stability_label
 set xlabel 'normal dashpot per unit mass γ_n [s^{-1}]'
 set ylabel 'tangential viscous friction γ_s [s^{-1}]'
-plot soft skip 1 using 1:2:7 with points pt 5 ps 8 lc palette, \
-     '' skip 1 using 1:2:(sprintf('%.2f', $7)) with labels font 'sans,9'
-set title 'hard spheres: immobile fraction at Γ = 0.5'
+plot soft skip 1 using 1:2:stability_column with points pt 5 ps 8 lc palette, \
+     '' skip 1 using 1:2:(sprintf('%.2f', column(stability_column))) with labels font 'sans,9'
+set title 'hard spheres: '.stability_label
 set xlabel 'normal restitution e'
 set ylabel 'tangential restitution β'
-plot ed skip 1 using 1:2:7 with points pt 5 ps 8 lc palette, \
-     '' skip 1 using 1:2:(sprintf('%.2f', $7)) with labels font 'sans,9'
+plot ed skip 1 using 1:2:stability_column with points pt 5 ps 8 lc palette, \
+     '' skip 1 using 1:2:(sprintf('%.2f', column(stability_column))) with labels font 'sans,9'
 unset multiplot

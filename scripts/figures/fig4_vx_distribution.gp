@@ -1,6 +1,7 @@
 ## shaker reproduce: {{figures}} are filled in by C++; edit the rest freely.
 ## The horizontal velocity distribution, soft (solid) and hard (dashed), in the gas (Γ = 6) and near Γ_c
-## (Γ = 0.8), against the Gaussian. The inset (top right, clear of the tails) is the kurtosis κ against T_H/T_V
+## (Γ = 0.8 and 1.05 Γ_c of each backend), against the Gaussian (κ = 3) and the unit-variance exponential
+## (κ = 6). The inset (top right, clear of the tails) is the kurtosis κ against T_H/T_V
 ## over the whole sweep.
 reset
 set key bottom center font ',10'
@@ -14,8 +15,11 @@ set ylabel 'P(v_x / v_{rms})'
 set title 'Fig. 4: horizontal velocity distribution; inset: κ against T_H/T_V'
 set multiplot
 plot S.'_vx_G6.dat' w l lw 2 lc rgb '#9400d3' t 'soft Γ = 6', S.'_vx_G0.8.dat' w l lw 2 lc rgb '#009e73' t 'soft Γ = 0.8', \
+     S.'_vx_matched.dat' w l lw 2 lc rgb '#e69f00' t 'soft Γ = {{soft_matched_gamma}} (1.05 Γ_c)', \
      E.'_vx_G6.dat' w l dt 2 lw 2 lc rgb '#9400d3' t 'hard Γ = 6', E.'_vx_G0.8.dat' w l dt 2 lw 2 lc rgb '#009e73' t 'hard Γ = 0.8', \
-     exp(-x*x/2)/sqrt(2*pi) lc rgb 'black' t 'Gaussian'
+     E.'_vx_matched.dat' w l dt 2 lw 2 lc rgb '#e69f00' t 'hard Γ = {{ed_matched_gamma}} (1.05 Γ_c)', \
+     exp(-x*x/2)/sqrt(2*pi) lc rgb 'black' t 'Gaussian (κ = 3)', \
+     exp(-sqrt(2)*abs(x))/sqrt(2) dt 3 lw 2 lc rgb 'black' t 'exponential (κ = 6)'
 set origin 0.62,0.55
 set size 0.36,0.36
 unset logscale y

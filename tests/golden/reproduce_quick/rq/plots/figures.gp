@@ -69,8 +69,11 @@ set ylabel 'P(v_x / v_{rms})'
 set title 'Fig. 4: horizontal velocity distribution; inset: κ against T_H/T_V'
 set multiplot
 plot S.'_vx_G6.dat' w l lw 2 lc rgb '#9400d3' t 'soft Γ = 6', S.'_vx_G0.8.dat' w l lw 2 lc rgb '#009e73' t 'soft Γ = 0.8', \
+     S.'_vx_matched.dat' w l lw 2 lc rgb '#e69f00' t 'soft Γ = 0.9 (1.05 Γ_c)', \
      E.'_vx_G6.dat' w l dt 2 lw 2 lc rgb '#9400d3' t 'hard Γ = 6', E.'_vx_G0.8.dat' w l dt 2 lw 2 lc rgb '#009e73' t 'hard Γ = 0.8', \
-     exp(-x*x/2)/sqrt(2*pi) lc rgb 'black' t 'Gaussian'
+     E.'_vx_matched.dat' w l dt 2 lw 2 lc rgb '#e69f00' t 'hard Γ = 0.6 (1.05 Γ_c)', \
+     exp(-x*x/2)/sqrt(2*pi) lc rgb 'black' t 'Gaussian (κ = 3)', \
+     exp(-sqrt(2)*abs(x))/sqrt(2) dt 3 lw 2 lc rgb 'black' t 'exponential (κ = 6)'
 set origin 0.62,0.55
 set size 0.36,0.36
 unset logscale y
@@ -191,9 +194,13 @@ reset
 soft = 'OUT/rq/plots/soft_map.csv'
 ed = 'OUT/rq/plots/ed_map.csv'
 png = 'OUT/rq/docs/figures/claims_maps.png'
+stability_column = 9
+stability_label = 'largest cluster share at Γ = 0.5'
 if (!exists("soft")) soft = 'soft_map.csv'
 if (!exists("ed")) ed = 'ed_map.csv'
 if (!exists("png")) png = 'claims_maps.png'
+if (!exists("stability_column")) stability_column = 7
+if (!exists("stability_label")) stability_label = 'immobile fraction at Γ = 0.5'
 set terminal pngcairo size 1300,1000 font 'sans,11'
 set output png
 set datafile separator ','
@@ -217,17 +224,17 @@ plot ed skip 1 using 1:2:3 with points pt 5 ps 8 lc palette, \
      '' skip 1 using 1:2:(sprintf('%.3f\n±%.3f', $3, $4)) with labels font 'sans,8'
 
 set cbrange [0:1]
-set cblabel 'immobile fraction at Γ = 0.5'
-set title 'soft spheres: immobile fraction at Γ = 0.5'
+set cblabel stability_label
+set title 'soft spheres: '.stability_label
 set xlabel 'normal dashpot per unit mass γ_n [s^{-1}]'
 set ylabel 'tangential viscous friction γ_s [s^{-1}]'
-plot soft skip 1 using 1:2:7 with points pt 5 ps 8 lc palette, \
-     '' skip 1 using 1:2:(sprintf('%.2f', $7)) with labels font 'sans,9'
-set title 'hard spheres: immobile fraction at Γ = 0.5'
+plot soft skip 1 using 1:2:stability_column with points pt 5 ps 8 lc palette, \
+     '' skip 1 using 1:2:(sprintf('%.2f', column(stability_column))) with labels font 'sans,9'
+set title 'hard spheres: '.stability_label
 set xlabel 'normal restitution e'
 set ylabel 'tangential restitution β'
-plot ed skip 1 using 1:2:7 with points pt 5 ps 8 lc palette, \
-     '' skip 1 using 1:2:(sprintf('%.2f', $7)) with labels font 'sans,9'
+plot ed skip 1 using 1:2:stability_column with points pt 5 ps 8 lc palette, \
+     '' skip 1 using 1:2:(sprintf('%.2f', column(stability_column))) with labels font 'sans,9'
 unset multiplot
 reset
 dir = 'OUT/rq/plots'
