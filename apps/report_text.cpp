@@ -10,6 +10,8 @@ namespace shaker {
 
 std::string plus_minus(double value, double error) {
   if (!std::isfinite(value)) return "—";
+  // One window or one block has no spread to estimate an error from; an exact zero needs none.
+  if (error == 0) return value == 0 ? "0" : significant(value, 3) + " (no error estimate)";
   std::string s = with_error(value, error);
   const auto at = s.find("+-");
   if (at != std::string::npos) s.replace(at, 2, "±");

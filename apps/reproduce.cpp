@@ -248,8 +248,8 @@ int command_reproduce(const std::vector<std::string>& args) {
                ed_matched = kMatchedDistance * backend_transition(ed_sweeps.seeds).linear.mean;
   write_plot_data(data, "soft", soft->result, soft_matched);
   write_plot_data(data, "ed", ed->result, ed_matched);
-  collect_positions(soft->dir, data, "soft");
-  collect_positions(ed->dir, data, "ed");
+  collect_positions(soft->dir, data, "soft", soft->scene);
+  collect_positions(ed->dir, data, "ed", ed->scene);
   const std::string data_path = gnuplot_path(data), figures_path = gnuplot_path(figures);
   QuasiStatic quasi;
   {  // the main sweeps over seeds, which the ramps are held against

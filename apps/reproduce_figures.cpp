@@ -1,6 +1,8 @@
 #include "apps/reproduce_figures.hpp"
 
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <map>
 #include <sstream>
@@ -8,7 +10,8 @@
 #include "apps/figure_templates.hpp"
 #include "apps/report_text.hpp"
 #include "core/atomic_file.hpp"
-#include "core/layer_observer.hpp"
+#include "core/cell_grid.hpp"
+#include "core/cluster_observer.hpp"
 #include "core/run_fields.hpp"
 
 namespace shaker {
@@ -80,10 +83,75 @@ std::string positions_script(const std::string& data, const std::string& figures
                                              {"box", number(scene.box_side())},
                                              {"cycles", number(scene.average_cycles)},
                                              {"radius", number(scene.R)},
-                                             {"slow_speed", number(LayerObserver(scene).slow_speed())}});
+                                             {"window", number(scene.immobile_window_cycles)},
+                                             {"threshold", number(scene.immobile_displacement)}});
 }
 
-void collect_positions(const std::string& sweep_dir, const std::string& data, const std::string& tag) {
+namespace {
+
+// Fig. 1's two views of one traced point, from its positions once a cycle (positions.csv, the averaging
+// window): TAG_layer_G.dat, the last frame with each sphere's cluster membership over the last
+// immobile_window_cycles (core/cluster_observer, fed the frames) and its net displacement over the trace in
+// R; TAG_traces_G.dat, every frame's positions with that displacement. Unwrapped across the periodic box.
+void write_layer_views(const std::string& csv, const std::string& prefix, const std::string& gamma,
+                       const Scene& scene) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<std::vector<std::pair<double, double>>> frames;
+  long long current = -1;
+  while (std::getline(in, line)) {
+    long long cycle = 0;
+    double x = 0, y = 0;
+    if (std::sscanf(line.c_str(), "%lld,%lf,%lf", &cycle, &x, &y) != 3) continue;
+    if (cycle != current) frames.emplace_back(), current = cycle;
+    frames.back().push_back({x, y});
+  }
+  if (frames.empty()) return;
+  const size_t n = frames.front().size();
+  for (const auto& f : frames)
+    if (f.size() != n) return;  // a truncated trace: no views
+  Scene once = scene;
+  once.samples_per_cycle = 1;
+  ClusterObserver observer(once);
+  State state;
+  state.resize(static_cast<int>(n));
+  state.box = scene.box_side(), state.radius = scene.R;
+  std::vector<double> ux(n), uy(n), x0(n), y0(n);
+  const std::vector<unsigned char> none(n, 0);
+  for (size_t k = 0; k < frames.size(); ++k) {
+    for (size_t i = 0; i < n; ++i) {
+      state.x[i] = frames[k][i].first, state.y[i] = frames[k][i].second;
+      if (k == 0) {
+        ux[i] = x0[i] = state.x[i], uy[i] = y0[i] = state.y[i];
+      } else {
+        ux[i] += minimum_image(state.x[i] - ux[i], state.box),
+            uy[i] += minimum_image(state.y[i] - uy[i], state.box);
+      }
+    }
+    state.time = static_cast<double>(k) / scene.nu;
+    observer.sample(state, true, none);
+  }
+  std::vector<double> moved(n);
+  for (size_t i = 0; i < n; ++i) moved[i] = std::hypot(ux[i] - x0[i], uy[i] - y0[i]) / scene.R;
+  const std::vector<unsigned char>& member = observer.last_membership();
+  std::ostringstream layer, traces;
+  layer << "# x_m y_m membership(0 mobile, 1 immobile, 2 in a cluster) displacement_R\n"
+        << std::setprecision(7);
+  traces << "# x_m y_m displacement_R (of the sphere over the whole trace)\n" << std::setprecision(7);
+  for (size_t i = 0; i < n; ++i)
+    layer << frames.back()[i].first << " " << frames.back()[i].second << " "
+          << (member.empty() ? 0 : static_cast<int>(member[i])) << " " << moved[i] << "\n";
+  for (const auto& f : frames)
+    for (size_t i = 0; i < n; ++i) traces << f[i].first << " " << f[i].second << " " << moved[i] << "\n";
+  write_text_atomically(prefix + "_layer_" + gamma + ".dat", layer.str());
+  write_text_atomically(prefix + "_traces_" + gamma + ".dat", traces.str());
+}
+
+}  // namespace
+
+void collect_positions(const std::string& sweep_dir, const std::string& data, const std::string& tag,
+                       const Scene& scene) {
   namespace fs = std::filesystem;
   if (!fs::exists(sweep_dir)) return;
   for (const auto& entry : fs::directory_iterator(sweep_dir)) {
@@ -93,8 +161,7 @@ void collect_positions(const std::string& sweep_dir, const std::string& data, co
         fs::copy_file(entry.path() / "final.xyz", data + "/" + tag + "_point_" + gamma + ".xyz",
                       fs::copy_options::overwrite_existing);
         if (fs::exists(entry.path() / "positions.csv"))
-          fs::copy_file(entry.path() / "positions.csv", data + "/" + tag + "_point_" + gamma + ".csv",
-                        fs::copy_options::overwrite_existing);
+          write_layer_views((entry.path() / "positions.csv").string(), data + "/" + tag, gamma, scene);
       }
   }
 }
@@ -102,15 +169,16 @@ void collect_positions(const std::string& sweep_dir, const std::string& data, co
 std::vector<std::pair<std::string, std::string>> figure_captions(const Scene& scene, double soft_matched,
                                                                  double ed_matched) {
   const std::string cycles = std::to_string(static_cast<long long>(scene.average_cycles));
+  const std::string window = std::to_string(static_cast<long long>(scene.immobile_window_cycles));
   const std::string fig1 =
-      ": the layer at Γ = 1.0 (top) and 0.6 (bottom). Left, the last state: every sphere a disc of radius R "
-      "in the axes' units, coloured by its horizontal speed on a log scale, blue below the slow threshold "
-      "(5% of √(2E₁)), orange above. Right, as in the paper's Fig. 1: every sphere's position once a cycle "
-      "over the " +
-      cycles +
-      " averaged cycles. Read off: at 1.0 the gas fills the box and its traces smear; at 0.6, whether the "
-      "slow spheres gather into islands, and whether their traces stay dots (a slow sphere is not "
-      "necessarily an immobile one: summary.json's immobile_fraction and clusters count displacements).";
+      ": the layer at Γ = 1.0 (top) and 0.6 (bottom), from its positions once a cycle over the " + cycles +
+      " averaged cycles. Left, the last of them: every sphere a disc of radius R in the axes' units, dark "
+      "blue "
+      "in a cluster (at least 7 immobile spheres in contact), light blue immobile alone, orange mobile, "
+      "immobile meaning within " +
+      significant(scene.immobile_displacement, 3) + " R over the last " + window +
+      " cycles. Right, as in the paper's Fig. 1: every position once a cycle, coloured by how far that "
+      "sphere moved over the whole trace (log scale, in R).";
   return {
       {"fig1_positions_soft", "Fig. 1, soft spheres" + fig1},
       {"fig1_positions_ed", "Fig. 1, hard spheres (event-driven)" + fig1},

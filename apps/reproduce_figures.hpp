@@ -26,8 +26,10 @@ std::string paper_figures_script(const FigureInputs& in);
 // Fig. 1 of one backend: instantaneous and accumulated positions at Gamma = 1.0 and 0.6.
 std::string positions_script(const std::string& data, const std::string& figures, const std::string& tag,
                              const Scene& scene);
-// Copies the Fig. 1 inputs of a sweep (final state and traced positions at 1.0 and 0.6) to flat names.
-void collect_positions(const std::string& sweep_dir, const std::string& data, const std::string& tag);
+// The Fig. 1 inputs of a sweep at 1.0 and 0.6: its final states copied to flat names, and from its traced
+// positions the layer by cluster membership and the traces by displacement.
+void collect_positions(const std::string& sweep_dir, const std::string& data, const std::string& tag,
+                       const Scene& scene);
 
 // (file name, caption) of every paper figure, in order; the Gammas of TAG_vx_matched.dat for Fig. 4.
 std::vector<std::pair<std::string, std::string>> figure_captions(const Scene& scene, double soft_matched,

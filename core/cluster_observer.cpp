@@ -97,6 +97,9 @@ void ClusterObserver::close_window(const State& s, const std::vector<unsigned ch
   largest_.push_back(static_cast<double>(largest) / n);
   in_clusters_.push_back(members / n);
   clusters_.push_back(static_cast<double>(last_sizes_.size()));
+  membership_.resize(n);
+  for (int i = 0; i < n; ++i)
+    membership_[i] = !immobile[i] ? kMobile : count_[root(i)] >= kMinClusterSize ? kInCluster : kImmobile;
   if (members > 0) local_order(s);
   std::swap(was_immobile_, is_immobile_);
 }

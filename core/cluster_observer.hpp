@@ -59,6 +59,9 @@ class ClusterObserver {
   const std::vector<double>& size_counts() const { return size_counts_; }
   // The last window's cluster sizes, largest first.
   const std::vector<int>& last_cluster_sizes() const { return last_sizes_; }
+  // The last window's verdict on each sphere (empty before a window closed); not checkpointed.
+  enum Membership : unsigned char { kMobile = 0, kImmobile = 1, kInCluster = 2 };
+  const std::vector<unsigned char>& last_membership() const { return membership_; }
 
   void save(ArchiveWriter& a) const;
   void load(ArchiveReader& a);
@@ -81,6 +84,7 @@ class ClusterObserver {
   std::vector<unsigned char> was_immobile_;  // the previous window's verdicts; empty before it
   std::vector<unsigned char> is_immobile_;   // this window's (scratch)
   std::vector<int> parent_, count_, last_sizes_;
+  std::vector<unsigned char> membership_;
   std::vector<double> immobile_, largest_, in_clusters_, clusters_, persistence_, size_counts_;
   std::vector<double> immobile_with_plate_, psi6_in_, psi6_out_, area_in_;
   std::vector<MsdPoint> msd_;

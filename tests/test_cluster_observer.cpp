@@ -108,11 +108,18 @@ TEST_CASE(
       m.vx.push_back(0.05), m.vy.push_back(0), m.moving_from.push_back(0);
     }
   }
-  REQUIRE(m.x0.size() == 61);
+  // And one still sphere alone, far from both: immobile, in no cluster, with no neighbour for psi_6.
+  m.x0.push_back(0.5 * L), m.y0.push_back(0.9 * L), m.vx.push_back(0), m.vy.push_back(0),
+      m.moving_from.push_back(0);
+  REQUIRE(m.x0.size() == 62);
   REQUIRE(0.5 * L - 7 * spacing > 0.08 * L + 2.2 * R + 2.5 * R);  // the bands never meet the patch
   ClusterObserver obs(s);
   feed(obs, s, m, 2 * 4 * 5 + 1);
   REQUIRE(obs.last_cluster_sizes() == std::vector<int>{37});
+  for (int i = 0; i < 62; ++i)
+    CHECK(obs.last_membership()[i] == (i < 37   ? ClusterObserver::kInCluster
+                                       : i < 61 ? ClusterObserver::kMobile
+                                                : ClusterObserver::kImmobile));
   CHECK(obs.cluster_psi6().value == Approx(1).epsilon(1e-12));
   CHECK(obs.cluster_area_fraction().value ==
         Approx(std::numbers::pi / (2 * std::sqrt(3.0)) / (1.02 * 1.02)).epsilon(1e-12));
@@ -120,7 +127,7 @@ TEST_CASE(
   // Without a cluster there is nothing to say inside (NaN), and outside is not sampled either.
   ClusterObserver gas_only(s);
   Motion moving = m;
-  for (auto& v : moving.vx) v = 0.05;
+  for (auto& v : moving.vx) v = 0.05;  // the lone sphere too
   feed(gas_only, s, moving, 2 * 4 * 5 + 1);
   CHECK(std::isnan(gas_only.cluster_psi6().value));
   CHECK(std::isnan(gas_only.cluster_area_fraction().value));

@@ -119,11 +119,8 @@ unset label 10
 reset
 set terminal pngcairo size 1100,1000 font 'Sans,11'
 set output 'OUT/rq/docs/figures/fig1_positions_soft.png'
-set multiplot layout 2,2 title 'Fig. 1 (soft): the layer, discs to scale (left), and positions once a cycle over 40 cycles (right)'
+set multiplot layout 2,2 title 'Fig. 1 (soft): clusters over the last 20 cycles (left), positions once a cycle over 40 cycles (right)'
 set size ratio -1
-unset key
-set xrange [0:0.0309978]
-set yrange [0:0.0309978]
 set xlabel 'x [mm]'
 set ylabel 'y [mm]'
 set format x '%g'
@@ -133,34 +130,33 @@ set ytics scale 0.5
 mm(v) = 1000 * v
 set xrange [0:mm(0.0309978)]
 set yrange [0:mm(0.0309978)]
+membership_colour(m) = m == 2 ? 0x08306b : (m == 1 ? 0x6baed6 : 0xf4a261)
 set logscale cb
-set cbrange [1e-5:1e-1]
-set format cb '10^{%L}'
-set cblabel 'horizontal speed [m/s]'
-set cbtics add ('slow' 0.00202073)
-# The threshold's place on the log colour axis [1e-5, 1e-1]: blues below it, oranges above.
-t = (log10(0.00202073) + 5) / 4
-set palette defined (0 '#08306b', t '#6baed6', t + 0.002 '#fdd0a2', 1 '#a63603')
-speed(vx, vy) = sqrt(vx**2 + vy**2) > 1e-5 ? sqrt(vx**2 + vy**2) : 1e-5
+set cbrange [0.01:100]
+set format cb '%g'
+set cblabel 'displacement over the trace [R]'
+set palette defined (0 '#08306b', 0.25 '#2171b5', 0.5 '#fdae6b', 1 '#a63603')
+floor_R(d) = d > 0.01 ? d : 0.01
 do for [g in '1.000 0.600'] {
-  set datafile separator whitespace
   set title sprintf('Γ = %s', g)
-  set colorbox
-  plot sprintf('OUT/rq/plots/soft_point_%s.xyz', g) every ::2 u (mm($3)):(mm($4)):(mm($6)):(speed($7, $8)) \
-       w circles fill solid 1.0 noborder lc palette
+  set key top right opaque font ',9'
   unset colorbox
-  set datafile separator ','
-  plot sprintf('OUT/rq/plots/soft_point_%s.csv', g) every ::1 u (mm($2)):(mm($3)) w d lc rgb '#303090'
+  plot sprintf('OUT/rq/plots/soft_layer_%s.dat', g) u (mm($1)):(mm($2)):(mm(0.000595)):(membership_colour($3)) \
+       w circles fill solid 1.0 noborder lc rgb variable notitle, \
+       NaN w circles fill solid lc rgb '#08306b' t 'in a cluster (≥ 7)', \
+       NaN w circles fill solid lc rgb '#6baed6' t 'immobile alone (< 0.25 R)', \
+       NaN w circles fill solid lc rgb '#f4a261' t 'mobile'
+  unset key
+  set colorbox
+  plot sprintf('OUT/rq/plots/soft_traces_%s.dat', g) u (mm($1)):(mm($2)):(floor_R($3)) w d lc palette
 }
 unset multiplot
+unset logscale cb
 reset
 set terminal pngcairo size 1100,1000 font 'Sans,11'
 set output 'OUT/rq/docs/figures/fig1_positions_ed.png'
-set multiplot layout 2,2 title 'Fig. 1 (ed): the layer, discs to scale (left), and positions once a cycle over 40 cycles (right)'
+set multiplot layout 2,2 title 'Fig. 1 (ed): clusters over the last 20 cycles (left), positions once a cycle over 40 cycles (right)'
 set size ratio -1
-unset key
-set xrange [0:0.0309978]
-set yrange [0:0.0309978]
 set xlabel 'x [mm]'
 set ylabel 'y [mm]'
 set format x '%g'
@@ -170,26 +166,28 @@ set ytics scale 0.5
 mm(v) = 1000 * v
 set xrange [0:mm(0.0309978)]
 set yrange [0:mm(0.0309978)]
+membership_colour(m) = m == 2 ? 0x08306b : (m == 1 ? 0x6baed6 : 0xf4a261)
 set logscale cb
-set cbrange [1e-5:1e-1]
-set format cb '10^{%L}'
-set cblabel 'horizontal speed [m/s]'
-set cbtics add ('slow' 0.00202073)
-# The threshold's place on the log colour axis [1e-5, 1e-1]: blues below it, oranges above.
-t = (log10(0.00202073) + 5) / 4
-set palette defined (0 '#08306b', t '#6baed6', t + 0.002 '#fdd0a2', 1 '#a63603')
-speed(vx, vy) = sqrt(vx**2 + vy**2) > 1e-5 ? sqrt(vx**2 + vy**2) : 1e-5
+set cbrange [0.01:100]
+set format cb '%g'
+set cblabel 'displacement over the trace [R]'
+set palette defined (0 '#08306b', 0.25 '#2171b5', 0.5 '#fdae6b', 1 '#a63603')
+floor_R(d) = d > 0.01 ? d : 0.01
 do for [g in '1.000 0.600'] {
-  set datafile separator whitespace
   set title sprintf('Γ = %s', g)
-  set colorbox
-  plot sprintf('OUT/rq/plots/ed_point_%s.xyz', g) every ::2 u (mm($3)):(mm($4)):(mm($6)):(speed($7, $8)) \
-       w circles fill solid 1.0 noborder lc palette
+  set key top right opaque font ',9'
   unset colorbox
-  set datafile separator ','
-  plot sprintf('OUT/rq/plots/ed_point_%s.csv', g) every ::1 u (mm($2)):(mm($3)) w d lc rgb '#303090'
+  plot sprintf('OUT/rq/plots/ed_layer_%s.dat', g) u (mm($1)):(mm($2)):(mm(0.000595)):(membership_colour($3)) \
+       w circles fill solid 1.0 noborder lc rgb variable notitle, \
+       NaN w circles fill solid lc rgb '#08306b' t 'in a cluster (≥ 7)', \
+       NaN w circles fill solid lc rgb '#6baed6' t 'immobile alone (< 0.25 R)', \
+       NaN w circles fill solid lc rgb '#f4a261' t 'mobile'
+  unset key
+  set colorbox
+  plot sprintf('OUT/rq/plots/ed_traces_%s.dat', g) u (mm($1)):(mm($2)):(floor_R($3)) w d lc palette
 }
 unset multiplot
+unset logscale cb
 reset
 soft = 'OUT/rq/plots/soft_map.csv'
 ed = 'OUT/rq/plots/ed_map.csv'
