@@ -57,6 +57,22 @@ struct VariantSweep {
 
 // Sphere-cycles, for ordering the pool (the event-driven backend costs about a third of the soft one's per
 // cycle in the gas).
+// A finished reproduction leaves kCompleteMarker in its work directory; a second one is refused there, as
+// `run` refuses a complete run directory.
+constexpr const char* kCompleteMarker = "reproduce_complete.txt";
+void refuse_complete_reproduction(const std::string& out) {
+  if (std::filesystem::exists(out + "/" + kCompleteMarker))
+    throw InputError("--out " + out + ": holds a complete reproduction already (" + kCompleteMarker +
+                     "); choose another directory");
+}
+void mark_complete_reproduction(const std::string& out, const std::string& report, double seconds) {
+  std::ostringstream text;
+  text << "shaker reproduce finished in " << std::fixed << std::setprecision(0) << seconds
+       << " s; its report is " << report << "\n";
+  write_text_atomically(out + "/" + kCompleteMarker, text.str());
+  std::cout << text.str();
+}
+
 std::string fmt(double v, int digits = 3) {
   std::ostringstream s;
   s << std::setprecision(digits) << v;
@@ -132,7 +148,7 @@ int command_reproduce(const std::vector<std::string>& args) {
                     "parallel sweeps per process (default: all cores, shared among the MPI ranks on a node)")(
       "out,o", po::value<std::string>(), "work directory (default: reproduce, or reproduce-quick)")(
       "docs", po::value<std::string>(),
-      "where RESULTS.md and figures/ go (default: docs, or OUT/docs with --quick)")(
+      "where RESULTS.md and figures/ go (default: OUT/docs; --docs docs regenerates the shipped ones)")(
       "set", po::value<std::vector<std::string>>()->composing(), "override a scene key for every sweep");
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(desc).run(), vm);
@@ -144,8 +160,9 @@ int command_reproduce(const std::vector<std::string>& args) {
   const int jobs = jobs_from(vm);
   const std::string out = plottable_path(
       "--out", vm.count("out") ? vm["out"].as<std::string>() : (quick ? "reproduce-quick" : "reproduce"));
-  const std::string docs = plottable_path(
-      "--docs", vm.count("docs") ? vm["docs"].as<std::string>() : (quick ? out + "/docs" : "docs"));
+  const std::string docs =
+      plottable_path("--docs", vm.count("docs") ? vm["docs"].as<std::string>() : out + "/docs");
+  refuse_complete_reproduction(out);
   std::vector<std::string> common = overrides_of(vm);
   const std::vector<std::string> cycles =
       quick ? std::vector<std::string>{"equilibrate_cycles=20", "average_cycles=40"}
@@ -322,9 +339,7 @@ int command_reproduce(const std::vector<std::string>& args) {
   md << "Data: `" << out
      << "/` (per variant and seed: `sweep.csv`, `fit.json`, one run directory per point).\n";
   write_text_atomically(docs + "/RESULTS.md", md.str());
-  std::cout << "Gamma_c soft " << plus_minus(soft->result.fit.gamma_c, soft->result.fit.gamma_c_err)
-            << ", event-driven " << plus_minus(ed->result.fit.gamma_c, ed->result.fit.gamma_c_err)
-            << "; wrote " << docs << "/RESULTS.md (" << std::setprecision(3) << total << " s)\n";
+  mark_complete_reproduction(out, docs + "/RESULTS.md", total);
   return 0;
 }
 

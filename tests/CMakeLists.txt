@@ -95,6 +95,9 @@ endif()
 if(NOT SHAKER_SANITIZE)
   add_test(NAME rooms COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-rooms)
   add_test(NAME rooms_self_test COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-rooms --self-test)
+  # Numbers the docs quote from the reproduction's data (docs/quoted_numbers.tsv), against their sources.
+  add_test(NAME quoted_numbers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-quoted-numbers)
+  add_test(NAME quoted_numbers_self_test COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-quoted-numbers --self-test)
 endif()
 
 # The Python module's tests (pytest), with the release suite: the module is not built under the sanitizers.

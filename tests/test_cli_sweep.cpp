@@ -91,7 +91,8 @@ TEST_CASE("seeds the generator cannot tell apart, and repeated seeds or grid val
   }
 }
 
-TEST_CASE("reproduce's report states the parameters it ran with, every --set named", "[cli][sweep]") {
+TEST_CASE("reproduce's report states the parameters it ran with, every --set named; a finished one is kept",
+          "[cli][sweep]") {
   // It said "N = 2000, the paper's parameters" whatever --set said.
   const std::string dir = temp("report_parameters");
   const Result r = shell("reproduce --quick --jobs 2 --set N=64 --set average_cycles=20 --out '" + dir + "'");
@@ -100,5 +101,10 @@ TEST_CASE("reproduce's report states the parameters it ran with, every --set nam
   CHECK(report.find("N = 64, rho = 0.463, the paper's parameters except --set N=64, average_cycles=20") !=
         std::string::npos);
   CHECK(report.find("N = 2000") == std::string::npos);
+  // A second reproduction into the finished directory is refused before any work, and the first stays.
+  const Result again = shell("reproduce --quick --jobs 2 --set N=100 --out '" + dir + "'");
+  CHECK(again.status == 2);
+  CHECK(again.output.find("holds a complete reproduction already") != std::string::npos);
+  CHECK(read_file(dir + "/docs/RESULTS.md") == report);
   std::filesystem::remove_all(dir);
 }
