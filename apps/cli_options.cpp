@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
@@ -55,6 +56,44 @@ void add_scene_options(po::options_description& desc) {
 
 std::vector<std::string> overrides_of(const po::variables_map& vm) {
   return vm.count("set") ? vm["set"].as<std::vector<std::string>>() : std::vector<std::string>{};
+}
+
+namespace {
+// The offset of the first byte that breaks UTF-8 (overlong forms and surrogates included), or npos.
+size_t invalid_utf8_at(const std::string& s) {
+  for (size_t i = 0; i < s.size();) {
+    const unsigned char c = s[i];
+    const int more = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
+    if (more < 0 || i + more > s.size() - 1) return i;  // unknown lead byte, or cut off at the end
+    unsigned code = more == 0 ? c : c & (0x3f >> more);
+    for (int k = 1; k <= more; ++k) {
+      const unsigned char t = s[i + k];
+      if ((t >> 6) != 0x2) return i;
+      code = (code << 6) | (t & 0x3f);
+    }
+    const unsigned least[] = {0, 0x80, 0x800, 0x10000};
+    if (code < least[more] || code > 0x10ffff || (code >= 0xd800 && code <= 0xdfff)) return i;
+    i += 1 + more;
+  }
+  return std::string::npos;
+}
+}  // namespace
+
+std::string output_path(const std::string& option, const std::string& path) {
+  if (const size_t at = invalid_utf8_at(path); at != std::string::npos) {
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(path[at]));
+    throw InputError(option + ": not valid UTF-8 (byte " + byte + " at offset " + std::to_string(at) +
+                     "), which the JSON records cannot hold; allowed: UTF-8 paths");
+  }
+  for (const auto& part : std::filesystem::path(path))
+    if (part.string().size() > 255)
+      throw InputError(option + ": a path component of " + std::to_string(part.string().size()) +
+                       " bytes; allowed: at most 255 (the file system's limit)");
+  if (std::filesystem::absolute(path).string().size() > 4000)
+    throw InputError(option + ": " + std::to_string(std::filesystem::absolute(path).string().size()) +
+                     " bytes as an absolute path; allowed: at most 4000");
+  return path;
 }
 
 std::string overrides_note(const po::variables_map& vm) {

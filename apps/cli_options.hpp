@@ -26,6 +26,10 @@ Scene scene_from_argument(const std::string& path, const std::vector<std::string
 std::string shipped_scene_names();
 // " except --set K=V, K=V" for a report that names the paper's parameters; "" without --set.
 std::string overrides_note(const boost::program_options::variables_map& vm);
+// An output path (--out, --docs, init's file) as every writer can take it, checked before any work:
+// valid UTF-8 (summary.json and fit.json record it as text), each component at most 255 bytes and the whole
+// under 4000 (the files it will hold add their names). Throws InputError naming `option`.
+std::string output_path(const std::string& option, const std::string& path);
 // --initial FILE (checked against the scene), or the seeded layer.
 State initial_from(const boost::program_options::variables_map& vm, const Scene& scene);
 

@@ -35,7 +35,7 @@ int command_compare(const std::vector<std::string>& args) {
   refuse_unless_memory_fits(std::max(run_memory_estimate("soft", scene), run_memory_estimate("ed", scene)),
                             "compare (N = " + std::to_string(scene.N) + ")");
   State initial = initial_from(p.vm, scene);
-  std::string out = p.vm["out"].as<std::string>();
+  std::string out = output_path("--out", p.vm["out"].as<std::string>());
   const char* names[2] = {"soft", "ed"};
   DirectoryLock lock;
   if (!out.empty()) {

@@ -21,7 +21,8 @@ int command_init(const std::vector<std::string>& args) {
   if (p.help) return 0;
   if (p.vm.count("out") == p.vm.count("output"))
     throw InputError("init: give the file to write once, with -o FILE (or --out FILE)");
-  const std::string output = p.vm[p.vm.count("out") ? "out" : "output"].as<std::string>();
+  const std::string output =
+      output_path("--out", p.vm[p.vm.count("out") ? "out" : "output"].as<std::string>());
   if (std::filesystem::is_directory(output))  // it used to leave OUTPUT.partial behind
     throw InputError("-o " + output + ": is a directory; give a file name (e.g. " + output + "/initial.xyz)");
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));

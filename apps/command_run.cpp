@@ -82,7 +82,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   auto backend = make_backend(p.vm["backend"].as<std::string>(), scene, initial);
   backend->set_threads(p.vm["threads"].as<int>());
   RunOptions options;
-  options.out_dir = p.vm["out"].as<std::string>();
+  options.out_dir = output_path("--out", p.vm["out"].as<std::string>());
   options.quiet = p.vm.count("quiet") > 0;
   options.progress_every_seconds = progress_every(p.vm);
   options.extendable = true;

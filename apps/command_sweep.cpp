@@ -75,7 +75,8 @@ int command_sweep(const std::vector<std::string>& args) {
   std::vector<long long> seeds = seed_list(p.vm["seeds"].as<std::string>());
   int jobs = jobs_from(p.vm);
   o.quiet = !(seeds.size() == 1 && world::size() == 1 && isatty(STDERR_FILENO));
-  const std::string backend = p.vm["backend"].as<std::string>(), out = p.vm["out"].as<std::string>();
+  const std::string backend = p.vm["backend"].as<std::string>(),
+                    out = output_path("--out", p.vm["out"].as<std::string>());
   const int at_once = std::min<int>(jobs, static_cast<int>(seeds.size()));
   refuse_unless_memory_fits(
       at_once * run_memory_estimate(backend, scene),

@@ -127,7 +127,7 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   if (parsed.help) return 0;
   const po::variables_map& vm = parsed.vm;
   const std::string scene_path = vm["scene"].as<std::string>(),
-                    out = plottable_path("--out", vm["out"].as<std::string>());
+                    out = plottable_path("--out", output_path("--out", vm["out"].as<std::string>()));
   const std::string backend = vm["backend"].as<std::string>();
   backend_factory(backend);
   std::vector<std::string> common = overrides_of(vm);

@@ -159,9 +159,10 @@ int command_reproduce(const std::vector<std::string>& args) {
   const bool quick = vm.count("quick") > 0;
   const int jobs = jobs_from(vm);
   const std::string out = plottable_path(
-      "--out", vm.count("out") ? vm["out"].as<std::string>() : (quick ? "reproduce-quick" : "reproduce"));
-  const std::string docs =
-      plottable_path("--docs", vm.count("docs") ? vm["docs"].as<std::string>() : out + "/docs");
+      "--out", output_path("--out", vm.count("out") ? vm["out"].as<std::string>()
+                                                    : (quick ? "reproduce-quick" : "reproduce")));
+  const std::string docs = plottable_path(
+      "--docs", output_path("--docs", vm.count("docs") ? vm["docs"].as<std::string>() : out + "/docs"));
   refuse_complete_reproduction(out);
   std::vector<std::string> common = overrides_of(vm);
   const std::vector<std::string> cycles =

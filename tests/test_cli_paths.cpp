@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -66,6 +67,39 @@ TEST_CASE("a control character in a plotting command's --out or --docs is refuse
   int entries = 0;
   for (const auto& e : std::filesystem::directory_iterator(here)) entries += e.path().filename() != "args";
   CHECK(entries == 0);  // no output directory was made
+  std::filesystem::remove_all(here);
+}
+
+TEST_CASE("an output path the JSON records or the file system cannot hold is refused before any work",
+          "[cli]") {
+  // Invalid UTF-8 in --out failed only after the whole run, with the JSON library's message and a .partial
+  // left behind; a 300-byte component gave exit 1 and "filesystem error".
+  const std::string here = temp("output_paths");
+  std::filesystem::create_directories(here);
+  const std::string too_long(300, 'a');
+  for (const std::string& name :
+       {std::string("bad\xff"), std::string("over\xc0\xaflong"), std::string("surrogate\xed\xa0\x80"),
+        std::string("cut\xe2\x82"), too_long}) {
+    std::ofstream(here + "/args") << name;  // through a file: no shell quoting can alter it
+    for (const std::string command :
+         {"run tiny --quiet --out", "sweep tiny --gammas 1 --out", "compare tiny --out", "init tiny --out",
+          "phase-diagram tiny --rho 0.3 --nu 70 --seeds 1 --gammas 1 --out", "reproduce --quick --out",
+          "reproduce --quick --out ok --docs"}) {
+      INFO(command << " [" << name.size() << " bytes]");
+      const Result r =
+          shell_line("cd '" + here + "' && " + SHAKER_BINARY + " " + command + " \"$(cat args)\"");
+      CHECK(r.status == 2);
+      CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+      CHECK((r.output.find("UTF-8") != std::string::npos || r.output.find("255") != std::string::npos));
+    }
+  }
+  int entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(here)) entries += e.path().filename() != "args";
+  CHECK(entries == 0);  // nothing was made
+  // A valid UTF-8 name works.
+  CHECK(shell_line("cd '" + here + "' && " + SHAKER_BINARY + " run tiny --quiet --out 'résumé Γ'").status ==
+        0);
+  CHECK(std::filesystem::exists(here + "/résumé Γ/summary.json"));
   std::filesystem::remove_all(here);
 }
 
