@@ -1,6 +1,7 @@
 #include "apps/cli_options.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -111,19 +112,21 @@ State initial_from(const po::variables_map& vm, const Scene& scene) {
 }
 
 std::vector<double> number_list(const std::string& text, const std::string& option) {
+  // Each item as a scene file reads a number (decimal or exponent, an optional '+'; no hex, no inf, no nan),
+  // with spaces around it ignored, so that "1, 0.8" and "1 ,0.8" are the same list.
   std::vector<double> out;
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    try {
-      size_t used = 0;
-      double v = std::stod(item, &used);
-      if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
-      out.push_back(v);
-    } catch (const std::exception&) {
+    const size_t first = item.find_first_not_of(' '), last = item.find_last_not_of(' ');
+    const std::string trimmed = first == std::string::npos ? "" : item.substr(first, last - first + 1);
+    const char* begin = trimmed.data() + (trimmed.size() > 1 && trimmed[0] == '+' ? 1 : 0);
+    double v = 0;
+    const auto [ptr, ec] = std::from_chars(begin, trimmed.data() + trimmed.size(), v);
+    if (trimmed.empty() || ec != std::errc() || ptr != trimmed.data() + trimmed.size() || !std::isfinite(v))
       throw InputError(option + " " + text + ": '" + item +
-                       "' is not a number (expected a comma-separated list)");
-    }
+                       "' is not a number (expected a comma-separated list of decimals such as 0.8 or 1e-3)");
+    out.push_back(v);
   }
   if (out.empty()) throw InputError(option + ": empty list");
   return out;

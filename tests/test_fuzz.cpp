@@ -211,6 +211,21 @@ TEST_CASE("scene overrides: 10^4 random --set give a valid scene or a one-line I
   CHECK(refused > 3000);
 }
 
+TEST_CASE("list flags read each number as a scene file does, spaces around items ignored", "[cli]") {
+  // --gammas 0x1,0.5 was accepted where --set Gamma=0x1 is refused; "1 ,0.8" was refused, "1, 0.8" not.
+  for (const char* bad : {"0x1,0.5", "inf", "nan", "1,,2", "1;2", " ", "1e999", "0.5.1", "--1"}) {
+    INFO(bad);
+    CHECK_THROWS_AS(number_list(bad, "--gammas"), InputError);
+    std::string key = "Gamma=";
+    key.append(bad);
+    CHECK_THROWS_AS(default_scene({key}), InputError);
+  }
+  for (const char* same : {"1,0.8", "1 ,0.8", "1, 0.8", " 1 , 0.8 ", "+1,0.8", "1e0,8e-1"}) {
+    INFO(same);
+    CHECK(number_list(same, "--gammas") == std::vector<double>{1, 0.8});
+  }
+}
+
 TEST_CASE("list flags: 10^4 mutated lists give numbers or a one-line InputError", "[fuzz]") {
   std::mt19937 rng(23);
   int accepted = 0, refused = 0;
