@@ -191,7 +191,8 @@ void read_sampling_keys(const Setter& set, const std::map<std::string, std::stri
 // The plate's drive: frequency, amplitude and the protocol with its keys.
 void read_drive_keys(const Setter& set, const std::map<std::string, std::string>& raw,
                      const std::map<std::string, std::string>& origin, const std::string& source, Scene& s) {
-  set.positive("nu", s.nu, 1e6);
+  // Below 0.01 Hz a cycle outlasts any run and the step count per cycle overflows what a run counts in.
+  set.range("nu", s.nu, 0.01, 1e6);
   if (raw.count("Gamma") && raw.count("A"))
     throw InputError(origin.at("A") + ": A = " + raw.at("A") + ": give either Gamma or A, not both");
   set.range("Gamma", s.Gamma, 0, 100);
@@ -234,8 +235,9 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   read_drive_keys(set, raw, origin, source, s);
   set.integer("N", s.N, 1, 10'000'000);  // ~1 KiB per sphere across the backends: 10^7 fits this machine
   set.number("rho", s.rho);
-  if (raw.count("rho") && !(s.rho > 0 && s.rho < 0.9069))
-    set.fail("rho", "allowed range (0, 0.9069), the close packing of discs");
+  // Below 1e-4 the box holds more than 10^4 disc areas a sphere, and its cell grids grow with the area.
+  if (raw.count("rho") && !(s.rho >= 1e-4 && s.rho < 0.9069))
+    set.fail("rho", "allowed range [1e-4, 0.9069), from a dilute gas to the close packing of discs");
   set.choice("layout", s.layout, {{"random", InitialLayout::random}, {"lattice", InitialLayout::lattice}});
   set.non_negative("initial_speed", s.initial_speed);
   // GSL's mt19937 keeps 32 bits of its seed and takes 0 as 4357: a wider range would give equal

@@ -28,7 +28,7 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
        "Coulomb friction coefficient: tangential force at most mu |F_n| (soft), impulse at most mu |J_n| "
        "(event-driven, Walton's rule), [0, 1e6]; none: no cap, the paper's law (none)"},
       {"plate", "true: vibrated plate at the bottom (true)"},
-      {"nu", "plate frequency, Hz (70)"},
+      {"nu", "plate frequency, Hz, [0.01, 1e6] (70)"},
       {"Gamma", "dimensionless acceleration A omega^2 / g (2); give Gamma or A"},
       {"A", "plate amplitude, m; give Gamma or A"},
       {"protocol", drive_protocol_names() + " (constant)"},
@@ -37,7 +37,7 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
       {"ramp_from_Gamma", "up_ramp: the Gamma it rises from, [0, Gamma) (0)"},
       {"schedule", "Gamma:cycles list for protocol = schedule, e.g. 6:200, 2:200, 1:200"},
       {"N", "number of spheres (2000)"},
-      {"rho", "filling fraction N pi R^2 / L^2, (0, 0.9069) (0.463)"},
+      {"rho", "filling fraction N pi R^2 / L^2, [1e-4, 0.9069) (0.463)"},
       {"layout", "initial layout: random (sequential addition) or lattice (for dense layers) (random)"},
       {"initial_speed", "standard deviation of initial velocity components, m/s (0.05)"},
       {"seed", "random seed, an integer from 1 to 4294967295 (1)"},

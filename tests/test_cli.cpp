@@ -24,7 +24,7 @@ TEST_CASE("bad input: exit status 2, one line naming the problem, no output dire
   Result r = shell("run default --set rho=1.2 --quiet --out " + out);
   CHECK(r.status == 2);
   CHECK(r.output.find("rho = 1.2") != std::string::npos);
-  CHECK(r.output.find("(0, 0.9069)") != std::string::npos);
+  CHECK(r.output.find("[1e-4, 0.9069)") != std::string::npos);
   CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
   CHECK_FALSE(std::filesystem::exists(out));
 

@@ -83,7 +83,7 @@ TEST_CASE("scene reader: 10^4 mutated scene files give a valid scene or a one-li
       ++accepted;
       CHECK(s.R > 0);
       CHECK(s.N >= 1);
-      CHECK((s.rho > 0 && s.rho < 0.9069));
+      CHECK((s.rho >= 1e-4 && s.rho < 0.9069));
       CHECK(s.box_side() >= 2 * s.R);
     } catch (const InputError& e) {
       ++refused;

@@ -155,7 +155,8 @@ TEST_CASE("every validation error names file, line, key, value and range", "[sce
   CHECK(e.find("g = abc: not a number") != std::string::npos);
   CHECK(error_of("Y = nan\n").find("finite") != std::string::npos);
   CHECK(error_of("Y = inf\n").find("finite") != std::string::npos);
-  for (const char* key : {"R", "m", "g", "nu", "Y"}) {
+  CHECK(error_of("nu = 0\n").find("allowed range [0.01, 1e+06]") != std::string::npos);
+  for (const char* key : {"R", "m", "g", "Y"}) {
     INFO(key);
     CHECK(error_of(std::string(key) + " = 0\n").find("must be > 0") != std::string::npos);
     CHECK(error_of(std::string(key) + " = -1\n").find("must be > 0") != std::string::npos);
@@ -163,8 +164,12 @@ TEST_CASE("every validation error names file, line, key, value and range", "[sce
   CHECK(error_of("N = 0\n").find("allowed range [1,") != std::string::npos);
   CHECK(error_of("gamma_n = -1\n").find(">= 0") != std::string::npos);
   CHECK(error_of("gamma_s = -0.5\n").find(">= 0") != std::string::npos);
-  CHECK(error_of("rho = 0.95\n").find("(0, 0.9069)") != std::string::npos);
-  CHECK(error_of("rho = 0\n").find("(0, 0.9069)") != std::string::npos);
+  CHECK(error_of("rho = 0.95\n").find("[1e-4, 0.9069)") != std::string::npos);
+  CHECK(error_of("rho = 0\n").find("[1e-4, 0.9069)") != std::string::npos);
+  // A subnormal rho made a box of 10^160 m whose placement advice blamed the layout; a subnormal nu, a dt
+  // range "[inf, ...]". Both are refused by their own range now.
+  CHECK(error_of("rho = 1e-320\n").find("rho = 1e-320: allowed range [1e-4, 0.9069)") != std::string::npos);
+  CHECK(error_of("nu = 1e-320\n").find("nu = 1e-320: allowed range [0.01, 1e+06]") != std::string::npos);
   e = error_of("N = 1\nrho = 0.8\n");
   CHECK(e.find("smaller than one sphere") != std::string::npos);
   CHECK(error_of("N = 3\nN = 4\n").find("set twice") != std::string::npos);
