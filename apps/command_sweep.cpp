@@ -85,6 +85,8 @@ int command_sweep(const std::vector<std::string>& args) {
   if (p.vm.count("initial")) {
     auto initial = std::make_shared<const State>(initial_from(p.vm, scene));
     for (auto& job : plan) job.initial = initial;
+  } else {
+    initial_from(p.vm, plan.front().scene);  // a layer that cannot be laid out is refused here, as by run
   }
   if (o.mode == SweepMode::up_ramp && !(o.gamma_min < scene.Gamma))
     throw InputError("--ramp-low " + exact_value(o.gamma_min) +

@@ -91,6 +91,16 @@ TEST_CASE("seeds the generator cannot tell apart, and repeated seeds or grid val
   }
 }
 
+TEST_CASE("a sweep whose layer cannot be laid out is refused as run refuses it, with nothing written",
+          "[cli][sweep]") {
+  // It exited 3 after creating its directory, reporting a failed seed; run exits 2 and writes nothing.
+  const std::string dir = temp("unplaceable");
+  const Result r = shell("sweep tiny --set rho=0.8 --set layout=random --gammas 1 --out '" + dir + "'");
+  CHECK(r.status == 2);
+  CHECK(r.output.find("jams at rho = 0.547") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir));
+}
+
 TEST_CASE("reproduce's report states the parameters it ran with, every --set named; a finished one is kept",
           "[cli][sweep]") {
   // It said "N = 2000, the paper's parameters" whatever --set said.
