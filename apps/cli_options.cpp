@@ -81,6 +81,7 @@ size_t invalid_utf8_at(const std::string& s) {
 }  // namespace
 
 std::string output_path(const std::string& option, const std::string& path) {
+  if (path.empty()) return path;  // no output asked for
   if (const size_t at = invalid_utf8_at(path); at != std::string::npos) {
     char byte[8];
     std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(path[at]));
@@ -95,6 +96,24 @@ std::string output_path(const std::string& option, const std::string& path) {
     throw InputError(option + ": " + std::to_string(std::filesystem::absolute(path).string().size()) +
                      " bytes as an absolute path; allowed: at most 4000");
   return path;
+}
+
+void refuse_other_outputs(const std::string& out, const std::string& own) {
+  namespace fs = std::filesystem;
+  if (out.empty() || !fs::is_directory(out)) return;
+  const std::pair<const char*, std::vector<const char*>> kinds[] = {
+      {"run", {"summary.json", "checkpoint.bin"}},
+      {"comparison", {"soft/summary.json", "ed/summary.json"}},
+      {"sweep", {"sweeps.csv", "seed_1"}},
+      {"phase diagram", {"phase_diagram.csv"}},
+      {"reproduction", {"reproduce_complete.txt"}}};
+  for (const auto& [kind, markers] : kinds) {
+    if (own == kind) continue;
+    for (const char* marker : markers)
+      if (fs::exists(fs::path(out) / marker))
+        throw InputError("--out " + out + ": holds a " + kind + " (" + marker + "), not a " + own +
+                         "; choose another directory");
+  }
 }
 
 std::string overrides_note(const po::variables_map& vm) {

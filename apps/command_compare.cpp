@@ -20,6 +20,46 @@ namespace po = boost::program_options;
 
 namespace shaker {
 
+namespace {
+
+// The two collision laws side by side: a difference in the table is a difference of law unless these agree.
+void print_collision_laws(const Scene& scene, const Counters& ed) {
+  const double soft_e[2] = {restitution(scene, ContactGeometry::pair),
+                            restitution(scene, ContactGeometry::wall)};
+  const double soft_beta[2] = {tangential_restitution(scene, ContactGeometry::pair),
+                               tangential_restitution(scene, ContactGeometry::wall)};
+  const double ed_e[2] = {ed.at("restitution_pair"), ed.at("restitution_wall")};
+  const double ed_beta[2] = {ed.at("tangential_restitution_pair"), ed.at("tangential_restitution_wall")};
+  auto law = [](const double* e, const double* beta) {
+    std::ostringstream text;
+    text << std::setprecision(4) << std::left << std::setw(8) << e[0] << std::setw(8) << e[1];
+    for (int k = 0; k < 2; ++k)
+      text << std::setw(8)
+           << (beta[k] == -1 ? std::string("smooth")
+                             : (std::ostringstream() << std::setprecision(4) << beta[k]).str());
+    return text.str();
+  };
+  std::cout << "collision laws      restitution     tangential restitution\n"
+            << "                    pair    plate   pair    plate\n";
+  std::cout << "  soft              " << law(soft_e, soft_beta) << "(from Y, gamma_n, gamma_s)\n";
+  std::cout << "  ed                " << law(ed_e, ed_beta) << "\n";
+  std::cout << "  ed remedies (share of the collisions each could touch):";
+  for (const auto& [remedy, share] : remedy_fractions(ed))
+    std::cout << " " << remedy << " " << 100 * share << "%";
+  std::cout << "\n";
+  const double tolerance = 1e-6;
+  bool differ = false;
+  for (int k = 0; k < 2; ++k)
+    differ = differ || std::abs(soft_e[k] - ed_e[k]) > tolerance ||
+             std::abs(soft_beta[k] - ed_beta[k]) > tolerance;
+  if (differ)
+    std::cout
+        << "note: the two laws differ, so the differences above mix law and method; --set match=soft gives "
+           "the event-driven backend the soft law's restitutions (e and beta)\n";
+}
+
+}  // namespace
+
 int command_compare(const std::vector<std::string>& args) {
   po::options_description desc("shaker compare options");
   add_scene_options(desc);
@@ -37,6 +77,10 @@ int command_compare(const std::vector<std::string>& args) {
   State initial = initial_from(p.vm, scene);
   std::string out = output_path("--out", p.vm["out"].as<std::string>());
   const char* names[2] = {"soft", "ed"};
+  // Each backend built once and dropped before anything is written: one that refuses the scene (a box too
+  // small for the event-driven cells) is refused here, not after the soft run has filled the directory.
+  for (const char* name : names) make_backend(name, scene, initial);
+  refuse_other_outputs(out, "comparison");
   DirectoryLock lock;
   if (!out.empty()) {
     for (const char* name : names)
@@ -68,40 +112,7 @@ int command_compare(const std::vector<std::string>& args) {
   row("kurtosis", r[0].kurtosis, r[1].kurtosis);
   row("P0 (with plate)", r[0].with_plate, r[1].with_plate);
   std::cout << "wall seconds        " << r[0].wall_seconds << "  " << r[1].wall_seconds << "\n";
-  // The two collision laws side by side: a difference above is a difference of law unless these agree.
-  const double soft_e[2] = {restitution(scene, ContactGeometry::pair),
-                            restitution(scene, ContactGeometry::wall)};
-  const double soft_beta[2] = {tangential_restitution(scene, ContactGeometry::pair),
-                               tangential_restitution(scene, ContactGeometry::wall)};
-  const Counters& ed = r[1].counters;
-  const double ed_e[2] = {ed.at("restitution_pair"), ed.at("restitution_wall")};
-  const double ed_beta[2] = {ed.at("tangential_restitution_pair"), ed.at("tangential_restitution_wall")};
-  auto law = [](const double* e, const double* beta) {
-    std::ostringstream text;
-    text << std::setprecision(4) << std::left << std::setw(8) << e[0] << std::setw(8) << e[1];
-    for (int k = 0; k < 2; ++k)
-      text << std::setw(8)
-           << (beta[k] == -1 ? std::string("smooth")
-                             : (std::ostringstream() << std::setprecision(4) << beta[k]).str());
-    return text.str();
-  };
-  std::cout << "collision laws      restitution     tangential restitution\n"
-            << "                    pair    plate   pair    plate\n";
-  std::cout << "  soft              " << law(soft_e, soft_beta) << "(from Y, gamma_n, gamma_s)\n";
-  std::cout << "  ed                " << law(ed_e, ed_beta) << "\n";
-  std::cout << "  ed remedies (share of the collisions each could touch):";
-  for (const auto& [remedy, share] : remedy_fractions(ed))
-    std::cout << " " << remedy << " " << 100 * share << "%";
-  std::cout << "\n";
-  const double tolerance = 1e-6;
-  bool differ = false;
-  for (int k = 0; k < 2; ++k)
-    differ = differ || std::abs(soft_e[k] - ed_e[k]) > tolerance ||
-             std::abs(soft_beta[k] - ed_beta[k]) > tolerance;
-  if (differ)
-    std::cout
-        << "note: the two laws differ, so the differences above mix law and method; --set match=soft gives "
-           "the event-driven backend the soft law's restitutions (e and beta)\n";
+  print_collision_laws(scene, r[1].counters);
   for (const auto& run : r)
     for (const std::string& warning : remedy_warnings(run.counters)) std::cout << warning << "\n";
   return 0;

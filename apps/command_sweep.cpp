@@ -92,6 +92,7 @@ int command_sweep(const std::vector<std::string>& args) {
     throw InputError("--ramp-low " + exact_value(o.gamma_min) +
                      ": the up_ramp rises to the scene's Gamma = " + exact_value(scene.Gamma) +
                      ", so allowed range [0, " + exact_value(scene.Gamma) + ")");
+  refuse_other_outputs(out, "sweep");
   DirectoryLock lock;  // rank 0's: the other ranks write their seeds into it by design
   if (!out.empty() && world::rank() == 0) lock = DirectoryLock(out, "--out");
   auto outcomes = run_sweep_jobs(plan, jobs, seeds.size() > 1 && isatty(STDERR_FILENO));

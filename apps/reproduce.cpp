@@ -67,8 +67,8 @@ void refuse_complete_reproduction(const std::string& out) {
 }
 void mark_complete_reproduction(const std::string& out, const std::string& report, double seconds) {
   std::ostringstream text;
-  text << "shaker reproduce finished in " << std::fixed << std::setprecision(0) << seconds
-       << " s; its report is " << report << "\n";
+  text << "shaker reproduce: finished (" << std::fixed << std::setprecision(0) << seconds
+       << " s); its report is " << report << "\n";
   write_text_atomically(out + "/" + kCompleteMarker, text.str());
   std::cout << text.str();
 }

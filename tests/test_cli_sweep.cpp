@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/build_info.hpp"
@@ -101,7 +102,36 @@ TEST_CASE("a sweep whose layer cannot be laid out is refused as run refuses it, 
   CHECK_FALSE(std::filesystem::exists(dir));
 }
 
-TEST_CASE("reproduce's report states the parameters it ran with, every --set named; a finished one is kept",
+TEST_CASE("one command's directory is refused by the others: run, comparison, sweep", "[cli][sweep]") {
+  // compare into a run directory, and run into a comparison, exited 0 and mixed the two.
+  const std::string run = temp("kind_run"), cmp = temp("kind_compare"), swp = temp("kind_sweep");
+  REQUIRE(shell("run tiny --quiet --out '" + run + "'").status == 0);
+  REQUIRE(shell("compare tiny --quiet --out '" + cmp + "'").status == 0);
+  REQUIRE(shell("sweep tiny --gammas 1 --out '" + swp + "'").status == 0);
+  const std::string before = read_file(run + "/summary.json");
+  for (const auto& [command, dir, holds] : {std::tuple{"compare tiny --quiet", run, "holds a run"},
+                                            std::tuple{"sweep tiny --gammas 1", run, "holds a run"},
+                                            std::tuple{"run tiny --quiet", cmp, "holds a comparison"},
+                                            std::tuple{"sweep tiny --gammas 1", cmp, "holds a comparison"},
+                                            std::tuple{"run tiny --quiet", swp, "holds a sweep"},
+                                            std::tuple{"compare tiny --quiet", swp, "holds a sweep"}}) {
+    INFO(command << " into " << dir);
+    const Result r = shell(std::string(command) + " --out '" + dir + "'");
+    CHECK(r.status == 2);
+    CHECK(r.output.find(holds) != std::string::npos);
+  }
+  CHECK(read_file(run + "/summary.json") == before);
+  CHECK_FALSE(std::filesystem::exists(run + "/soft"));
+  CHECK_FALSE(std::filesystem::exists(cmp + "/summary.json"));
+  for (const auto& d : {run, cmp, swp}) std::filesystem::remove_all(d);
+  // A comparison whose event-driven half refuses the scene (a box below 8 R) writes nothing: it left a lock
+  // and an empty soft/ that then blocked the directory.
+  const std::string small = temp("kind_small_box");
+  CHECK(shell("compare tiny --set N=4 --set rho=0.5 --quiet --out '" + small + "'").status == 2);
+  CHECK_FALSE(std::filesystem::exists(small));
+}
+
+TEST_CASE("reproduce's report states the parameters it ran with, every --set named, and a finished one is kept",
           "[cli][sweep]") {
   // It said "N = 2000, the paper's parameters" whatever --set said.
   const std::string dir = temp("report_parameters");

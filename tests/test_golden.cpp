@@ -179,10 +179,11 @@ Tree comparable_tree(const fs::path& root, bool skip_point_dirs) {
     if (!entry.is_regular_file()) continue;
     const fs::path rel = fs::relative(entry.path(), root);
     const std::string ext = rel.extension().string();
-    // Images, gnuplot's chatter, the directory lock (it holds the writer's PID) and the extend file (it holds
-    // the revision and the wall time; test_resume checks that extending from it equals the longer run).
+    // Images, gnuplot's chatter, the directory lock (it holds the writer's PID), the extend file (it holds
+    // the revision and the wall time; test_resume checks that extending from it equals the longer run) and
+    // reproduce's completion marker (the wall time; test_cli_sweep checks what it does).
     if (ext == ".png" || rel.filename() == "gnuplot.log" || rel.filename() == ".shaker.lock" ||
-        rel.filename() == "extend.bin")
+        rel.filename() == "extend.bin" || rel.filename() == "reproduce_complete.txt")
       continue;
     if (skip_point_dirs && rel.string().find("point_") != std::string::npos) continue;
     std::string text = normalise(rel, read(entry.path()), root.string());
