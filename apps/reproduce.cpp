@@ -185,7 +185,7 @@ int command_reproduce(const std::vector<std::string>& args) {
       for (double g : quick ? quick_sweep_gammas() : default_sweep_gammas())
         if (g <= v.max_gamma) job.options.gammas.push_back(g);
       if (seed == 1 && (v.key == "soft" || v.key == "ed")) job.options.trace_gammas = {1.0, 0.6};
-      job.options.out_dir = job.dir;
+      job.options.out_dir = job.dir, job.options.backend = v.backend;  // the checkpoint names it for resume
       plan.push_back(std::move(job));
     }
   }

@@ -147,3 +147,25 @@ TEST_CASE("an interrupted sweep resumes as a sweep, to the uninterrupted sweep's
   }
   CHECK(interrupted == static_cast<int>(cases.size()));
 }
+
+TEST_CASE("an interrupted reproduce's main sweep resumes from its checkpoint, which names its backend",
+          "[cli][sweep][resume]") {
+  // Its quasi-static sweeps' checkpoints stored an empty backend: resume said "--backend : unknown backend".
+  namespace fs = std::filesystem;
+  const std::string dir = temp("reproduce_resume");
+  pid_t pid = spawn({"reproduce", "--quick", "--jobs", "2", "--set", "N=400", "--out", dir});
+  int raw = 0;
+  bool ended = false;
+  const std::string sweep = dir + "/soft/seed_1";
+  for (int k = 0; k < 120000 && !fs::exists(sweep + "/point_02_Gamma_2.000") && !ended; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ended = waitpid(pid, &raw, WNOHANG) == pid;
+  }
+  REQUIRE_FALSE(ended);
+  kill(pid, SIGTERM);
+  wait_for(pid);
+  REQUIRE(fs::exists(sweep + "/sweep_checkpoint.bin"));
+  CHECK(wait_for(spawn({"resume", sweep, "--quiet"})) == 0);
+  CHECK(fs::exists(sweep + "/fit.json"));
+  fs::remove_all(dir);
+}
