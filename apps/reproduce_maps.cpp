@@ -220,8 +220,13 @@ std::string stability_verdict(const MapNumbers& n, const MapAxes& m, double low)
            "holds " +
            held + " at Γ = " + number(low) + " (largest clusters " + n.largest_rough.text(3) +
            " of the layer with it). The immobile fractions in the table are spheres that stay put alone.";
-  std::string v = "true as a switch: without tangential dissipation no layer holds " + held + "; with it, " +
-                  std::to_string(n.rough_holding) + " of " + std::to_string(n.rough_points) + " points do";
+  const bool all = n.rough_holding == n.rough_points;
+  std::string v = std::string(all ? "true as a switch" : "a switch at most") +
+                  ": without tangential dissipation no layer holds " + held + "; with it, " +
+                  std::to_string(n.rough_holding) + " of " + std::to_string(n.rough_points) + " points do" +
+                  (all ? ""
+                       : " (the others' largest clusters are smaller; with it the largest is " +
+                             n.largest_rough.text(3) + " of the layer)");
   if (!n.largest_first.empty() && !n.largest_second.empty())
     v += n.largest_first.hi > n.largest_second.hi
              ? ", and beyond the switch the normal dissipation changes the largest cluster more than the "

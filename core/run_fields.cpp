@@ -33,6 +33,7 @@ const std::vector<RunField>& run_fields() {
       SHAKER_STORED("P0_susceptibility", "P0_susceptibility", with_plate_susceptibility.value),
       SHAKER_STORED("P0_susceptibility_err", "P0_susceptibility_err", with_plate_susceptibility.error),
       SHAKER_STORED("slow_fraction", "slow_fraction", slow.value),
+      SHAKER_STORED("slow_fraction_err", "slow_fraction_err", slow.error),
       SHAKER_STORED("immobile_fraction", "immobile_fraction", immobile.value),
       SHAKER_STORED("immobile_fraction_err", "immobile_fraction_err", immobile.error),
       SHAKER_STORED("largest_cluster_fraction", "largest_cluster_fraction", largest_cluster.value),
@@ -54,6 +55,7 @@ const std::vector<RunField>& run_fields() {
       SHAKER_STORED("cluster_area_fraction", "cluster_area_fraction", cluster_area_fraction.value),
       SHAKER_STORED("cluster_area_fraction_err", "cluster_area_fraction_err", cluster_area_fraction.error),
       SHAKER_STORED("hexagonal_fraction", "hexagonal_fraction", hexagonal.value),
+      SHAKER_STORED("hexagonal_fraction_err", "hexagonal_fraction_err", hexagonal.error),
       SHAKER_STORED("gas_vertical_energy", "gas_vertical_energy", gas_vertical_energy.value),
       SHAKER_STORED("gas_vertical_energy_err", "gas_vertical_energy_err", gas_vertical_energy.error),
       SHAKER_STORED("E1", "E1", single_ball_energy),
@@ -61,8 +63,6 @@ const std::vector<RunField>& run_fields() {
       SHAKER_STORED("wall_seconds", "wall_seconds", wall_seconds),
       SHAKER_STORED("Gamma", nullptr, gamma),
       SHAKER_STORED("simulated_seconds", nullptr, simulated_seconds),
-      SHAKER_STORED(nullptr, nullptr, slow.error),
-      SHAKER_STORED(nullptr, nullptr, hexagonal.error),
   };
   return fields;
 }
