@@ -195,6 +195,7 @@ int command_reproduce(const std::vector<std::string>& args) {
     sweeps.push_back({job.variant->key + " seed " + std::to_string(job.seed), job.variant->backend, job.scene,
                       job.options, job.dir});
   for (const auto& c : claims.sweeps) sweeps.push_back(c.job);
+  for (auto& job : sweeps) job.continue_existing = true;  // run again, the command continues itself
   {
     // The pool runs up to `jobs` sweeps at once: bound it by that many of the largest.
     double largest = 0;
@@ -235,7 +236,6 @@ int command_reproduce(const std::vector<std::string>& args) {
   }
   const std::vector<SweepOutcome> claim_outcomes(outcomes.begin() + static_cast<long>(plan.size()),
                                                  outcomes.end());
-
   auto find = [&](const std::string& key, long long seed) -> const VariantSweep* {
     for (const auto& j : plan)
       if (j.variant->key == key && j.seed == seed && !j.result.points.empty()) return &j;
@@ -243,7 +243,6 @@ int command_reproduce(const std::vector<std::string>& args) {
   };
   const VariantSweep *soft = find("soft", 1), *ed = find("ed", 1);
   if (!soft || !ed) throw std::runtime_error("the main sweeps failed; see above");
-
   namespace fs = std::filesystem;
   const std::string data = out + "/plots", figures = docs + "/figures";
   fs::create_directories(data);

@@ -75,13 +75,37 @@ int default_threads_per_rank() {
 
 int sweep_exit_status(const std::string& command, int failures) {
   if (stop_signal() != 0) {
-    std::cerr << "shaker " << command << ": interrupted; the sweeps above finished, the interrupted ones "
-              << "continue with shaker resume on the --out directory (or on a sweep's seed_K directory); "
-              << "sweeps that had not started are not resumed, the command run again starts them\n";
+    if (command == "reproduce")  // its jobs continue themselves (SweepJob::continue_existing)
+      std::cerr
+          << "shaker reproduce: interrupted; the same command run again reads the finished sweeps back, "
+             "resumes the interrupted ones and starts the rest\n";
+    else
+      std::cerr << "shaker " << command << ": interrupted; the sweeps above finished, the interrupted ones "
+                << "continue with shaker resume on the --out directory (or on a sweep's seed_K directory); "
+                << "sweeps that had not started are not resumed, the command run again starts them\n";
     return 128 + stop_signal();
   }
   return failures == 0 ? 0 : 3;
 }
+
+namespace {
+// A finished sweep of this job in its directory: fit.json without a checkpoint beside it, of the same
+// backend and scene (another's is refused rather than mixed in).
+bool finished_here(const SweepJob& job) {
+  namespace fs = std::filesystem;
+  if (job.dir.empty() || !fs::exists(job.dir + "/fit.json") ||
+      fs::exists(job.options.out_dir + "/" + kSweepCheckpointFile))
+    return false;
+  FitOrigin origin = read_fit_origin(job.dir + "/fit.json");
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : job.scene.raw) keys.push_back(key + "=" + value);
+  std::sort(keys.begin(), keys.end()), std::sort(origin.scene_keys.begin(), origin.scene_keys.end());
+  if (origin.backend != job.backend || origin.scene_keys != keys)
+    throw InputError(job.dir +
+                     ": holds a sweep of another backend or scene than this command's; choose another --out");
+  return true;
+}
+}  // namespace
 
 std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress,
                                          JobArrayPart part) {
@@ -99,12 +123,21 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
       outcomes[k].error = kNotStartedAfterSignal;
       return;
     }
+    bool reused = false;
     try {
-      outcomes[k].result = run_sweep(backend_factory(job.backend), job.scene,
-                                     job.initial ? *job.initial : initial_state(job.scene), job.options);
+      if (job.continue_existing && finished_here(job)) {
+        outcomes[k].result = read_finished_sweep(job.dir, job.options.mode);
+        reused = true;
+      } else if (job.continue_existing &&
+                 std::filesystem::exists(job.options.out_dir + "/" + kSweepCheckpointFile)) {
+        outcomes[k].result = resume_sweep(backend_factory(job.backend), job.options.out_dir);
+      } else {
+        outcomes[k].result = run_sweep(backend_factory(job.backend), job.scene,
+                                       job.initial ? *job.initial : initial_state(job.scene), job.options);
+      }
       // On disk as soon as it is done, by whichever rank or part ran it: a rank killed later loses only
       // its unfinished units.
-      if (!job.dir.empty()) write_sweep(job.dir, job.backend, job.scene, outcomes[k].result);
+      if (!job.dir.empty() && !reused) write_sweep(job.dir, job.backend, job.scene, outcomes[k].result);
     } catch (const std::exception& e) {
       outcomes[k].result = SweepResult{};
       outcomes[k].error = e.what();
@@ -122,7 +155,8 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
     else
       line << (fit.ok ? "Gamma_c = " : "no Gamma_c fit") << std::setprecision(3)
            << (fit.ok ? with_error(fit.gamma_c, fit.gamma_c_err) : std::string()) << " ("
-           << std::setprecision(0) << outcomes[k].result.wall_seconds << " s)";
+           << std::setprecision(0) << outcomes[k].result.wall_seconds << " s" << (reused ? ", read back" : "")
+           << ")";
     std::cerr << line.str() << "\n";
   };
   for (size_t k = 0; k < jobs.size(); ++k) {

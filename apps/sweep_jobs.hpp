@@ -19,6 +19,9 @@ struct SweepJob {
   std::string dir;       // sweep.csv and fit.json, written by rank 0; empty: none
   std::shared_ptr<const State> initial =
       nullptr;  // where the sweep starts (an earlier run's end); null: the seeded layer
+  // reproduce's jobs: a sweep found finished in `dir` (fit.json of the same backend and scene) is read back,
+  // one found interrupted (its checkpoint) is resumed, so that the command run again continues itself.
+  bool continue_existing = false;
 };
 
 struct SweepOutcome {

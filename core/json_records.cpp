@@ -1,6 +1,8 @@
 #include "core/json_records.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -216,6 +218,53 @@ FitOrigin read_fit_origin(const std::string& path) {
     origin.backend = j.at("backend").get<std::string>();
     return origin;
   });
+}
+
+namespace {
+// One point's RunSummary from its summary.json: every stored field by its JSON name (null: NaN), the
+// samples and the two histograms; what the report does not read (counters, MSD, cluster sizes) stays empty.
+RunSummary read_point_summary(const std::string& path, std::string& scene_gamma) {
+  return read_fit_file(path, [&](const nlohmann::json& j) {
+    RunSummary r;
+    for (const RunField& f : run_fields())
+      if (f.json && f.storage) {
+        const nlohmann::json& v = j.at(f.json);
+        *f.storage(r) = v.is_null() ? NAN : v.get<double>();
+      }
+    r.samples = j.at("samples").get<int>();
+    for (auto [key, h] :
+         {std::pair{"histogram_vx_over_vrms", &r.vx_histogram}, {"histogram_vz", &r.vz_histogram}}) {
+      h->centres = j.at(key).at("centres").get<std::vector<double>>();
+      h->density = j.at(key).at("density").get<std::vector<double>>();
+    }
+    scene_gamma = j.at("scene").contains("Gamma") ? j.at("scene").at("Gamma").get<std::string>() : "";
+    return r;
+  });
+}
+}  // namespace
+
+SweepResult read_finished_sweep(const std::string& dir, SweepMode mode) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> points;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory() && e.path().filename().string().rfind("point_", 0) == 0)
+      points.push_back(e.path().string());
+  std::sort(points.begin(), points.end());  // point_NN_...: the sweep's order
+  SweepResult result;
+  for (const std::string& p : points) {
+    std::string scene_gamma;
+    RunSummary run = read_point_summary(p + "/summary.json", scene_gamma);
+    double gamma = run.gamma;
+    if (mode == SweepMode::quasistatic) {
+      if (scene_gamma.empty()) throw InputError(p + "/summary.json: a quasi-static point without its Gamma");
+      gamma = std::stod(scene_gamma);  // the schedule's value as the scene key gave it, to the bit
+    }
+    result.points.push_back({gamma, std::move(run)});
+  }
+  if (result.points.empty()) throw InputError(dir + ": no point_* directory to read a sweep from");
+  result.wall_seconds = read_fit_json(dir + "/fit.json").wall_seconds;
+  analyse_sweep(result);
+  return result;
 }
 
 }  // namespace shaker

@@ -30,4 +30,10 @@ struct FitOrigin {
 };
 FitOrigin read_fit_origin(const std::string& path);
 
+// A finished sweep back from its directory: every point_* directory's summary.json, in order, its fit and
+// markers recomputed from them (analyse_sweep). JSON keeps every double to the bit, so the result equals the
+// sweep that wrote them. A point's Gamma is its scene's (quasi-static) or the one its window ran at (ramps).
+// Throws InputError naming the file that is missing or not shaker's.
+SweepResult read_finished_sweep(const std::string& dir, SweepMode mode);
+
 }  // namespace shaker

@@ -169,3 +169,40 @@ TEST_CASE("an interrupted reproduce's main sweep resumes from its checkpoint, wh
   CHECK(fs::exists(sweep + "/fit.json"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("reproduce run again after SIGTERM or SIGKILL continues itself to the uninterrupted report",
+          "[cli][sweep][resume][two_cores]") {
+  // Run again, it recomputed every sweep; after kill -9 the reproduction never got its RESULTS.md.
+  namespace fs = std::filesystem;
+  const std::vector<std::string> args = {"reproduce", "--quick", "--jobs", "2", "--set", "N=400", "--out"};
+  const std::string reference = temp("reproduce_continue_ref");
+  REQUIRE(wait_for(spawn(with_arg(args, reference))) == 0);
+  // The report without its wall time and its directory's name.
+  auto report = [](const std::string& dir) {
+    std::string text = read_file(dir + "/docs/RESULTS.md");
+    const auto at = text.find("` (") + 3;
+    text.erase(at, text.find(" s on", at) - at);
+    return text.substr(0, text.rfind("Data: `"));
+  };
+  for (int signal : {SIGTERM, SIGKILL}) {
+    INFO("signal " << signal);
+    const std::string dir = temp("reproduce_continue");
+    pid_t pid = spawn(with_arg(args, dir));
+    int raw = 0;
+    bool ended = false;
+    for (int k = 0; k < 120000 && !fs::exists(dir + "/ed/seed_1/fit.json") && !ended; ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      ended = waitpid(pid, &raw, WNOHANG) == pid;
+    }
+    REQUIRE_FALSE(ended);
+    kill(pid, signal);
+    wait_for(pid);
+    REQUIRE_FALSE(fs::exists(dir + "/docs/RESULTS.md"));
+    const Result again = shell("reproduce --quick --jobs 2 --set N=400 --out '" + dir + "'");
+    REQUIRE(again.status == 0);
+    CHECK(again.output.find("read back") != std::string::npos);
+    CHECK(report(dir) == report(reference));
+    fs::remove_all(dir);
+  }
+  fs::remove_all(reference);
+}
