@@ -1,8 +1,8 @@
 ## How slow is slow enough (docs/CLAIMS.md): T_H against Γ for the paper's ramp A/A0 = 1 - t/τ at each τ
 ## (the list taus) and for the quasi-static sweep, each backend, on log axes so that the approach to Γ_c shows. Every table is a
 ## sweep.csv (columns Gamma, T_H, T_H_err, ...); set the file names with -e, e.g.
-##   gnuplot -e "dir='docs/claims'" scripts/figures/ramp_tau.gp
-if (!exists("dir")) dir = 'docs/claims'
+##   gnuplot -e "dir='reproduce/plots'" scripts/figures/ramp_tau.gp
+if (!exists("dir")) dir = 'reproduce/plots'
 if (!exists("png")) png = dir . '/ramp_tau.png'
 if (!exists("taus")) taus = '100 300 1000'
 set terminal pngcairo size 1300,560 font 'sans,11'
