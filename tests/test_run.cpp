@@ -269,3 +269,19 @@ TEST_CASE("the run driver's watchdogs stop a run that goes wrong, naming sphere 
                     Catch::Contains("sphere 9") && Catch::Contains("below the plate"));
   CHECK_THROWS_AS(attempt([](State& q) { q.z[9] = -0.01; }), IntegrityError);
 }
+
+TEST_CASE("the immobility test on the measured soft gas at Gamma = 2 stays below its stated false rate",
+          "[run][clusters]") {
+  // docs/MODEL.md: a ballistic gas sphere of the layer's T_H stays within 0.25 R over 20 cycles with
+  // probability 5e-5 at Gamma = 2. 400 spheres over 3 windows are 1200 trials: the share allowed here, 1 in
+  // 1000, is 20 times that rate (the run is seeded, so the check does not flicker).
+  Scene s = default_scene({"N=400", "Gamma=2", "equilibrate_cycles=40", "average_cycles=61"});
+  SoftSphereBackend b(s, initial_state(s));
+  RunOptions options;
+  options.quiet = true;
+  const RunSummary r = run_scene(b, s, options);
+  REQUIRE(r.cluster_windows == 3);
+  CHECK(r.T_H.value > 1e-3);  // a gas: m^2/s^2, the paper's 54 cm^2/s^2 at N = 2000
+  CHECK(r.immobile.value <= 1e-3);
+  CHECK(r.in_clusters.value == 0);
+}
