@@ -138,6 +138,27 @@ int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, co
   return 0;
 }
 
+namespace {
+// `resume DIR --more-cycles C`: the finished run's extend file, after the checks that say why there is none.
+std::string extension_to_resume(const std::string& dir, const std::string& checkpoint) {
+  if (std::filesystem::exists(checkpoint))
+    throw InputError(dir + ": the run is unfinished; finish it first with shaker resume " + dir);
+  if (!std::filesystem::exists(dir + "/summary.json"))
+    throw InputError(dir + ": holds no finished run to extend");
+  const std::string extend = dir + "/" + kExtendFile;
+  // A sweep's points are not extendable by design (the extend file would multiply a sweep's disk).
+  const bool sweep_point = std::filesystem::exists(std::filesystem::path(dir).parent_path() / "fit.json") ||
+                           std::filesystem::exists(std::filesystem::path(dir).parent_path() / "sweep.csv");
+  if (!std::filesystem::exists(extend))
+    throw InputError(dir + ": has no " + kExtendFile +
+                     (sweep_point
+                          ? " (a sweep's points are not extendable; run the point's Gamma with shaker "
+                            "run --out DIR, which is)"
+                          : " (runs before this version, and runs tracing positions, cannot be extended)"));
+  return extend;
+}
+}  // namespace
+
 int command_resume(const std::vector<std::string>& args) {
   po::options_description desc("shaker resume options");
   desc.add_options()("help,h", "show this help")(
@@ -178,14 +199,7 @@ int command_resume(const std::vector<std::string>& args) {
     more = vm["more-cycles"].as<double>();
     if (!(more >= 1 && more <= 1e9 && more == std::floor(more)))
       throw InputError("--more-cycles " + exact_value(more) + ": a whole number of cycles in [1, 1e9]");
-    if (std::filesystem::exists(path))
-      throw InputError(dir + ": the run is unfinished; finish it first with shaker resume " + dir);
-    if (!std::filesystem::exists(dir + "/summary.json"))
-      throw InputError(dir + ": holds no finished run to extend");
-    path = dir + "/" + kExtendFile;
-    if (!std::filesystem::exists(path))
-      throw InputError(dir + ": has no " + kExtendFile +
-                       " (runs before this version, and runs tracing positions, cannot be extended)");
+    path = extension_to_resume(dir, path);
   } else if (std::filesystem::exists(dir + "/summary.json") && !std::filesystem::exists(path)) {
     throw InputError(dir + ": the run is complete; nothing to resume (extend it with --more-cycles C)");
   }
@@ -196,6 +210,11 @@ int command_resume(const std::vector<std::string>& args) {
   Scene scene = default_scene(header.scene_overrides);
   // Extended: the same run with more averaged cycles; its scene says so, and so does
   // every checkpoint from here.
+  if (extend && scene.average_cycles + more > 1e9)
+    throw InputError("--more-cycles " + exact_value(more) + ": the run has " +
+                     exact_value(scene.average_cycles) +
+                     " averaged cycles, and at most 1e9 in all are allowed, so allowed range [1, " +
+                     exact_value(1e9 - scene.average_cycles) + "]");
   if (extend) scene = with_keys(scene, {"average_cycles=" + exact_value(scene.average_cycles + more)});
   refuse_unless_memory_fits(run_memory_estimate(header.backend, scene),
                             "resume (N = " + std::to_string(scene.N) + ")");

@@ -152,6 +152,21 @@ TEST_CASE("resume --more-cycles extends a finished run as if the cycles had been
   CHECK(wait_for(spawn({"resume", unfinished, "--quiet", "--more-cycles", "5"})) == 2);
 }
 
+TEST_CASE("resume --more-cycles says why it cannot: a sweep's point, a total past 1e9 cycles", "[resume]") {
+  // It blamed "runs before this version" for a sweep point, and a --set average_cycles never given.
+  const std::string sweep = temp("extend_sweep"), run = temp("extend_total");
+  REQUIRE(shell("sweep tiny --gammas 1 --out '" + sweep + "'").status == 0);
+  Result r = shell("resume '" + sweep + "/seed_1/point_00_Gamma_1.000' --more-cycles 10");
+  CHECK(r.status == 2);
+  CHECK(r.output.find("a sweep's points are not extendable") != std::string::npos);
+  REQUIRE(shell("run tiny --quiet --out '" + run + "'").status == 0);
+  r = shell("resume '" + run + "' --more-cycles 1e9");
+  CHECK(r.status == 2);
+  CHECK(r.output.find("--more-cycles 1e+09: the run has 3 averaged cycles") != std::string::npos);
+  CHECK(r.output.find("--set") == std::string::npos);
+  std::filesystem::remove_all(sweep), std::filesystem::remove_all(run);
+}
+
 TEST_CASE("SIGINT, SIGTERM and SIGHUP write a checkpoint and exit cleanly, and resume finishes the run",
           "[resume]") {
   const std::string reference = temp("signal_ref");  // one uninterrupted run for all three
