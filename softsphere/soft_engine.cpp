@@ -8,6 +8,7 @@
 #include "core/cell_grid.hpp"
 #include "core/error.hpp"
 #include "core/spring_dashpot.hpp"
+#include "softsphere/soft_watchdog.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -495,17 +496,9 @@ void SoftSphereEngine<Real>::advance_to(double t) {
 
 template <class Real>
 void SoftSphereEngine<Real>::check_watchdogs() {
-  if (deepest_overlap_ > max_overlap_) {
-    std::ostringstream msg;
-    msg << "soft-sphere watchdog: overlap " << deepest_overlap_ / R_ << " R of sphere " << deepest_particle_;
-    if (deepest_partner_ >= 0)
-      msg << " with sphere " << deepest_partner_;
-    else
-      msg << " with the plate";
-    msg << " at t = " << deepest_time_ << " s exceeds " << kMaxOverlapFraction
-        << " R: the impact is too fast for Y (raise Y) or the time step too long (lower dt)";
-    throw IntegrityError(msg.str());
-  }
+  if (deepest_overlap_ > max_overlap_)
+    throw IntegrityError(overlap_watchdog_message(deepest_overlap_ / R_, deepest_particle_, deepest_partner_,
+                                                  deepest_time_, kMaxOverlapFraction, drive_));
   for (int i = 0; i < n_; ++i)
     if (!std::isfinite(x_[i] + y_[i] + z_[i] + vx_[i] + vy_[i] + vz_[i] + wx_[i] + wy_[i] + wz_[i])) {
       std::ostringstream msg;

@@ -131,6 +131,17 @@ TEST_CASE("one command's directory is refused by the others: run, comparison, sw
   CHECK_FALSE(std::filesystem::exists(small));
 }
 
+TEST_CASE("the plate watchdog at a low frequency names the plate speed and the way out", "[cli]") {
+  // A sweep at 50 Hz died at its first point, Gamma = 6, advising only "raise Y or lower dt".
+  const Result r = shell(
+      "run default --set N=300 --set nu=50 --set Gamma=6 --set equilibrate_cycles=300 --set average_cycles=10 "
+      "--quiet");
+  CHECK(r.status == 3);
+  CHECK(r.output.find("with the plate") != std::string::npos);
+  CHECK(r.output.find("A omega = 0.187") != std::string::npos);
+  CHECK(r.output.find("--gammas") != std::string::npos);
+}
+
 TEST_CASE("reproduce's report states the parameters it ran with, every --set named, and a finished one is kept",
           "[cli][sweep]") {
   // It said "N = 2000, the paper's parameters" whatever --set said.

@@ -239,7 +239,7 @@ dir = 'OUT/rq/plots'
 png = 'OUT/rq/docs/figures/ramp_tau.png'
 taus = '30'
 cycles = 60
-if (!exists("dir")) dir = 'docs/claims'
+if (!exists("dir")) dir = 'reproduce/plots'
 if (!exists("png")) png = dir . '/ramp_tau.png'
 if (!exists("taus")) taus = '100 300 1000'
 set terminal pngcairo size 1300,560 font 'sans,11'
