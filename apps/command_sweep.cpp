@@ -74,7 +74,9 @@ int command_sweep(const std::vector<std::string>& args) {
   SweepOptions o = sweep_options_from(p.vm);
   std::vector<long long> seeds = seed_list(p.vm["seeds"].as<std::string>());
   int jobs = jobs_from(p.vm);
-  o.quiet = !(seeds.size() == 1 && world::size() == 1 && isatty(STDERR_FILENO));
+  // Progress on and off a terminal (a batch log wants it too): each point of a single sweep, or each sweep
+  // of several as it finishes.
+  o.quiet = !(seeds.size() == 1 && world::size() == 1);
   const std::string backend = p.vm["backend"].as<std::string>(),
                     out = output_path("--out", p.vm["out"].as<std::string>());
   const int at_once = std::min<int>(jobs, static_cast<int>(seeds.size()));
@@ -95,7 +97,7 @@ int command_sweep(const std::vector<std::string>& args) {
   refuse_other_outputs(out, "sweep");
   DirectoryLock lock;  // rank 0's: the other ranks write their seeds into it by design
   if (!out.empty() && world::rank() == 0) lock = DirectoryLock(out, "--out");
-  auto outcomes = run_sweep_jobs(plan, jobs, seeds.size() > 1 && isatty(STDERR_FILENO));
+  auto outcomes = run_sweep_jobs(plan, jobs, seeds.size() > 1);
   if (world::rank() != 0) return 0;
   if (!out.empty()) write_sweep_table(out + "/sweeps.csv", plan, outcomes, {"seed"});
   std::cout << std::setprecision(4);

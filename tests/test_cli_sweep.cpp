@@ -142,6 +142,18 @@ TEST_CASE("the plate watchdog at a low frequency names the plate speed and the w
   CHECK(r.output.find("--gammas") != std::string::npos);
 }
 
+TEST_CASE("a sweep shows its progress off a terminal too: each point, or each seed as it ends", "[cli][sweep]") {
+  // Off a terminal it printed nothing until the end (190 s for a short sweep).
+  const std::string one = temp("progress_one"), two = temp("progress_two");
+  const Result a = shell("sweep tiny --gammas 2,1 --out '" + one + "'");
+  CHECK(a.output.find("Gamma = 2.000  T_H = ") != std::string::npos);
+  CHECK(a.output.find("Gamma = 1.000  T_H = ") != std::string::npos);
+  const Result b = shell("sweep tiny --gammas 2,1 --seeds 1,2 --jobs 1 --out '" + two + "'");
+  CHECK(b.output.find("] soft seed 1: ") != std::string::npos);
+  CHECK(b.output.find("] soft seed 2: ") != std::string::npos);
+  std::filesystem::remove_all(one), std::filesystem::remove_all(two);
+}
+
 TEST_CASE("reproduce's report states the parameters it ran with, every --set named, and a finished one is kept",
           "[cli][sweep]") {
   // It said "N = 2000, the paper's parameters" whatever --set said.
