@@ -29,14 +29,17 @@ std::string combined_text(const OverSeeds& o) {
 struct RampRate {
   double tau = 0;
   OverSeeds linear, collapse;
+  double systematic = NAN;  // the linear fit's window systematic, mean over seeds
   std::string per_seed, window;
 };
 
 RampRate ramp_rate(const ClaimsPlan& plan, const std::vector<SweepOutcome>& outcomes,
                    const std::string& backend, double tau, const std::string& data) {
   namespace fs = std::filesystem;
-  RampRate rate{tau, {}, {}, "", ""};
+  RampRate rate{tau, {}, {}, NAN, "", ""};
   std::vector<Estimate> linear, collapse;
+  double systematic = 0;
+  int windows = 0;
   for (size_t k = 0; k < plan.sweeps.size(); ++k) {
     const ClaimSweep& c = plan.sweeps[k];
     if (c.kind != ClaimSweep::Kind::ramp || c.backend != backend || c.tau != tau) continue;
@@ -48,6 +51,8 @@ RampRate ramp_rate(const ClaimsPlan& plan, const std::vector<SweepOutcome>& outc
                                                                    : std::string("— (no fit)"));
     if (outcomes[k].error.empty() && f.ok) linear.push_back({f.gamma_c, f.gamma_c_err});
     if (outcomes[k].error.empty() && cp.ok) collapse.push_back({cp.gamma, cp.gamma_err});
+    if (outcomes[k].error.empty() && r.markers.window.ok)
+      systematic += r.markers.window.systematic, ++windows;
     if (f.ok && rate.window.empty())
       rate.window = std::to_string(f.points) + " (" + fixed(f.gamma_lo, 3) + "–" + fixed(f.gamma_hi, 3) + ")";
     if (c.seed == 1 && fs::exists(c.job.dir + "/sweep.csv"))
@@ -55,6 +60,7 @@ RampRate ramp_rate(const ClaimsPlan& plan, const std::vector<SweepOutcome>& outc
                     fs::copy_options::overwrite_existing);
   }
   rate.linear = over_seeds(linear), rate.collapse = over_seeds(collapse);
+  if (windows) rate.systematic = systematic / windows;
   return rate;
 }
 
@@ -94,9 +100,11 @@ std::string ramp_section(const ClaimsPlan& plan, const std::vector<SweepOutcome>
         "down only: how the layer melts on the way up is docs/FINDINGS.md's hysteresis loop "
         "(`scripts/hysteresis_loop`), and the relaxation times that say what slow enough means are its "
         "quench and hold (`scripts/quench_relaxation`).\n\n"
-     << "| backend | τ [s] | dΓ/dt [1/s] | linear Γ_c over seeds | per seed | fit points (window) | linear: "
-        "ramp − quasi-static | collapse point over seeds | collapse: ramp − quasi-static |\n"
-        "|---|---|---|---|---|---|---|---|---|\n";
+     << "| backend | τ [s] | dΓ/dt [1/s] | linear Γ_c over seeds | its window systematic | per seed | fit "
+        "points "
+        "(window) | linear: ramp − quasi-static | collapse point over seeds | collapse: ramp − quasi-static "
+        "|\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<std::string> verdicts;
   for (const char* backend : {"soft", "ed"}) {
     const bool soft = std::string(backend) == "soft";
@@ -109,13 +117,15 @@ std::string ramp_section(const ClaimsPlan& plan, const std::vector<SweepOutcome>
     for (double tau : taus) {
       const RampRate r = ramp_rate(plan, outcomes, backend, tau, data);
       md << "| " << name << " | " << number(tau) << " | " << number(kPaperStart / tau) << " | "
-         << combined_text(r.linear) << " | " << (r.per_seed.empty() ? "—" : r.per_seed) << " | "
-         << (r.window.empty() ? "—" : r.window) << " | " << difference(r.linear, qs_linear) << " | "
-         << combined_text(r.collapse) << " | " << difference(r.collapse, qs_collapse) << " |\n";
+         << combined_text(r.linear) << " | "
+         << (std::isfinite(r.systematic) ? "± " + significant(r.systematic, 2) : "—") << " | "
+         << (r.per_seed.empty() ? "—" : r.per_seed) << " | " << (r.window.empty() ? "—" : r.window) << " | "
+         << difference(r.linear, qs_linear) << " | " << combined_text(r.collapse) << " | "
+         << difference(r.collapse, qs_collapse) << " |\n";
       slowest = r;
     }
     md << "| " << name << " | quasi-static (the sweeps above) | — | " << combined_text(qs_linear)
-       << " | — | — | — | " << combined_text(qs_collapse) << " | — |\n";
+       << " | — | — | — | — | " << combined_text(qs_collapse) << " | — |\n";
     if (!taus.empty())
       verdicts.push_back("- " + std::string(soft ? "Soft" : "Hard") + " spheres at the slowest ramp (τ = " +
                          number(slowest.tau) + " s): " + verdict("linear Γ_c", slowest.linear, qs_linear) +
