@@ -73,6 +73,24 @@ void mark_complete_reproduction(const std::string& out, const std::string& repor
   std::cout << text.str();
 }
 
+// "Written by `shaker reproduce` (T s on J threads)", and how much of it was read back from an earlier run.
+std::string written_by(bool quick, double total, int jobs, const std::vector<SweepOutcome>& outcomes) {
+  int reused = 0;
+  double sweep_seconds = 0;  // each sweep's own wall time, on its one thread
+  for (const SweepOutcome& o : outcomes) reused += o.reused, sweep_seconds += o.result.wall_seconds;
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(0) << "Written by `shaker reproduce" << (quick ? " --quick" : "")
+       << "` (" << total << " s on "
+       << (world::size() > 1 ? std::to_string(world::size()) + " MPI ranks x " : std::string()) << jobs
+       << " threads";
+  if (reused > 0)
+    text << "; " << reused << " of the " << outcomes.size()
+         << " sweeps read back from an earlier run of the same command, whose sweeps took " << sweep_seconds
+         << " s on one thread each";
+  text << ")";
+  return text.str();
+}
+
 std::string fmt(double v, int digits = 3) {
   std::ostringstream s;
   s << std::setprecision(digits) << v;
@@ -303,16 +321,13 @@ int command_reproduce(const std::vector<std::string>& args) {
   std::ostringstream md;
   Scene paper = default_scene(common);
   md << "# Reproduction of Nie, Ben-Naim & Chen with both backends\n\n"
-     << "Written by `shaker reproduce" << (quick ? " --quick" : "") << "` (" << std::fixed
-     << std::setprecision(0) << total << " s on "
-     << (world::size() > 1 ? std::to_string(world::size()) + " MPI ranks x " : std::string()) << jobs
-     << " threads). Quasi-static sweeps over Gamma = " << (quick ? "13" : "25") << " points from 6 to "
+     << written_by(quick, total, jobs, outcomes)
+     << ". Quasi-static sweeps over Gamma = " << (quick ? "13" : "25") << " points from 6 to "
      << (quick ? "0.6" : "0.5") << ", each from the previous state, " << paper.equilibrate_cycles
      << " cycles to equilibrate and " << paper.average_cycles << " averaged, " << seeds.size()
      << (seeds.size() > 1 ? " seeds" : " seed") << ", N = " << paper.N << ", rho = " << exact_value(paper.rho)
      << ", the paper's parameters" << overrides_note(vm)
      << "; the event-driven backend with the paper's stated e = 0.95.\n\n";
-  md.unsetf(std::ios::fixed);
   if (quick) md << quick_expectations_section(soft_sweeps, ed_sweeps, overrides_of(vm).empty());
   md << transition_sections(soft_sweeps, ed_sweeps);
   Scene soft_law = default_scene();

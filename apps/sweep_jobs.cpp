@@ -127,7 +127,7 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
     try {
       if (job.continue_existing && finished_here(job)) {
         outcomes[k].result = read_finished_sweep(job.dir, job.options.mode);
-        reused = true;
+        reused = outcomes[k].reused = true;
       } else if (job.continue_existing &&
                  std::filesystem::exists(job.options.out_dir + "/" + kSweepCheckpointFile)) {
         outcomes[k].result = resume_sweep(backend_factory(job.backend), job.options.out_dir);

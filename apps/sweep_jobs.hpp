@@ -26,7 +26,8 @@ struct SweepJob {
 
 struct SweepOutcome {
   SweepResult result;
-  std::string error;  // empty when the sweep completed
+  std::string error;    // empty when the sweep completed
+  bool reused = false;  // read back from its directory (SweepJob::continue_existing), not run here
 };
 
 // Runs every job once. With MPI, job k runs on rank k mod size, on `jobs` threads per rank, and rank 0

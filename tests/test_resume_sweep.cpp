@@ -177,11 +177,11 @@ TEST_CASE("reproduce run again after SIGTERM or SIGKILL continues itself to the 
   const std::vector<std::string> args = {"reproduce", "--quick", "--jobs", "2", "--set", "N=400", "--out"};
   const std::string reference = temp("reproduce_continue_ref");
   REQUIRE(wait_for(spawn(with_arg(args, reference))) == 0);
-  // The report without its wall time and its directory's name.
+  // The report without what says how it was run (wall time, sweeps read back) and its directory's name.
   auto report = [](const std::string& dir) {
     std::string text = read_file(dir + "/docs/RESULTS.md");
-    const auto at = text.find("` (") + 3;
-    text.erase(at, text.find(" s on", at) - at);
+    const auto at = text.find("Written by");
+    text.erase(at, text.find(". Quasi-static", at) - at);
     return text.substr(0, text.rfind("Data: `"));
   };
   for (int signal : {SIGTERM, SIGKILL}) {
@@ -201,6 +201,7 @@ TEST_CASE("reproduce run again after SIGTERM or SIGKILL continues itself to the 
     const Result again = shell("reproduce --quick --jobs 2 --set N=400 --out '" + dir + "'");
     REQUIRE(again.status == 0);
     CHECK(again.output.find("read back") != std::string::npos);
+    CHECK(read_file(dir + "/docs/RESULTS.md").find("sweeps read back from an earlier run") != std::string::npos);
     CHECK(report(dir) == report(reference));
     fs::remove_all(dir);
   }
