@@ -15,6 +15,7 @@
 #include "core/build_info.hpp"
 #include "core/drive.hpp"
 #include "core/layer_summary.hpp"
+#include "core/live_file.hpp"
 #include "core/phase_profile.hpp"
 #include "core/progress.hpp"
 #include "core/run_fields.hpp"
@@ -242,15 +243,15 @@ struct RunLoop {
       initial_speed_bound = std::sqrt((s0.vx.square() + s0.vy.square() + s0.vz.square()).maxCoeff());
     }
     const double t_end = t0 + total_cycles * period;
-    std::ofstream trace;
+    LiveFile trace;
     std::string trace_path = options.out_dir + "/positions.csv";
     if (options.trace_positions && !options.out_dir.empty()) {
       trace.open(trace_path + ".partial");
       trace << "cycle,x_m,y_m\n" << std::setprecision(8);
     }
-    std::ofstream live_rows;  // the rows so far (all of them again after a resume), flushed each cycle
+    LiveFile live_rows;  // the rows so far (all of them again after a resume), flushed each cycle
     if (!options.out_dir.empty()) {
-      live_rows.open(options.out_dir + "/observables.csv.partial", std::ios::trunc);
+      live_rows.open(options.out_dir + "/observables.csv.partial");
       write_observables_header(live_rows);
       for (const auto& row : rows) write_observables_row(live_rows, row);
       live_rows.flush();

@@ -15,6 +15,7 @@
 #include "core/initial_state.hpp"
 #include "core/input_file.hpp"
 #include "core/json_records.hpp"
+#include "core/live_file.hpp"
 #include "core/run_fields.hpp"
 
 namespace shaker {
@@ -203,9 +204,9 @@ SweepResult sweep_from(const BackendFactory& make, const Scene& base, const Swee
   SweepResult result;
   if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
   // The table grows point by point while the sweep goes (sweep.csv.partial); write_sweep writes it whole.
-  std::ofstream live_table;
+  LiveFile live_table;
   if (!o.out_dir.empty()) {
-    live_table.open(o.out_dir + "/sweep.csv.partial", std::ios::trunc);
+    live_table.open(o.out_dir + "/sweep.csv.partial");
     live_table << sweep_csv_header();
     for (const auto& p : progress.points) live_table << sweep_csv_row(p.gamma, p.run);
     live_table << std::flush;

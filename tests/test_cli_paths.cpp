@@ -107,14 +107,18 @@ TEST_CASE("links planted in an output directory are not followed: the lock and t
           "[cli]") {
   // Before, the lock got the PID and a linked summary.json.partial the summary, in whatever file they named.
   const std::string here = temp("links");
-  for (const char* planted : {".shaker.lock", "summary.json.partial"}) {
+  // The tables written line by line while a run or a sweep goes followed links too.
+  for (const std::string planted :
+       {".shaker.lock", "summary.json.partial", "observables.csv.partial", "seed_1/sweep.csv.partial"}) {
     INFO(planted);
+    const bool sweep = planted.rfind("seed_1/", 0) == 0;
     std::filesystem::remove_all(here);
-    std::filesystem::create_directories(here + "/out");
+    std::filesystem::create_directories(here + (sweep ? "/out/seed_1" : "/out"));
     std::ofstream(here + "/victim") << "VICTIM\n";
     std::filesystem::create_symlink(here + "/victim", here + "/out/" + planted);
-    const Result r = shell("run tiny --quiet --out '" + here + "/out'");
-    CHECK(r.status == 2);
+    const Result r = shell(std::string(sweep ? "sweep tiny --gammas 1" : "run tiny --quiet") + " --out '" +
+                           here + "/out'");
+    CHECK(r.status == (sweep ? 3 : 2));  // a sweep reports it as its seed's failure
     CHECK(r.output.find("symbolic link") != std::string::npos);
     CHECK(read_file(here + "/victim") == "VICTIM\n");
   }
