@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/bond_order.hpp"
+
 namespace shaker {
 
 ClusterObserver::ClusterObserver(const Scene& s)
@@ -118,8 +120,8 @@ void ClusterObserver::local_order(const State& s) {
       const double dx = minimum_image(s.x[j] - s.x[i], box_), dy = minimum_image(s.y[j] - s.y[i], box_);
       const double r2 = dx * dx + dy * dy;
       if (r2 >= reach2) return;
-      const double angle = 6 * std::atan2(dy, dx);
-      re += std::cos(angle), im += std::sin(angle), length += std::sqrt(r2), ++bonds;
+      add_psi6_bond(dx, dy, r2, re, im);
+      length += std::sqrt(r2), ++bonds;
     });
     if (bonds == 0) continue;
     const double psi = std::hypot(re, im) / bonds;

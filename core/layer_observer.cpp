@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/bond_order.hpp"
+
 namespace shaker {
 
 LayerObserver::LayerObserver(const Scene& s, int expected_samples)
@@ -69,15 +71,7 @@ LayerSample LayerObserver::sample(const State& s, double zp, double vp, bool wit
           const double r2 = dx * dx + dy * dy;
           if (r2 >= reach2) continue;
           ++bonds;
-          if (r2 == 0) {  // straight above: angle 0, as atan2(0, 0)
-            psi_re += 1;
-            continue;
-          }
-          // exp(6 i theta) = ((dx + i dy) / r)^6, without the angle: z^2, then z^6 = (z^2)^3.
-          const double a = dx * dx - dy * dy, b = 2 * dx * dy;  // z^2
-          const double e = a * a - b * b, d = 2 * a * b;        // z^4
-          const double inv = 1 / (r2 * r2 * r2);
-          psi_re += (e * a - d * b) * inv, psi_im += (e * b + d * a) * inv;
+          add_psi6_bond(dx, dy, r2, psi_re, psi_im);
         }
         if (bonds >= 4 && std::hypot(psi_re, psi_im) / bonds > 0.7) out.hexagonal += 1;
       }
