@@ -22,10 +22,6 @@ namespace {
 
 constexpr double kPaperStart = 6;  // the paper's ramp starts at its highest Gamma
 
-std::string number(double v) {
-  return exact_number(v);
-}
-
 }  // namespace
 
 ClaimsPlan plan_claims(const std::vector<std::string>& user, bool quick, const std::string& out) {
@@ -54,14 +50,14 @@ ClaimsPlan plan_claims(const std::vector<std::string>& user, bool quick, const s
         const double tau_here = tau * plan.ramp_start / kPaperStart;
         ClaimSweep c{ClaimSweep::Kind::ramp, backend, tau, 0, 0, seed, {}};
         const std::string dir =
-            root + "/ramp_" + backend + "_tau" + number(tau) + "/seed_" + std::to_string(seed);
+            root + "/ramp_" + backend + "_tau" + exact_number(tau) + "/seed_" + std::to_string(seed);
         c.job.label =
-            std::string("ramp ") + backend + " tau " + number(tau) + " seed " + std::to_string(seed);
+            std::string("ramp ") + backend + " tau " + exact_number(tau) + " seed " + std::to_string(seed);
         c.job.backend = backend;
         c.job.scene = default_scene(
-            with({"Gamma=" + number(plan.ramp_start), "tau=" + number(tau_here),
-                  "equilibrate_cycles=" + number(plan.hold_cycles),
-                  "average_cycles=" + number(plan.window_cycles), "seed=" + std::to_string(seed)}));
+            with({"Gamma=" + exact_number(plan.ramp_start), "tau=" + exact_number(tau_here),
+                  "equilibrate_cycles=" + exact_number(plan.hold_cycles),
+                  "average_cycles=" + exact_number(plan.window_cycles), "seed=" + std::to_string(seed)}));
         c.job.options.mode = SweepMode::ramp;
         c.job.options.gamma_min = plan.ramp_end;
         c.job.options.backend = backend;
@@ -72,12 +68,13 @@ ClaimsPlan plan_claims(const std::vector<std::string>& user, bool quick, const s
     for (double b : m.seconds)
       for (double a : m.firsts) {
         ClaimSweep c{ClaimSweep::Kind::map, m.backend, 0, a, b, 1, {}};
-        std::vector<std::string> keys = {m.first + "=" + number(a), m.second + "=" + number(b),
-                                         "equilibrate_cycles=" + number(plan.map_equilibrate),
-                                         "average_cycles=" + number(plan.map_average), "seed=1"};
-        if (!m.second_partner.empty()) keys.push_back(m.second_partner + "=" + number(b));
-        const std::string tag = m.first + "_" + number(a) + "_" + m.second + "_" + number(b);
-        c.job.label = "map " + m.backend + " " + m.first + " " + number(a) + " " + m.second + " " + number(b);
+        std::vector<std::string> keys = {m.first + "=" + exact_number(a), m.second + "=" + exact_number(b),
+                                         "equilibrate_cycles=" + exact_number(plan.map_equilibrate),
+                                         "average_cycles=" + exact_number(plan.map_average), "seed=1"};
+        if (!m.second_partner.empty()) keys.push_back(m.second_partner + "=" + exact_number(b));
+        const std::string tag = m.first + "_" + exact_number(a) + "_" + m.second + "_" + exact_number(b);
+        c.job.label = "map " + m.backend + " " + m.first + " " + exact_number(a) + " " + m.second + " " +
+                      exact_number(b);
         c.job.backend = m.backend;
         c.job.scene = default_scene(with(keys));
         c.job.options.gammas = plan.map_gammas;

@@ -61,10 +61,6 @@ constexpr double kPaperGammaC = 0.763, kExperimentGammaC = 0.77;
 // spheres; the smallest cluster counted is 7).
 constexpr double kHoldsClusters = 0.01;
 
-std::string number(double v) {
-  return exact_number(v);
-}
-
 struct Range {
   double lo = INFINITY, hi = -INFINITY;
   void add(double v) {
@@ -118,12 +114,12 @@ std::string grid_table(const MapGrid& g, const std::function<std::string(double,
   const MapAxes& m = g.axes;
   std::ostringstream md;
   md << "| " << m.second_symbol << " \\ " << m.first_symbol << " |";
-  for (double a : m.firsts) md << " " << number(a) << " |";
+  for (double a : m.firsts) md << " " << exact_number(a) << " |";
   md << "\n|---|";
   for (size_t k = 0; k < m.firsts.size(); ++k) md << "---|";
   md << "\n";
   for (double b : m.seconds) {
-    md << "| " << number(b) << " |";
+    md << "| " << exact_number(b) << " |";
     for (double a : m.firsts) md << " " << cell(a, b) << " |";
     md << "\n";
   }
@@ -134,10 +130,10 @@ void write_map_csv(const MapGrid& g, const std::string& path, double next, doubl
   const MapAxes& m = g.axes;
   std::ostringstream csv;
   // The first eight columns are scripts/claims_report.py --csv's, so that claims_maps.gp reads either.
-  csv << m.first << "," << m.second << ",Gamma_c,Gamma_c_err,immobile_at_" << number(next) << ",hexagonal_at_"
-      << number(next) << ",immobile_at_" << number(low) << ",hexagonal_at_" << number(low)
-      << ",largest_cluster_at_" << number(low) << ",immobile_lifetime_cycles_at_" << number(low)
-      << ",collapse_Gamma,collapse_Gamma_err\n"
+  csv << m.first << "," << m.second << ",Gamma_c,Gamma_c_err,immobile_at_" << exact_number(next)
+      << ",hexagonal_at_" << exact_number(next) << ",immobile_at_" << exact_number(low) << ",hexagonal_at_"
+      << exact_number(low) << ",largest_cluster_at_" << exact_number(low) << ",immobile_lifetime_cycles_at_"
+      << exact_number(low) << ",collapse_Gamma,collapse_Gamma_err\n"
       << std::setprecision(8);
   for (double b : m.seconds)
     for (double a : m.firsts) {
@@ -212,13 +208,13 @@ std::string stability_verdict(const MapNumbers& n, const MapAxes& m, double low)
   const std::string held =
       "a largest cluster of at least " + fixed_decimals(100 * kHoldsClusters, 0) + "% of the layer";
   if (n.largest_smooth.empty() || n.largest_rough.empty())
-    return "not decided (no point at Γ = " + number(low) + ").";
+    return "not decided (no point at Γ = " + exact_number(low) + ").";
   if (n.largest_smooth.hi >= kHoldsClusters)
     return "not borne out on this grid: frictionless layers hold clusters too (" + held + ").";
   if (n.rough_holding == 0)
     return "not testable with clusters on this grid: no layer, with tangential dissipation or without, "
            "holds " +
-           held + " at Γ = " + number(low) + " (largest clusters " + n.largest_rough.text(3) +
+           held + " at Γ = " + exact_number(low) + " (largest clusters " + n.largest_rough.text(3) +
            " of the layer with it). The immobile fractions in the table are spheres that stay put alone.";
   const bool all = n.rough_holding == n.rough_points;
   std::string v = std::string(all ? "true as a switch" : "a switch at most") +
@@ -246,8 +242,8 @@ void add_candidates(const MapGrid& g, std::string& candidates) {
       if (!f) continue;
       for (double target : {kPaperGammaC, kExperimentGammaC})
         if (std::abs(f->gamma_c - target) <= 0.01)
-          candidates += "| " + m.title + " | " + m.first_symbol + " = " + number(m.firsts[k]) + ", " +
-                        m.second_symbol + " = " + number(b) + " | grid point | " +
+          candidates += "| " + m.title + " | " + m.first_symbol + " = " + exact_number(m.firsts[k]) + ", " +
+                        m.second_symbol + " = " + exact_number(b) + " | grid point | " +
                         plus_minus(f->gamma_c, f->gamma_c_err) + " | " + fixed_decimals(target, 3) + " |\n";
       if (k + 1 == m.firsts.size()) continue;
       const CriticalFit* h = g.fit(m.firsts[k + 1], b);
@@ -257,10 +253,10 @@ void add_candidates(const MapGrid& g, std::string& candidates) {
           const double w = (target - f->gamma_c) / (h->gamma_c - f->gamma_c);
           const double at = m.firsts[k] + w * (m.firsts[k + 1] - m.firsts[k]);
           candidates += "| " + m.title + " | " + m.first_symbol + " ≈ " + fixed_decimals(at, 3) + ", " +
-                        m.second_symbol + " = " + number(b) + " | interpolated | " +
-                        plus_minus(f->gamma_c, f->gamma_c_err) + " at " + number(m.firsts[k]) + ", " +
-                        plus_minus(h->gamma_c, h->gamma_c_err) + " at " + number(m.firsts[k + 1]) + " | " +
-                        fixed_decimals(target, 3) + " |\n";
+                        m.second_symbol + " = " + exact_number(b) + " | interpolated | " +
+                        plus_minus(f->gamma_c, f->gamma_c_err) + " at " + exact_number(m.firsts[k]) + ", " +
+                        plus_minus(h->gamma_c, h->gamma_c_err) + " at " + exact_number(m.firsts[k + 1]) +
+                        " | " + fixed_decimals(target, 3) + " |\n";
         }
     }
 }
@@ -280,7 +276,8 @@ std::string one_map(const MapGrid& g, double low, double window) {
                      const CollapsePoint* c = g.collapse(a, b);
                      return c ? plus_minus(c->gamma, c->gamma_err) : std::string("—");
                    })
-     << "At Γ = " << number(low) << ": immobile fraction / largest cluster's share / lifetime of immobility "
+     << "At Γ = " << exact_number(low)
+     << ": immobile fraction / largest cluster's share / lifetime of immobility "
      << "[cycles]:\n\n"
      << grid_table(g, [&](double a, double b) {
           const Stability s = stability_at(g.sweep(a, b), low, window);
@@ -300,12 +297,12 @@ std::string one_map(const MapGrid& g, double low, double window) {
            " and the collapse point by " + collapse.text(2);
   };
   md << "**In numbers (" << m.title << ").** With tangential dissipation (" << m.second_symbol << " ≠ "
-     << number(m.frictionless) << "), "
+     << exact_number(m.frictionless) << "), "
      << along(n.linear_first, n.collapse_first, m.first_symbol, m.second_symbol) << "; "
      << along(n.linear_second, n.collapse_second, m.second_symbol, m.first_symbol) << ". Switching it off ("
-     << m.second_symbol << " = " << number(m.frictionless) << ") changes the linear Γ_c by "
+     << m.second_symbol << " = " << exact_number(m.frictionless) << ") changes the linear Γ_c by "
      << missing_or(n.linear_drop) << " and the collapse point by " << missing_or(n.collapse_drop)
-     << ". The largest cluster at Γ = " << number(low) << " is " << n.largest_smooth.text(3)
+     << ". The largest cluster at Γ = " << exact_number(low) << " is " << n.largest_smooth.text(3)
      << " of the layer without tangential dissipation and " << n.largest_rough.text(3) << " with it.\n\n"
      << "**Verdict on \"Γ_c is primarily determined by the normal dissipation\" (" << m.title << "):** "
      << gamma_c_verdict("linear fit", n.linear_first, n.linear_second, n.linear_drop, m.first_symbol) << "; "
@@ -327,13 +324,14 @@ std::string map_section(const ClaimsPlan& plan, const std::vector<SweepOutcome>&
   md << "## The paper's two claims: Γ_c and cluster stability over the dissipation\n\n"
      << "The paper: \"Γ_c is primarily determined by γ_n, while the stability of the clusters is governed by "
         "γ_s\". Each grid point is a quasi-static sweep over "
-     << plan.map_gammas.size() << " values of Γ (" << number(plan.map_gammas.front()) << " to " << number(low)
-     << "), " << plan.map_equilibrate << " cycles to equilibrate and " << plan.map_average
+     << plan.map_gammas.size() << " values of Γ (" << exact_number(plan.map_gammas.front()) << " to "
+     << exact_number(low) << "), " << plan.map_equilibrate << " cycles to equilibrate and "
+     << plan.map_average
      << " averaged, one seed; the errors are the markers' own (seed-to-seed scatter at the paper's point is "
         "in "
         "the robustness table). Γ_c is read by both markers. Cluster stability is measured directly from "
         "displacements (core/cluster_observer, docs/MODEL.md): a sphere is immobile over a "
-     << number(window)
+     << exact_number(window)
      << "-cycle window when it stays within 0.25 R; a cluster is at least 7 immobile spheres in contact; "
         "the lifetime of immobility is the window over one minus the share of immobile spheres still "
         "immobile in the next window. The states are not relaxed at every point: "
@@ -355,13 +353,13 @@ std::string map_section(const ClaimsPlan& plan, const std::vector<SweepOutcome>&
   script += "reset\n" + gnuplot_assignment("soft", data + "/soft_map.csv") +
             gnuplot_assignment("ed", data + "/ed_map.csv") +
             gnuplot_assignment("png", figures + "/claims_maps.png") + "stability_column = 9\n" +
-            "stability_label = 'largest cluster share at Γ = " + number(low) + "'\n" +
+            "stability_label = 'largest cluster share at Γ = " + exact_number(low) + "'\n" +
             figure_script("claims_maps.gp", {});
   md << "![the claims as maps](figures/claims_maps.png)\n\n"
      << "*Top: the linear Γ_c over the normal and the tangential dissipation, soft spheres (γ_n, γ_s; left) "
         "and hard spheres (e, β; right), on one colour scale. Bottom: the largest cluster's share of the "
         "layer at Γ = "
-     << number(low)
+     << exact_number(low)
      << " on the same grids, one colour scale. Read the top row for what sets Γ_c, the bottom for whether "
         "clusters form. Data: `plots/soft_map.csv`, `plots/ed_map.csv` in the work directory; script: "
         "`scripts/figures/claims_maps.gp`.*\n\n";

@@ -15,12 +15,6 @@ namespace {
 
 constexpr double kPaperStart = 6;  // the paper's ramp starts at its highest Gamma
 
-std::string number(double v) {
-  return exact_number(v);
-}
-std::string fixed(double v, int decimals) {
-  return fixed_decimals(v, decimals);
-}
 std::string combined_text(const OverSeeds& o) {
   return o.seeds > 0 ? plus_minus(o.mean, o.error) : "—";
 }
@@ -54,9 +48,10 @@ RampRate ramp_rate(const ClaimsPlan& plan, const std::vector<SweepOutcome>& outc
     if (outcomes[k].error.empty() && r.markers.window.ok)
       systematic += r.markers.window.systematic, ++windows;
     if (f.ok && rate.window.empty())
-      rate.window = std::to_string(f.points) + " (" + fixed(f.gamma_lo, 3) + "–" + fixed(f.gamma_hi, 3) + ")";
+      rate.window = std::to_string(f.points) + " (" + fixed_decimals(f.gamma_lo, 3) + "–" +
+                    fixed_decimals(f.gamma_hi, 3) + ")";
     if (c.seed == 1 && fs::exists(c.job.dir + "/sweep.csv"))
-      fs::copy_file(c.job.dir + "/sweep.csv", data + "/ramp_" + backend + "_tau" + number(tau) + ".csv",
+      fs::copy_file(c.job.dir + "/sweep.csv", data + "/ramp_" + backend + "_tau" + exact_number(tau) + ".csv",
                     fs::copy_options::overwrite_existing);
   }
   rate.linear = over_seeds(linear), rate.collapse = over_seeds(collapse);
@@ -73,8 +68,8 @@ std::string difference(const OverSeeds& a, const OverSeeds& b) {
 std::string verdict(const char* marker, const OverSeeds& slow, const OverSeeds& quasi) {
   if (slow.seeds == 0 || quasi.seeds == 0) return std::string(marker) + ": not measured";
   const double sigma = std::hypot(slow.error, quasi.error), gap = std::abs(slow.mean - quasi.mean);
-  return std::string(marker) + " " + fixed(gap / std::max(sigma, 1e-300), 1) + "σ from quasi-static (" +
-         combined_text(slow) + " against " + combined_text(quasi) + ")";
+  return std::string(marker) + " " + fixed_decimals(gap / std::max(sigma, 1e-300), 1) +
+         "σ from quasi-static (" + combined_text(slow) + " against " + combined_text(quasi) + ")";
 }
 
 }  // namespace
@@ -91,10 +86,10 @@ std::string ramp_section(const ClaimsPlan& plan, const std::vector<SweepOutcome>
   md << "## The paper's ramp: how slow is slow enough\n\n"
      << "The paper holds about 10³ cycles at A₀ (Γ = 6), then ramps A/A₀ = 1 − t/τ with τ ≅ 10³ s and "
         "averages 100-cycle windows. Here each ramp holds "
-     << plan.hold_cycles << " cycles at Γ₀ = " << number(plan.ramp_start)
+     << plan.hold_cycles << " cycles at Γ₀ = " << exact_number(plan.ramp_start)
      << " (shaker's choice: the paper does not state where it starts), then ramps at the paper's rate dΓ/dt "
         "= 6/τ (so τ₀ = τ Γ₀/6) down to Γ = "
-     << number(plan.ramp_end) << ", one point per " << plan.window_cycles
+     << exact_number(plan.ramp_end) << ", one point per " << plan.window_cycles
      << "-cycle window at its mid-window Γ, one backend throughout. Two markers, as for the quasi-static "
         "sweeps: the linear fit T_H = B(Γ − Γ_c) in the default window, and the collapse point. Both go "
         "down only: how the layer melts on the way up is docs/FINDINGS.md's hysteresis loop "
@@ -116,7 +111,7 @@ std::string ramp_section(const ClaimsPlan& plan, const std::vector<SweepOutcome>
     RampRate slowest;
     for (double tau : taus) {
       const RampRate r = ramp_rate(plan, outcomes, backend, tau, data);
-      md << "| " << name << " | " << number(tau) << " | " << number(kPaperStart / tau) << " | "
+      md << "| " << name << " | " << exact_number(tau) << " | " << exact_number(kPaperStart / tau) << " | "
          << combined_text(r.linear) << " | "
          << (std::isfinite(r.systematic) ? "± " + significant(r.systematic, 2) : "—") << " | "
          << (r.per_seed.empty() ? "—" : r.per_seed) << " | " << (r.window.empty() ? "—" : r.window) << " | "
@@ -127,9 +122,10 @@ std::string ramp_section(const ClaimsPlan& plan, const std::vector<SweepOutcome>
     md << "| " << name << " | quasi-static (the sweeps above) | — | " << combined_text(qs_linear)
        << " | — | — | — | — | " << combined_text(qs_collapse) << " | — |\n";
     if (!taus.empty())
-      verdicts.push_back("- " + std::string(soft ? "Soft" : "Hard") + " spheres at the slowest ramp (τ = " +
-                         number(slowest.tau) + " s): " + verdict("linear Γ_c", slowest.linear, qs_linear) +
-                         "; " + verdict("collapse point", slowest.collapse, qs_collapse) +
+      verdicts.push_back("- " + std::string(soft ? "Soft" : "Hard") +
+                         " spheres at the slowest ramp (τ = " + exact_number(slowest.tau) +
+                         " s): " + verdict("linear Γ_c", slowest.linear, qs_linear) + "; " +
+                         verdict("collapse point", slowest.collapse, qs_collapse) +
                          ". Agreement within 2σ says the rate no longer moves that marker; it is not a "
                          "test of hysteresis, since both protocols only go down.");
   }
@@ -137,13 +133,13 @@ std::string ramp_section(const ClaimsPlan& plan, const std::vector<SweepOutcome>
   for (const auto& v : verdicts) md << v << "\n";
   md << "\n";
   std::string list;
-  for (double tau : taus) list += (list.empty() ? "" : " ") + number(tau);
+  for (double tau : taus) list += (list.empty() ? "" : " ") + exact_number(tau);
   for (const auto& [csv, name] : {std::pair{quasi.soft_sweep_csv, "soft"}, {quasi.ed_sweep_csv, "ed"}})
     if (fs::exists(csv))
       fs::copy_file(csv, data + "/quasistatic_" + name + ".csv", fs::copy_options::overwrite_existing);
   script += "reset\n" + gnuplot_assignment("dir", data) +
             gnuplot_assignment("png", figures + "/ramp_tau.png") + "taus = '" + list +
-            "'\ncycles = " + number(quasi.cycles_per_point) + "\n" + figure_script("ramp_tau.gp", {});
+            "'\ncycles = " + exact_number(quasi.cycles_per_point) + "\n" + figure_script("ramp_tau.gp", {});
   md << "![T_H through the transition at each ramp rate and quasi-static](figures/ramp_tau.png)\n\n"
      << "*T_H against Γ for each ramp (lines, one point per " << plan.window_cycles
      << "-cycle window, seed 1) and the quasi-static sweep (points, seed 1), soft spheres left, hard spheres "
