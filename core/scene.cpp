@@ -181,6 +181,8 @@ void read_sampling_keys(const Setter& set, const std::map<std::string, std::stri
   set.integer("samples_per_cycle", s.samples_per_cycle, 1, 100000);
   set.whole("immobile_window_cycles", s.immobile_window_cycles, 1, 1e6);
   set.positive("immobile_displacement", s.immobile_displacement, 10);
+  set.positive("with_plate_gap", s.with_plate_gap, 1);
+  set.positive("with_plate_speed", s.with_plate_speed, 10);
   // Every averaged slot is kept (its energies and fractions), counted in an int.
   if (s.average_cycles * s.samples_per_cycle > 2e9)
     set.fail(raw.count("samples_per_cycle") ? "samples_per_cycle" : "average_cycles",

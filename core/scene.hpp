@@ -69,6 +69,10 @@ struct Scene {
   int samples_per_cycle = 20;
   double immobile_window_cycles = 20;   // cycles over which an immobile sphere stays put (cluster_observer)
   double immobile_displacement = 0.25;  // R: how far it may move within them (docs/MODEL.md argues both)
+  // Moving with the plate (P_0, the soft backend's test; core/time_averages.hpp): the centre within
+  // with_plate_gap R of touching, the vertical speed within with_plate_speed gT/2 of the plate's.
+  double with_plate_gap = 0.05;
+  double with_plate_speed = 0.05;
 
   // Event-driven collision law.
   double e = 0.95;        // pair normal restitution

@@ -22,13 +22,14 @@ struct KineticIntegrals {
   }
 };
 
-// "Moving with the plate" (P_0 in the paper's Fig. 6): the centre within 0.05 R of touching and the vertical
-// velocity within 5% of g T / 2 (the speed scale of a ball on the period-one orbit) of the plate's.
+// "Moving with the plate" (P_0 in the paper's Fig. 6): by default the centre within 0.05 R of touching and
+// the vertical velocity within 5% of g T / 2 (the speed scale of a ball on the period-one orbit) of the
+// plate's (the keys with_plate_gap and with_plate_speed). The event-driven backend counts its resting spheres.
 struct WithPlateTest {
   double gap_limit, speed_limit;
   static WithPlateTest of(const Scene& s) {
     const double period = 1.0 / s.nu;
-    return {0.05 * s.R, 0.05 * s.g * period / 2};
+    return {s.with_plate_gap * s.R, s.with_plate_speed * s.g * period / 2};
   }
   // gap = z - z_p - R; relative = vz - v_p.
   bool operator()(double gap, double relative) const {
