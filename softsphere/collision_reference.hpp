@@ -3,8 +3,8 @@
 // three-dimensional two-body law (normal spring-dashpot, tangential dashpot on the slip, rotation, gravity,
 // the moving plate) integrated by GSL's rk8pd at relative tolerance 1e-12. Contact onset and end are located
 // by bisection on the smooth continuation of the current phase, so no step straddles the force's jumps. The
-// law is written here again, from MODEL.md, not called from contact_force.hpp: the reference does not share
-// the backend's code.
+// law is written here again, from MODEL.md, not called from linear_spring_dashpot.hpp: the reference does not
+// share the backend's code.
 #include "softsphere/collision_probe.hpp"
 
 namespace shaker {

@@ -9,11 +9,12 @@
 //   v(n+1)   = v(n+1/2) + h/2 a(n+1)
 // The last half kick is fused into the next step's first one, so velocities are stored at half steps and
 // synchronised only when a sample asks (state()). F is the cell average of the contact forces over
-// [t(n+1) - h/2, t(n+1) + h/2] (contact_force.hpp), which keeps contact onset and end at second order. The
+// [t(n+1) - h/2, t(n+1) + h/2] (contact_law.hpp), which keeps contact onset and end at second order. The
 // step is shrunk slightly so that a whole number of steps fits between samples: every sample time is hit
 // exactly on a uniform step grid.
 //
-// Where the pieces live: the contact law in contact_force.hpp, the neighbour list in verlet_list, the
+// Where the pieces live: the contact law in contact_law.hpp and its laws, the time step's loops in
+// soft_kernels.cpp, the neighbour list in verlet_list, the
 // threads' share of the pair loop in thread_bands, checkpoints in soft_checkpoint.cpp. The list is rebuilt
 // when any sphere has moved more than half the skin. The physics a scene does not use (rotation when
 // gamma_s = 0, the plate, force clipping, spin in the slip, the Coulomb cap) is chosen once at construction
@@ -26,7 +27,7 @@
 #include "core/cell_grid.hpp"
 #include "core/drive.hpp"
 #include "core/scene.hpp"
-#include "softsphere/contact_force.hpp"
+#include "softsphere/contact_laws.hpp"
 #include "softsphere/thread_bands.hpp"
 #include "softsphere/verlet_list.hpp"
 
@@ -68,20 +69,20 @@ class SoftSphereEngine final : public SoftSphereEngineBase {
   int threads() const override { return threads_; }
 
  private:
-  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip, bool kCoulomb>
+  template <class Model>
   void step(double h);
-  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip, bool kCoulomb>
+  template <class Model>
   void drift_range(int begin, int end, double h, double kick, double c, double zp, double vzp,
                    double& moved_far, double& too_deep, double& touching, double& fastest2);
-  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip, bool kCoulomb>
+  template <class Model>
   void forces(double t, double predictor);
-  template <bool kRotation, bool kClip, bool kSpinSlip, bool kCoulomb>
+  template <class Model>
   // Pair forces at t for the cell of half width half_step (0: pointwise), velocities predicted as
   // v + predictor a.
   void pair_forces(double t, double half_step, double reach, double predictor);
-  template <bool kRotation, bool kClip, bool kSpinSlip, bool kCoulomb>
-  void band_forces(const ThreadBand& band, const PairContactLaw<kRotation, kClip, kSpinSlip, kCoulomb>& law,
-                   double predictor, long long& contacts, double& deepest, int& deepest_pair);
+  template <class Model>
+  void band_forces(const ThreadBand& band, const typename Model::Pair& law, double predictor,
+                   long long& contacts, double& deepest, int& deepest_pair);
   // The distance beyond touching from which a pair can enter contact within a cell of step h.
   double onset_reach(double fastest_speed2, double h) const;
   void prepare_bands();
@@ -103,22 +104,30 @@ class SoftSphereEngine final : public SoftSphereEngineBase {
   void rebuild_neighbours();
   void check_watchdogs();
 
-  // The scene's template instance: the time step and the full force evaluation (for a(0)).
+  // The scene's instance (contact_law.hpp's SoftModel): the time step and the full force evaluation (for
+  // a(0)).
   struct Kernels {
     void (SoftSphereEngine::*step)(double);
     void (SoftSphereEngine::*forces)(double, double);
   };
-  template <bool kRotation, bool kPlate, bool kClip, bool kSpinSlip, bool kCoulomb>
+  template <class Model>
   static constexpr Kernels kernels() {
-    return {&SoftSphereEngine::template step<kRotation, kPlate, kClip, kSpinSlip, kCoulomb>,
-            &SoftSphereEngine::template forces<kRotation, kPlate, kClip, kSpinSlip, kCoulomb>};
+    return {&SoftSphereEngine::template step<Model>, &SoftSphereEngine::template forces<Model>};
   }
-  // Entry k is the instance of the flags in k's bits (rotation, plate, clip, spin, Coulomb from the top).
-  // Spin and Coulomb act only on the tangential force: without rotation they fold onto the instance without
-  // them, so 20 of the 32 entries are distinct instances.
-  template <std::size_t... k>
-  static constexpr std::array<Kernels, sizeof...(k)> kernel_table(std::index_sequence<k...>) {
-    return {kernels<(k & 16) != 0, (k & 8) != 0, (k & 4) != 0, (k & 18) == 18, (k & 17) == 17>()...};
+  // Entry k is the law's instance of the flags in k's bits (rotation, plate, clip, spin, Coulomb from the
+  // top). Spin and Coulomb act only on the tangential force: without rotation they fold onto the instance
+  // without them, so 20 of the 32 entries are distinct instances.
+  template <class Law, std::size_t... k>
+  static constexpr std::array<Kernels, sizeof...(k)> law_kernels(std::index_sequence<k...>) {
+    return {kernels<
+        SoftModel<Law, (k & 16) != 0, (k & 8) != 0, (k & 4) != 0, (k & 18) == 18, (k & 17) == 17>>()...};
+  }
+  static Kernels kernels_for(const Scene& scene);  // soft_kernels.cpp
+  template <std::size_t... law>
+  static Kernels kernels_of(const Scene& scene, std::index_sequence<law...>);
+  template <class Model>
+  const typename Model::law::Parameters& parameters() const {
+    return std::get<ContactLaws::index_of<typename Model::law>()>(law_parameters_);
   }
   Kernels kernels_{};
 
@@ -126,7 +135,7 @@ class SoftSphereEngine final : public SoftSphereEngineBase {
   Drive drive_;
   int n_;
   double box_, R_, g_;
-  ContactParameters law_;
+  ContactLaws::Parameters law_parameters_;  // every registered law's, from the scene
   double max_overlap_;
   CellGrid grid_;
   double dt_, time_ = 0, pending_kick_ = 0;

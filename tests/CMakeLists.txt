@@ -98,6 +98,10 @@ if(NOT SHAKER_SANITIZE)
   # Numbers the docs quote from the reproduction's data (docs/quoted_numbers.tsv), against their sources.
   add_test(NAME quoted_numbers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-quoted-numbers)
   add_test(NAME quoted_numbers_self_test COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-quoted-numbers --self-test)
+  # The planted bugs still apply to the code (each find text once), so the mutation score keeps measuring it.
+  add_test(NAME mutation_list COMMAND ${PROJECT_SOURCE_DIR}/scripts/mutation-test --check)
+  add_test(NAME sanitizer_plant_list COMMAND ${PROJECT_SOURCE_DIR}/scripts/mutation-test --check --list
+                                             ${PROJECT_SOURCE_DIR}/tests/sanitizer_plants.txt)
 endif()
 
 # The Python module's tests (pytest), with the release suite: the module is not built under the sanitizers.

@@ -8,7 +8,7 @@
 #include <functional>
 
 #include "core/spring_dashpot.hpp"
-#include "softsphere/contact_force.hpp"
+#include "softsphere/linear_spring_dashpot.hpp"
 
 using namespace shaker;
 
@@ -62,7 +62,7 @@ Scene law_scene(bool clip, TangentialVelocity slip) {
 template <bool kClip, bool kSpin>
 Outcome pair_collision(const Scene& s) {
   using V = Eigen::Matrix<double, 18, 1>;  // xi, xj, vi, vj, wi, wj
-  const auto law = PairContactLaw<true, kClip, kSpin>::pointwise(ContactParameters::of(s));
+  const auto law = PairContactLaw<true, kClip, kSpin>::pointwise(SpringDashpotParameters::of(s));
   V y = V::Zero();
   y.segment<3>(3) << 2 * s.R, 0, 0;
   y.segment<3>(6) << 0.07, 2e-5, 0;
@@ -103,7 +103,7 @@ Outcome pair_collision(const Scene& s) {
 template <bool kClip, bool kSpin>
 Outcome plate_impact(const Scene& s) {
   using V = Eigen::Matrix<double, 6, 1>;  // z, vz, x velocity, y velocity, spin x, spin y
-  const PlateContactLaw<true, kClip, kSpin> law{ContactParameters::of(s)};
+  const PlateContactLaw<true, kClip, kSpin> law{SpringDashpotParameters::of(s)};
   V y;
   y << s.R - 1e-15, -0.07, 2e-5, 0, 0, 0.01;
   auto rhs = [&](const V& q) {
@@ -148,7 +148,7 @@ TEST_CASE("contact evaluators integrated through a collision give spring_dashpot
 
 TEST_CASE("pair evaluator: the paper's normal law term by term, and no force beyond contact", "[contact]") {
   Scene s;
-  const ContactParameters p = ContactParameters::of(s);
+  const SpringDashpotParameters p = SpringDashpotParameters::of(s);
   const auto law = PairContactLaw<false, false, false>::pointwise(p);
   CHECK_FALSE(law.may_touch(4 * s.R * s.R));
   CHECK(law.may_touch(4 * s.R * s.R * (1 - 1e-12)));
@@ -176,7 +176,7 @@ TEST_CASE("pair evaluator: the paper's normal law term by term, and no force bey
 
 TEST_CASE("plate evaluator: rest at the overlap g / Y, no force above the plate", "[contact]") {
   Scene s;
-  const PlateContactLaw<true, false, true> law{ContactParameters::of(s)};
+  const PlateContactLaw<true, false, true> law{SpringDashpotParameters::of(s)};
   PlateContactForce rest = law(s.R - s.g / s.Y, 0, 0, 0, 0, 0);
   CHECK(rest.touching);
   CHECK(rest.fz == Approx(s.g).epsilon(1e-12));
@@ -191,7 +191,7 @@ TEST_CASE("plate evaluator: rest at the overlap g / Y, no force above the plate"
 TEST_CASE("the clipped law is never attractive, pointwise or averaged over a step's cell", "[contact]") {
   Scene s;
   s.clip_normal_force = true;
-  const ContactParameters p = ContactParameters::of(s);
+  const SpringDashpotParameters p = SpringDashpotParameters::of(s);
   const double h = 1.4e-5;  // the paper's step
   for (double half : {0.0, 0.5 * h})
     for (int k = 0; k < 2000; ++k) {

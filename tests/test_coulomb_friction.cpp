@@ -9,7 +9,7 @@
 #include "core/spring_dashpot.hpp"
 #include "eventdriven/collision_rules.hpp"
 #include "helpers.hpp"
-#include "softsphere/contact_force.hpp"
+#include "softsphere/linear_spring_dashpot.hpp"
 #include "softsphere/soft_backend.hpp"
 
 using namespace shaker;
@@ -207,7 +207,7 @@ TEST_CASE("soft cap in the pair law: on the cone |F_t| = mu |F_n|, torque scaled
           "[soft][law][friction]") {
   Scene s;
   s.mu = 0.2;
-  const ContactParameters p = ContactParameters::of(s);
+  const SpringDashpotParameters p = SpringDashpotParameters::of(s);
   const auto capped = PairContactLaw<true, false, true, true>::pointwise(p);
   const auto free = PairContactLaw<true, false, true, false>::pointwise(p);
   Rng rng;

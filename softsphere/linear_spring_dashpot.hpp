@@ -1,8 +1,8 @@
 #pragma once
-// The paper's contact law as two evaluators, pair and plate, sharing one parameter set: a linear spring
-// Y delta and a normal dashpot gamma_n on the approach speed, a viscous tangential force gamma_s on the slip,
-// all per unit mass of one sphere. core/spring_dashpot.hpp has the law's closed forms (restitution, contact
-// time); the loops in soft_engine.cpp gather positions and predicted velocities and hand them here, so the
+// The paper's contact law (a contact law in the sense of contact_law.hpp): a linear spring Y delta and a
+// normal dashpot gamma_n on the approach speed, a viscous tangential force gamma_s on the slip, all per unit
+// mass of one sphere, for pair and plate alike. core/spring_dashpot.hpp has its closed forms (restitution,
+// contact time); the engine's loops gather positions and predicted velocities and hand them here, so the
 // law never sees an array, the neighbour list or the integrator.
 //
 // Second order through contact onset and end. The integrator applies the force at step t_k as the impulse of
@@ -12,9 +12,8 @@
 // delta(t_k + s) = delta + rate s. Inside a contact that is the value at t_k (the midpoint rule); in a cell
 // the contact enters or leaves it is the exact integral of that line. half_step = 0 gives the pointwise law.
 //
-// Template flags are the physics a scene switches off (rotation when gamma_s = 0, clipping of the
-// attractive end of a contact, spin in the slip, the Coulomb cap); they are compile-time so that the hot
-// loops carry no branches for them.
+// The template flags are the physics a scene switches off (rotation when gamma_s = 0, clipping of the
+// attractive end of a contact, spin in the slip, the Coulomb cap: SoftModel in contact_law.hpp).
 //
 // The Coulomb cap (mu, as LAMMPS' xmu) scales the cell-averaged tangential force down to mu times the
 // magnitude of the cell-averaged normal force, dashpot included. Capping the averages rather than averaging
@@ -22,28 +21,24 @@
 #include <cmath>
 
 #include "core/scene.hpp"
+#include "softsphere/contact_law.hpp"
 
 namespace shaker {
 
-struct ContactParameters {
+struct SpringDashpotParameters {
   double R, Y, gamma_n, gamma_s;
   // Tangential lever = base + scale * (distance from the centre to the contact point): (0, 1) to the
   // contact point, (R, 0) for lever_arm = radius (LAMMPS' choice).
   double lever_base, lever_scale;
   double mu;  // Coulomb coefficient, read with kCoulomb only
 
-  static ContactParameters of(const Scene& s) {
+  bool tangential() const { return gamma_s > 0; }
+
+  static SpringDashpotParameters of(const Scene& s) {
     const bool radius = s.lever_arm == LeverArm::radius;
     return {s.R, s.Y, s.gamma_n, s.gamma_s, radius ? s.R : 0.0, radius ? 0.0 : 1.0, s.mu};
   }
 };
-
-// The factor that brings a tangential force of squared size ft2 onto the Coulomb cone mu |fn|: 1 inside.
-// Branch-free for the vectorised plate loop (the division is discarded where the select keeps 1).
-inline double coulomb_scale(double ft2, double fn, double mu) {
-  const double cap = mu * std::abs(fn);
-  return ft2 > cap * cap ? cap / std::sqrt(ft2) : 1.0;
-}
 
 // The cell's share of a contact with overlap `overlap` at the cell's centre, changing at `rate`: the fraction
 // of the cell in contact and the mean positive overlap. Branch-free (selects), for the vectorised plate loop.
@@ -69,22 +64,17 @@ inline double clipped_in_cell(double force, double rate, const CellShare& share,
   return share.in_contact == 1.0 ? positive : pointwise;
 }
 
-// Force on sphere i per unit mass (on j it is the opposite) and the angular acceleration both spheres get.
-struct PairContactForce {
-  double fx, fy, fz, tx, ty, tz, overlap;
-};
-
 template <bool kRotation, bool kClip, bool kSpinSlip, bool kCoulomb = false>
 struct PairContactLaw {
-  ContactParameters p;
+  SpringDashpotParameters p;
   double half_step = 0;     // h/2 of the integrator's cell, 0 for the pointwise law
   double reach_square = 0;  // (2R + largest |rate| h/2)^2: pairs beyond it cannot touch within the cell
 
-  static PairContactLaw in_cell(const ContactParameters& p, double half_step, double reach) {
+  static PairContactLaw in_cell(const SpringDashpotParameters& p, double half_step, double reach) {
     return {p, half_step, (2 * p.R + reach) * (2 * p.R + reach)};
   }
   // Pointwise law: touching pairs only.
-  static PairContactLaw pointwise(const ContactParameters& p) { return in_cell(p, 0.0, 0.0); }
+  static PairContactLaw pointwise(const SpringDashpotParameters& p) { return in_cell(p, 0.0, 0.0); }
 
   bool may_touch(double d2) const { return d2 < reach_square; }
 
@@ -131,16 +121,9 @@ struct PairContactLaw {
   }
 };
 
-// The plate's force on a sphere per unit mass, zero when apart; gravity is the caller's.
-struct PlateContactForce {
-  double fx, fy, fz, bx, by;
-  double overlap;  // R - height; positive when touching
-  bool touching;   // overlap > 0
-};
-
 template <bool kRotation, bool kClip, bool kSpinSlip, bool kCoulomb = false>
 struct PlateContactLaw {
-  ContactParameters p;
+  SpringDashpotParameters p;
   double half_step = 0;  // h/2 of the integrator's cell, 0 for the pointwise law
 
   // height = z - z_p of the centre above the plate; closing = v_plate - v_z; (vx, vy) and (wx, wy) the
@@ -172,6 +155,16 @@ struct PlateContactLaw {
     }
     return f;
   }
+};
+
+// The law as the engine takes it (contact_law.hpp).
+struct LinearSpringDashpot {
+  using Parameters = SpringDashpotParameters;
+  template <class Model>
+  using Pair = PairContactLaw<Model::rotation, Model::clip, Model::spin_slip, Model::coulomb>;
+  template <class Model>
+  using Plate = PlateContactLaw<Model::rotation, Model::clip, Model::spin_slip, Model::coulomb>;
+  static bool applies(const Scene&) { return true; }  // the only law so far
 };
 
 }  // namespace shaker
