@@ -5,10 +5,13 @@
 // and when a sphere meets the plate (plate_prediction), what a collision does (collision_rules), the
 // remedies for inelastic collapse (collapse_remedies.hpp), who is near whom (cell_lists.hpp), the calendar
 // (event_calendar.hpp, no physics), checkpoints (ed_checkpoint.cpp) and watchdogs (ed_watchdogs.cpp). This
-// class keeps prediction and the event loop. Each sphere carries its own time t0 and is brought to the
+// class is split by what it does: the event loop (ed_backend.cpp), prediction (ed_prediction.cpp), the event
+// handlers (ed_collisions.cpp), the remedies' application (ed_remedies.cpp) and the samples and time
+// integrals (ed_sampling.cpp). Each sphere carries its own time t0 and is brought to the
 // present only when an event or a sample touches it. One pending event per sphere; an event with a partner
 // is stale when the partner's collision count moved on since the prediction. A run that still collapses
 // (more than max_events_per_particle_second events per sphere per second) stops with IntegrityError.
+#include <Eigen/Core>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -91,6 +94,13 @@ class EventDrivenBackend final : public Backend {
   // A resting sphere's integral of the plate velocity squared from t0_[i] to t; sine_t caches sin(2 omega t)
   // across the spheres of one call (NaN: not yet).
   double resting_speed_square_integral(int i, double t, double& sine_t) const;
+  // The collapse remedies' application (ed_remedies.cpp), each counting its uses.
+  bool within_tc_window(int i, int j);  // the pair collides elastically (the TC model)
+  void rebound_at_least(Eigen::Vector3d& va, Eigen::Vector3d& vb, const Eigen::Vector3d& n);
+  // After a pair collision: which of the two rest on the plate, and the others' no-contact windows.
+  void settle_pair_on_plate(int i, int j, double clearance[2]);
+  void part_horizontally(int i, int j, const Eigen::Vector3d& n);
+  void settle_after_plate_impact(int i, double plate_height, double plate_velocity);
   void do_pair(int i, int j);
   void do_plate(int i);
   void do_cell(int i, int direction);
