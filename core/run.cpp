@@ -114,9 +114,9 @@ struct RunLoop {
     a.put("run.wall_before", wall_before);
     a.put("run.initial_speed_bound", initial_speed_bound);
     a.put("run.rows", rows);
-    a.put("run.integrals_before", as_vector(integrals_before));
+    a.put("run.integrals_before", integrals_before.values());
     a.put("run.next_slot", next_slot);
-    a.put("run.partial_cycle", as_vector(partial_cycle));
+    a.put("run.partial_cycle", partial_cycle.values());
     a.put("run.partial_zmax", partial_zmax);
     std::vector<double> before;
     for (const WorkRate& rate : work_rates())
@@ -158,15 +158,12 @@ struct RunLoop {
     if (backend.time() != expected) a.fail("backend time disagrees with the run's progress");
   }
 
-  static std::vector<double> as_vector(const KineticIntegrals& k) {
-    return {k.horizontal_square, k.vertical_square, k.horizontal_fourth, k.with_plate_time,
-            k.gas_vertical_square};
-  }
   static KineticIntegrals get_integrals(ArchiveReader& a, const char* tag) {
     std::vector<double> v;
     a.get(tag, v);
-    if (v.size() != 5) a.fail(std::string(tag) + " has the wrong length");
-    return {v[0], v[1], v[2], v[3], v[4]};
+    KineticIntegrals k;
+    if (!k.assign(v)) a.fail(std::string(tag) + " has the wrong length");
+    return k;
   }
 
   void checkpoint(const std::string& name = kCheckpointFile) const {
@@ -296,8 +293,7 @@ struct RunLoop {
         backend.advance_to(slot_end);
         const KineticIntegrals now = backend.kinetic_integrals(), slot = now - integrals_before;
         integrals_before = now;
-        cycle.horizontal_square += slot.horizontal_square, cycle.vertical_square += slot.vertical_square;
-        cycle.horizontal_fourth += slot.horizontal_fourth, cycle.with_plate_time += slot.with_plate_time;
+        cycle += slot;
         if (averaging) {
           const double duration = slot_end - slot_start;
           obs.add_interval(slot, duration, n);

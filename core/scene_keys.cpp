@@ -62,7 +62,8 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
        "soft backend's P_0: a sphere moves with the plate when its centre is within this many R of touching "
        "it, (0, 1] (0.05)"},
       {"with_plate_speed",
-       "soft backend's P_0: ... and its vertical speed within this fraction of g T / 2 of the plate's, (0, 10] "
+       "soft backend's P_0: ... and its vertical speed within this fraction of g T / 2 of the plate's, (0, "
+       "10] "
        "(0.05)"},
       {"e", "event-driven pair normal restitution (0.95)"},
       {"e_wall", "event-driven plate normal restitution (0.95)"},

@@ -108,6 +108,8 @@ class EventDrivenBackend final : public Backend {
   void predict_all();
   void check_rate();
   void check_loaded(ArchiveReader& archive) const;  // ed_checkpoint.cpp: what a run can have written
+  using SphereArray = std::vector<double> EventDrivenBackend::*;
+  static auto archived_arrays() -> const std::vector<std::pair<const char*, SphereArray>>&;
 
   Scene scene_;
   Drive drive_;

@@ -10,28 +10,36 @@
 
 namespace shaker {
 
-namespace {
-template <class F>
-void each_array(F&& f, std::vector<double>& t0, std::vector<double>& x, std::vector<double>& y,
-                std::vector<double>& z, std::vector<double>& vx, std::vector<double>& vy,
-                std::vector<double>& vz, std::vector<double>& wx, std::vector<double>& wy,
-                std::vector<double>& wz, std::vector<double>& last, std::vector<double>& clear,
-                std::vector<double>& vz2, std::vector<double>& cache_time) {
-  f("ed.t0", t0), f("ed.x", x), f("ed.y", y), f("ed.z", z), f("ed.vx", vx), f("ed.vy", vy), f("ed.vz", vz);
-  f("ed.wx", wx), f("ed.wy", wy), f("ed.wz", wz), f("ed.last_collision", last), f("ed.plate_clear", clear);
-  f("ed.vz2_integral", vz2), f("ed.plate_cache_time", cache_time);
+// The per-sphere arrays of doubles, in the checkpoint's order: one list for save and load.
+auto EventDrivenBackend::archived_arrays() -> const std::vector<std::pair<const char*, SphereArray>>& {
+  using B = EventDrivenBackend;
+  static const std::vector<std::pair<const char*, SphereArray>> arrays = {
+      {"ed.t0", &B::t0_},
+      {"ed.x", &B::x_},
+      {"ed.y", &B::y_},
+      {"ed.z", &B::z_},
+      {"ed.vx", &B::vx_},
+      {"ed.vy", &B::vy_},
+      {"ed.vz", &B::vz_},
+      {"ed.wx", &B::wx_},
+      {"ed.wy", &B::wy_},
+      {"ed.wz", &B::wz_},
+      {"ed.last_collision", &B::last_collision_},
+      {"ed.plate_clear", &B::plate_clear_until_},
+      {"ed.vz2_integral", &B::vz2_integral_},
+      {"ed.plate_cache_time", &B::plate_cache_time_},
+      {"ed.int_h2", &B::int_horizontal_},
+      {"ed.int_h4", &B::int_fourth_},
+      {"ed.int_rest_time", &B::int_rest_time_},
+      {"ed.int_flight_vz2", &B::int_flight_vz2_},
+  };
+  return arrays;
 }
-}  // namespace
 
 void EventDrivenBackend::save(ArchiveWriter& a) const {
-  auto* self = const_cast<EventDrivenBackend*>(this);  // each_array serves save and load; save only reads
   a.put("ed.n", n_);
   a.put("ed.now", now_);
-  each_array([&](const char* tag, std::vector<double>& v) { a.put(tag, v); }, self->t0_, self->x_, self->y_,
-             self->z_, self->vx_, self->vy_, self->vz_, self->wx_, self->wy_, self->wz_,
-             self->last_collision_, self->plate_clear_until_, self->vz2_integral_, self->plate_cache_time_);
-  a.put("ed.int_h2", int_horizontal_), a.put("ed.int_h4", int_fourth_);
-  a.put("ed.int_rest_time", int_rest_time_), a.put("ed.int_flight_vz2", int_flight_vz2_);
+  for (const auto& [tag, array] : archived_arrays()) a.put(tag, this->*array);
   a.put("ed.resting", resting_);
   a.put("ed.count", collisions_);
   a.put("ed.cell", cells_.cell);
@@ -59,18 +67,10 @@ void EventDrivenBackend::load(ArchiveReader& a) {
   a.get("ed.n", n);
   if (n != n_) a.fail("sphere count differs from the scene's");
   a.get("ed.now", now_);
-  each_array(
-      [&](const char* tag, std::vector<double>& v) {
-        a.get(tag, v);
-        if (static_cast<int>(v.size()) != n_) a.fail(std::string(tag) + " has the wrong length");
-      },
-      t0_, x_, y_, z_, vx_, vy_, vz_, wx_, wy_, wz_, last_collision_, plate_clear_until_, vz2_integral_,
-      plate_cache_time_);
-  for (auto [tag, v] :
-       {std::pair{"ed.int_h2", &int_horizontal_}, std::pair{"ed.int_h4", &int_fourth_},
-        std::pair{"ed.int_rest_time", &int_rest_time_}, std::pair{"ed.int_flight_vz2", &int_flight_vz2_}}) {
-    a.get(tag, *v);
-    if (static_cast<int>(v->size()) != n_) a.fail(std::string(tag) + " has the wrong length");
+  for (const auto& [tag, array] : archived_arrays()) {
+    std::vector<double>& v = this->*array;
+    a.get(tag, v);
+    if (static_cast<int>(v.size()) != n_) a.fail(std::string(tag) + " has the wrong length");
   }
   a.get("ed.resting", resting_);
   a.get("ed.count", collisions_);

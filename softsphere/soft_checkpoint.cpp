@@ -36,9 +36,7 @@ void SoftSphereEngine<Real>::save(ArchiveWriter& a) const {
   a.put("soft.counters", std::vector<long long>{rebuilds_, pair_contact_steps_, wall_contact_steps_});
   a.put("soft.deepest", std::vector<double>{deepest_overlap_, deepest_time_});
   a.put("soft.deepest_ids", std::vector<int>{deepest_particle_, deepest_partner_});
-  a.put("soft.integrals", std::vector<double>{integrals_.horizontal_square, integrals_.vertical_square,
-                                              integrals_.horizontal_fourth, integrals_.with_plate_time,
-                                              integrals_.gas_vertical_square});
+  a.put("soft.integrals", integrals_.values());
 }
 
 template <class Real>
@@ -99,8 +97,7 @@ void SoftSphereEngine<Real>::load(ArchiveReader& a) {
   a.get("soft.deepest_ids", ids);
   std::vector<double> sums;
   a.get("soft.integrals", sums);
-  if (sums.size() != 5) a.fail("soft.integrals has the wrong length");
-  integrals_ = {sums[0], sums[1], sums[2], sums[3], sums[4]};
+  if (!integrals_.assign(sums)) a.fail("soft.integrals has the wrong length");
   if (c.size() != 3 || d.size() != 2 || ids.size() != 2) a.fail("counter fields have the wrong length");
   rebuilds_ = c[0], pair_contact_steps_ = c[1], wall_contact_steps_ = c[2];
   deepest_overlap_ = d[0], deepest_time_ = d[1], deepest_particle_ = ids[0], deepest_partner_ = ids[1];
