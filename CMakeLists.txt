@@ -126,3 +126,4 @@ if(SHAKER_BUILD_PYTHON)
 endif()
 
 add_subdirectory(tests)
+include(cmake/install.cmake)

@@ -26,13 +26,25 @@ std::string with_quotes_doubled(const std::string& text) {
 }
 }  // namespace
 
+std::string figures_dir() {
+  if (const char* env = std::getenv("SHAKER_FIGURES_DIR"); env && *env) return env;
+  // An installed shaker (PREFIX/bin/shaker) finds PREFIX/share/shaker/figures wherever the prefix was moved.
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "shaker" / "figures";
+    if (std::filesystem::is_directory(installed, error)) return installed.string();
+  }
+  return SHAKER_FIGURES_DIR;  // the source tree's scripts/figures, for a build-tree shaker
+}
+
 std::string figure_script(const std::string& name, const std::map<std::string, std::string>& values) {
-  const char* env = std::getenv("SHAKER_FIGURES_DIR");
-  const std::string path = std::string(env && *env ? env : SHAKER_FIGURES_DIR) + "/" + name;
+  const std::string path = figures_dir() + "/" + name;
   std::ifstream in(path);
   if (!in)
     throw std::runtime_error("figure template " + path +
-                             " not found (set SHAKER_FIGURES_DIR to shaker's scripts/figures)");
+                             " not found (set SHAKER_FIGURES_DIR to shaker's scripts/figures, or "
+                             "PREFIX/share/shaker/figures of an install)");
   std::string out;
   for (std::string line; std::getline(in, line);) {
     if (line.rfind("##", 0) == 0) continue;

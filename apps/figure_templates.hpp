@@ -1,12 +1,14 @@
 #pragma once
 // The gnuplot scripts of reproduce and phase-diagram live as templates in scripts/figures/, where users can
-// edit them; C++ only fills in data paths and numbers. The folder is the source tree's, or
-// $SHAKER_FIGURES_DIR when set.
+// edit them; C++ only fills in data paths and numbers. The folder is $SHAKER_FIGURES_DIR when set, else an
+// install's PREFIX/share/shaker/figures beside PREFIX/bin/shaker, else the source tree's.
 #include <map>
 #include <string>
 
 namespace shaker {
 
+// Where the templates are read from (see above).
+std::string figures_dir();
 // The template `name` (e.g. "fig2_temperatures.gp") with every {{key}} replaced by values[key]; lines that
 // begin with "##" are notes for whoever edits the template and are dropped. Values land inside gnuplot's
 // single-quoted strings, so a quote in them is doubled. Throws std::runtime_error when the template is

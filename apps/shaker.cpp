@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "apps/commands.hpp"
+#include "apps/figure_templates.hpp"
 #include "apps/world.hpp"
 #include "core/build_info.hpp"
 #include "core/error.hpp"
@@ -85,7 +86,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (!args.empty() && (args[0] == "--version" || args[0] == "-V")) {
     if (shaker::world::rank() == 0)
-      std::cout << "shaker " << shaker::program_version() << " (" << shaker::git_revision() << ")\n";
+      std::cout << "shaker " << shaker::program_version() << " (" << shaker::git_revision() << ")\n"
+                << "figure templates: " << shaker::figures_dir() << "\n";
     shaker::world::finalize();
     return 0;
   }

@@ -7,7 +7,7 @@ set_target_properties(_shaker PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir}
 # The pure-Python files, copied whenever one changes (a step after the extension's link missed an edit of
 # reader.py alone).
 set(python_files "")
-foreach(name __init__.py reader.py analysis.py)
+foreach(name __init__.py reader.py analysis.py trajectory.py)
   add_custom_command(OUTPUT ${package_dir}/${name}
                      COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/shaker/${name}
                              ${package_dir}/${name}
@@ -15,4 +15,5 @@ foreach(name __init__.py reader.py analysis.py)
   list(APPEND python_files ${package_dir}/${name})
 endforeach()
 add_custom_target(shaker_python_files ALL DEPENDS ${python_files})
+set(SHAKER_PYTHON_FILES ${python_files} PARENT_SCOPE)  # for cmake/install.cmake
 add_dependencies(_shaker shaker_python_files)

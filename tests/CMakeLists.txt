@@ -110,6 +110,8 @@ if(SHAKER_BUILD_PYTHON)
                                       ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_module PROPERTIES ENVIRONMENT
                        "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SHAKER_BINARY=$<TARGET_FILE:shaker>;PYTHONDONTWRITEBYTECODE=1")
+  # cmake --install into a temporary prefix, then the installed binary and module from elsewhere.
+  add_test(NAME install_tree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install ${PROJECT_BINARY_DIR})
 endif()
 
 # The longest cases start first: CTest orders by COST, which tests/schedule.tsv gives from a measured run

@@ -8,11 +8,12 @@ Everything is in SI units. The simulation runs in the C++ library the `shaker` c
     sim = shaker.Simulation(scene)                      # or step a backend by hand
     sim.advance(10); state = sim.state()                # numpy arrays: x, y, z, vx, ..., plate_phase
 
-`shaker.reader` reads run directories, sweeps and phase diagrams into numpy arrays.
+`shaker.reader` reads run directories, sweeps and phase diagrams into numpy arrays; `shaker.trajectory`
+writes a run's snapshots as one GSD file.
 """
 from ._shaker import (InputError, IntegrityError, Scene, Simulation, __version__, initial_state, keys, laws,
                       read_state, run)
-from . import reader
+from . import reader, trajectory
 
 __all__ = ["Scene", "Simulation", "run", "laws", "keys", "initial_state", "read_state", "reader",
-           "InputError", "IntegrityError", "__version__"]
+           "trajectory", "InputError", "IntegrityError", "__version__"]
