@@ -116,6 +116,18 @@ void refuse_other_outputs(const std::string& out, const std::string& own) {
   }
 }
 
+std::string run_output_dir(const std::string& option, const std::string& given) {
+  if (given.empty()) return given;
+  const std::string out = output_path(option, given);
+  refuse_other_outputs(out, "run");
+  if (std::filesystem::exists(out + "/summary.json"))
+    throw InputError(option + " " + out + ": holds a complete run already; choose another directory");
+  if (std::filesystem::exists(out + "/checkpoint.bin"))
+    throw InputError(option + " " + out + ": holds an unfinished run; continue it with shaker resume " + out +
+                     " or choose another directory");
+  return out;
+}
+
 std::string overrides_note(const po::variables_map& vm) {
   std::string keys;
   for (const std::string& kv : overrides_of(vm)) keys += (keys.empty() ? " except --set " : ", ") + kv;

@@ -30,6 +30,9 @@ std::string overrides_note(const boost::program_options::variables_map& vm);
 // valid UTF-8 (summary.json and fit.json record it as text), each component at most 255 bytes and the whole
 // under 4000 (the files it will hold add their names). Throws InputError naming `option`.
 std::string output_path(const std::string& option, const std::string& path);
+// A run's output directory (`run --out`, Python's run(out=...)): a valid path, not another command's
+// directory, and holding no complete or unfinished run. Returns the path; empty stays empty.
+std::string run_output_dir(const std::string& option, const std::string& out);
 // Refuses (InputError) an --out that holds another command's outputs: a run (summary.json, checkpoint.bin),
 // a comparison (soft/ or ed/ with summary.json), a sweep (sweeps.csv, seed_1/), a phase diagram
 // (phase_diagram.csv) or a reproduction (reproduce_complete.txt). `own` names the caller's kind ("run",

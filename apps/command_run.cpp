@@ -101,13 +101,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
     throw InputError(
         "--trajectory needs --snapshot-every C and --out DIR (it gathers the snapshots in one file)");
   options.command_line = command_line;
-  refuse_other_outputs(options.out_dir, "run");
-  if (!options.out_dir.empty() && std::filesystem::exists(options.out_dir + "/summary.json"))
-    throw InputError("--out " + options.out_dir + ": holds a complete run already; choose another directory");
-  if (!options.out_dir.empty() && std::filesystem::exists(options.out_dir + "/checkpoint.bin"))
-    throw InputError("--out " + options.out_dir +
-                     ": holds an unfinished run; continue it with shaker resume " + options.out_dir +
-                     " or choose another directory");
+  options.out_dir = run_output_dir("--out", options.out_dir);
   DirectoryLock lock;
   if (!options.out_dir.empty()) lock = DirectoryLock(options.out_dir, "--out");
   RunSummary r = run_scene(*backend, scene, options);

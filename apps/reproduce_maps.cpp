@@ -129,7 +129,7 @@ std::string grid_table(const MapGrid& g, const std::function<std::string(double,
 void write_map_csv(const MapGrid& g, const std::string& path, double next, double low, double window) {
   const MapAxes& m = g.axes;
   std::ostringstream csv;
-  // The first eight columns are scripts/claims_report.py --csv's, so that claims_maps.gp reads either.
+  // The columns claims_maps.gp reads by number: keep their order.
   csv << m.first << "," << m.second << ",Gamma_c,Gamma_c_err,immobile_at_" << exact_number(next)
       << ",hexagonal_at_" << exact_number(next) << ",immobile_at_" << exact_number(low) << ",hexagonal_at_"
       << exact_number(low) << ",largest_cluster_at_" << exact_number(low) << ",immobile_lifetime_cycles_at_"

@@ -137,7 +137,7 @@ State placeholder_state(const Scene& scene, double time) {
   return s;
 }
 
-void validate_state(const State& s, const Scene& scene, const std::string& name) {
+void validate_state(const State& s, const Scene& scene, const std::string& name, bool lines) {
   auto fail = [&](const std::string& why) { throw InputError(name + ": " + why); };
   if (s.size() != scene.N)
     fail("holds " + std::to_string(s.size()) + " spheres but the scene has N = " + std::to_string(scene.N));
@@ -154,6 +154,28 @@ void validate_state(const State& s, const Scene& scene, const std::string& name)
     msg << "Time = " << s.time << " s: allowed range [0, 1e7] s";
     fail(msg.str());
   }
+  // Finite, and within what a shaken layer can do (a plate at Gamma <= 100 moves at metres per second):
+  // a NaN or 1e300 m/s was blamed on the time step or the stiffness, far into the run.
+  for (int i = 0; i < s.size(); ++i) {
+    const std::string sphere =
+        "sphere " + std::to_string(i) + (lines ? " (line " + std::to_string(i + 3) + ")" : "");
+    const double values[] = {s.x[i], s.y[i], s.z[i], s.vx[i], s.vy[i], s.vz[i], s.wx[i], s.wy[i], s.wz[i]};
+    for (double v : values)
+      if (!std::isfinite(v)) fail(sphere + " has a non-finite position, velocity or spin");
+    const double speed = std::hypot(s.vx[i], s.vy[i], s.vz[i]);
+    const double rim = scene.R * std::hypot(s.wx[i], s.wy[i], s.wz[i]);
+    if (speed > kMaxStateSpeed || rim > kMaxStateSpeed) {
+      std::ostringstream msg;
+      msg << sphere << " moves at " << std::max(speed, rim)
+          << " m/s (speed, or spin times R); allowed: at most " << kMaxStateSpeed << " m/s";
+      fail(msg.str());
+    }
+    if (s.z[i] > kMaxStateHeight) {
+      std::ostringstream msg;
+      msg << sphere << " is at z = " << s.z[i] << " m; allowed: at most " << kMaxStateHeight << " m";
+      fail(msg.str());
+    }
+  }
   Drive drive(scene);
   double floor = drive.plate_height(s.time);
   // Overlap a soft contact may legitimately carry: up to the soft backend's watchdog limit. The event-driven
@@ -162,8 +184,8 @@ void validate_state(const State& s, const Scene& scene, const std::string& name)
   for (int i = 0; i < s.size(); ++i)
     if (scene.plate && s.z[i] - scene.R < floor - tolerance) {
       std::ostringstream msg;
-      msg << "sphere " << i << " (line " << i + 3 << ") lies below the plate: z - R = " << s.z[i] - scene.R
-          << " m, plate at " << floor << " m";
+      msg << "sphere " << i << (lines ? " (line " + std::to_string(i + 3) + ")" : "")
+          << " lies below the plate: z - R = " << s.z[i] - scene.R << " m, plate at " << floor << " m";
       fail(msg.str());
     }
   CellGrid grid(s.box, 2 * scene.R);
@@ -175,9 +197,9 @@ void validate_state(const State& s, const Scene& scene, const std::string& name)
       double rx = minimum_image(s.x[j] - s.x[i], s.box), ry = minimum_image(s.y[j] - s.y[i], s.box);
       double rz = s.z[j] - s.z[i];
       if (rx * rx + ry * ry + rz * rz < min_d * min_d)
-        fail("spheres " + std::to_string(i) + " and " + std::to_string(j) + " (lines " +
-             std::to_string(i + 3) + ", " + std::to_string(j + 3) +
-             ") overlap by more than 0.5 R (the soft backend's watchdog limit)");
+        fail("spheres " + std::to_string(i) + " and " + std::to_string(j) +
+             (lines ? " (lines " + std::to_string(i + 3) + ", " + std::to_string(j + 3) + ")" : "") +
+             " overlap by more than 0.5 R (the soft backend's watchdog limit)");
     });
 }
 

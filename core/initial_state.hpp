@@ -15,8 +15,11 @@ State initial_state(const Scene& scene);
 // Never fails, whatever the scene's density: resume must not depend on placing the initial layer again.
 State placeholder_state(const Scene& scene, double time);
 
-// Checks a state against a scene (count, box, radius, no overlap, nothing below the
-// plate). Throws InputError.
-void validate_state(const State& state, const Scene& scene, const std::string& name);
+// Checks a state against a scene (count, box, radius, time, finite values within kMaxStateSpeed and
+// kMaxStateHeight, no overlap, nothing below the plate), for a state file and a Python dict alike. Throws
+// InputError naming `name`, and each sphere's line when `lines` (a file).
+constexpr double kMaxStateSpeed = 1e3;   // m/s
+constexpr double kMaxStateHeight = 1e3;  // m
+void validate_state(const State& state, const Scene& scene, const std::string& name, bool lines = true);
 
 }  // namespace shaker

@@ -241,7 +241,7 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   if (raw.count("rho") && !(s.rho >= 1e-4 && s.rho < 0.9069))
     set.fail("rho", "allowed range [1e-4, 0.9069), from a dilute gas to the close packing of discs");
   set.choice("layout", s.layout, {{"random", InitialLayout::random}, {"lattice", InitialLayout::lattice}});
-  set.non_negative("initial_speed", s.initial_speed);
+  set.non_negative("initial_speed", s.initial_speed, 100);  // a state holds at most 1e3 m/s
   // GSL's mt19937 keeps 32 bits of its seed and takes 0 as 4357: a wider range would give equal
   // runs under different seeds.
   set.integer("seed", s.seed, 1, 4294967295LL);

@@ -39,7 +39,7 @@ const std::vector<std::pair<std::string, std::string>>& scene_keys() {
       {"N", "number of spheres (2000)"},
       {"rho", "filling fraction N pi R^2 / L^2, [1e-4, 0.9069) (0.463)"},
       {"layout", "initial layout: random (sequential addition) or lattice (for dense layers) (random)"},
-      {"initial_speed", "standard deviation of initial velocity components, m/s (0.05)"},
+      {"initial_speed", "standard deviation of initial velocity components, m/s, [0, 100] (0.05)"},
       {"seed", "random seed, an integer from 1 to 4294967295 (1)"},
       {"dt", "time step, s; 0 means t_c / dt_fraction (0)"},
       {"dt_fraction", "time step as a fraction of the pair contact duration, t_c / dt_fraction (50)"},

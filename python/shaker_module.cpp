@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <csignal>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "apps/cli_options.hpp"
 #include "apps/commands.hpp"
 #include "core/build_info.hpp"
+#include "core/directory_lock.hpp"
 #include "core/drive.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
@@ -40,6 +42,10 @@ std::vector<std::string> overrides_from(const py::object& given) {
     }
     return out;
   }
+  if (py::isinstance<py::str>(given)) return {given.cast<std::string>()};  // one "KEY=VALUE"
+  if (!py::isinstance<py::list>(given) && !py::isinstance<py::tuple>(given))
+    throw InputError("overrides: a dict {key: value} or a list of \"KEY=VALUE\" strings, not " +
+                     py::str(py::type::of(given)).cast<std::string>());
   for (auto item : given) out.push_back(py::str(item).cast<std::string>());
   return out;
 }
@@ -60,21 +66,58 @@ py::dict state_dict(const State& s, const Scene& scene) {
   return d;
 }
 
-State state_from(const py::dict& d) {
+// An initial state given to run() or Simulation: a state dict (as state() returns) or a state file's path,
+// checked against the scene as `--initial` checks a file.
+State state_from(const py::object& given, const Scene& scene) {
+  if (given.is_none()) return initial_state(scene);
   State s;
-  auto x = d["x"].cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+  if (py::isinstance<py::str>(given)) {
+    const std::string path = given.cast<std::string>();
+    s = read_xyz_file(path);
+    validate_state(s, scene, path);
+    return s;
+  }
+  if (!py::isinstance<py::dict>(given))
+    throw InputError(
+        "initial: a state dict (x, y, z, vx, vy, vz, wx, wy, wz, time, box, radius) or a state "
+        "file's path, not " +
+        py::str(py::type::of(given)).cast<std::string>());
+  const py::dict d = given.cast<py::dict>();
+  const char* names[] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "time", "box", "radius"};
+  for (const char* name : names)
+    if (!d.contains(name)) throw InputError(std::string("initial: the state dict has no '") + name + "'");
+  using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  const Array x = d["x"].cast<Array>();
+  if (x.ndim() != 1) throw InputError("initial: x must be a one-dimensional array");
   s.resize(static_cast<int>(x.size()));
-  const char* names[] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"};
   Eigen::ArrayXd* arrays[] = {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz};
   for (int k = 0; k < 9; ++k) {
-    auto a = d[names[k]].cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
-    if (a.size() != x.size())
-      throw InputError(std::string("state: ") + names[k] + " has another length than x");
+    const Array a = d[names[k]].cast<Array>();
+    if (a.ndim() != 1 || a.size() != x.size())
+      throw InputError(std::string("initial: ") + names[k] + " has another shape than x");
     std::copy(a.data(), a.data() + a.size(), arrays[k]->data());
   }
   s.time = d["time"].cast<double>(), s.box = d["box"].cast<double>(), s.radius = d["radius"].cast<double>();
+  validate_state(s, scene, "initial", false);
   return s;
 }
+
+// SIGINT, SIGTERM and SIGHUP as the CLI takes them (a run stops at a slot's end, after its checkpoint), for
+// the length of one call that runs without the interpreter; Python's handlers come back after it.
+class CliSignals {
+ public:
+  CliSignals() {
+    for (int k = 0; k < 3; ++k) previous_[k] = std::signal(kSignals[k], request_stop);
+  }
+  ~CliSignals() {
+    for (int k = 0; k < 3; ++k) std::signal(kSignals[k], previous_[k]);
+    request_stop(0);
+  }
+
+ private:
+  static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+  void (*previous_[3])(int);
+};
 
 py::object json_loads(const std::string& text) {
   return py::module_::import("json").attr("loads")(text);
@@ -84,19 +127,27 @@ py::object json_loads(const std::string& text) {
 class Simulation {
  public:
   Simulation(const Scene& scene, const std::string& backend, const py::object& initial)
-      : scene_(scene),
-        backend_(
-            make_backend(backend, scene,
-                         initial.is_none() ? initial_state(scene) : state_from(initial.cast<py::dict>()))) {}
+      : scene_(scene), backend_(make_backend(backend, scene, state_from(initial, scene))) {}
   // The target is counted in cycles from the start and put on the backend's step grid (as the run loop
-  // does), so that advancing by 2 and then 3 cycles is advancing by 5.
+  // does), so that advancing by 2 and then 3 cycles is advancing by 5. It goes whole cycle by whole cycle
+  // (counted from the start, so any split gives the same stops), asking Python for Ctrl-C between them.
   void advance(double cycles) {
-    if (!(cycles >= 0) || !std::isfinite(cycles)) throw InputError("advance: cycles must be >= 0 and finite");
-    cycles_ += cycles;
-    const double span = cycles_ / scene_.nu, grid = backend_->stop_grid();
-    backend_->advance_to(start_ + (grid > 0 ? std::round(span / grid) * grid : span));
+    if (!(cycles >= 0) || !std::isfinite(cycles) || cycles_ + cycles > kMaxCycles)
+      throw InputError("advance: " + exact_value(cycles) + " cycles; allowed: >= 0 and at most 1e9 in all (" +
+                       exact_value(cycles_) + " so far)");
+    const double target = cycles_ + cycles;
+    for (double next = std::floor(cycles_) + 1; next < target; next += 1) {
+      {
+        py::gil_scoped_release free;  // other Python threads run meanwhile
+        advance_to_cycle(next);
+      }
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // KeyboardInterrupt at a cycle's end
+    }
+    py::gil_scoped_release free;
+    advance_to_cycle(target);
   }
   double time() const { return backend_->time(); }
+  static constexpr double kMaxCycles = 1e9;  // as a run's cycles (core/scene.cpp)
   py::dict state() { return state_dict(backend_->state(), scene_); }
   py::dict counters() const {
     py::dict d;
@@ -106,6 +157,12 @@ class Simulation {
   std::string name() const { return backend_->name(); }
 
  private:
+  void advance_to_cycle(double cycle) {
+    cycles_ = cycle;
+    const double span = cycles_ / scene_.nu, grid = backend_->stop_grid();
+    backend_->advance_to(start_ + (grid > 0 ? std::round(span / grid) * grid : span));
+  }
+
   Scene scene_;
   std::unique_ptr<Backend> backend_;
   double start_ = backend_->time(), cycles_ = 0;
@@ -155,14 +212,20 @@ PYBIND11_MODULE(_shaker, m) {
   m.def(
       "run",
       [](const Scene& s, const std::string& backend, const std::string& out, const py::object& initial) {
-        auto b = make_backend(backend, s,
-                              initial.is_none() ? initial_state(s) : state_from(initial.cast<py::dict>()));
         RunOptions o;
-        o.out_dir = out, o.quiet = true, o.extendable = !out.empty();
+        o.out_dir = run_output_dir("out", out), o.quiet = true, o.extendable = !out.empty();
+        auto b = make_backend(backend, s, state_from(initial, s));
+        DirectoryLock lock;
+        if (!o.out_dir.empty()) lock = DirectoryLock(o.out_dir, "out");
         RunSummary r;
-        {
+        try {
+          CliSignals signals;
           py::gil_scoped_release free;
           r = run_scene(*b, s, o);
+        } catch (const RunInterrupted& stopped) {
+          // As the CLI stops: at a slot's end, after the checkpoint of a run with out (shaker resume OUT).
+          PyErr_SetString(PyExc_KeyboardInterrupt, stopped.what());
+          throw py::error_already_set();
         }
         return json_loads(run_summary_json(r, b->name()));
       },

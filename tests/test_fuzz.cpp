@@ -319,8 +319,13 @@ TEST_CASE("through the CLI, 300 random --set inputs either run or exit 2 having 
     for (size_t m = 0; m < 1 + pick(2); ++m)
       args += " --set '" + keys[pick(keys.size())].first + "=" + values[pick(values.size())] + "'";
     // init builds and places the scene (N kept small) and writes one file: the whole --set path, no long run.
-    const std::string command =
-        std::string(SHAKER_BINARY) + " init default" + args + " --set N=20 -o " + out + " >/dev/null 2>&1";
+    std::string command =
+        SHAKER_BINARY;  // appended piecewise: GCC 12 warns falsely on one long concatenation
+    command.append(" init default")
+        .append(args)
+        .append(" --set N=20 -o ")
+        .append(out)
+        .append(" >/dev/null 2>&1");
     const int raw = std::system(command.c_str());
     REQUIRE(WIFEXITED(raw));
     const int status = WEXITSTATUS(raw);

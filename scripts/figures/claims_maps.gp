@@ -3,8 +3,8 @@
 ## (default 7, the immobile fraction at Gamma = 0.5; shaker reproduce sets 9, the largest cluster's share).
 ## Both Gamma_c maps share one colour scale, both stability maps another.
 ##   gnuplot -e "soft='soft_map.csv'; ed='ed_map.csv'; png='claims_maps.png'" scripts/figures/claims_maps.gp
-## The tables come from scripts/claims_report.py --csv (columns: first key, second key, Gamma_c, its error,
-## immobile and hexagonal fractions at each Gamma of --at; column 7 is the immobile fraction at 0.5).
+## The tables are shaker reproduce's plots/soft_map.csv and plots/ed_map.csv (apps/reproduce_maps.cpp: first
+## key, second key, Gamma_c, its error, then the cluster columns; column 7 is the immobile fraction at 0.5).
 if (!exists("soft")) soft = 'soft_map.csv'
 if (!exists("ed")) ed = 'ed_map.csv'
 if (!exists("png")) png = 'claims_maps.png'

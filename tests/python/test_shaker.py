@@ -50,11 +50,11 @@ def test_a_continued_simulation_is_deterministic_and_the_uninterrupted_one(backe
     a, b = once.state(), runs[0].state()
     assert a["time"] == b["time"] == pytest.approx(5 / scene.nu)
     states_equal(b, runs[1].state())  # the same stops, the same bits
-    if backend == "ed":
-        states_equal(a, b)  # events do not depend on where the caller stops
-    else:
-        # The soft clock is set to each stop's time rather than summed over the steps: the plate's phase
-        # differs in its last bits and the layer's chaos grows that (a run's own stops are always the same).
+    # advance() stops at every whole cycle from the start, so 2 + 3 stops where 5 does: the same bits.
+    states_equal(a, b)
+    if backend == "soft":
+        # Between whole cycles the soft clock is set to each stop's time rather than summed over the steps:
+        # the plate's phase differs in its last bits and the layer's chaos grows that.
         short, split = shaker.Simulation(scene, backend), shaker.Simulation(scene, backend)
         short.advance(0.5)
         split.advance(0.2)
