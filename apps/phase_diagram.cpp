@@ -96,6 +96,28 @@ std::string heading(const std::string& key) {
   return key == "nu" ? "nu Hz" : key;
 }
 
+// The map (or curve) of Gamma_c over the grid, by gnuplot from its template; false when none was drawn.
+bool draw_phase_diagram(const std::string& out, const std::vector<GridPoint>& grid,
+                        const std::string& backend, const std::vector<GridAxis>& axes) {
+  const std::string gp = out + "/phase_diagram.gp";
+  write_atomically(gp, [&](std::ostream& f) {
+    f << gnuplot_map(out + "/phase_diagram.csv", out + "/phase_diagram.png", backend, axes);
+  });
+  // No finite Gamma_c leaves nothing to draw: said as that, not as a gnuplot failure with an empty figure.
+  if (std::none_of(grid.begin(), grid.end(), [](const GridPoint& g) { return std::isfinite(g.gamma_c); })) {
+    std::filesystem::remove(out + "/phase_diagram.png");
+    std::cerr
+        << "shaker phase-diagram: no grid point has a Gamma_c, so no figure (phase_diagram.gp is kept)\n";
+    return false;
+  }
+  if (!run_gnuplot(gp, out + "/gnuplot.log")) {
+    std::cerr << "shaker phase-diagram: gnuplot failed or is missing (scripts/setup installs it); see " << out
+              << "/gnuplot.log\n";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int command_phase_diagram(const std::vector<std::string>& args) {
@@ -158,6 +180,8 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   }
   const bool collect = vm.count("collect") > 0;
   if (collect && part.count) throw InputError("--collect and --part: collect once, after every part");
+  if (collect && !std::filesystem::is_directory(out))
+    throw InputError("--collect: --out " + out + " is not a directory (the parts' --out)");
   if (!collect && !part.count && std::filesystem::exists(out + "/phase_diagram.csv"))
     throw InputError("--out " + out + ": holds a phase diagram already; choose another directory");
   const Scene base_scene = scene_from_argument(scene_path, common);
@@ -277,20 +301,15 @@ int command_phase_diagram(const std::vector<std::string>& args) {
     }
   });
   write_atomically(out + "/phase_diagram.json", [&](std::ostream& f) { f << j.dump(2) << "\n"; });
-  const std::string gp = out + "/phase_diagram.gp";
-  write_atomically(gp, [&](std::ostream& f) {
-    f << gnuplot_map(out + "/phase_diagram.csv", out + "/phase_diagram.png", backend, axes);
-  });
-  if (!run_gnuplot(gp, out + "/gnuplot.log"))
-    std::cerr << "shaker phase-diagram: gnuplot failed or is missing (scripts/setup installs it); see " << out
-              << "/gnuplot.log\n";
+  const bool plotted = draw_phase_diagram(out, grid, backend, axes);
   for (size_t k = 0; k < plan.size(); ++k)
     if (!outcomes[k].error.empty())
       std::cerr << "shaker phase-diagram: failed: " << plan[k].label << ": " << outcomes[k].error << "\n";
   if (extrapolated)
     std::cout << extrapolated << " point(s) have Gamma_c below " << lowest
               << ", where the gas had not vanished: extend --gammas to confirm them\n";
-  std::cout << "wrote " << out << "/phase_diagram.csv, .json, .png and sweeps.csv\n";
+  std::cout << "wrote " << out << "/phase_diagram.csv, .json" << (plotted ? ", .png" : "")
+            << " and sweeps.csv\n";
   return sweep_exit_status("phase-diagram", failures);
 }
 

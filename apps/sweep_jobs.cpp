@@ -6,6 +6,8 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
+#include <iterator>
 #include <mutex>
 #include <sstream>
 
@@ -40,11 +42,30 @@ std::string pack(const SweepOutcome& o) {
   return a.bytes();
 }
 
+std::string origin_differs(const SweepJob& job) {
+  FitOrigin origin = read_fit_origin(job.dir + "/fit.json");
+  if (origin.backend != job.backend) return "backend " + origin.backend + " (not " + job.backend + ")";
+  std::vector<std::string> keys, only_there, only_here;
+  for (const auto& [key, value] : job.scene.raw) keys.push_back(key + "=" + value);
+  std::sort(keys.begin(), keys.end()), std::sort(origin.scene_keys.begin(), origin.scene_keys.end());
+  std::set_difference(origin.scene_keys.begin(), origin.scene_keys.end(), keys.begin(), keys.end(),
+                      std::back_inserter(only_there));
+  std::set_difference(keys.begin(), keys.end(), origin.scene_keys.begin(), origin.scene_keys.end(),
+                      std::back_inserter(only_here));
+  if (only_there.empty() && only_here.empty()) return "";
+  return "another scene (" + (only_there.empty() ? std::string("no ") + only_here[0] : only_there[0]) + ")";
+}
+
 SweepOutcome read_finished_sweep(const SweepJob& job) {
   SweepOutcome o;
   const std::string path = job.dir + "/fit.json";
   if (!std::filesystem::exists(path)) {
     o.error = "no " + path + ": the part that runs it has not finished, or it failed (see that part's log)";
+    return o;
+  }
+  // A part run with other options (backend, N, any key) is not this command's: refused, not relabelled.
+  if (const std::string differs = origin_differs(job); !differs.empty()) {
+    o.error = path + " is a sweep of " + differs + ", not of this command's options";
     return o;
   }
   o.result = read_fit_json(path);
@@ -96,13 +117,9 @@ bool finished_here(const SweepJob& job) {
   if (job.dir.empty() || !fs::exists(job.dir + "/fit.json") ||
       fs::exists(job.options.out_dir + "/" + kSweepCheckpointFile))
     return false;
-  FitOrigin origin = read_fit_origin(job.dir + "/fit.json");
-  std::vector<std::string> keys;
-  for (const auto& [key, value] : job.scene.raw) keys.push_back(key + "=" + value);
-  std::sort(keys.begin(), keys.end()), std::sort(origin.scene_keys.begin(), origin.scene_keys.end());
-  if (origin.backend != job.backend || origin.scene_keys != keys)
-    throw InputError(job.dir +
-                     ": holds a sweep of another backend or scene than this command's; choose another --out");
+  if (const std::string differs = origin_differs(job); !differs.empty())
+    throw InputError(job.dir + ": holds a sweep of " + differs +
+                     " than this command's; choose another --out");
   return true;
 }
 }  // namespace

@@ -48,7 +48,11 @@ int sweep_exit_status(const std::string& command, int failures);
 inline constexpr const char* kNotStartedAfterSignal = "not started: a signal stopped the sweeps first";
 std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress,
                                          JobArrayPart part = {});
-// The fit of a job that a part finished, from its dir/fit.json (points are not re-read); an error if absent.
+// How the sweep in job.dir/fit.json differs from the job ("backend ed (not soft)", "another scene
+// (N=100)"), or empty when it is the job's.
+std::string origin_differs(const SweepJob& job);
+// The fit of a job that a part finished, from its dir/fit.json (points are not re-read); an error if absent
+// or of another backend or scene.
 SweepOutcome read_finished_sweep(const SweepJob& job);
 
 // Threads per rank when the user gives none: this node's cores shared among its ranks.

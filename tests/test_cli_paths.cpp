@@ -29,9 +29,10 @@ TEST_CASE("paths reach no shell: an --out with quotes and semicolons runs nothin
   const bool have_gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
   for (const std::string name : {"o'; touch INJECTED; echo '", "bob's runs", "<touch INJECTED"}) {
     INFO("--out " << name);
-    const std::string cmd = "cd '" + here + "' && " + SHAKER_BINARY + " phase-diagram " + SHAKER_SOURCE_DIR +
-                            "/scenes/tiny.ini --rho 0.3 --nu 70 --seeds 1 --gammas 2,0.8 --jobs 1 --out \"" +
-                            name + "\" >/dev/null 2>&1";
+    const std::string cmd =
+        "cd '" + here + "' && " + SHAKER_BINARY + " phase-diagram " + SHAKER_SOURCE_DIR +
+        "/scenes/tiny.ini --rho 0.3 --nu 70 --seeds 1 --gammas 2,1.6,1.3,1.1,1,0.9 --jobs 1 --out \"" + name +
+        "\" >/dev/null 2>&1";
     const int status = std::system(cmd.c_str());
     CHECK(WEXITSTATUS(status) == 0);
     CHECK_FALSE(std::filesystem::exists(std::filesystem::path(here) / "INJECTED"));

@@ -349,3 +349,27 @@ TEST_CASE("a job array over --vary keys collects to the single command's map", "
   fs::remove_all(whole);
   fs::remove_all(parts);
 }
+
+TEST_CASE("collecting refuses parts of another backend or scene, and a missing directory", "[scale]") {
+  const std::string grid = std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
+                           "/scenes/tiny.ini --rho 0.3 --nu 60 --seeds 1 --gammas 2,1,0.8,0.6";
+  const std::string parts = temp("collect_foreign");
+  REQUIRE(shell(shaker(grid + " --part 0/1 --jobs 1 --out " + parts)).status == 0);
+  // The soft fit is not collected as an event-driven one (it was labelled "ed"), nor with another N.
+  auto with_errors = [](const std::string& command) { return shell("(" + command + " 2>&1)"); };
+  Result r = with_errors(shaker(grid + " --backend ed --collect --out " + parts));
+  CHECK(r.status == 3);
+  CHECK(r.out.find("is a sweep of backend soft (not ed)") != std::string::npos);
+  CHECK(slurp(parts + "/sweeps.csv").find("ed rho 0.3 nu 60 seed 1,ed,0.3,60,1,failed") != std::string::npos);
+  r = with_errors(shaker(grid + " --set N=50 --collect --out " + parts));
+  CHECK(r.status == 3);
+  CHECK(r.out.find("is a sweep of another scene") != std::string::npos);
+  // Nothing to draw: said so, and no empty figure is left.
+  CHECK(r.out.find("no grid point has a Gamma_c, so no figure") != std::string::npos);
+  CHECK_FALSE(fs::exists(parts + "/phase_diagram.png"));
+  r = with_errors(shaker(grid + " --collect --out " + parts + "_absent"));
+  CHECK(r.status == 2);
+  CHECK(r.out.find("is not a directory") != std::string::npos);
+  CHECK_FALSE(fs::exists(parts + "_absent"));
+  fs::remove_all(parts);
+}

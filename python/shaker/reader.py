@@ -10,9 +10,57 @@ import os
 import numpy as np
 
 
+_MISSING = {"", "nan", "none", "null"}
+
+
+def _number(cell):
+    try:
+        return float(cell)
+    except ValueError:
+        return None
+
+
 def table(path):
-    """A CSV table shaker wrote, as a numpy structured array with its header's names."""
-    return np.genfromtxt(path, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    """A CSV table shaker wrote, as a numpy structured array (one row or more) with its header's names.
+
+    As strict as the C++ readers: a file that does not end its last line (truncated), a row with another count
+    of cells than the header, or a column of numbers with one cell that is not a number raises ValueError
+    naming the file, line and column. Empty, nan, none and null cells of a numeric column read as NaN; a
+    column of whole numbers reads as integers."""
+    import csv
+
+    with open(path, encoding="utf-8", newline="") as f:
+        text = f.read()
+    if not text:
+        raise ValueError(f"{path}: empty (no header)")
+    if not text.endswith("\n"):
+        raise ValueError(f"{path}: the last line is incomplete (a truncated file?)")
+    rows = list(csv.reader(text.splitlines()))
+    names, body = rows[0], rows[1:]
+    for k, row in enumerate(body, start=2):
+        if len(row) != len(names):
+            raise ValueError(f"{path}: line {k} has {len(row)} cells, the header {len(names)}")
+    columns = []
+    for c, name in enumerate(names):
+        cells = [row[c] for row in body]
+        numbers = [_number(x) for x in cells]
+        present = [x for x in cells if x.strip().lower() not in _MISSING]
+        numeric = [x for x in present if _number(x) is not None]
+        if numeric and len(numeric) < len(present):
+            k = next(i for i, x in enumerate(cells) if x.strip().lower() not in _MISSING and _number(x) is None)
+            raise ValueError(f"{path}: line {k + 2}, column {name}: '{cells[k]}' is not a number "
+                             "(the column's other cells are)")
+        if numeric or not present:
+            values = [np.nan if x.strip().lower() in _MISSING else v for x, v in zip(cells, numbers)]
+            whole = all(x.strip().lstrip("+-").isdigit() for x in present) and len(present) == len(cells)
+            columns.append(np.array(values, dtype=np.int64 if whole and present else float))
+        else:
+            columns.append(np.array(cells, dtype=str))
+    dtype = [(name, col.dtype) for name, col in zip(names, columns)]
+    out = np.empty(len(body), dtype=dtype)
+    for name, col in zip(names, columns):
+        out[name] = col
+    return out
 
 
 def read_run(directory):
@@ -29,8 +77,13 @@ def read_run(directory):
 
 def read_sweep(directory):
     """A sweep: its seeds' tables {seed: structured array} and fits {seed: dict} (directory = its --out)."""
+    seed_dirs = sorted(glob.glob(os.path.join(directory, "seed_*")))
+    if not os.path.isdir(directory):
+        raise FileNotFoundError(f"{directory}: no such directory")
+    if not seed_dirs:
+        raise FileNotFoundError(f"{directory}: no seed_* directories (not a sweep's --out?)")
     sweeps, fits = {}, {}
-    for seed_dir in sorted(glob.glob(os.path.join(directory, "seed_*"))):
+    for seed_dir in seed_dirs:
         seed = int(os.path.basename(seed_dir).split("_")[1])
         if os.path.exists(os.path.join(seed_dir, "sweep.csv")):
             sweeps[seed] = table(os.path.join(seed_dir, "sweep.csv"))
@@ -45,34 +98,68 @@ def read_phase_diagram(directory):
             "json": json.load(open(os.path.join(directory, "phase_diagram.json")))}
 
 
+_PROPERTIES = {"species:S:1:id:I:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3": True,
+               "species:S:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3": False}  # with the id column or not
+
+
 def read_xyz(path, frame=0):
     """One frame of an extended XYZ file shaker wrote (a state, a snapshot, or a trajectory's frame), as a
-    dict of numpy arrays (x, y, z, vx, vy, vz, wx, wy, wz, id) with time, box, radius and the comment's keys."""
+    dict of numpy arrays (x, y, z, vx, vy, vz, wx, wy, wz, id) with time, box, radius and the comment's keys.
+    A file that is not what shaker writes (another Properties layout, a short row, a missing frame, a cell
+    that is not a number) raises ValueError naming the file and line."""
+    if not isinstance(frame, (int, np.integer)) or frame < 0:
+        raise ValueError(f"{path}: frame {frame!r}: allowed: a whole number >= 0")
     with open(path) as f:
         lines = f.read().splitlines()
     start = 0
-    for _ in range(frame):
-        start += int(lines[start]) + 2
-    n = int(lines[start])
+    for k in range(frame + 1):
+        if start >= len(lines):
+            raise ValueError(f"{path}: frame {frame} asked for, the file holds {k}")
+        try:
+            n = int(lines[start])
+        except ValueError:
+            raise ValueError(f"{path}: line {start + 1}: '{lines[start]}' is not a sphere count") from None
+        if n < 1 or start + 2 + n > len(lines):
+            raise ValueError(f"{path}: line {start + 1}: {n} spheres announced, "
+                             f"{max(0, len(lines) - start - 2)} lines follow (a truncated file?)")
+        if k < frame:
+            start += n + 2
     comment = lines[start + 1]
-    rows = [line.split() for line in lines[start + 2:start + 2 + n]]
-    with_id = "id:I:1" in comment
-    numbers = np.array([r[2:] if with_id else r[1:] for r in rows], dtype=float)
+    fields = {}
+    for part in comment.replace('"', " ").split():
+        if "=" in part:
+            key, v = part.split("=", 1)
+            fields[key] = v
+    with_id = _PROPERTIES.get(fields.get("Properties"))
+    if with_id is None:
+        raise ValueError(f"{path}: line {start + 2}: Properties must be one of {', '.join(_PROPERTIES)}")
+    width = 12 if with_id else 11
+    rows = []
+    for k in range(start + 2, start + 2 + n):
+        r = lines[k].split()
+        if len(r) != width:
+            raise ValueError(f"{path}: line {k + 1}: {len(r)} fields, {width} expected")
+        rows.append(r)
+    try:
+        numbers = np.array([r[2:] if with_id else r[1:] for r in rows], dtype=float)
+        ids = np.array([int(r[1]) for r in rows]) if with_id else np.arange(n)
+    except ValueError as e:
+        raise ValueError(f"{path}: frame {frame}: {e}") from None
     out = {name: numbers[:, k] for k, name in
            enumerate(["x", "y", "z", "radius_column", "vx", "vy", "vz", "wx", "wy", "wz"])}
-    out["id"] = np.array([int(r[1]) for r in rows]) if with_id else np.arange(n)
+    out["id"] = ids
+    if sorted(ids.tolist()) != list(range(n)):
+        raise ValueError(f"{path}: frame {frame}: the ids are not 0 .. {n - 1}, each once")
     order = np.argsort(out["id"])
     for key in list(out):
         out[key] = out[key][order]
     out["radius"] = float(out.pop("radius_column")[0])
-    fields = {}
-    for part in comment.replace('"', " ").split():
-        if "=" in part:
-            k, v = part.split("=", 1)
-            fields[k] = v
-    out["time"] = float(fields.get("Time", "nan"))
-    lattice = comment.split('Lattice="')[1].split('"')[0].split()
-    out["box"] = float(lattice[0])
+    try:
+        out["time"] = float(fields.get("Time", "nan"))
+        lattice = comment.split('Lattice="')[1].split('"')[0].split()
+        out["box"] = float(lattice[0])
+    except (IndexError, ValueError):
+        raise ValueError(f"{path}: line {start + 2}: no Lattice=\"...\" box or Time") from None
     out["comment"] = comment
     return out
 
