@@ -101,14 +101,10 @@ int command_sweep(const std::vector<std::string>& args) {
   if (world::rank() != 0) return 0;
   if (!out.empty()) write_sweep_table(out + "/sweeps.csv", plan, outcomes, {"seed"});
   std::cout << std::setprecision(4);
-  int failures = 0;
+  const int failures = report_failures("sweep", plan, outcomes);
   for (size_t k = 0; k < seeds.size(); ++k) {
     const SweepResult& r = outcomes[k].result;
-    if (!outcomes[k].error.empty()) {
-      std::cerr << "shaker sweep: failed: " << plan[k].label << ": " << outcomes[k].error << "\n";
-      ++failures;
-      continue;
-    }
+    if (!outcomes[k].error.empty()) continue;
     std::cout << "seed " << seeds[k] << " (" << r.wall_seconds << " s):\n";
     // Columns as wide as their widest entry: values with errors vary in length.
     std::vector<std::array<std::string, 5>> table = {{"Gamma", "T_H m2/s2", "T_V m2/s2", "kappa", "P0"}};
@@ -133,6 +129,7 @@ int command_sweep(const std::vector<std::string>& args) {
     std::cout << std::right;
     print_transition(r);
   }
+  if (stop_signal() != 0) report_interruption("sweep", outcomes, out);
   return sweep_exit_status("sweep", failures);
 }
 

@@ -286,7 +286,7 @@ int command_phase_diagram(const std::vector<std::string>& args) {
       for (double v : g.values) csv << v << ",";
       csv << g.gamma_c << "," << g.gamma_c_err << "," << g.fits << "," << g.failed << "," << below << "\n";
       std::cout << " ";
-      for (double v : g.values) std::cout << std::setw(9) << v;
+      for (double v : g.values) std::cout << std::setw(9) << exact_value(v);  // 0.3 and 0.3000001 differ
       std::cout << "   " << std::left << std::setw(18) << with_error(g.gamma_c, g.gamma_c_err) << std::right
                 << g.fits << "/" << g.jobs.size()
                 << (below ? "   below the schedule's last Gamma: extrapolated" : "") << "\n";
@@ -302,9 +302,8 @@ int command_phase_diagram(const std::vector<std::string>& args) {
   });
   write_atomically(out + "/phase_diagram.json", [&](std::ostream& f) { f << j.dump(2) << "\n"; });
   const bool plotted = draw_phase_diagram(out, grid, backend, axes);
-  for (size_t k = 0; k < plan.size(); ++k)
-    if (!outcomes[k].error.empty())
-      std::cerr << "shaker phase-diagram: failed: " << plan[k].label << ": " << outcomes[k].error << "\n";
+  report_failures("phase-diagram", plan, outcomes);
+  if (stop_signal() != 0) report_interruption("phase-diagram", outcomes, out);
   if (extrapolated)
     std::cout << extrapolated << " point(s) have Gamma_c below " << lowest
               << ", where the gas had not vanished: extend --gammas to confirm them\n";

@@ -242,15 +242,12 @@ int command_reproduce(const std::vector<std::string>& args) {
   double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (size_t k = 0; k < sweeps.size(); ++k) {
     if (k < plan.size()) plan[k].result = outcomes[k].result;
-    if (!outcomes[k].error.empty())
-      std::cerr << "shaker reproduce: failed: " << sweeps[k].label << ": " << outcomes[k].error << "\n";
   }
+  const int failures = report_failures("reproduce", sweeps, outcomes);
   if (stop_signal() != 0) {
-    int finished = 0, queued = 0;
-    for (const auto& o : outcomes) finished += o.error.empty(), queued += o.error == kNotStartedAfterSignal;
-    std::cerr << "shaker reproduce: " << finished << " of " << outcomes.size() << " sweeps finished, "
-              << queued << " not started; no report written\n";
-    return sweep_exit_status("reproduce", static_cast<int>(outcomes.size()) - finished);
+    report_interruption("reproduce", outcomes, out);
+    std::cerr << "shaker reproduce: no report written\n";
+    return sweep_exit_status("reproduce", failures);
   }
   const std::vector<SweepOutcome> claim_outcomes(outcomes.begin() + static_cast<long>(plan.size()),
                                                  outcomes.end());

@@ -7,7 +7,6 @@
 #include <iomanip>
 #include <iostream>
 #include <iterator>
-#include <iterator>
 #include <mutex>
 #include <sstream>
 
@@ -76,6 +75,7 @@ SweepOutcome unpack(const std::string& bytes) {
   ArchiveReader a(bytes, "sweep result from another rank");
   SweepOutcome o;
   a.get("error", o.error);
+  o.interrupted = o.error == "interrupted" || o.error == kNotStartedAfterSignal;
   std::uint64_t n = 0;
   a.get("points", n);
   o.result.points.resize(n);
@@ -94,18 +94,43 @@ int default_threads_per_rank() {
   return std::max(1, default_jobs() / std::max(1, world::local_size()));
 }
 
-int sweep_exit_status(const std::string& command, int failures) {
-  if (stop_signal() != 0) {
-    if (command == "reproduce")  // its jobs continue themselves (SweepJob::continue_existing)
-      std::cerr
-          << "shaker reproduce: interrupted; the same command run again reads the finished sweeps back, "
-             "resumes the interrupted ones and starts the rest\n";
-    else
-      std::cerr << "shaker " << command << ": interrupted; the sweeps above finished, the interrupted ones "
-                << "continue with shaker resume on the --out directory (or on a sweep's seed_K directory); "
-                << "sweeps that had not started are not resumed, the command run again starts them\n";
-    return 128 + stop_signal();
+void report_interruption(const std::string& command, const std::vector<SweepOutcome>& outcomes,
+                         const std::string& out) {
+  int finished = 0, stopped = 0, queued = 0;
+  for (const auto& o : outcomes) {
+    finished += o.error.empty();
+    queued += o.error == kNotStartedAfterSignal;
+    stopped += o.interrupted && o.error != kNotStartedAfterSignal;
   }
+  std::cerr << "shaker " << command << ": interrupted: " << finished << " of " << outcomes.size()
+            << " sweeps finished, " << stopped << " interrupted, " << queued << " not started; ";
+  if (command == "reproduce")  // its jobs continue themselves (SweepJob::continue_existing)
+    std::cerr
+        << "the same command run again reads the finished sweeps back, resumes the interrupted ones and "
+           "starts the rest\n";
+  else if (stopped > 0 && out.empty())
+    std::cerr << "without --out there is nothing to resume from\n";
+  else if (stopped > 0)
+    std::cerr << "continue the interrupted ones with: shaker resume " << out
+              << (queued ? "; the same command run again starts those not started\n" : "\n");
+  else
+    std::cerr << "the same command run again starts those not started\n";
+}
+
+int report_failures(const std::string& command, const std::vector<SweepJob>& jobs,
+                    const std::vector<SweepOutcome>& outcomes) {
+  int failures = 0;
+  for (size_t k = 0; k < outcomes.size(); ++k) {
+    if (outcomes[k].error.empty()) continue;
+    ++failures;
+    if (!outcomes[k].interrupted)
+      std::cerr << "shaker " << command << ": failed: " << jobs[k].label << ": " << outcomes[k].error << "\n";
+  }
+  return failures;
+}
+
+int sweep_exit_status(const std::string&, int failures) {
+  if (stop_signal() != 0) return 128 + stop_signal();
   return failures == 0 ? 0 : 3;
 }
 
@@ -121,6 +146,25 @@ bool finished_here(const SweepJob& job) {
     throw InputError(job.dir + ": holds a sweep of " + differs +
                      " than this command's; choose another --out");
   return true;
+}
+// One line as a sweep ends: its Gamma_c, why it failed, or that it was interrupted; rank < 0: one rank.
+void print_progress(const SweepJob& job, const SweepOutcome& o, std::chrono::steady_clock::time_point start,
+                    int rank) {
+  std::ostringstream line;
+  double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const CriticalFit& fit = o.result.fit;
+  line << "  [" << std::fixed << std::setprecision(0) << t << " s";
+  if (rank >= 0) line << ", rank " << rank;
+  line << "] " << job.label << ": ";
+  if (o.interrupted)
+    line << "interrupted";
+  else if (!o.error.empty())
+    line << "FAILED: " << o.error;
+  else
+    line << (fit.ok ? "Gamma_c = " : "no Gamma_c fit") << std::setprecision(3)
+         << (fit.ok ? with_error(fit.gamma_c, fit.gamma_c_err) : std::string()) << " ("
+         << std::setprecision(0) << o.result.wall_seconds << " s" << (o.reused ? ", read back" : "") << ")";
+  std::cerr << line.str() << "\n";
 }
 }  // namespace
 
@@ -138,6 +182,7 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
     const SweepJob& job = jobs[k];
     if (stop_signal() != 0) {  // after a signal, the queued sweeps are not started (nor listed one by one)
       outcomes[k].error = kNotStartedAfterSignal;
+      outcomes[k].interrupted = true;
       return;
     }
     bool reused = false;
@@ -155,26 +200,17 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
       // On disk as soon as it is done, by whichever rank or part ran it: a rank killed later loses only
       // its unfinished units.
       if (!job.dir.empty() && !reused) write_sweep(job.dir, job.backend, job.scene, outcomes[k].result);
+    } catch (const RunInterrupted&) {
+      // Its checkpoint is in the sweep's directory; the command's closing line says how to continue.
+      outcomes[k].result = SweepResult{};
+      outcomes[k].error = "interrupted", outcomes[k].interrupted = true;
     } catch (const std::exception& e) {
       outcomes[k].result = SweepResult{};
       outcomes[k].error = e.what();
     }
     if (!progress) return;
     std::lock_guard<std::mutex> lock(print);
-    std::ostringstream line;
-    double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const CriticalFit& fit = outcomes[k].result.fit;
-    line << "  [" << std::fixed << std::setprecision(0) << t << " s";
-    if (ranks > 1) line << ", rank " << rank;
-    line << "] " << job.label << ": ";
-    if (!outcomes[k].error.empty())
-      line << "FAILED: " << outcomes[k].error;
-    else
-      line << (fit.ok ? "Gamma_c = " : "no Gamma_c fit") << std::setprecision(3)
-           << (fit.ok ? with_error(fit.gamma_c, fit.gamma_c_err) : std::string()) << " ("
-           << std::setprecision(0) << outcomes[k].result.wall_seconds << " s" << (reused ? ", read back" : "")
-           << ")";
-    std::cerr << line.str() << "\n";
+    print_progress(job, outcomes[k], start, ranks > 1 ? rank : -1);
   };
   for (size_t k = 0; k < jobs.size(); ++k) {
     if (static_cast<int>(k % ranks) != rank) continue;
@@ -262,7 +298,8 @@ void write_sweep_table(const std::string& path, const std::vector<SweepJob>& job
       std::string error = outcomes[k].error;
       std::replace(error.begin(), error.end(), '"', '\'');
       if (!error.empty()) {
-        out << ",failed,,,,,,,,,,,,,,,,,\"" << error << "\"\n";
+        out << (outcomes[k].interrupted ? ",interrupted" : ",failed") << ",,,,,,,,,,,,,,,,,\"" << error
+            << "\"\n";
         continue;
       }
       if (!f.ok)

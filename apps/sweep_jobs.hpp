@@ -26,9 +26,24 @@ struct SweepJob {
 
 struct SweepOutcome {
   SweepResult result;
-  std::string error;    // empty when the sweep completed
-  bool reused = false;  // read back from its directory (SweepJob::continue_existing), not run here
+  std::string error;         // empty when the sweep completed
+  bool reused = false;       // read back from its directory (SweepJob::continue_existing), not run here
+  bool interrupted = false;  // a signal stopped it (or kept it from starting): not a failure
 };
+
+// The exit status of a command that ran sweeps: 128 + the signal after one (as run exits), else 3 when a
+// sweep failed, 0 when all finished.
+int sweep_exit_status(const std::string& command, int failures);
+// After a signal: how many sweeps finished, were interrupted (they continue with `resume`) and had not
+// started, said once, in place of listing each interrupted one as a failure. `out`: the directory to resume.
+void report_interruption(const std::string& command, const std::vector<SweepOutcome>& outcomes,
+                         const std::string& out);
+// The failed sweeps' messages, one line each; interrupted ones are report_interruption's.
+int report_failures(const std::string& command, const std::vector<SweepJob>& jobs,
+                    const std::vector<SweepOutcome>& outcomes);
+
+// The error of a job that a signal kept from starting.
+inline constexpr const char* kNotStartedAfterSignal = "not started: a signal stopped the sweeps first";
 
 // Runs every job once. With MPI, job k runs on rank k mod size, on `jobs` threads per rank, and rank 0
 // gathers the results. Returns the outcomes in job order on rank 0, an empty vector on the other ranks.
@@ -39,13 +54,6 @@ struct SweepOutcome {
 struct JobArrayPart {
   int index = 0, count = 0;  // count 0: not split
 };
-// The exit status of a sweep command once its table is written: 128 + the signal when a signal stopped it
-// (as run exits; it used to be 3, as for a watchdog), after saying that each interrupted point resumes with
-// shaker resume; else 3 when a sweep failed, 0 when all finished.
-int sweep_exit_status(const std::string& command, int failures);
-
-// The error of a job that a signal kept from starting.
-inline constexpr const char* kNotStartedAfterSignal = "not started: a signal stopped the sweeps first";
 std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int threads, bool progress,
                                          JobArrayPart part = {});
 // How the sweep in job.dir/fit.json differs from the job ("backend ed (not soft)", "another scene

@@ -29,10 +29,10 @@ void put(std::string& line, double v) {
   line.append(buf, ptr);
 }
 
-// Value of KEY=VALUE or KEY="VALUE" in the comment line.
+// Value of KEY=VALUE or KEY="VALUE" in the comment line, whose pairs spaces or tabs separate.
 bool comment_value(const std::string& comment, const std::string& key, std::string& value) {
   auto pos = comment.find(key + "=");
-  while (pos != std::string::npos && pos > 0 && comment[pos - 1] != ' ')
+  while (pos != std::string::npos && pos > 0 && comment[pos - 1] != ' ' && comment[pos - 1] != '\t')
     pos = comment.find(key + "=", pos + 1);
   if (pos == std::string::npos) return false;
   pos += key.size() + 1;
@@ -41,13 +41,15 @@ bool comment_value(const std::string& comment, const std::string& key, std::stri
     if (end == std::string::npos) return false;
     value = comment.substr(pos + 1, end - pos - 1);
   } else {
-    auto end = comment.find(' ', pos);
+    auto end = comment.find_first_of(" \t", pos);
     value = comment.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
   }
   return true;
 }
 
+// As a scene file reads a number: decimal or exponent, an optional leading '+'.
 bool parse_double(std::string_view text, double& v) {
+  if (text.size() > 1 && text[0] == '+' && text[1] != '-' && text[1] != '+') text.remove_prefix(1);
   auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   return ec == std::errc() && ptr == text.data() + text.size() && std::isfinite(v);
 }

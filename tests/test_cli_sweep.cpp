@@ -28,10 +28,35 @@ TEST_CASE("reproduce stopped by SIGINT starts no further sweep and says what fin
   INFO(r.output);
   CHECK(r.status == 130);
   CHECK(r.output.find("sweeps finished, ") != std::string::npos);
-  CHECK(r.output.find(" not started; no report written") != std::string::npos);
+  CHECK(r.output.find(" not started; the same command run again reads the finished sweeps back") !=
+        std::string::npos);
+  CHECK(r.output.find("no report written") != std::string::npos);
+  CHECK(r.output.find("failed: ") == std::string::npos);                   // interrupted is not failed
   CHECK(r.output.find("placing the initial layer") == std::string::npos);  // no queued sweep was begun
   CHECK(r.output.find("FAILED: not started") == std::string::npos);        // nor listed one by one
   CHECK_FALSE(std::filesystem::exists(dir + "/docs/RESULTS.md"));
+}
+
+TEST_CASE("a sweep of two seeds stopped by SIGTERM says so once, with one way to continue", "[cli][sweep]") {
+  const std::string dir = temp("sweep_interrupted");
+  Result r = shell_line("timeout --preserve-status -s TERM 2 " + std::string(SHAKER_BINARY) +
+                        " sweep default --seeds 1,2 --jobs 2 --set N=400 --gammas 2,1.6,1.2,1 --out " + dir);
+  INFO(r.output);
+  CHECK(r.status == 143);
+  // Before: each seed "FAILED", a point-level resume line per seed, then "the sweeps above finished".
+  CHECK(r.output.find("FAILED") == std::string::npos);
+  CHECK(r.output.find("failed: ") == std::string::npos);
+  CHECK(r.output.find("sweeps above finished") == std::string::npos);
+  CHECK(r.output.find("0 of 2 sweeps finished, 2 interrupted, 0 not started; continue the interrupted ones "
+                      "with: shaker resume " +
+                      dir) != std::string::npos);
+  const std::string table = read_file(dir + "/sweeps.csv");
+  CHECK(table.find("soft seed 1,soft,1,interrupted,") != std::string::npos);
+  Result resumed = shell_line(std::string(SHAKER_BINARY) + " resume " + dir);
+  INFO(resumed.output);
+  CHECK(resumed.status == 0);
+  CHECK(read_file(dir + "/sweeps.csv").find("interrupted") == std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("sweep and compare answer bad input with status 2", "[cli][sweep]") {
@@ -134,7 +159,8 @@ TEST_CASE("one command's directory is refused by the others: run, comparison, sw
 TEST_CASE("the plate watchdog at a low frequency names the plate speed and the way out", "[cli]") {
   // A sweep at 50 Hz died at its first point, Gamma = 6, advising only "raise Y or lower dt".
   const Result r = shell(
-      "run default --set N=300 --set nu=50 --set Gamma=6 --set equilibrate_cycles=300 --set average_cycles=10 "
+      "run default --set N=300 --set nu=50 --set Gamma=6 --set equilibrate_cycles=300 --set "
+      "average_cycles=10 "
       "--quiet");
   CHECK(r.status == 3);
   CHECK(r.output.find("with the plate") != std::string::npos);
@@ -142,7 +168,8 @@ TEST_CASE("the plate watchdog at a low frequency names the plate speed and the w
   CHECK(r.output.find("--gammas") != std::string::npos);
 }
 
-TEST_CASE("a sweep shows its progress off a terminal too: each point, or each seed as it ends", "[cli][sweep]") {
+TEST_CASE("a sweep shows its progress off a terminal too: each point, or each seed as it ends",
+          "[cli][sweep]") {
   // Off a terminal it printed nothing until the end (190 s for a short sweep).
   const std::string one = temp("progress_one"), two = temp("progress_two");
   const Result a = shell("sweep tiny --gammas 2,1 --out '" + one + "'");
@@ -154,8 +181,9 @@ TEST_CASE("a sweep shows its progress off a terminal too: each point, or each se
   std::filesystem::remove_all(one), std::filesystem::remove_all(two);
 }
 
-TEST_CASE("reproduce's report states the parameters it ran with, every --set named, and a finished one is kept",
-          "[cli][sweep]") {
+TEST_CASE(
+    "reproduce's report states the parameters it ran with, every --set named, and a finished one is kept",
+    "[cli][sweep]") {
   // It said "N = 2000, the paper's parameters" whatever --set said.
   const std::string dir = temp("report_parameters");
   const Result r = shell("reproduce --quick --jobs 2 --set N=64 --set average_cycles=20 --out '" + dir + "'");

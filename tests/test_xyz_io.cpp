@@ -133,3 +133,30 @@ TEST_CASE("malformed state files give one-line errors with the line number", "[x
   w[1].replace(w[1].find("pbc=\"T T F\""), 11, "pbc=\"F F F\"");
   CHECK(error_of(join(w)).find("f.xyz:2: pbc=\"F F F\"") != std::string::npos);
 }
+
+TEST_CASE("a state file reads as a scene file does: tabs between header pairs, a leading plus", "[xyz]") {
+  Scene s = default_scene({"N=20", "rho=0.3"});
+  const State st = initial_state(s);
+  std::stringstream buffer;
+  write_xyz(buffer, st);
+  std::string text = buffer.str();
+  // A tab before Time= was read as part of the Properties value ("Properties must be ...").
+  const size_t time = text.find(" Time=");
+  REQUIRE(time != std::string::npos);
+  text[time] = '\t';
+  // "+0.0091" is a number in a scene file; it was "not a finite number" in a state file.
+  const size_t row = text.find("\nX 0 ") + 5;
+  REQUIRE(row < text.size());
+  auto plus_at_row = [&](const std::string& t) {  // a stream, not string::insert: GCC 12 warns falsely there
+    std::ostringstream out;
+    out << t.substr(0, row) << '+' << t.substr(row);
+    return out.str();
+  };
+  text = plus_at_row(text);
+  std::istringstream in(text);
+  const State back = read_xyz(in, "edited");
+  CHECK(back.time == st.time);
+  CHECK(back.x[0] == st.x[0]);
+  std::istringstream twice(plus_at_row(text));  // "++": not a number
+  CHECK_THROWS_WITH(read_xyz(twice, "plus twice"), Catch::Contains("not a finite number"));
+}
