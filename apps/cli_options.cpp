@@ -12,19 +12,30 @@
 #include "apps/world.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
+#include "core/scene_warnings.hpp"
 #include "core/xyz_io.hpp"
 
 namespace po = boost::program_options;
 
 namespace shaker {
 
-Scene scene_from_argument(const std::string& path, const std::vector<std::string>& overrides) {
+namespace {
+Scene scene_named(const std::string& path, const std::vector<std::string>& overrides) {
   if (path == "default") return default_scene(overrides);
   // A shipped scene's name, unless a file of that name is here.
   if (!std::filesystem::exists(path))
     for (const auto& shipped : shipped_scenes())
       if (path == shipped.name) return scene_from_text(shipped.text, path + ".ini (shipped)", overrides);
   return load_scene(path, overrides);
+}
+}  // namespace
+
+Scene scene_from_argument(const std::string& path, const std::vector<std::string>& overrides) {
+  Scene scene = scene_named(path, overrides);
+  if (world::rank() == 0)
+    for (const std::string& warning : scene_warnings(scene))
+      std::cerr << "shaker: warning: " << warning << "\n";
+  return scene;
 }
 
 std::string shipped_scene_names() {

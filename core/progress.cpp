@@ -18,8 +18,12 @@ ProgressLine::ProgressLine(bool enabled, double cycle_seconds, double plain_ever
 void ProgressLine::update(double t, double t_end, double gamma, const Counters& counters) {
   if (!enabled_) return;
   auto now = std::chrono::steady_clock::now();
-  if (start_t_ < 0) start_t_ = t, start_counters_ = counters;
+  if (start_t_ < 0) {  // rates are measured from the first update, not from the construction before setup
+    start_t_ = t, start_counters_ = counters, start_ = now;
+    return;
+  }
   if (std::chrono::duration<double>(now - last_).count() < (terminal_ ? 0.5 : plain_every_)) return;
+  if (t <= start_t_) return;  // nothing to measure a rate over yet ("0 particle-steps/s  ETA 0 s")
   last_ = now;
   double wall = std::max(std::chrono::duration<double>(now - start_).count(), 1e-9);
   std::string rates;

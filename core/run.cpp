@@ -221,6 +221,14 @@ struct RunLoop {
               " (slot " + std::to_string(next_slot) + " of " + std::to_string(K) + ")";
     return "interrupted " + where + "; continue with: shaker resume " + options.out_dir;
   }
+  // The finished run's state for resume --more-cycles, with the whole run's wall time, so that an
+  // extension's rate counts every step it reports.
+  void save_for_extension(double wall_seconds) {
+    const double saved = wall_before;
+    wall_before = wall_seconds;
+    checkpoint(kExtendFile);
+    wall_before = saved;
+  }
   // A stop between two slots of a cycle: checkpoint there (next_slot and the partial cycle set) and leave.
   [[noreturn]] void stop_here(ProgressLine& progress) {
     if (!options.out_dir.empty()) {
@@ -364,7 +372,7 @@ struct RunLoop {
     if (!options.out_dir.empty()) {
       // The finished run's complete state, before summary.json marks the directory complete: what
       // resume --more-cycles continues from.
-      if (options.extendable && !options.trace_positions) checkpoint(kExtendFile);
+      if (options.extendable && !options.trace_positions) save_for_extension(r.wall_seconds);
       write_outputs(options.out_dir, backend, scene, r, obs, phases, rows, options);
       std::filesystem::remove(options.out_dir + "/" + kCheckpointFile);
     }

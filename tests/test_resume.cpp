@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -128,6 +129,7 @@ TEST_CASE("resume --more-cycles extends a finished run as if the cycles had been
     for (auto& arg : shorter)
       if (arg == "average_cycles=60") arg = "average_cycles=40";
     REQUIRE(wait_for(spawn(shorter)) == 0);
+    const double first_wall = nlohmann::json::parse(read_file(dir + "/summary.json"))["wall_seconds"];
     CHECK(read_file(dir + "/observables.csv") != read_file(reference + "/observables.csv"));
     CHECK(wait_for(spawn({"resume", dir, "--quiet"})) == 2);  // complete: nothing to resume
     CHECK(wait_for(spawn({"resume", dir, "--quiet", "--more-cycles", "0"})) == 2);
@@ -141,6 +143,9 @@ TEST_CASE("resume --more-cycles extends a finished run as if the cycles had been
     CHECK(read_file(dir + "/phase_resolved.csv") == read_file(reference + "/phase_resolved.csv"));
     CHECK(comparable_summary(dir) == comparable_summary(reference));
     CHECK_FALSE(fs::exists(dir + "/checkpoint.bin"));
+    // The wall time and the rates cover the whole run, as its step counts do (an extension's rate was its
+    // own wall time over the whole run's steps: 5x too fast).
+    CHECK(nlohmann::json::parse(read_file(dir + "/summary.json"))["wall_seconds"].get<double>() > first_wall);
   }
   // An unfinished run is finished first, not extended.
   const std::string unfinished = temp("extend_unfinished");

@@ -10,6 +10,7 @@
 #include "apps/shipped_scenes.hpp"
 #include "core/error.hpp"
 #include "core/scene.hpp"
+#include "core/scene_warnings.hpp"
 #include "core/spring_dashpot.hpp"
 
 using namespace shaker;
@@ -219,4 +220,20 @@ TEST_CASE("every shipped scene file parses", "[scene]") {
     ++count;
   }
   CHECK(count >= 5);
+}
+
+TEST_CASE("scenes that are surely mistakes are warned about with their numbers", "[scene]") {
+  CHECK(scene_warnings(default_scene()).empty());
+  CHECK(scene_warnings(default_scene({"protocol=ramp", "tau=1000"})).empty());  // the paper's ramp
+  const auto metres = scene_warnings(default_scene({"R=0.595"}));
+  REQUIRE(metres.size() == 1);
+  CHECK_THAT(metres[0], Catch::Contains("R = 0.595 m: spheres 1.19 m across") &&
+                            Catch::Contains("R is in metres (the paper's: R = 0.595e-3)"));
+  // tau = 1 s reaches Gamma = 0 before the 100 equilibration cycles end (1.43 s at 70 Hz).
+  const auto ramp = scene_warnings(default_scene({"protocol=ramp", "tau=1"}));
+  REQUIRE(ramp.size() == 1);
+  CHECK_THAT(ramp[0], Catch::Contains("reaches Gamma = 0 at t = 1 s") &&
+                          Catch::Contains("before the averaging starts at t = 1.42857 s"));
+  // A hold long enough keeps the ramp going past the start of the averaging.
+  CHECK(scene_warnings(default_scene({"protocol=ramp", "tau=1", "ramp_hold_cycles=100"})).empty());
 }

@@ -105,3 +105,26 @@ def test_ctrl_c_stops_run_after_its_checkpoint(tmp_path):
     assert not os.path.exists(os.path.join(out, "summary.json"))
     # Python's own handler is back.
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_fuzzed_scene_overrides_give_input_errors_only():
+    """Random keys and values through Scene and run, as the C++ fuzz drives --set: a scene or InputError."""
+    import random
+
+    rng = random.Random(20261222)
+    keys = [k for k, _ in shaker.keys()] if isinstance(shaker.keys(), list) else list(shaker.keys())
+    values = ["0", "-1", "1e300", "nan", "inf", "0x1", "+0.5", "1e-320", "abc", "", " 2", "true", "none",
+              "ramp", "1:2", "6:200, 2:200", "\u00e9", "1,2", "0.3", "100"]
+    built = refused = 0
+    for _ in range(400):
+        overrides = {rng.choice(keys): rng.choice(values) for _ in range(rng.randrange(1, 3))}
+        overrides.update({"N": "30", "equilibrate_cycles": "0", "average_cycles": "1"})
+        try:
+            s = shaker.Scene("default", overrides)
+        except shaker.InputError as e:
+            assert str(e) and "\n" not in str(e)  # one line
+            refused += 1
+            continue
+        built += 1
+        assert s.N == 30
+    assert built > 20 and refused > 100
