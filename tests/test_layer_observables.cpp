@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/cell_grid.hpp"
+#include "core/initial_state.hpp"
 #include "core/layer_observer.hpp"
 #include "core/observers.hpp"
 #include "helpers.hpp"
@@ -133,4 +135,88 @@ TEST_CASE("block error: the spread of the block means with the n - 1 divisor, ov
   Estimate e = block_average(series, 10);
   CHECK(e.value == Approx(5.5).epsilon(1e-14));
   CHECK(e.error == Approx(std::sqrt(55.0 / 6 / 10)).epsilon(1e-12));
+}
+
+namespace {
+// The hexagonal fraction by its definition (docs/MODEL.md), written again by brute force: every pair by
+// minimum image, bonds closer than 2.5 R, psi_6 = sum exp(6 i theta) by atan2, hexagonal when a sphere has at
+// least 4 bonds and |psi_6| / bonds > 0.7.
+double hexagonal_by_brute_force(const State& s) {
+  int hexagonal = 0;
+  for (int i = 0; i < s.size(); ++i) {
+    double re = 0, im = 0;
+    int bonds = 0;
+    for (int j = 0; j < s.size(); ++j) {
+      if (j == i) continue;
+      const double dx = minimum_image(s.x[j] - s.x[i], s.box), dy = minimum_image(s.y[j] - s.y[i], s.box);
+      if (dx * dx + dy * dy >= 6.25 * s.radius * s.radius) continue;
+      const double theta = std::atan2(dy, dx);
+      re += std::cos(6 * theta), im += std::sin(6 * theta), ++bonds;
+    }
+    hexagonal += bonds >= 4 && std::hypot(re, im) / bonds > 0.7;
+  }
+  return static_cast<double>(hexagonal) / s.size();
+}
+
+// A periodic lattice filling the box: `columns` spheres a row at spacing a = L / columns, `rows` rows L /
+// rows apart, every other row shifted by a/2 when `triangular`; the scene's rho is set so that its box is L.
+struct Lattice {
+  Scene scene;
+  State state;
+};
+Lattice periodic_lattice(int columns, int rows, double spacing_over_R, bool triangular) {
+  Lattice l;
+  Scene& s = l.scene;
+  s.N = columns * rows;
+  const double L = columns * spacing_over_R * s.R;
+  s.rho = s.N * std::numbers::pi * s.R * s.R / (L * L);
+  l.state = test::empty_state(s);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < columns; ++c) {
+      const int i = r * columns + c;
+      l.state.x[i] = (c + (triangular && r % 2 ? 0.5 : 0.0)) * L / columns;
+      l.state.y[i] = (r + 0.5) * L / rows;
+      l.state.z[i] = s.R;
+    }
+  return l;
+}
+}  // namespace
+
+TEST_CASE(
+    "the hexagonal fraction on whole layers: triangular, square, random and defective, against brute force",
+    "[observers][layer]") {
+  // 20 columns and 24 rows: rows 0.83 of a spacing apart, 4% short of the ideal 0.866 (no square box holds a
+  // perfect triangular lattice), so every sphere has its six bonds within 4 degrees of 60: |psi_6| near 1.
+  Lattice tri = periodic_lattice(20, 24, 2.1, true);
+  LayerObserver obs_tri(tri.scene);
+  CHECK(obs_tri.sample(tri.state, 0, 0, true).hexagonal == 1.0);
+  CHECK(hexagonal_by_brute_force(tri.state) == 1.0);
+  // A square lattice at 2.1 R: four bonds at right angles (the diagonals at 2.97 R are out of reach), psi_6 =
+  // 0.
+  Lattice sq = periodic_lattice(20, 20, 2.1, false);
+  LayerObserver obs_sq(sq.scene);
+  CHECK(obs_sq.sample(sq.state, 0, 0, true).hexagonal == 0.0);
+  // A square lattice at 1.7 R reaches its diagonals (2.4 R): 8 bonds, psi_6 = 4 - 4 cancels again.
+  Lattice dense_sq = periodic_lattice(20, 20, 1.7, false);
+  LayerObserver obs_dense(dense_sq.scene);
+  CHECK(obs_dense.sample(dense_sq.state, 0, 0, true).hexagonal == hexagonal_by_brute_force(dense_sq.state));
+  // Defects: a row shifted by a quarter spacing (a stacking fault) and a sphere moved into a hole.
+  Lattice faulty = periodic_lattice(20, 24, 2.1, true);
+  for (int c = 0; c < 20; ++c) faulty.state.x[10 * 20 + c] += 0.25 * 2.1 * faulty.scene.R;
+  faulty.state.x[5 * 20 + 7] += 0.5 * 2.1 * faulty.scene.R,
+      faulty.state.y[5 * 20 + 7] += 0.29 * 2.1 * faulty.scene.R;
+  LayerObserver obs_faulty(faulty.scene);
+  const double faulty_fraction = obs_faulty.sample(faulty.state, 0, 0, true).hexagonal;
+  CHECK(faulty_fraction == hexagonal_by_brute_force(faulty.state));
+  CHECK(faulty_fraction < 1.0);
+  CHECK(faulty_fraction > 0.8);  // the fault spoils its own rows and neighbours, not the layer
+  // A random layer at the paper's filling fraction (sequential addition), several seeds.
+  for (int seed : {1, 2, 3}) {
+    Scene s;
+    s.N = 600, s.seed = static_cast<std::uint64_t>(seed);
+    const State st = initial_state(s);
+    LayerObserver obs(s);
+    INFO("seed " << seed);
+    CHECK(obs.sample(st, 0, 0, true).hexagonal == hexagonal_by_brute_force(st));
+  }
 }

@@ -47,6 +47,67 @@ TEST_CASE("an impact too fast for the stiffness stops the run with a diagnostic,
   CHECK_THROWS_WITH(b.advance_to(0.01), Catch::Contains("overlap") && Catch::Contains("sphere 0"));
 }
 
+TEST_CASE("the overlap watchdog fires just past half a radius, pair and plate, and not just below",
+          "[soft][hard]") {
+  // Its threshold is 0.5 R (soft_engine.cpp). Speeds from the closed form's peak overlap per unit speed put
+  // the peak at 0.47 R and 0.53 R: a threshold moved to R, or to 0.4 R, fails one side.
+  Scene s = free_scene(2);
+  s.gamma_s = 0;
+  const double pair_per_speed = normal_law(s, ContactGeometry::pair).max_overlap_per_speed();
+  for (double peak : {0.47, 0.53}) {
+    INFO("pair, peak overlap " << peak << " R");
+    SoftSphereBackend b(s, head_on(s, peak * s.R / pair_per_speed));
+    if (peak < 0.5) {
+      REQUIRE_NOTHROW(b.advance_to(0.01));
+      CHECK(b.counters()["deepest_overlap_over_R"] == Approx(peak).epsilon(0.01));
+    } else {
+      CHECK_THROWS_WITH(b.advance_to(0.01), Catch::Contains("overlap"));
+    }
+  }
+  // A sphere driven into a still plate (Gamma = 0, no gravity), centre one R and a hair above it.
+  Scene p = free_scene(1);
+  p.gamma_s = 0;
+  p.plate = true;
+  const double wall_per_speed = normal_law(p, ContactGeometry::wall).max_overlap_per_speed();
+  for (double peak : {0.47, 0.53}) {
+    INFO("plate, peak overlap " << peak << " R");
+    State st = empty_state(p);
+    st.x[0] = st.y[0] = 0.5 * st.box;
+    st.z[0] = 1.01 * p.R;
+    st.vz[0] = -peak * p.R / wall_per_speed;
+    SoftSphereBackend b(p, st);
+    if (peak < 0.5) {
+      REQUIRE_NOTHROW(b.advance_to(0.01));
+      CHECK(b.state().vz[0] > 0);  // through the contact's deepest point and back out
+    } else {
+      CHECK_THROWS_WITH(b.advance_to(0.01), Catch::Contains("overlap"));
+    }
+  }
+}
+
+TEST_CASE("the step actually used never exceeds the one requested, and fits the sample interval whole",
+          "[soft]") {
+  // fitted_time_step shrinks the step so that a whole number fits a sample interval; a rounding the other way
+  // would lengthen it past the stability analysis. Over frequencies, sample counts and requested steps:
+  int checked = 0;
+  for (double nu : {7.0, 30.0, 70.0, 333.0, 1000.0})
+    for (int k : {1, 3, 20, 97})
+      for (double fraction : {10.0, 33.0, 50.0, 200.0}) {
+        Scene s;
+        s.nu = nu, s.samples_per_cycle = k, s.dt_fraction = fraction;
+        const double requested = time_step(s), used = SoftSphereBackend::fitted_time_step(s);
+        const double interval = 1.0 / (nu * k), steps = interval / used;
+        INFO("nu " << nu << " K " << k << " t_c/" << fraction);
+        CHECK(used <= requested);
+        CHECK(std::abs(steps - std::round(steps)) < 1e-9 * steps);
+        // The fewest whole steps that keep it at or below the request: one fewer would be too long.
+        const double m = std::round(steps);
+        CHECK((m == 1 || interval / (m - 1) > requested));
+        ++checked;
+      }
+  CHECK(checked == 80);
+}
+
 TEST_CASE("an unstable time step is refused, and a blown-up integration is caught", "[soft][hard]") {
   // The scene loader refuses dt beyond the limit (test_scene). A backend given one anyway must not hand back
   // garbage: a layer resting on the plate with a step 8x the limit (omega dt = 4.3 for the plate contact,

@@ -11,6 +11,7 @@
 
 #include "apps/backend_registry.hpp"
 #include "apps/sweep_jobs.hpp"
+#include "core/drive.hpp"
 #include "core/fit.hpp"
 #include "core/initial_state.hpp"
 #include "core/json_records.hpp"
@@ -230,4 +231,74 @@ TEST_CASE("Gamma_c over seeds: the scatter or the fits' own errors, whichever is
   CHECK(one.gamma_c == 0.7);
   CHECK(one.gamma_c_err == 0.02);
   CHECK(std::isnan(combine_fits({fit(1, 1, false)}).gamma_c));
+}
+
+namespace {
+// A layer whose horizontal temperature is a known function of the drive: T_H = B (Gamma(t) - Gamma_c) above
+// Gamma_c and 0 below, integrated over time by Simpson's rule on the scene's own drive envelope (fine enough
+// that its error is far below what the test resolves). No dynamics: the positions stay the initial ones.
+class ScriptedTemperatureBackend final : public Backend {
+ public:
+  static constexpr double B = 0.01, gamma_c = 0.8;
+  ScriptedTemperatureBackend(const Scene& s, const State& initial)
+      : drive_(s), n_(initial.size()), state_(initial) {}
+  std::string name() const override { return "scripted"; }
+  void advance_to(double t) override {
+    const int pieces = 256;
+    const double h = (t - state_.time) / pieces;
+    for (int k = 0; k < pieces; ++k) {
+      const double a = state_.time + k * h;
+      const double f0 = temperature(a), f1 = temperature(a + 0.5 * h), f2 = temperature(a + h);
+      integral_ += h / 6 * (f0 + 4 * f1 + f2);
+      square_ += h / 6 * (f0 * f0 + 4 * f1 * f1 + f2 * f2);
+    }
+    state_.time = t;
+  }
+  double time() const override { return state_.time; }
+  const State& state() override { return state_; }
+  KineticIntegrals kinetic_integrals() const override {
+    KineticIntegrals k;
+    k.horizontal_square = n_ * integral_;  // T_H = horizontal_square / sphere-seconds
+    k.vertical_square = k.gas_vertical_square = n_ * integral_;
+    k.horizontal_fourth = n_ * square_;
+    return k;
+  }
+  Counters counters() const override { return {{"steps", 0.0}}; }
+  std::string work_unit() const override { return "steps"; }
+  void save(ArchiveWriter&) const override {}
+  void load(ArchiveReader&) override {}
+
+ private:
+  double temperature(double t) const {
+    const double g = drive_.gamma(t);
+    return g > gamma_c ? B * (g - gamma_c) : 0.0;
+  }
+  Drive drive_;
+  int n_;
+  State state_;
+  double integral_ = 0, square_ = 0;
+};
+}  // namespace
+
+TEST_CASE("a ramp's Gamma_c on a layer whose T_H is a known function of Gamma(t) is that function's",
+          "[sweep]") {
+  // The Gamma a window's average belongs to is the one at its middle, which for a linear ramp is the window's
+  // time average: the fit then returns Gamma_c exactly. Assigning the window's end instead shifts it by half
+  // a window's fall, 2/10 x (5/70)/2 = 0.0071 here, seventy times the tolerance.
+  Scene s = default_scene({"N=50", "equilibrate_cycles=10", "average_cycles=5", "Gamma=2", "tau=10"});
+  SweepOptions o;
+  o.mode = SweepMode::ramp;
+  o.gamma_min = 0.5;
+  const BackendFactory scripted = [](const Scene& scene, const State& initial) -> std::unique_ptr<Backend> {
+    return std::make_unique<ScriptedTemperatureBackend>(scene, initial);
+  };
+  SweepResult r = run_sweep(scripted, s, initial_state(s), o);
+  REQUIRE(r.points.size() > 80);
+  for (const auto& p : r.points) {
+    INFO("Gamma " << p.gamma);
+    const double expected = std::max(0.0, ScriptedTemperatureBackend::B * (p.gamma - 0.8));
+    if (p.gamma > 0.82) CHECK(p.run.T_H.value == Approx(expected).epsilon(1e-6));
+  }
+  REQUIRE(r.fit.ok);
+  CHECK(r.fit.gamma_c == Approx(ScriptedTemperatureBackend::gamma_c).margin(1e-4));
 }
