@@ -310,3 +310,65 @@ TEST_CASE("every overlapping pair is in the neighbour list at every step of a ho
   CHECK(b.counters()["neighbour_rebuilds"] > 50);
   CHECK(mismatches == 0);
 }
+
+namespace {
+// Steps `b` one step at a time and counts, at every step, the overlapping pairs a brute-force search of the
+// state finds against the pairs the backend evaluated in contact: returns the steps where they differ.
+int list_misses(SoftSphereBackend& b, double radius, int steps, int& contacts_seen) {
+  const double h = b.time_step();
+  const double t0 = b.time();
+  double counted_before = b.counters()["pair_contact_steps"];
+  int mismatches = 0;
+  for (int k = 1; k <= steps; ++k) {
+    b.advance_to(t0 + k * h);
+    const double counted = b.counters()["pair_contact_steps"];
+    const State& q = b.state();
+    int brute = 0;
+    for (int i = 0; i < q.size(); ++i)
+      for (int j = i + 1; j < q.size(); ++j) brute += distance(q, i, j) < 2 * radius;
+    mismatches += brute != static_cast<int>(counted - counted_before);
+    contacts_seen += brute;
+    counted_before = counted;
+  }
+  return mismatches;
+}
+}  // namespace
+
+TEST_CASE("the neighbour list keeps up with fast vertical motion and with one sphere moving alone",
+          "[soft]") {
+  // Vertical: 64 pairs, each a sphere 4 R above another and 0.6 R aside, closing at up to 1.5 m/s along z
+  // and bouncing apart the same way: the pairs meet through dz alone (a displacement test that forgot dz
+  // would not rebuild the list in time).
+  Scene v = free_scene(128, 0.05);
+  v.gamma_s = 0;
+  State bob = empty_state(v);
+  const double cell = bob.box / 8;
+  for (int k = 0; k < 64; ++k) {
+    const double x = (k % 8 + 0.5) * cell, y = (k / 8 + 0.5) * cell, speed = 0.5 + k / 64.0;
+    bob.x[2 * k] = x, bob.y[2 * k] = y, bob.z[2 * k] = 10 * v.R, bob.vz[2 * k] = 0.5 * speed;
+    bob.x[2 * k + 1] = x + 0.6 * v.R, bob.y[2 * k + 1] = y, bob.z[2 * k + 1] = 14 * v.R;
+    bob.vz[2 * k + 1] = -0.5 * speed;
+  }
+  {
+    SoftSphereBackend b(v, bob);
+    int contacts = 0;
+    CHECK(list_misses(b, v.R, 2000, contacts) == 0);
+    CHECK(contacts > 300);
+    CHECK(b.counters()["neighbour_rebuilds"] > 10);
+  }
+  Scene s = free_scene(150, 0.55);
+  s.layout = InitialLayout::lattice;
+  s.gamma_s = 0;
+  // Alone: a still lattice and one sphere shot through it at 1 m/s; it alone crosses the skin (a rebuild
+  // waiting for many spheres, or for the mean displacement, would let it pass through its neighbours).
+  State lone = initial_state(s);
+  for (int i = 0; i < lone.size(); ++i) lone.vx[i] = lone.vy[i] = lone.vz[i] = 0;
+  lone.vx[0] = 0.8, lone.vy[0] = 0.6;
+  {
+    SoftSphereBackend b(s, lone);
+    int contacts = 0;
+    CHECK(list_misses(b, s.R, 2000, contacts) == 0);
+    CHECK(contacts > 20);
+    CHECK(b.counters()["neighbour_rebuilds"] > 5);
+  }
+}
