@@ -94,7 +94,8 @@ std::string run_summary_json(const RunSummary& r, const std::string& backend) {
   nlohmann::json j = {{"backend", backend}, {"samples", r.samples}};
   for (const RunField& f : run_fields())
     if (f.json) j[f.json] = f.value(r);
-  for (auto& [k, v] : r.counters) j[k] = v;
+  const nlohmann::json counters = counters_json(r.counters);  // counts as integers, as in summary.json
+  for (auto& [k, v] : counters.items()) j[k] = v;
   for (const auto& [rate, value] : measured_rates(r.counters, r.wall_seconds)) j["speed"][rate.json] = value;
   return j.dump(2);
 }

@@ -29,6 +29,9 @@ def test_run_gives_the_cli_summary_bit_for_bit(backend):
     from_cli = json.loads(cli("run", "default", "--backend", backend, *SMALL_SET, "--json", "--quiet"))
     assert without_times(from_python) == without_times(from_cli)
     assert from_python["T_H"] > 0
+    # Counts are integers in --json and run() as in summary.json (they were floats: 3060.0).
+    count = "steps" if backend == "soft" else "events"
+    assert isinstance(from_cli[count], int) and isinstance(from_python[count], int)
 
 
 def states_equal(a, b):
