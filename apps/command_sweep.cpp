@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -56,6 +57,18 @@ void print_transition(const SweepResult& r) {
 }
 }  // namespace
 
+namespace {
+// An interrupted sweep is continued (shaker resume), not started over in its directory.
+void refuse_unfinished_sweeps(const std::string& out, const std::vector<long long>& seeds) {
+  for (long long seed : seeds)
+    if (const std::string c = out + "/seed_" + std::to_string(seed) + "/" + kSweepCheckpointFile;
+        !out.empty() && std::filesystem::exists(c))
+      throw InputError("--out " + out + ": holds an unfinished sweep (" + c +
+                       "); continue it with shaker resume " + out + " or choose another directory");
+}
+
+}  // namespace
+
 int command_sweep(const std::vector<std::string>& args) {
   po::options_description desc("shaker sweep options");
   add_scene_options(desc);
@@ -95,6 +108,7 @@ int command_sweep(const std::vector<std::string>& args) {
                      ": the up_ramp rises to the scene's Gamma = " + exact_value(scene.Gamma) +
                      ", so allowed range [0, " + exact_value(scene.Gamma) + ")");
   refuse_other_outputs(out, "sweep");
+  refuse_unfinished_sweeps(out, seeds);
   DirectoryLock lock;  // rank 0's: the other ranks write their seeds into it by design
   if (!out.empty() && world::rank() == 0) lock = DirectoryLock(out, "--out");
   auto outcomes = run_sweep_jobs(plan, jobs, seeds.size() > 1);

@@ -207,6 +207,10 @@ std::vector<SweepOutcome> run_sweep_jobs(const std::vector<SweepJob>& jobs, int 
     } catch (const std::exception& e) {
       outcomes[k].result = SweepResult{};
       outcomes[k].error = e.what();
+      // A failed sweep cannot be resumed into anything but the same failure: its checkpoint goes, and a
+      // fresh sweep there replaces its points (run_sweep).
+      if (!job.options.out_dir.empty())
+        std::filesystem::remove(job.options.out_dir + "/" + kSweepCheckpointFile);
     }
     if (!progress) return;
     std::lock_guard<std::mutex> lock(print);

@@ -305,6 +305,14 @@ void analyse_sweep(SweepResult& result) {
 
 SweepResult run_sweep(const BackendFactory& make, const Scene& base, const State& initial,
                       const SweepOptions& o) {
+  // A fresh sweep in a directory an earlier attempt left without a checkpoint (it failed, or was killed
+  // before its first): that attempt's point directories go, so that none stands beside the new points.
+  namespace fs = std::filesystem;
+  if (!o.out_dir.empty() && fs::is_directory(o.out_dir) &&
+      !fs::exists(o.out_dir + "/" + kSweepCheckpointFile))
+    for (const auto& entry : fs::directory_iterator(o.out_dir))
+      if (entry.is_directory() && entry.path().filename().string().rfind("point_", 0) == 0)
+        fs::remove_all(entry.path());
   SweepProgress progress;
   progress.state = initial;
   // Begin at a quarter cycle, where the plate height is zero whatever the amplitude.

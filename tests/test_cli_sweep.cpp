@@ -199,3 +199,32 @@ TEST_CASE(
   CHECK(read_file(dir + "/docs/RESULTS.md") == report);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE(
+    "a sweep run again where one failed leaves none of the failed points, and an interrupted one is kept",
+    "[cli][sweep]") {
+  const std::string dir = temp("sweep_again");
+  // At 50 Hz the default schedule's Gamma = 6 overloads the contact: the sweep fails at its first point.
+  Result failed =
+      shell_line(std::string(SHAKER_BINARY) + " sweep default --set nu=50 --set N=200 --out " + dir);
+  INFO(failed.output);
+  REQUIRE(std::filesystem::exists(dir + "/seed_1/point_00_Gamma_6.000"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/seed_1/sweep_checkpoint.bin"));  // nothing to resume into
+  Result again =
+      shell_line(std::string(SHAKER_BINARY) + " sweep default --set nu=50 --set N=200 --gammas 2,1.5 " +
+                 "--set equilibrate_cycles=5 --set average_cycles=5 --out " + dir);
+  INFO(again.output);
+  CHECK(again.status == 0);
+  CHECK_FALSE(std::filesystem::exists(dir + "/seed_1/point_00_Gamma_6.000"));
+  CHECK(std::filesystem::exists(dir + "/seed_1/point_01_Gamma_1.500"));
+  std::filesystem::remove_all(dir);
+  // An interrupted sweep is not started over: sweep refuses its directory and names resume.
+  Result stopped = shell_line("timeout --preserve-status -s TERM 1.5 " + std::string(SHAKER_BINARY) +
+                              " sweep default --set N=400 --out " + dir);
+  REQUIRE(stopped.status == 143);
+  Result refused = shell_line(std::string(SHAKER_BINARY) + " sweep default --set N=400 --out " + dir);
+  CHECK(refused.status == 2);
+  CHECK(refused.output.find("holds an unfinished sweep") != std::string::npos);
+  CHECK(refused.output.find("shaker resume " + dir) != std::string::npos);
+  std::filesystem::remove_all(dir);
+}
