@@ -317,6 +317,18 @@ void write_sweep_table(const std::string& path, const std::vector<SweepJob>& job
   });
 }
 
+namespace {
+// A sweep's --out holds its seed_K directories itself (a phase diagram's and a reproduction's one level
+// down); its sweeps.csv may be missing, as after an MPI run killed before rank 0 wrote it.
+bool holds_seed_directories(const std::string& dir) {
+  namespace fs = std::filesystem;
+  return std::any_of(fs::directory_iterator(dir), fs::directory_iterator(), [](const auto& e) {
+    return e.is_directory() && e.path().filename().string().rfind("seed_", 0) == 0;
+  });
+}
+
+}  // namespace
+
 int resume_sweep_directory(const std::string& dir, int threads) {
   namespace fs = std::filesystem;
   std::vector<std::string> sweeps;
@@ -365,7 +377,7 @@ int resume_sweep_directory(const std::string& dir, int threads) {
     failures += !outcomes[k].error.empty();
   }
   // A sweep's --out: its table again, over every seed.
-  if (!one_sweep && fs::exists(dir + "/sweeps.csv") && !fs::exists(dir + "/phase_diagram.csv") &&
+  if (!one_sweep && holds_seed_directories(dir) && !fs::exists(dir + "/phase_diagram.csv") &&
       !fs::exists(dir + "/docs")) {
     std::vector<SweepJob> table;
     std::vector<SweepOutcome> rows;

@@ -52,10 +52,14 @@ TEST_CASE("a sweep of two seeds stopped by SIGTERM says so once, with one way to
                       dir) != std::string::npos);
   const std::string table = read_file(dir + "/sweeps.csv");
   CHECK(table.find("soft seed 1,soft,1,interrupted,") != std::string::npos);
+  // Under MPI a killed run leaves no sweeps.csv (rank 0 writes it at the end): resume writes it all the same.
+  std::filesystem::remove(dir + "/sweeps.csv");
   Result resumed = shell_line(std::string(SHAKER_BINARY) + " resume " + dir);
   INFO(resumed.output);
   CHECK(resumed.status == 0);
+  REQUIRE(std::filesystem::exists(dir + "/sweeps.csv"));
   CHECK(read_file(dir + "/sweeps.csv").find("interrupted") == std::string::npos);
+  CHECK(read_file(dir + "/sweeps.csv").find("soft seed 2,soft,2,ok,") != std::string::npos);
   std::filesystem::remove_all(dir);
 }
 
