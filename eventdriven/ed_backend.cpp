@@ -11,10 +11,6 @@
 
 namespace shaker {
 
-namespace {
-constexpr double kInf = INFINITY;
-}  // namespace
-
 EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
     : scene_(scene),
       drive_(scene),

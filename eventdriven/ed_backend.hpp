@@ -27,6 +27,9 @@
 
 namespace shaker {
 
+// The time of an event that never comes, and the end of a no-contact window that never opened.
+inline constexpr double kInf = INFINITY;
+
 class EventDrivenBackend final : public Backend {
  public:
   EventDrivenBackend(const Scene& scene, const State& initial);

@@ -10,10 +10,6 @@
 
 namespace shaker {
 
-namespace {
-constexpr double kInf = INFINITY;
-}  // namespace
-
 void EventDrivenBackend::do_pair(int i, int j) {
   update(i, now_);
   update(j, now_);

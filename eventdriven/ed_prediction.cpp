@@ -11,10 +11,6 @@
 
 namespace shaker {
 
-namespace {
-constexpr double kInf = INFINITY;
-}  // namespace
-
 double EventDrivenBackend::plate_event(int i, Kind& kind, double band_entry) const {
   kind = Kind::none;
   if (!scene_.plate) return kInf;

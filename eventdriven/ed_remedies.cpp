@@ -9,10 +9,6 @@
 
 namespace shaker {
 
-namespace {
-constexpr double kInf = INFINITY;
-}  // namespace
-
 bool EventDrivenBackend::within_tc_window(int i, int j) {
   if (!tc_elastic(now_, last_collision_[i], last_collision_[j], tc_)) return false;
   ++counts_.remedy_tc_elastic;
