@@ -139,6 +139,10 @@ State placeholder_state(const Scene& scene, double time) {
 
 void validate_state(const State& s, const Scene& scene, const std::string& name, bool lines) {
   auto fail = [&](const std::string& why) { throw InputError(name + ": " + why); };
+  // A sphere as a message names it: with its line when the state is a file (two header lines first).
+  auto sphere = [&](int i) {
+    return "sphere " + std::to_string(i) + (lines ? " (line " + std::to_string(i + 3) + ")" : "");
+  };
   if (s.size() != scene.N)
     fail("holds " + std::to_string(s.size()) + " spheres but the scene has N = " + std::to_string(scene.N));
   if (std::abs(s.box - scene.box_side()) > 1e-9 * scene.box_side()) {
@@ -157,22 +161,20 @@ void validate_state(const State& s, const Scene& scene, const std::string& name,
   // Finite, and within what a shaken layer can do (a plate at Gamma <= 100 moves at metres per second):
   // a NaN or 1e300 m/s was blamed on the time step or the stiffness, far into the run.
   for (int i = 0; i < s.size(); ++i) {
-    const std::string sphere =
-        "sphere " + std::to_string(i) + (lines ? " (line " + std::to_string(i + 3) + ")" : "");
     const double values[] = {s.x[i], s.y[i], s.z[i], s.vx[i], s.vy[i], s.vz[i], s.wx[i], s.wy[i], s.wz[i]};
     for (double v : values)
-      if (!std::isfinite(v)) fail(sphere + " has a non-finite position, velocity or spin");
+      if (!std::isfinite(v)) fail(sphere(i) + " has a non-finite position, velocity or spin");
     const double speed = std::hypot(s.vx[i], s.vy[i], s.vz[i]);
     const double rim = scene.R * std::hypot(s.wx[i], s.wy[i], s.wz[i]);
     if (speed > kMaxStateSpeed || rim > kMaxStateSpeed) {
       std::ostringstream msg;
-      msg << sphere << " moves at " << std::max(speed, rim)
+      msg << sphere(i) << " moves at " << std::max(speed, rim)
           << " m/s (speed, or spin times R); allowed: at most " << kMaxStateSpeed << " m/s";
       fail(msg.str());
     }
     if (s.z[i] > kMaxStateHeight) {
       std::ostringstream msg;
-      msg << sphere << " is at z = " << s.z[i] << " m; allowed: at most " << kMaxStateHeight << " m";
+      msg << sphere(i) << " is at z = " << s.z[i] << " m; allowed: at most " << kMaxStateHeight << " m";
       fail(msg.str());
     }
   }
@@ -184,8 +186,8 @@ void validate_state(const State& s, const Scene& scene, const std::string& name,
   for (int i = 0; i < s.size(); ++i)
     if (scene.plate && s.z[i] - scene.R < floor - tolerance) {
       std::ostringstream msg;
-      msg << "sphere " << i << (lines ? " (line " + std::to_string(i + 3) + ")" : "")
-          << " lies below the plate: z - R = " << s.z[i] - scene.R << " m, plate at " << floor << " m";
+      msg << sphere(i) << " lies below the plate: z - R = " << s.z[i] - scene.R << " m, plate at " << floor
+          << " m";
       fail(msg.str());
     }
   CellGrid grid(s.box, 2 * scene.R);
