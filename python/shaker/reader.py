@@ -102,6 +102,25 @@ _PROPERTIES = {"species:S:1:id:I:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3": True,
                "species:S:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3": False}  # with the id column or not
 
 
+def _frame_starts(path, lines):
+    """The first line of every frame, each frame's count and its lines checked to be there."""
+    end = len(lines)
+    while end > 0 and not lines[end - 1].strip():  # blank lines after the last frame
+        end -= 1
+    starts, start = [], 0
+    while start < end:
+        try:
+            n = int(lines[start])
+        except ValueError:
+            raise ValueError(f"{path}: line {start + 1}: '{lines[start]}' is not a sphere count") from None
+        if n < 1 or start + 2 + n > len(lines):
+            raise ValueError(f"{path}: line {start + 1}: {n} spheres announced, "
+                             f"{max(0, len(lines) - start - 2)} lines follow (a truncated file?)")
+        starts.append(start)
+        start += n + 2
+    return starts
+
+
 def read_xyz(path, frame=0):
     """One frame of an extended XYZ file shaker wrote (a state, a snapshot, or a trajectory's frame), as a
     dict of numpy arrays (x, y, z, vx, vy, vz, wx, wy, wz, id) with time, box, radius and the comment's keys.
@@ -111,19 +130,21 @@ def read_xyz(path, frame=0):
         raise ValueError(f"{path}: frame {frame!r}: allowed: a whole number >= 0")
     with open(path) as f:
         lines = f.read().splitlines()
-    start = 0
-    for k in range(frame + 1):
-        if start >= len(lines):
-            raise ValueError(f"{path}: frame {frame} asked for, the file holds {k}")
-        try:
-            n = int(lines[start])
-        except ValueError:
-            raise ValueError(f"{path}: line {start + 1}: '{lines[start]}' is not a sphere count") from None
-        if n < 1 or start + 2 + n > len(lines):
-            raise ValueError(f"{path}: line {start + 1}: {n} spheres announced, "
-                             f"{max(0, len(lines) - start - 2)} lines follow (a truncated file?)")
-        if k < frame:
-            start += n + 2
+    starts = _frame_starts(path, lines)
+    if frame >= len(starts):
+        raise ValueError(f"{path}: frame {frame} asked for, the file holds {len(starts)}")
+    return _parse_frame(path, lines, starts[frame], frame)
+
+
+def read_xyz_frames(path):
+    """Every frame of an extended XYZ file (a trajectory), read once, as read_xyz gives each."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    return [_parse_frame(path, lines, start, k) for k, start in enumerate(_frame_starts(path, lines))]
+
+
+def _parse_frame(path, lines, start, frame):
+    n = int(lines[start])
     comment = lines[start + 1]
     fields = {}
     for part in comment.replace('"', " ").split():

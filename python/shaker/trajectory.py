@@ -29,13 +29,7 @@ def frames(run_dir):
     path = os.path.join(run_dir, "trajectory.xyz")
     if not os.path.exists(path):
         raise FileNotFoundError(f"{run_dir}: no snapshot_*.xyz or trajectory.xyz (run with --snapshot-every)")
-    with open(path) as f:
-        lines = f.read().splitlines()
-    count, start = 0, 0
-    while start < len(lines) and lines[start].strip():
-        start += int(lines[start]) + 2
-        count += 1
-    return [reader.read_xyz(path, k) for k in range(count)]
+    return reader.read_xyz_frames(path)
 
 
 def _field(frame, key, default):
