@@ -144,7 +144,7 @@ int command_sweep(const std::vector<std::string>& args) {
     print_transition(r);
   }
   if (stop_signal() != 0) report_interruption("sweep", outcomes, out);
-  return sweep_exit_status("sweep", failures);
+  return sweep_exit_status(failures);
 }
 
 }  // namespace shaker

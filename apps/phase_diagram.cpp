@@ -309,7 +309,7 @@ int command_phase_diagram(const std::vector<std::string>& args) {
               << ", where the gas had not vanished: extend --gammas to confirm them\n";
   std::cout << "wrote " << out << "/phase_diagram.csv, .json" << (plotted ? ", .png" : "")
             << " and sweeps.csv\n";
-  return sweep_exit_status("phase-diagram", failures);
+  return sweep_exit_status(failures);
 }
 
 }  // namespace shaker

@@ -247,7 +247,7 @@ int command_reproduce(const std::vector<std::string>& args) {
   if (stop_signal() != 0) {
     report_interruption("reproduce", outcomes, out);
     std::cerr << "shaker reproduce: no report written\n";
-    return sweep_exit_status("reproduce", failures);
+    return sweep_exit_status(failures);
   }
   const std::vector<SweepOutcome> claim_outcomes(outcomes.begin() + static_cast<long>(plan.size()),
                                                  outcomes.end());

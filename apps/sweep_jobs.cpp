@@ -129,7 +129,7 @@ int report_failures(const std::string& command, const std::vector<SweepJob>& job
   return failures;
 }
 
-int sweep_exit_status(const std::string&, int failures) {
+int sweep_exit_status(int failures) {
   if (stop_signal() != 0) return 128 + stop_signal();
   return failures == 0 ? 0 : 3;
 }
@@ -404,7 +404,7 @@ int resume_sweep_directory(const std::string& dir, int threads) {
     std::cout << "the sweeps are complete; a phase diagram's table and map come from the same phase-diagram "
                  "command with --collect\n";
   }
-  return sweep_exit_status("resume", failures);
+  return sweep_exit_status(failures);
 }
 
 }  // namespace shaker

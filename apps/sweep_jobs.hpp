@@ -33,7 +33,7 @@ struct SweepOutcome {
 
 // The exit status of a command that ran sweeps: 128 + the signal after one (as run exits), else 3 when a
 // sweep failed, 0 when all finished.
-int sweep_exit_status(const std::string& command, int failures);
+int sweep_exit_status(int failures);
 // After a signal: how many sweeps finished, were interrupted (they continue with `resume`) and had not
 // started, said once, in place of listing each interrupted one as a failure. `out`: the directory to resume.
 void report_interruption(const std::string& command, const std::vector<SweepOutcome>& outcomes,
