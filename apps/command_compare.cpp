@@ -23,7 +23,8 @@ namespace shaker {
 namespace {
 
 // The two collision laws side by side: a difference in the table is a difference of law unless these agree.
-void print_collision_laws(const Scene& scene, const Counters& ed) {
+void print_collision_laws(const Scene& scene, const RunSummary& ed_run) {
+  const Measures& ed = ed_run.law;
   const double soft_e[2] = {restitution(scene, ContactGeometry::pair),
                             restitution(scene, ContactGeometry::wall)};
   const double soft_beta[2] = {tangential_restitution(scene, ContactGeometry::pair),
@@ -44,7 +45,7 @@ void print_collision_laws(const Scene& scene, const Counters& ed) {
   std::cout << "  soft              " << law(soft_e, soft_beta) << "(from Y, gamma_n, gamma_s)\n";
   std::cout << "  ed                " << law(ed_e, ed_beta) << "\n";
   std::cout << "  ed remedies (share of the collisions each could touch):";
-  for (const auto& [remedy, share] : remedy_fractions(ed))
+  for (const auto& [remedy, share] : remedy_fractions(ed_run.diagnostics))
     std::cout << " " << remedy << " " << 100 * share << "%";
   std::cout << "\n";
   const double tolerance = 1e-6;
@@ -112,9 +113,9 @@ int command_compare(const std::vector<std::string>& args) {
   row("kurtosis", r[0].kurtosis, r[1].kurtosis);
   row("P0 (with plate)", r[0].with_plate, r[1].with_plate);
   std::cout << "wall seconds        " << r[0].wall_seconds << "  " << r[1].wall_seconds << "\n";
-  print_collision_laws(scene, r[1].counters);
+  print_collision_laws(scene, r[1]);
   for (const auto& run : r)
-    for (const std::string& warning : remedy_warnings(run.counters)) std::cout << warning << "\n";
+    for (const std::string& warning : remedy_warnings(run.diagnostics)) std::cout << warning << "\n";
   return 0;
 }
 

@@ -122,12 +122,12 @@ int report_run(const RunSummary& r, Backend& backend_ref, const Scene& scene, co
   std::cout << "T_V = " << with_error(r.T_V.value, r.T_V.error) << " m^2/s^2\n";
   std::cout << "T_H/T_V = " << temperature_ratio(r)
             << "   kurtosis = " << with_error(r.kurtosis.value, r.kurtosis.error) << "\n";
-  auto work = r.counters.at(backend->work_unit());
+  const double work = double(r.counters.at(backend->work_unit()));
   std::cout << "wall " << r.wall_seconds << " s, " << work << " " << backend->work_unit();
   for (const auto& [rate, value] : measured_rates(r.counters, r.wall_seconds))
     std::cout << ", " << value << " " << rate.unit;
   std::cout << "\n";
-  for (const std::string& warning : remedy_warnings(r.counters)) std::cout << warning << "\n";
+  for (const std::string& warning : remedy_warnings(r.diagnostics)) std::cout << warning << "\n";
   if (!options.out_dir.empty()) std::cout << "wrote " << options.out_dir << "/summary.json\n";
   return 0;
 }

@@ -61,10 +61,10 @@ int main(int argc, char** argv) {
         quiet.quiet = true;
         RunSummary r = run_scene(*b, s, quiet);
         th.push_back(r.T_H.value * 1e4), tv.push_back(r.T_V.value * 1e4);
-        tc.push_back(r.counters.at("remedy_tc_elastic_fraction"));
-        mr.push_back(r.counters.at("remedy_min_rebound_fraction"));
-        hp.push_back(r.counters.at("remedy_horizontal_parting_fraction"));
-        rp.push_back(r.counters.at("remedy_rest_on_plate_fraction"));
+        tc.push_back(r.diagnostics.at("remedy_tc_elastic_fraction"));
+        mr.push_back(r.diagnostics.at("remedy_min_rebound_fraction"));
+        hp.push_back(r.diagnostics.at("remedy_horizontal_parting_fraction"));
+        rp.push_back(r.diagnostics.at("remedy_rest_on_plate_fraction"));
       }
       Estimate a = mean_and_standard_error(th), v = mean_and_standard_error(tv);
       if (key.empty()) th0 = a, tv0 = v;

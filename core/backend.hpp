@@ -11,7 +11,11 @@
 
 namespace shaker {
 
-using Counters = std::map<std::string, double>;
+// Work done so far, whole numbers: steps, events by kind, remedies fired, list rebuilds...
+using Counters = std::map<std::string, std::uint64_t>;
+// Numbers that are no counts: diagnostics (each remedy's share, the deepest overlap) and the collision law
+// the backend resolved (restitutions, the TC window, dt), each named with its unit or ratio.
+using Measures = std::map<std::string, double>;
 
 class Backend {
  public:
@@ -26,8 +30,9 @@ class Backend {
   virtual KineticIntegrals kinetic_integrals() const = 0;
   // The grid of times the backend can stop at without changing its trajectory (its step), 0 for any time.
   virtual double stop_grid() const { return 0; }
-  // Work done so far: "steps", "events", events by kind, remedies fired, list rebuilds...
   virtual Counters counters() const = 0;
+  virtual Measures diagnostics() const { return {}; }
+  virtual Measures law_parameters() const { return {}; }
   // The main work counter ("steps" or "events"), for progress lines and benchmarks.
   virtual std::string work_unit() const = 0;
   // Everything that affects the future (including list orders and counters), bit for bit; load() follows

@@ -19,25 +19,22 @@ namespace shaker {
 
 namespace {
 
-// summary.json's "speed": the rates of core/run_fields over the run's wall time.
-// summary.json's layout; raised when a key is renamed or removed (adding one keeps it).
-constexpr int kSummarySchemaVersion = 1;
+// summary.json's layout; raised when a key is renamed or removed (adding one keeps it). 2: the counters only
+// under "counters" (1 repeated them at the top level), diagnostics and the backend's law in blocks of their
+// own.
+constexpr int kSummarySchemaVersion = 2;
 
-// Counts as integers, measures as numbers (run_fields.hpp's is_count).
-nlohmann::json counters_json(const Counters& counters) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [name, value] : counters)
-    if (is_count(name) && value == std::floor(value) && std::abs(value) < 0x1p53)
-      j[name] = static_cast<long long>(value);
-    else
-      j[name] = value;
-  return j;
-}
-
-nlohmann::json speed_json(const RunSummary& r) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [rate, value] : measured_rates(r.counters, r.wall_seconds)) j[rate.json] = value;
-  return j;
+// The blocks summary.json, `run --json` and the Python run() share: counts as JSON integers, the measures as
+// numbers, and the speed (core/run_fields' rates over the run's wall time).
+void add_work(nlohmann::json& j, const RunSummary& r) {
+  j["counters"] = nlohmann::json::object();
+  for (const auto& [name, value] : r.counters) j["counters"][name] = value;
+  j["diagnostics"] = nlohmann::json::object();
+  for (const auto& [name, value] : r.diagnostics) j["diagnostics"][name] = value;
+  j["law"] = nlohmann::json::object();
+  for (const auto& [name, value] : r.law) j["law"][name] = value;
+  j["speed"] = nlohmann::json::object();
+  for (const auto& [rate, value] : measured_rates(r.counters, r.wall_seconds)) j["speed"][rate.json] = value;
 }
 
 nlohmann::json histogram_json(const Histogram& h) {
@@ -55,10 +52,7 @@ std::string summary_json(const std::string& backend, const Scene& scene, const R
   for (const RunField& f : run_fields())
     if (f.json) j[f.json] = f.value(r);
   j["samples"] = r.samples;
-  const nlohmann::json counters = counters_json(r.counters);
-  for (auto& [k, v] : counters.items()) j[k] = v;
-  j["counters"] = counters;
-  j["speed"] = speed_json(r);
+  add_work(j, r);
   j["seed"] = scene.seed;
   j["N"] = scene.N;
   j["scene"] = scene.raw;
@@ -94,9 +88,7 @@ std::string run_summary_json(const RunSummary& r, const std::string& backend) {
   nlohmann::json j = {{"backend", backend}, {"samples", r.samples}};
   for (const RunField& f : run_fields())
     if (f.json) j[f.json] = f.value(r);
-  const nlohmann::json counters = counters_json(r.counters);  // counts as integers, as in summary.json
-  for (auto& [k, v] : counters.items()) j[k] = v;
-  for (const auto& [rate, value] : measured_rates(r.counters, r.wall_seconds)) j["speed"][rate.json] = value;
+  add_work(j, r);
   return j.dump(2);
 }
 

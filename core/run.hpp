@@ -42,6 +42,7 @@ struct RunSummary {
   double wall_seconds = 0;
   double simulated_seconds = 0;
   Counters counters;
+  Measures diagnostics, law;  // the backend's, at the end (core/backend.hpp)
   int samples = 0;
 };
 

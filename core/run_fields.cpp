@@ -84,33 +84,25 @@ std::vector<std::pair<WorkRate, double>> measured_rates(const Counters& counters
   for (const WorkRate& rate : work_rates())
     if (auto it = counters.find(rate.counter); it != counters.end() && wall_seconds > 0) {
       const auto before = counters.find(std::string(rate.counter) + "_before_run");
-      out.emplace_back(rate, (it->second - (before == counters.end() ? 0.0 : before->second)) / wall_seconds);
+      const std::uint64_t earlier = before == counters.end() ? 0 : before->second;
+      out.emplace_back(rate, double(it->second - earlier) / wall_seconds);
     }
   return out;
 }
 
-bool is_count(const std::string& name) {
-  auto ends = [&](const std::string& suffix) {
-    return name.size() >= suffix.size() &&
-           name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
-  };
-  return !(ends("_fraction") || ends("_over_R") || ends("_s") || name == "dt" ||
-           name.find("restitution") != std::string::npos);
-}
-
-std::vector<std::pair<std::string, double>> remedy_fractions(const Counters& counters) {
+std::vector<std::pair<std::string, double>> remedy_fractions(const Measures& diagnostics) {
   std::vector<std::pair<std::string, double>> out;
   const std::string prefix = "remedy_", suffix = "_fraction";
-  for (const auto& [name, value] : counters)
+  for (const auto& [name, value] : diagnostics)
     if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size() + suffix.size() &&
         name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
       out.emplace_back(name.substr(prefix.size(), name.size() - prefix.size() - suffix.size()), value);
   return out;
 }
 
-std::vector<std::string> remedy_warnings(const Counters& counters) {
+std::vector<std::string> remedy_warnings(const Measures& diagnostics) {
   std::vector<std::string> lines;
-  for (const auto& [remedy, share] : remedy_fractions(counters))
+  for (const auto& [remedy, share] : remedy_fractions(diagnostics))
     if (share > 0.01) {
       std::ostringstream line;
       line.precision(3);
@@ -150,17 +142,40 @@ void get_histogram(ArchiveReader& a, Histogram& h) {
 
 }  // namespace
 
+namespace {
+template <class Value>
+void put_named(ArchiveWriter& a, const char* tag, const std::map<std::string, Value>& values) {
+  a.put(tag, static_cast<std::uint64_t>(values.size()));
+  for (const auto& [name, value] : values) {
+    a.put("name", name);
+    a.put("value", value);
+  }
+}
+template <class Value>
+void get_named(ArchiveReader& a, const char* tag, std::map<std::string, Value>& values) {
+  std::uint64_t n = 0;
+  a.get(tag, n);
+  if (n > 4096) a.fail(std::string(tag) + ": more names than any backend has");
+  values.clear();
+  for (std::uint64_t k = 0; k < n; ++k) {
+    std::string name;
+    Value value{};
+    a.get("name", name);
+    a.get("value", value);
+    values[name] = value;
+  }
+}
+}  // namespace
+
 void put_run_summary(ArchiveWriter& a, const RunSummary& s) {
   for (const RunField& f : run_fields())
     if (f.storage) a.put("field", *f.storage(const_cast<RunSummary&>(s)));
   a.put("samples", s.samples);
   put_histogram(a, s.vx_histogram);
   put_histogram(a, s.vz_histogram);
-  a.put("counters", static_cast<std::uint64_t>(s.counters.size()));
-  for (const auto& [name, value] : s.counters) {
-    a.put("counter", name);
-    a.put("value", value);
-  }
+  put_named(a, "counters", s.counters);
+  put_named(a, "diagnostics", s.diagnostics);
+  put_named(a, "law", s.law);
 }
 void get_run_summary(ArchiveReader& a, RunSummary& s) {
   for (const RunField& f : run_fields())
@@ -168,15 +183,9 @@ void get_run_summary(ArchiveReader& a, RunSummary& s) {
   a.get("samples", s.samples);
   get_histogram(a, s.vx_histogram);
   get_histogram(a, s.vz_histogram);
-  std::uint64_t n = 0;
-  a.get("counters", n);
-  for (std::uint64_t k = 0; k < n; ++k) {
-    std::string name;
-    double value = 0;
-    a.get("counter", name);
-    a.get("value", value);
-    s.counters[name] = value;
-  }
+  get_named(a, "counters", s.counters);
+  get_named(a, "diagnostics", s.diagnostics);
+  get_named(a, "law", s.law);
 }
 
 }  // namespace shaker

@@ -15,17 +15,13 @@ inline double temperature_ratio(const RunSummary& r) {
   return r.T_V.value > 0 ? r.T_H.value / r.T_V.value : 0.0;
 }
 
-// Whether a counter counts (a whole number, written as a JSON integer) rather than measures: measures carry
-// their unit or ratio in the name (_fraction, _over_R, _s, restitution, dt).
-bool is_count(const std::string& counter);
+// Each collapse remedy's share of the collisions it could touch (diagnostics named remedy_NAME_fraction), by
+// NAME.
+std::vector<std::pair<std::string, double>> remedy_fractions(const Measures& diagnostics);
 
-// Each collapse remedy's share of the collisions it could touch (counters
-// named remedy_NAME_fraction), by NAME.
-std::vector<std::pair<std::string, double>> remedy_fractions(const Counters& counters);
-
-// One line per collapse remedy that touched more than 1% of the events it could (counters named
-// remedy_*_fraction): above that the result depends on the remedy, not only on the collision law.
-std::vector<std::string> remedy_warnings(const Counters& counters);
+// One line per collapse remedy that touched more than 1% of the events it could: above that the result
+// depends on the remedy, not only on the collision law.
+std::vector<std::string> remedy_warnings(const Measures& diagnostics);
 
 // The rates a run reports, each a work counter over wall time: particle-steps/s (soft), events/s and
 // collisions/s (event-driven: pair collisions and plate impacts, the physics, apart from the bookkeeping
@@ -55,8 +51,8 @@ const std::vector<RunField>& run_fields();
 std::string sweep_csv_header();
 std::string sweep_csv_row(double gamma, const RunSummary& r);
 
-// A run's summary bit for bit (every stored field, the histograms and the counters): the MPI pack of a
-// sweep's results and the sweep's checkpoint.
+// A run's summary bit for bit (every stored field, the histograms, counters, diagnostics and law): the MPI
+// pack of a sweep's results and the sweep's checkpoint.
 void put_run_summary(ArchiveWriter& archive, const RunSummary& summary);
 void get_run_summary(ArchiveReader& archive, RunSummary& summary);
 

@@ -46,7 +46,7 @@ bool traced(const SweepOptions& o, double gamma) {
 
 namespace {
 
-constexpr const char* kSweepFormat = "shaker sweep checkpoint 4";
+constexpr const char* kSweepFormat = "shaker sweep checkpoint 5";
 
 std::vector<std::string> overrides_of(const Scene& scene) {
   std::vector<std::string> o;

@@ -160,26 +160,32 @@ void EventDrivenBackend::advance_to(double t) {
 
 Counters EventDrivenBackend::counters() const {
   Counters c;
-  for (const auto& [name, field] : EventCounts::fields) c[name] = double(counts_.*field);
-  c["collisions"] =
-      double(counts_.pair_collisions + counts_.plate_collisions);  // the physics among the events
+  for (const auto& [name, field] : EventCounts::fields) c[name] = counts_.*field;
+  c["collisions"] = counts_.pair_collisions + counts_.plate_collisions;  // the physics among the events
+  return c;
+}
+
+Measures EventDrivenBackend::diagnostics() const {
   // Each remedy's share of the events it could touch: pair collisions (TC, minimum rebound, horizontal
   // parting) and plate impacts (rest on the plate).
   auto share = [](std::uint64_t used, std::uint64_t could) {
     return could ? double(used) / double(could) : 0.0;
   };
-  c["remedy_tc_elastic_fraction"] = share(counts_.remedy_tc_elastic, counts_.pair_collisions);
-  c["remedy_min_rebound_fraction"] = share(counts_.remedy_min_rebound, counts_.pair_collisions);
-  c["remedy_horizontal_parting_fraction"] = share(counts_.remedy_horizontal_parting, counts_.pair_collisions);
-  c["remedy_rest_on_plate_fraction"] = share(counts_.remedy_rest_on_plate, counts_.plate_collisions);
-  c["initial_max_displacement_over_R"] = initial_max_displacement_ / R_;
-  c["restitution_pair"] = e_;
-  c["restitution_wall"] = e_wall_;
-  c["tangential_restitution_pair"] = beta_;  // -1: smooth
-  c["tangential_restitution_wall"] = beta_wall_;
-  c["tc_model_s"] = tc_;
-  c["rest_speed_m_s"] = rest_speed_;
-  return c;
+  return {{"remedy_tc_elastic_fraction", share(counts_.remedy_tc_elastic, counts_.pair_collisions)},
+          {"remedy_min_rebound_fraction", share(counts_.remedy_min_rebound, counts_.pair_collisions)},
+          {"remedy_horizontal_parting_fraction",
+           share(counts_.remedy_horizontal_parting, counts_.pair_collisions)},
+          {"remedy_rest_on_plate_fraction", share(counts_.remedy_rest_on_plate, counts_.plate_collisions)},
+          {"initial_max_displacement_over_R", initial_max_displacement_ / R_}};
+}
+
+Measures EventDrivenBackend::law_parameters() const {
+  return {{"restitution_pair", e_},
+          {"restitution_wall", e_wall_},
+          {"tangential_restitution_pair", beta_},  // -1: smooth
+          {"tangential_restitution_wall", beta_wall_},
+          {"tc_model_s", tc_},
+          {"rest_speed_m_s", rest_speed_}};
 }
 
 }  // namespace shaker

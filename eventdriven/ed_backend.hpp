@@ -39,6 +39,8 @@ class EventDrivenBackend final : public Backend {
   double time() const override { return now_; }
   const State& state() override;
   Counters counters() const override;
+  Measures diagnostics() const override;
+  Measures law_parameters() const override;
   std::string work_unit() const override { return "events"; }
   KineticIntegrals kinetic_integrals() const override;
   void save(ArchiveWriter& archive) const override;

@@ -54,6 +54,13 @@ py::array_t<double> array_of(const Eigen::ArrayXd& a) {
   return py::array_t<double>(a.size(), a.data());  // a copy: the state moves on
 }
 
+template <class Value>
+py::dict named(const std::map<std::string, Value>& values) {
+  py::dict d;
+  for (const auto& [name, value] : values) d[py::str(name)] = value;
+  return d;
+}
+
 py::dict state_dict(const State& s, const Scene& scene) {
   py::dict d;
   const char* names[] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"};
@@ -149,11 +156,9 @@ class Simulation {
   double time() const { return backend_->time(); }
   static constexpr double kMaxCycles = 1e9;  // as a run's cycles (core/scene.cpp)
   py::dict state() { return state_dict(backend_->state(), scene_); }
-  py::dict counters() const {
-    py::dict d;
-    for (const auto& [k, v] : backend_->counters()) d[py::str(k)] = v;
-    return d;
-  }
+  py::dict counters() const { return named(backend_->counters()); }
+  py::dict diagnostics() const { return named(backend_->diagnostics()); }
+  py::dict law() const { return named(backend_->law_parameters()); }
   std::string name() const { return backend_->name(); }
 
  private:
@@ -240,5 +245,7 @@ PYBIND11_MODULE(_shaker, m) {
       .def_property_readonly("time", &Simulation::time, "s")
       .def_property_readonly("backend", &Simulation::name)
       .def("state", &Simulation::state, "positions, velocities, spins, the plate's height and phase now")
-      .def("counters", &Simulation::counters);
+      .def("counters", &Simulation::counters, "work done so far: whole numbers (steps, events by kind, ...)")
+      .def("diagnostics", &Simulation::diagnostics, "each remedy's share, the deepest overlap, ...")
+      .def("law", &Simulation::law, "the collision law the backend resolved (restitutions, dt, ...)");
 }

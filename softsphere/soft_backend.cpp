@@ -27,6 +27,12 @@ const State& SoftSphereBackend::state() {
 Counters SoftSphereBackend::counters() const {
   return engine_->counters();
 }
+Measures SoftSphereBackend::diagnostics() const {
+  return engine_->diagnostics();
+}
+Measures SoftSphereBackend::law_parameters() const {
+  return engine_->law_parameters();
+}
 KineticIntegrals SoftSphereBackend::kinetic_integrals() const {
   return engine_->kinetic_integrals();
 }

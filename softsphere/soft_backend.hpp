@@ -21,6 +21,8 @@ class SoftSphereBackend final : public Backend {
   double time() const override;
   const State& state() override;
   Counters counters() const override;
+  Measures diagnostics() const override;
+  Measures law_parameters() const override;
   std::string work_unit() const override { return "steps"; }
   KineticIntegrals kinetic_integrals() const override;
   double stop_grid() const override;

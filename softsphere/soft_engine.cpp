@@ -221,13 +221,19 @@ const State& SoftSphereEngine<Real>::state() {
 
 template <class Real>
 Counters SoftSphereEngine<Real>::counters() const {
-  return {{"steps", double(steps_)},
-          {"particle_steps", double(steps_) * n_},
-          {"neighbour_rebuilds", double(rebuilds_)},
-          {"pair_contact_steps", double(pair_contact_steps_)},
-          {"wall_contact_steps", double(wall_contact_steps_)},
-          {"deepest_overlap_over_R", deepest_overlap_ / R_},
-          {"dt", dt_}};
+  return {{"steps", std::uint64_t(steps_)},
+          {"particle_steps", std::uint64_t(steps_) * std::uint64_t(n_)},
+          {"neighbour_rebuilds", std::uint64_t(rebuilds_)},
+          {"pair_contact_steps", std::uint64_t(pair_contact_steps_)},
+          {"wall_contact_steps", std::uint64_t(wall_contact_steps_)}};
+}
+template <class Real>
+Measures SoftSphereEngine<Real>::diagnostics() const {
+  return {{"deepest_overlap_over_R", deepest_overlap_ / R_}};
+}
+template <class Real>
+Measures SoftSphereEngine<Real>::law_parameters() const {
+  return {{"dt", dt_}};
 }
 
 template class SoftSphereEngine<double>;

@@ -55,6 +55,8 @@ class SoftSphereEngine final : public SoftSphereEngineBase {
   double time() const override { return time_; }
   const State& state() override;
   Counters counters() const override;
+  Measures diagnostics() const override;
+  Measures law_parameters() const override;
   std::string work_unit() const override { return "steps"; }
   KineticIntegrals kinetic_integrals() const override { return integrals_; }
   double stop_grid() const override { return dt_; }

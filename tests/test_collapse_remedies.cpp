@@ -54,20 +54,21 @@ TEST_CASE("in the Gamma = 2 gas every remedy touches at most 1% of the collision
   EventDrivenBackend b(s, initial_state(s));
   b.advance_to(150 / s.nu);
   Counters c = b.counters();
+  Measures share = b.diagnostics();
   INFO("pair collisions " << c["pair_collisions"] << ", plate collisions " << c["plate_collisions"]);
   REQUIRE(c["pair_collisions"] > 1e4);
   for (const char* remedy :
        {"remedy_tc_elastic", "remedy_min_rebound", "remedy_horizontal_parting", "remedy_rest_on_plate"}) {
     INFO(remedy);
-    const double fraction = c[std::string(remedy) + "_fraction"];
+    const double fraction = share.at(std::string(remedy) + "_fraction");
     const double could =
-        std::string(remedy) == "remedy_rest_on_plate" ? c["plate_collisions"] : c["pair_collisions"];
-    CHECK(fraction == Approx(c[remedy] / could).epsilon(1e-12));
+        double(std::string(remedy) == "remedy_rest_on_plate" ? c["plate_collisions"] : c["pair_collisions"]);
+    CHECK(fraction == Approx(double(c.at(remedy)) / could).epsilon(1e-12));
     CHECK(fraction <= 0.01);
   }
   // The old default, the whole soft contact as the TC window, touched 16% of the gas's pair collisions.
   Scene wide = default_scene({"N=500", "Gamma=2", "tc_model=contact"});
   EventDrivenBackend w(wide, initial_state(wide));
   w.advance_to(150 / wide.nu);
-  CHECK(w.counters()["remedy_tc_elastic_fraction"] > 0.05);
+  CHECK(w.diagnostics().at("remedy_tc_elastic_fraction") > 0.05);
 }

@@ -225,9 +225,9 @@ TEST_CASE("damaged, foreign or misplaced checkpoints are refused with status 2",
   const std::string payload = good.substr(0, good.size() - 8);
   {  // another file layout
     std::string other = payload;
-    auto at = other.find("shaker checkpoint 8");
+    auto at = other.find("shaker checkpoint 9");
     REQUIRE(at != std::string::npos);
-    other[at + 18] = '9';
+    other[at + 18] = '8';
     write(reseal(other));
     CHECK(wait_for(spawn({"resume", dir})) == 2);
   }

@@ -43,7 +43,7 @@ class BallisticBackend final : public Backend {
   double time() const override { return now_.time; }
   const State& state() override { return now_; }
   Counters counters() const override {
-    return {{"steps", double(calls_)}, {"particle_steps", double(calls_) * start_.size()}};
+    return {{"steps", std::uint64_t(calls_)}, {"particle_steps", std::uint64_t(calls_) * start_.size()}};
   }
   KineticIntegrals kinetic_integrals() const override {
     // Closed forms of the free flight since the start.
@@ -182,17 +182,23 @@ TEST_CASE("a run directory holds a complete summary.json, CSV and final state", 
   std::ifstream in(dir + "/summary.json");
   nlohmann::json j = nlohmann::json::parse(in);
   for (const char* key :
-       {"backend", "Gamma", "T_H", "T_H_err", "T_V", "T_V_err", "kurtosis", "wall_seconds", "steps"})
+       {"backend", "Gamma", "T_H", "T_H_err", "T_V", "T_V_err", "kurtosis", "wall_seconds", "counters"})
     CHECK(j.contains(key));
   CHECK(j["backend"] == "soft");
   CHECK(j["Gamma"].get<double>() == Approx(2));
-  CHECK(j["steps"].get<double>() > 0);
-  // Counts are JSON integers, measures numbers; the layout and the program say which they are.
-  CHECK(j["steps"].is_number_integer());
+  // Counts are JSON integers, once, under "counters"; the measures and the law are numbers in blocks of their
+  // own, whatever their names.
+  CHECK(j["counters"]["steps"].get<double>() > 0);
+  CHECK(j["counters"]["steps"].is_number_integer());
   CHECK(j["counters"]["neighbour_rebuilds"].is_number_integer());
-  CHECK(j["counters"]["dt"].is_number_float());
-  CHECK(j["counters"]["deepest_overlap_over_R"].is_number_float());
-  CHECK(j["schema_version"] == 1);
+  CHECK_FALSE(j.contains("steps"));
+  CHECK(j["law"]["dt"].get<double>() == SoftSphereBackend::fitted_time_step(s));
+  CHECK(j["diagnostics"]["deepest_overlap_over_R"].is_number_float());
+  for (const auto& block : {"counters", "diagnostics", "law"}) {
+    const nlohmann::json& named = j[block];
+    for (const auto& item : named.items()) CHECK(j.count(item.key()) == 0);
+  }
+  CHECK(j["schema_version"] == 2);
   CHECK(j["build"].contains("version"));
   CHECK(j["resolved"]["e"].get<double>() == s.e);
   CHECK(std::filesystem::exists(dir + "/observables.csv"));

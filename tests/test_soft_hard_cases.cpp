@@ -34,8 +34,8 @@ TEST_CASE("head-on impact at 100 times the typical speed keeps the law and the s
   const State& st = b.state();
   REQUIRE(finite(st));
   CHECK((st.vx[1] - st.vx[0]) / 1.0 == Approx(restitution(s, ContactGeometry::pair)).epsilon(0.005));
-  CHECK(b.counters()["deepest_overlap_over_R"] < 0.45);
-  CHECK(b.counters()["deepest_overlap_over_R"] ==
+  CHECK(b.diagnostics()["deepest_overlap_over_R"] < 0.45);
+  CHECK(b.diagnostics()["deepest_overlap_over_R"] ==
         Approx(normal_law(s, ContactGeometry::pair).max_overlap_per_speed() * 1.0 / s.R).epsilon(0.01));
 }
 
@@ -59,7 +59,7 @@ TEST_CASE("the overlap watchdog fires just past half a radius, pair and plate, a
     SoftSphereBackend b(s, head_on(s, peak * s.R / pair_per_speed));
     if (peak < 0.5) {
       REQUIRE_NOTHROW(b.advance_to(0.01));
-      CHECK(b.counters()["deepest_overlap_over_R"] == Approx(peak).epsilon(0.01));
+      CHECK(b.diagnostics()["deepest_overlap_over_R"] == Approx(peak).epsilon(0.01));
     } else {
       CHECK_THROWS_WITH(b.advance_to(0.01), Catch::Contains("overlap"));
     }
@@ -162,7 +162,7 @@ TEST_CASE("grazing collision: tiny overlap, no spurious energy", "[soft][hard]")
   double e1 = 0.5 * (q.vx.square() + q.vy.square() + q.vz.square()).sum() +
               0.5 * 0.4 * s.R * s.R * (q.wx.square() + q.wy.square() + q.wz.square()).sum();
   CHECK(e1 <= e0 * (1 + 1e-12));
-  CHECK(b.counters()["deepest_overlap_over_R"] < 1e-6);
+  CHECK(b.diagnostics()["deepest_overlap_over_R"] < 1e-6);
 }
 
 TEST_CASE("a sphere resting on the plate at Gamma = 0.95 moves with it", "[soft][hard]") {

@@ -14,6 +14,7 @@ namespace {
 struct Outcome {
   State state;
   Counters counters;
+  Measures diagnostics;
 };
 
 Outcome run(const Scene& scene, int threads, double cycles, int switch_at_cycle = -1) {
@@ -26,7 +27,7 @@ Outcome run(const Scene& scene, int threads, double cycles, int switch_at_cycle 
     b.advance_to(b.time() + 1 / scene.nu);
     if (k == switch_at_cycle) b.set_threads(threads);
   }
-  return {b.state(), b.counters()};
+  return {b.state(), b.counters(), b.diagnostics()};
 }
 
 void check_identical(const Outcome& a, const Outcome& b) {
@@ -41,7 +42,7 @@ void check_identical(const Outcome& a, const Outcome& b) {
   CHECK(a.counters.at("pair_contact_steps") == b.counters.at("pair_contact_steps"));
   CHECK(a.counters.at("wall_contact_steps") == b.counters.at("wall_contact_steps"));
   CHECK(a.counters.at("neighbour_rebuilds") == b.counters.at("neighbour_rebuilds"));
-  CHECK(a.counters.at("deepest_overlap_over_R") == b.counters.at("deepest_overlap_over_R"));
+  CHECK(a.diagnostics.at("deepest_overlap_over_R") == b.diagnostics.at("deepest_overlap_over_R"));
 }
 
 }  // namespace

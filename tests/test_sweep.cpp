@@ -263,7 +263,7 @@ class ScriptedTemperatureBackend final : public Backend {
     k.horizontal_fourth = n_ * square_;
     return k;
   }
-  Counters counters() const override { return {{"steps", 0.0}}; }
+  Counters counters() const override { return {{"steps", 0}}; }
   std::string work_unit() const override { return "steps"; }
   void save(ArchiveWriter&) const override {}
   void load(ArchiveReader&) override {}

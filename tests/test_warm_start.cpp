@@ -48,13 +48,14 @@ TEST_CASE("warm states: soft and event-driven, each starts the other and itself,
         auto j = nlohmann::json::parse(in);
         if (std::string(to) == "ed" && std::string(from) == "soft") {
           // A soft state's contacts overlap: the event-driven backend separated them, by less than 0.5 R.
-          CHECK(j["initial_pair_separations"].get<double>() + j["initial_plate_projections"].get<double>() >
+          CHECK(j["counters"]["initial_pair_separations"].get<double>() +
+                    j["counters"]["initial_plate_projections"].get<double>() >
                 0);
-          CHECK(j["initial_max_displacement_over_R"].get<double>() < 0.5);
+          CHECK(j["diagnostics"]["initial_max_displacement_over_R"].get<double>() < 0.5);
         }
         if (std::string(to) == "ed" && std::string(from) == "ed") {
-          CHECK(j["initial_pair_separations"].get<double>() == 0);
-          CHECK(j["initial_max_displacement_over_R"].get<double>() == 0);
+          CHECK(j["counters"]["initial_pair_separations"].get<double>() == 0);
+          CHECK(j["diagnostics"]["initial_max_displacement_over_R"].get<double>() == 0);
         }
       }
     }

@@ -29,9 +29,24 @@ def test_run_gives_the_cli_summary_bit_for_bit(backend):
     from_cli = json.loads(cli("run", "default", "--backend", backend, *SMALL_SET, "--json", "--quiet"))
     assert without_times(from_python) == without_times(from_cli)
     assert from_python["T_H"] > 0
-    # Counts are integers in --json and run() as in summary.json (they were floats: 3060.0).
+    # Counts are integers in --json and run() as in summary.json (they were floats: 3060.0), once, under
+    # "counters"; the law and the diagnostics are numbers of their own blocks.
     count = "steps" if backend == "soft" else "events"
-    assert isinstance(from_cli[count], int) and isinstance(from_python[count], int)
+    assert isinstance(from_cli["counters"][count], int) and isinstance(from_python["counters"][count], int)
+    assert count not in from_cli and count not in from_python
+    assert all(isinstance(v, int) for v in from_cli["counters"].values())
+    law = "dt" if backend == "soft" else "restitution_pair"
+    assert isinstance(from_cli["law"][law], float) and law not in from_cli["counters"]
+
+
+@pytest.mark.parametrize("backend", ["soft", "ed"])
+def test_run_json_has_the_layout_of_summary_json(backend, tmp_path):
+    scene = shaker.Scene("default", SMALL)
+    printed = shaker.run(scene, backend=backend, out=str(tmp_path / "run"))
+    written = json.loads((tmp_path / "run" / "summary.json").read_text())
+    for block in ("counters", "diagnostics", "law"):
+        assert printed[block] == written[block] and len(written[block]) > 0
+    assert without_times(printed)["T_H"] == written["T_H"]
 
 
 def states_equal(a, b):
