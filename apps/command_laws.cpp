@@ -6,6 +6,8 @@
 
 #include "apps/cli_options.hpp"
 #include "apps/commands.hpp"
+#include "core/error.hpp"
+#include "core/scene_keys.hpp"
 #include "core/spring_dashpot.hpp"
 #include "softsphere/collision_probe.hpp"
 #include "softsphere/soft_backend.hpp"
@@ -101,9 +103,24 @@ int command_laws(const std::vector<std::string>& args) {
   return 0;
 }
 
-int command_keys(const std::vector<std::string>&) {
-  for (auto& [key, help] : scene_keys())
-    std::cout << std::left << std::setw(20) << key << " " << help << "\n";
+int command_keys(const std::vector<std::string>& args) {
+  if (args.size() > 1 || (args.size() == 1 && args[0] != "--markdown"))
+    throw InputError("keys " + args.back() +
+                     ": unknown option; allowed: --markdown (the table of docs/KEYS.md)");
+  if (args.empty()) {
+    for (auto& [key, help] : scene_keys())
+      std::cout << std::left << std::setw(20) << key << " " << help << "\n";
+    return 0;
+  }
+  auto cell = [](const std::string& text) {  // a '|' inside a cell would end it
+    std::string out;
+    for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+    return out;
+  };
+  std::cout << "| key | meaning | unit | allowed | default |\n| --- | --- | --- | --- | --- |\n";
+  for (const SceneKey& key : scene_key_table())
+    std::cout << "| `" << key.name << "` | " << cell(key.meaning) << " | " << cell(key.unit) << " | "
+              << cell(key.allowed) << " | " << cell(key.fallback) << " |\n";
   return 0;
 }
 

@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/number_format.hpp"
 #include "core/scene.hpp"
+#include "core/scene_keys.hpp"
 
 namespace shaker {
 
@@ -77,15 +78,10 @@ std::string axis_symbol(const std::string& key) {
 std::string axis_title(const std::string& key) {
   if (key == "rho") return "filling fraction ρ";
   if (key == "nu") return "plate frequency ν [Hz]";
-  for (const auto& [name, help] : scene_keys()) {
-    if (name != key) continue;
-    // "normal dashpot per unit mass, s^-1 (200)": the meaning, the symbol, and a one-word unit in brackets.
-    std::string text = help.substr(0, help.rfind(" ("));
-    std::string unit;
-    if (const auto comma = text.rfind(", ");
-        comma != std::string::npos && text.find(' ', comma + 2) == std::string::npos)
-      unit = text.substr(comma + 2), text.resize(comma);
+  for (const SceneKey& entry : scene_key_table()) {
+    if (entry.name != key) continue;
     std::string braced;  // s^-1 as s^{-1}
+    const std::string& unit = entry.unit;
     for (size_t k = 0; k < unit.size(); ++k) {
       braced += unit[k];
       if (unit[k] != '^') continue;
@@ -95,7 +91,7 @@ std::string axis_title(const std::string& key) {
       braced += "{" + unit.substr(k + 1, end - k - 1) + "}";
       k = end - 1;
     }
-    return text + " " + axis_symbol(key) + (braced.empty() ? "" : " [" + braced + "]");
+    return entry.meaning + " " + axis_symbol(key) + (braced.empty() ? "" : " [" + braced + "]");
   }
   return axis_symbol(key);
 }

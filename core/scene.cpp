@@ -1,5 +1,6 @@
 #include "core/scene.hpp"
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <charconv>
 #include <cmath>
@@ -13,6 +14,8 @@
 #include "core/drive_protocols.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
+#include "core/scene_keys.hpp"
+#include "core/scene_setter.hpp"
 #include "core/spring_dashpot.hpp"
 
 namespace po = boost::program_options;
@@ -31,238 +34,17 @@ double Scene::box_side() const {
 
 namespace {
 
-struct Setter {
-  const std::map<std::string, std::string>& raw;
-  const std::map<std::string, std::string>& origin;
+Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, std::string> origin,
+                  const std::string& source) {
+  Scene s;
+  const SceneSetter set{raw, origin, source};
+  for (const SceneKey& key : scene_key_table()) key.read(set, s);
 
-  [[noreturn]] void fail(const std::string& key, const std::string& why) const {
-    auto it = origin.find(key);
-    std::string where = it != origin.end() ? it->second : std::string("scene");
-    throw InputError(where + ": " + key + " = " + raw.at(key) + ": " + why);
-  }
-
-  // `allowed` (e.g. "allowed range [0, 1]") goes into every refusal, so that "not a number" says what is.
-  double number(const std::string& key, double& out, const std::string& allowed = "") const {
-    auto it = raw.find(key);
-    if (it == raw.end()) return out;
-    const std::string& text = it->second;
-    const char* begin = text.data() + (text.size() > 1 && text[0] == '+' ? 1 : 0);  // "+1" is a number
-    double v = 0;
-    auto [ptr, ec] = std::from_chars(begin, text.data() + text.size(), v);
-    const std::string tail = allowed.empty() ? "" : "; " + allowed;
-    if (ec == std::errc::result_out_of_range) fail(key, "beyond the range of a double" + tail);
-    if (ec != std::errc() || ptr != text.data() + text.size()) fail(key, "not a number" + tail);
-    if (!std::isfinite(v)) fail(key, "must be finite" + tail);
-    out = v;
-    return v;
-  }
-  // hi: the largest value that still works (beyond it a derived quantity overflows or no run can end).
-  void positive(const std::string& key, double& out, double hi = INFINITY) const {
-    number(key, out, "must be > 0");
-    if (raw.count(key) && !(out > 0)) fail(key, "must be > 0");
-    if (raw.count(key) && out > hi) fail(key, "allowed range (0, " + exact_value(hi) + "]");
-  }
-  void non_negative(const std::string& key, double& out, double hi = INFINITY) const {
-    number(key, out, "must be >= 0");
-    if (raw.count(key) && !(out >= 0)) fail(key, "must be >= 0");
-    if (raw.count(key) && out > hi) fail(key, "allowed range [0, " + exact_value(hi) + "]");
-  }
-  void range(const std::string& key, double& out, double lo, double hi) const {
-    std::ostringstream r;
-    r << "allowed range [" << lo << ", " << hi << "]";
-    number(key, out, r.str());
-    if (raw.count(key) && !(out >= lo && out <= hi)) fail(key, r.str());
-  }
-  // A count of whole cycles (a fraction used to be rounded silently and reported unrounded).
-  void whole(const std::string& key, double& out, double lo, double hi) const {
-    range(key, out, lo, hi);
-    if (raw.count(key) && out != std::floor(out)) fail(key, "a whole number of cycles");
-  }
-  template <class Int>
-  void integer(const std::string& key, Int& out, long long lo, long long hi) const {
-    auto it = raw.find(key);
-    if (it == raw.end()) return;
-    const std::string& text = it->second;
-    long long v = 0;
-    auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || ptr != text.data() + text.size()) fail(key, "not an integer");
-    if (v < lo || v > hi) {
-      std::ostringstream r;
-      r << "allowed range [" << lo << ", " << hi << "]";
-      fail(key, r.str());
-    }
-    out = static_cast<Int>(v);
-  }
-  void boolean(const std::string& key, bool& out) const {
-    auto it = raw.find(key);
-    if (it == raw.end()) return;
-    if (it->second == "true" || it->second == "1" || it->second == "yes")
-      out = true;
-    else if (it->second == "false" || it->second == "0" || it->second == "no")
-      out = false;
-    else
-      fail(key, "allowed values: true, false");
-  }
-  template <class E>
-  void choice(const std::string& key, E& out,
-              std::initializer_list<std::pair<const char*, E>> options) const {
-    auto it = raw.find(key);
-    if (it == raw.end()) return;
-    std::string allowed;
-    for (auto& [name, value] : options) {
-      if (it->second == name) {
-        out = value;
-        return;
-      }
-      allowed += (allowed.empty() ? "" : ", ") + std::string(name);
-    }
-    fail(key, "allowed values: " + allowed);
-  }
-};
-
-std::string trim(const std::string& s) {
-  auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<ScheduleStep> parse_schedule(const Setter& set, const std::string& text) {
-  std::vector<ScheduleStep> steps;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    item = trim(item);
-    auto colon = item.find(':');
-    if (colon == std::string::npos) set.fail("schedule", "each entry must be Gamma:cycles");
-    double gamma = 0, cycles = 0;
-    std::string a = trim(item.substr(0, colon)), b = trim(item.substr(colon + 1));
-    auto r1 = std::from_chars(a.data(), a.data() + a.size(), gamma);
-    auto r2 = std::from_chars(b.data(), b.data() + b.size(), cycles);
-    if (r1.ec != std::errc() || r1.ptr != a.data() + a.size() || r2.ec != std::errc() ||
-        r2.ptr != b.data() + b.size())
-      set.fail("schedule", "entry '" + item + "' is not Gamma:cycles");
-    if (!(gamma >= 0 && gamma <= 100) || !(cycles >= 1 && cycles <= 1e9) || cycles != std::floor(cycles))
-      set.fail("schedule", "entry '" + item + "': Gamma in [0, 100], cycles a whole number in [1, 1e9]");
-    steps.push_back({gamma, cycles});
-  }
-  if (steps.empty()) set.fail("schedule", "needs at least one Gamma:cycles entry");
-  return steps;
-}
-
-// The soft contact law (pair and plate alike).
-void read_contact_keys(const Setter& set, const std::map<std::string, std::string>& raw, Scene& s) {
-  set.positive("Y", s.Y, 1e16);
-  set.non_negative("gamma_n", s.gamma_n, 1e9);
-  set.non_negative("gamma_s", s.gamma_s, 1e9);
-  // The contact law stiffened s times faster: t_c / s, every restitution and dt = t_c/dt_fraction with it.
-  set.range("stiffness_scale", s.stiffness_scale, 1e-3, 1e4);
-  s.Y *= s.stiffness_scale * s.stiffness_scale, s.gamma_n *= s.stiffness_scale,
-      s.gamma_s *= s.stiffness_scale;
-  set.number("restitution_target", s.restitution_target);
-  if (raw.count("restitution_target") && !(s.restitution_target > 0 && s.restitution_target <= 1))
-    set.fail("restitution_target", "allowed range (0, 1]");
-  set.boolean("clip_normal_force", s.clip_normal_force);
-  set.choice("tangential_velocity", s.tangential_velocity,
-             {{"contact_point", TangentialVelocity::contact_point},
-              {"translational", TangentialVelocity::translational}});
-  set.choice("lever_arm", s.lever_arm, {{"contact", LeverArm::contact}, {"radius", LeverArm::radius}});
-  if (raw.count("mu") && trim(raw.at("mu")) != "none") {
-    const std::string allowed = "allowed values: none, or a number in [0, 1e6]";
-    set.number("mu", s.mu, allowed);
-    if (!(s.mu >= 0 && s.mu <= 1e6)) set.fail("mu", allowed);
-  }
-}
-
-// How long a run lasts and how it samples the layer.
-void read_sampling_keys(const Setter& set, const std::map<std::string, std::string>& raw, Scene& s) {
-  set.whole("equilibrate_cycles", s.equilibrate_cycles, 0, 1e9);
-  set.whole("average_cycles", s.average_cycles, 1, 1e9);
-  set.integer("samples_per_cycle", s.samples_per_cycle, 1, 100000);
-  set.whole("immobile_window_cycles", s.immobile_window_cycles, 1, 1e6);
-  set.positive("immobile_displacement", s.immobile_displacement, 10);
-  set.positive("with_plate_gap", s.with_plate_gap, 1);
-  set.positive("with_plate_speed", s.with_plate_speed, 10);
   // Every averaged slot is kept (its energies and fractions), counted in an int.
   if (s.average_cycles * s.samples_per_cycle > 2e9)
     set.fail(raw.count("samples_per_cycle") ? "samples_per_cycle" : "average_cycles",
              "average_cycles x samples_per_cycle = " + exact_value(s.average_cycles * s.samples_per_cycle) +
                  " averaged slots; at most 2e9 are kept");
-}
-
-// The plate's drive: frequency, amplitude and the protocol with its keys.
-void read_drive_keys(const Setter& set, const std::map<std::string, std::string>& raw,
-                     const std::map<std::string, std::string>& origin, const std::string& source, Scene& s) {
-  // Below 0.01 Hz a cycle outlasts any run and the step count per cycle overflows what a run counts in.
-  set.range("nu", s.nu, 0.01, 1e6);
-  if (raw.count("Gamma") && raw.count("A"))
-    throw InputError(origin.at("A") + ": A = " + raw.at("A") + ": give either Gamma or A, not both");
-  set.range("Gamma", s.Gamma, 0, 100);
-  if (raw.count("A")) {
-    double A = 0;
-    set.non_negative("A", A);
-    s.Gamma = A * s.omega() * s.omega() / s.g;
-    if (s.Gamma > 100) set.fail("A", "gives Gamma > 100");
-  }
-  if (raw.count("protocol")) {
-    s.protocol = trim(raw.at("protocol"));
-    if (!find_drive_protocol(s.protocol)) set.fail("protocol", "allowed values: " + drive_protocol_names());
-  }
-  set.positive("tau", s.tau, 1e9);
-  set.range("ramp_hold_cycles", s.ramp_hold_cycles, 0, 1e9);
-  if (raw.count("schedule")) s.schedule = parse_schedule(set, raw.at("schedule"));
-  if (raw.count("schedule") && s.protocol != "schedule")
-    set.fail("schedule",
-             "is read only with protocol = schedule (it would be ignored); set protocol = schedule");
-  if (s.protocol == "schedule" && s.schedule.empty())
-    throw InputError(source + ": protocol = schedule needs a schedule = Gamma:cycles, ... key");
-  if (s.protocol == "schedule") s.Gamma = s.schedule.front().gamma;
-  set.range("ramp_from_Gamma", s.ramp_from_Gamma, 0, 100);
-  if (raw.count("ramp_from_Gamma") && s.protocol != "up_ramp")
-    set.fail("ramp_from_Gamma",
-             "is read only with protocol = up_ramp (it would be ignored); set protocol = up_ramp");
-  if (raw.count("ramp_from_Gamma") && !(s.ramp_from_Gamma < s.Gamma))
-    set.fail("ramp_from_Gamma", "allowed range [0, Gamma), Gamma = " + exact_value(s.Gamma));
-}
-
-Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, std::string> origin,
-                  const std::string& source) {
-  Scene s;
-  Setter set{raw, origin};
-  set.positive("R", s.R, 1);
-  set.positive("m", s.m, 1e6);
-  set.positive("g", s.g, 1e4);
-  read_contact_keys(set, raw, s);
-  set.boolean("plate", s.plate);
-  read_drive_keys(set, raw, origin, source, s);
-  set.integer("N", s.N, 1, 10'000'000);  // ~1 KiB per sphere across the backends: 10^7 fits this machine
-  set.number("rho", s.rho);
-  // Below 1e-4 the box holds more than 10^4 disc areas a sphere, and its cell grids grow with the area.
-  if (raw.count("rho") && !(s.rho >= 1e-4 && s.rho < 0.9069))
-    set.fail("rho", "allowed range [1e-4, 0.9069), from a dilute gas to the close packing of discs");
-  set.choice("layout", s.layout, {{"random", InitialLayout::random}, {"lattice", InitialLayout::lattice}});
-  set.non_negative("initial_speed", s.initial_speed, 100);  // a state holds at most 1e3 m/s
-  // GSL's mt19937 keeps 32 bits of its seed and takes 0 as 4357: a wider range would give equal
-  // runs under different seeds.
-  set.integer("seed", s.seed, 1, 4294967295LL);
-  set.non_negative("dt", s.dt);
-  set.range("dt_fraction", s.dt_fraction, 1, 1e7);
-  set.range("skin", s.skin, 0.01, 10);
-  set.choice("precision", s.precision, {{"double", Precision::double_storage}, {"mixed", Precision::mixed}});
-  read_sampling_keys(set, raw, s);
-  set.range("e", s.e, 0, 1);
-  set.range("e_wall", s.e_wall, 0, 1);
-  set.range("beta", s.beta, -1, 1);
-  set.range("beta_wall", s.beta_wall, -1, 1);
-  set.choice("match", s.match, {{"none", EdMatch::none}, {"soft", EdMatch::soft}});
-  if (raw.count("tc_model") && trim(raw.at("tc_model")) == "contact")
-    s.tc_model_contact = true;
-  else
-    set.non_negative("tc_model", s.tc_model);
-  set.non_negative("rest_speed", s.rest_speed);
-  set.range("leaning_nz", s.leaning_nz, 0, 1);
-  set.range("parting_fraction", s.parting_fraction, 0, 1);
-
   if (s.box_side() < 2 * s.R) {
     std::ostringstream msg;
     msg << source << ": box side L = " << s.box_side() << " m from N = " << s.N << " and rho = " << s.rho
@@ -400,6 +182,16 @@ std::string exact_value(double value) {
   char text[32];
   const auto end = std::to_chars(text, text + sizeof text, value).ptr;  // the shortest that parses back
   return std::string(text, end);
+}
+
+std::string readable_value(double value) {
+  std::string text = exact_value(value);
+  const auto e = text.find('e');
+  if (e == std::string::npos) return text;
+  const bool negative = text[e + 1] == '-';
+  std::string exponent = text.substr(e + 1 + (negative || text[e + 1] == '+'));
+  exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+  return text.substr(0, e + 1) + (negative ? "-" : "") + exponent;
 }
 
 Scene default_scene(const std::vector<std::string>& overrides) {

@@ -109,6 +109,8 @@ Scene default_scene(const std::vector<std::string>& overrides = {});
 Scene with_keys(const Scene& scene, const std::vector<std::string>& overrides);
 // A double as a scene value that parses back to the same double.
 std::string exact_value(double value);
+// The same, with the exponent as people write it (1e6, 1e-6): the ranges `shaker keys` and the refusals show.
+std::string readable_value(double value);
 // Every key that a scene file may contain, with its help text.
 const std::vector<std::pair<std::string, std::string>>& scene_keys();
 

@@ -94,6 +94,9 @@ endif()
 # that docs/ARCHITECTURE.md forbids; and its self-test, that each of those checks fails on a tree that breaks it.
 if(NOT SHAKER_SANITIZE)
   add_test(NAME rooms COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-rooms)
+  # docs/KEYS.md's table is what `shaker keys --markdown` prints: the key table is its only source.
+  add_test(NAME keys_table_in_docs COMMAND bash -c
+           "sed -n '/^| key |/,$p' '${PROJECT_SOURCE_DIR}/docs/KEYS.md' | diff - <('$<TARGET_FILE:shaker>' keys --markdown)")
   add_test(NAME rooms_self_test COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-rooms --self-test)
   # Numbers the docs quote from the reproduction's data (docs/quoted_numbers.tsv), against their sources.
   add_test(NAME quoted_numbers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-quoted-numbers)

@@ -32,7 +32,7 @@ TEST_CASE("bad input: exit status 2, one line naming the problem, no output dire
   std::ofstream(scene) << "N = 10\nnu = -70\n";
   r = shell("run " + scene + " --quiet");
   CHECK(r.status == 2);
-  CHECK(r.output.find(scene + ":2: nu = -70: allowed range [0.01, 1e+06]") != std::string::npos);
+  CHECK(r.output.find(scene + ":2: nu = -70: allowed range [0.01, 1e6]") != std::string::npos);
 
   CHECK(shell("run default --initial /nonexistent.xyz").status == 2);
   // 10^9 averaged cycles died in vector::reserve (exit 1): every averaged slot is kept, so the count is
@@ -47,6 +47,9 @@ TEST_CASE("bad input: exit status 2, one line naming the problem, no output dire
   r = shell("run default --set schedule=6:10 --quiet");
   CHECK(r.status == 2);
   CHECK(r.output.find("schedule = 6:10: is read only with protocol = schedule") != std::string::npos);
+  r = shell("keys --bogus");
+  CHECK(r.status == 2);
+  CHECK(r.output.find("allowed: --markdown") != std::string::npos);
   CHECK(shell("frobnicate").status == 2);
   CHECK(shell("run default --no-such-flag").status == 2);
 }

@@ -5,11 +5,13 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <set>
 
 #include "apps/cli_options.hpp"
 #include "apps/shipped_scenes.hpp"
 #include "core/error.hpp"
 #include "core/scene.hpp"
+#include "core/scene_keys.hpp"
 #include "core/scene_warnings.hpp"
 #include "core/spring_dashpot.hpp"
 
@@ -156,7 +158,7 @@ TEST_CASE("every validation error names file, line, key, value and range", "[sce
   CHECK(e.find("g = abc: not a number") != std::string::npos);
   CHECK(error_of("Y = nan\n").find("finite") != std::string::npos);
   CHECK(error_of("Y = inf\n").find("finite") != std::string::npos);
-  CHECK(error_of("nu = 0\n").find("allowed range [0.01, 1e+06]") != std::string::npos);
+  CHECK(error_of("nu = 0\n").find("allowed range [0.01, 1e6]") != std::string::npos);
   for (const char* key : {"R", "m", "g", "Y"}) {
     INFO(key);
     CHECK(error_of(std::string(key) + " = 0\n").find("must be > 0") != std::string::npos);
@@ -170,7 +172,7 @@ TEST_CASE("every validation error names file, line, key, value and range", "[sce
   // A subnormal rho made a box of 10^160 m whose placement advice blamed the layout; a subnormal nu, a dt
   // range "[inf, ...]". Both are refused by their own range now.
   CHECK(error_of("rho = 1e-320\n").find("rho = 1e-320: allowed range [1e-4, 0.9069)") != std::string::npos);
-  CHECK(error_of("nu = 1e-320\n").find("nu = 1e-320: allowed range [0.01, 1e+06]") != std::string::npos);
+  CHECK(error_of("nu = 1e-320\n").find("nu = 1e-320: allowed range [0.01, 1e6]") != std::string::npos);
   e = error_of("N = 1\nrho = 0.8\n");
   CHECK(e.find("smaller than one sphere") != std::string::npos);
   CHECK(error_of("N = 3\nN = 4\n").find("set twice") != std::string::npos);
@@ -236,4 +238,61 @@ TEST_CASE("scenes that are surely mistakes are warned about with their numbers",
                           Catch::Contains("before the averaging starts at t = 1.42857 s"));
   // A hold long enough keeps the ramp going past the start of the averaging.
   CHECK(scene_warnings(default_scene({"protocol=ramp", "tau=1", "ramp_hold_cycles=100"})).empty());
+}
+
+TEST_CASE("readable numbers: the shortest form that parses back, the exponent as people write it",
+          "[scene]") {
+  CHECK(readable_value(1e6) == "1e6");
+  CHECK(readable_value(1e-6) == "1e-6");
+  CHECK(readable_value(2.5e-10) == "2.5e-10");
+  CHECK(readable_value(-3e16) == "-3e16");
+  CHECK(readable_value(0.000595) == "0.000595");
+  CHECK(readable_value(10000) == "10000");
+  CHECK(std::stod(readable_value(0.1 + 0.2)) == 0.1 + 0.2);
+}
+
+TEST_CASE("every key's refusal above its range quotes the range shaker keys shows", "[scene]") {
+  std::set<std::string> checked;
+  for (const SceneKey& key : scene_key_table()) {
+    // The numeric ranges "[lo, hi]" and "(lo, hi]"; the others (choices, open ends, whole numbers) have their
+    // own cases above.
+    const std::string& allowed = key.allowed;
+    const auto comma = allowed.find(", ");
+    if (allowed.empty() || (allowed[0] != '[' && allowed[0] != '(') || allowed.back() != ']' ||
+        comma == std::string::npos)
+      continue;
+    const double hi = std::stod(allowed.substr(comma + 2, allowed.size() - comma - 3));
+    INFO(key.name << " allowed " << allowed);
+    const std::string above = readable_value(hi == 0 ? 1 : (hi > 0 ? 10 * hi : 0.5 * hi));
+    const std::string message = error_of("", {key.name + "=" + above});
+    CHECK(message.find(key.name + " = " + above) != std::string::npos);
+    CHECK(message.find("allowed range " + allowed) != std::string::npos);
+    checked.insert(key.name);
+  }
+  // Every key with a numeric range was reached (a table entry that lost its range would drop out here).
+  for (const char* name : {"R",
+                           "m",
+                           "g",
+                           "Y",
+                           "gamma_n",
+                           "gamma_s",
+                           "stiffness_scale",
+                           "restitution_target",
+                           "nu",
+                           "Gamma",
+                           "tau",
+                           "ramp_hold_cycles",
+                           "initial_speed",
+                           "dt_fraction",
+                           "skin",
+                           "immobile_displacement",
+                           "with_plate_gap",
+                           "with_plate_speed",
+                           "e",
+                           "e_wall",
+                           "beta",
+                           "beta_wall",
+                           "leaning_nz",
+                           "parting_fraction"})
+    CHECK(checked.count(name) == 1);
 }
