@@ -29,7 +29,7 @@ struct ClaimsPlan {
   double map_equilibrate = 50, map_average = 100;
 };
 
-// user: the --set overrides of reproduce. Job directories: out/ramp_BACKEND_tauTAU/seed_K and
+// user: the --set overrides of reproduce. Job directories: out/ramp_BACKEND_tauTAU/seed_K,
 // out/map_BACKEND_KEY1_V1_KEY2_V2/seed_1.
 ClaimsPlan plan_claims(const std::vector<std::string>& user, bool quick, const std::string& out);
 

@@ -1,9 +1,8 @@
 // One large soft-sphere run on threads: particle-steps per second (total and per core) and memory per sphere
 // from N = 2·10^3 to 10^6 at the paper's density, and the speed-up of T threads over one, as medians of
 // repeated runs that alternate the thread counts within this invocation (so drifts of the machine hit all).
-//   shaker_bench_large [--N 2000,20000,200000,1000000] [--threads 1,2] [--repeats 3] [--steps 400] [--warmup
-//   2]
-//                      [--set K=V] [--csv FILE] [--plot DIR]
+//   shaker_bench_large [--N 2000,20000,200000,1000000] [--threads 1,2] [--repeats 3] [--steps 400]
+//                      [--warmup 2] [--set K=V] [--csv FILE] [--plot DIR]
 #include <sys/resource.h>
 #include <unistd.h>
 

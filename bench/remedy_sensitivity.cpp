@@ -1,7 +1,7 @@
 // How much the event-driven gas depends on the collapse remedies' thresholds: T_H and T_V of the paper's
 // scene at each Gamma with every threshold (TC window, rest speed, leaning |n_z|, horizontal parting speed)
-// at x0.1, x1 and x10 of its default, means over seeds, and each remedy's share of the collisions it could
-// touch.
+// at x0.1, x1 and x10 of its default, means over seeds, and each remedy's share of the collisions it can
+// touch (of those it could).
 //   shaker_bench_remedy_sensitivity [--gammas 2,1] [--seeds 3] [--cycles 200]
 // Prints a markdown table (bench/results/remedy_sensitivity.md).
 #include <cmath>

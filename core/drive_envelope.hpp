@@ -30,8 +30,8 @@ class DriveEnvelope {
     if (!p.sloped()) return p.scale * p.level;
     return p.scale * std::max(0.0, p.level + (t - p.start) / p.time_scale);
   }
-  // dA/dt, m/s; 0 at the knots, where the one-sided slopes differ (callers integrating across a knot split
-  // there: change_times).
+  // dA/dt, m/s; 0 at the knots, where the one-sided slopes differ: a caller integrating across a knot
+  // splits there (change_times).
   double amplitude_rate(double t) const {
     if (!has_slopes_) return 0.0;
     const EnvelopePiece& p = piece_at(t);

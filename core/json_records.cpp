@@ -20,8 +20,7 @@ namespace shaker {
 namespace {
 
 // summary.json's layout; raised when a key is renamed or removed (adding one keeps it). 2: the counters only
-// under "counters" (1 repeated them at the top level), diagnostics and the backend's law in blocks of their
-// own.
+// under "counters" (1 repeated them at the top level); diagnostics and the backend's law in blocks apart.
 constexpr int kSummarySchemaVersion = 2;
 
 // The blocks summary.json, `run --json` and the Python run() share: counts as JSON integers, the measures as

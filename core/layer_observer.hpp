@@ -7,8 +7,7 @@
 //    integral of vz^2 over the spheres not moving with the plate over the time they spend so. Exact too.
 //  - slow: horizontal speed below 5% of sqrt(2 E_1), E_1 = (1/6)(pi g / omega)^2; per state sample. A cold
 //    gas is slow too: immobility and clusters are core/cluster_observer's, from displacements.
-//  - hexagonal: local bond order |psi_6| > 0.7 over at least 4 horizontal neighbours within 2.5 R; per
-//  sample.
+//  - hexagonal: bond order |psi_6| > 0.7 over at least 4 horizontal neighbours within 2.5 R; per sample.
 // sample() also returns the with-plate fraction and the gas energy of that one state (tests use them).
 #include <vector>
 

@@ -13,8 +13,8 @@ class LiveFile : public std::ostream {
  public:
   LiveFile() : std::ostream(nullptr) {}
   ~LiveFile() override { close(); }
-  // Truncates or creates `path`; InputError when it is a symbolic link, runtime_error when it cannot be
-  // opened.
+  // Truncates or creates `path`; InputError when it is a symbolic link, runtime_error when it fails to
+  // open at all.
   void open(const std::string& path);
   bool is_open() const { return buffer_ != nullptr; }
   void close();

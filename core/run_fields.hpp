@@ -15,8 +15,8 @@ inline double temperature_ratio(const RunSummary& r) {
   return r.T_V.value > 0 ? r.T_H.value / r.T_V.value : 0.0;
 }
 
-// Each collapse remedy's share of the collisions it could touch (diagnostics named remedy_NAME_fraction), by
-// NAME.
+// Each collapse remedy's share of the collisions it could touch, by NAME (the diagnostics named
+// remedy_NAME_fraction).
 std::vector<std::pair<std::string, double>> remedy_fractions(const Measures& diagnostics);
 
 // One line per collapse remedy that touched more than 1% of the events it could: above that the result

@@ -1,7 +1,7 @@
 #pragma once
 // The loop of a run, with everything it accumulates, so that a checkpoint can carry it. Internal to core/:
 // core/run.hpp is the interface. The loop is in core/run.cpp, its checkpoint format in
-// core/run_checkpoint.cpp, the sample watchdog in core/sample_watchdog.cpp and what a run directory holds in
+// core/run_checkpoint.cpp, the sample watchdog in core/sample_watchdog.cpp, the files of a run directory in
 // core/run_outputs.cpp.
 #include <chrono>
 #include <cstdint>

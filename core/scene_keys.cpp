@@ -232,8 +232,7 @@ std::vector<SceneKey> layer_keys() {
       {"rho", "filling fraction N pi R^2 / L^2", "", "[1e-4, 0.9069)", shown(defaults().rho),
        [](const SceneSetter& set, Scene& s) {
          set.number("rho", s.rho);
-         // Below 1e-4 the box holds more than 10^4 disc areas a sphere, and its cell grids grow with the
-         // area.
+         // Below 1e-4 the box holds more than 10^4 disc areas a sphere; its cell grids grow with the area.
          if (set.given("rho") && !(s.rho >= 1e-4 && s.rho < 0.9069))
            set.fail("rho", "allowed range [1e-4, 0.9069), from a dilute gas to the close packing of discs");
        }},

@@ -9,8 +9,8 @@
 // Unclipped (the paper's law as written) the contact ends when delta returns to 0:
 //     t_c = pi / wd,  wd = sqrt(w0^2 - b^2),  e = exp(-b t_c).
 // Clipped (normal force never attractive) the force vanishes first at
-//     wd t_f = pi - atan2(2 b wd, w0^2 - 2 b^2), and then e = exp(-b t_f) (cos wd t_f - b/wd sin
-//     wd t_f)
+//     wd t_f = pi - atan2(2 b wd, w0^2 - 2 b^2),
+//     e = exp(-b t_f) (cos wd t_f - b/wd sin wd t_f)
 // after which the spheres separate at constant speed while still overlapping.
 // Tangential viscous force F = -gamma_s m u on the contact-point slip u (spin included):
 //     pair: du/dt = -7 gamma_s u,  wall: du/dt = -(7/2) gamma_s u   (I = 2/5 m R^2)

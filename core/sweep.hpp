@@ -1,9 +1,8 @@
 #pragma once
 // A Gamma sweep through the transition, down from strong driving or up from the clusters, for any backend.
 //  - quasi-static: each Gamma of the schedule starts from the final state of the previous one, equilibrates
-//    `equilibrate_cycles`, then averages `average_cycles` (the paper averages over 100). Points change at a
-//    quarter cycle, where the plate height z_p = A cos(omega t) is zero for every A, so the plate never
-//    jumps.
+//    `equilibrate_cycles`, then averages `average_cycles` (the paper averages over 100). Points change at
+//    a quarter cycle, where z_p = A cos(omega t) is zero for every A, so the plate never jumps.
 //  - ramp: the paper's protocol, A/A0 = 1 - t/tau after `equilibrate_cycles` at A0, one backend throughout;
 //    each window of `average_cycles` gives a point at its mid-window Gamma.
 //  - up_ramp: its mirror, Gamma rising from `gamma_min` to the scene's Gamma at the rate Gamma/tau after

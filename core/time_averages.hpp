@@ -51,8 +51,8 @@ struct KineticIntegrals {
 
 // "Moving with the plate" (P_0 in the paper's Fig. 6): by default the centre within 0.05 R of touching and
 // the vertical velocity within 5% of g T / 2 (the speed scale of a ball on the period-one orbit) of the
-// plate's (the keys with_plate_gap and with_plate_speed). The event-driven backend counts its resting
-// spheres.
+// plate's (the keys with_plate_gap and with_plate_speed). The event-driven backend
+// counts the spheres resting on it.
 struct WithPlateTest {
   double gap_limit, speed_limit;
   static WithPlateTest of(const Scene& s) {

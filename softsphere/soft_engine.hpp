@@ -106,8 +106,8 @@ class SoftSphereEngine final : public SoftSphereEngineBase {
   void rebuild_neighbours();
   void check_watchdogs();
 
-  // The scene's instance (contact_law.hpp's SoftModel): the time step and the full force evaluation (for
-  // a(0)).
+  // The scene's instance (contact_law.hpp's SoftModel): the time step, and the full force evaluation
+  // that gives a(0).
   struct Kernels {
     void (SoftSphereEngine::*step)(double);
     void (SoftSphereEngine::*forces)(double, double);

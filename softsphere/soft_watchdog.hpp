@@ -1,7 +1,7 @@
 #pragma once
 // What the soft engine's overlap watchdog says when it stops a run: which contact, how deep, and what to
-// change; on the plate, the drive's speed too, since a strongly driven gas at a low frequency is the usual
-// cause.
+// change; on the plate, the drive's speed too: a strongly driven gas at a low frequency is the usual
+// cause of it.
 #include <string>
 
 #include "core/drive.hpp"

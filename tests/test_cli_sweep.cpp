@@ -1,5 +1,5 @@
-// The sweep-running commands (sweep, phase-diagram, reproduce) as a user meets them: bad input, seeds,
-// signals.
+// The sweep-running commands (sweep, phase-diagram, reproduce) as a user meets them: bad input,
+// seeds, signals.
 #include <sys/stat.h>
 #include <unistd.h>
 

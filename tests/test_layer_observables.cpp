@@ -191,8 +191,8 @@ TEST_CASE(
   LayerObserver obs_tri(tri.scene);
   CHECK(obs_tri.sample(tri.state, 0, 0, true).hexagonal == 1.0);
   CHECK(hexagonal_by_brute_force(tri.state) == 1.0);
-  // A square lattice at 2.1 R: four bonds at right angles (the diagonals at 2.97 R are out of reach), psi_6 =
-  // 0.
+  // A square lattice at 2.1 R: four bonds at right angles (the diagonals at 2.97 R are out of reach),
+  // psi_6 = 0.
   Lattice sq = periodic_lattice(20, 20, 2.1, false);
   LayerObserver obs_sq(sq.scene);
   CHECK(obs_sq.sample(sq.state, 0, 0, true).hexagonal == 0.0);

@@ -201,7 +201,8 @@ TEST_CASE("reproduce run again after SIGTERM or SIGKILL continues itself to the 
     const Result again = shell("reproduce --quick --jobs 2 --set N=400 --out '" + dir + "'");
     REQUIRE(again.status == 0);
     CHECK(again.output.find("read back") != std::string::npos);
-    CHECK(read_file(dir + "/docs/RESULTS.md").find("sweeps read back from an earlier run") != std::string::npos);
+    CHECK(read_file(dir + "/docs/RESULTS.md").find("sweeps read back from an earlier run") !=
+          std::string::npos);
     CHECK(report(dir) == report(reference));
     fs::remove_all(dir);
   }

@@ -1,7 +1,7 @@
 // precision = mixed: the soft engine with float velocities, spins and accelerations. Its collisions must be
 // the double engine's to float rounding, and it must keep the promises of the double path: threads
-// bit-identical to one thread, checkpoints exact. Its error on the observables is measured in bench/, not
-// here (docs/BENCHMARKS.md).
+// bit-identical to one thread, checkpoints exact. Its error on the observables is measured in
+// bench/, not here (docs/BENCHMARKS.md).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
