@@ -209,7 +209,7 @@ SweepOptions sweep_options_from(const boost::program_options::variables_map& vm)
                                 : (vm.count("quick") ? quick_sweep_gammas() : default_sweep_gammas());
   for (double g : o.gammas)
     if (!(g >= 0 && g <= 100)) throw InputError("--gammas: Gamma " + exact_value(g) + " outside [0, 100]");
-  // Not refused (a down-and-up list measures hysteresis), but said: it used to pass unremarked.
+  // Not refused (a down-and-up list measures hysteresis), but said, since it is rarely meant.
   for (size_t k = 1; k < o.gammas.size(); ++k)
     if (o.gammas[k] >= o.gammas[k - 1] && world::rank() == 0) {
       std::cerr << "warning: --gammas does not fall at " << exact_value(o.gammas[k - 1]) << " -> "

@@ -23,7 +23,7 @@ int command_init(const std::vector<std::string>& args) {
     throw InputError("init: give the file to write once, with -o FILE (or --out FILE)");
   const std::string output =
       output_path("--out", p.vm[p.vm.count("out") ? "out" : "output"].as<std::string>());
-  if (std::filesystem::is_directory(output))  // it used to leave OUTPUT.partial behind
+  if (std::filesystem::is_directory(output))  // before OUTPUT.partial is made beside it
     throw InputError("-o " + output + ": is a directory; give a file name (e.g. " + output + "/initial.xyz)");
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
   State s = initial_state(scene);

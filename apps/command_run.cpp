@@ -26,7 +26,7 @@ namespace po = boost::program_options;
 namespace shaker {
 
 namespace {
-// The cost up front (dt = 1e-20 or Y = 1e16 used to start a run of centuries silently): the work from the
+// The cost up front (dt = 1e-20 or Y = 1e16 would start a run of centuries silently): the work from the
 // scene, over rates well above this machine's (docs/BENCHMARKS.md), so the estimate errs short.
 void check_run_length(const Scene& scene, const std::string& backend, bool allow_long) {
   const double cycles = scene.equilibrate_cycles + scene.average_cycles;
@@ -89,7 +89,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   options.snapshot_every_cycles = p.vm["snapshot-every"].as<double>();
   options.trajectory = p.vm.count("trajectory") > 0;
   options.checkpoint_every_cycles = p.vm["checkpoint-every"].as<double>();
-  // Counts of cycles become integers: inf or 1e30 used to overflow into "every cycle".
+  // Counts of cycles become integers: inf or 1e30 would overflow into "every cycle".
   for (auto [name, value] : {std::pair{"--checkpoint-every", options.checkpoint_every_cycles},
                              std::pair{"--snapshot-every", options.snapshot_every_cycles}})
     if (!(value >= 0 && value <= 1e9))

@@ -1,5 +1,5 @@
 #pragma once
-// One shaker process per output directory. Two runs into one --out used to both exit 0 and both print
+// One shaker process per output directory: two runs into one --out would both exit 0 and both print
 // "wrote summary.json", one result silently gone. The lock is an exclusive flock on DIR/.shaker.lock holding
 // the holder's PID; the kernel drops it when the process ends, however it ends, so a killed run leaves no
 // stale lock. On NFS, Linux maps flock to the server's byte-range locks (NFSv4, or v3 with lockd running):

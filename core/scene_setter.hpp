@@ -58,7 +58,7 @@ struct SceneSetter {
     number(key, out, r);
     if (raw.count(key) && !(out >= lo && out <= hi)) fail(key, r);
   }
-  // A count of whole cycles (a fraction used to be rounded silently and reported unrounded).
+  // A count of whole cycles: a fraction would be rounded by the loop and reported unrounded.
   void whole(const std::string& key, double& out, double lo, double hi) const {
     range(key, out, lo, hi);
     if (raw.count(key) && out != std::floor(out)) fail(key, "a whole number of cycles");
