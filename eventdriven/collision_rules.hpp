@@ -17,6 +17,11 @@ struct SphereVelocity {
 
 constexpr double kInertiaFactor = 0.4;  // I / (m R^2) of a solid sphere
 
+// Kinetic energy per unit mass, translation and spin: (v^2 + q R^2 w^2) / 2.
+inline double kinetic_energy(const SphereVelocity& s, double R) {
+  return 0.5 * (s.v.squaredNorm() + kInertiaFactor * R * R * s.w.squaredNorm());
+}
+
 constexpr double kNoCoulombLimit = std::numeric_limits<double>::infinity();
 
 // The tangential restitution a collision gets under Walton's rule: beta inside the Coulomb cone, else the

@@ -38,8 +38,7 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
            "nearest-image pair search needs); raise N or lower rho";
     throw InputError(msg.str());
   }
-  tc_ = tc_window(scene);
-  rest_speed_ = shaker::rest_speed(scene);
+  tc_ = tc_window(scene), rest_speed_ = shaker::rest_speed(scene);
   max_accel_ = g_ + (scene.plate ? drive_.max_plate_acceleration() : 0.0);
   plate_top_ = drive_.max_amplitude();
   now_ = start_time_ = rate_time_ = initial.time;
@@ -93,6 +92,7 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
   }
   for (double t : drive_.change_times())
     if (t > now_) changes_.push_back(t);
+  energy_.initial = total_energy_now();
   predict_all();
 }
 
@@ -166,6 +166,12 @@ Counters EventDrivenBackend::counters() const {
 }
 
 Measures EventDrivenBackend::diagnostics() const {
+  Measures out = remedy_diagnostics();
+  add_energy_diagnostics(out);
+  return out;
+}
+
+Measures EventDrivenBackend::remedy_diagnostics() const {
   // Each remedy's share of the events it could touch: pair collisions (TC, minimum rebound, horizontal
   // parting) and plate impacts (rest on the plate).
   auto share = [](std::uint64_t used, std::uint64_t could) {

@@ -40,6 +40,7 @@ class EventDrivenBackend final : public Backend {
   const State& state() override;
   Counters counters() const override;
   Measures diagnostics() const override;
+  Measures remedy_diagnostics() const;
   Measures law_parameters() const override;
   std::string work_unit() const override { return "events"; }
   KineticIntegrals kinetic_integrals() const override;
@@ -172,6 +173,20 @@ class EventDrivenBackend final : public Backend {
     }};
   };
   EventCounts counts_;
+  // The energy ledger, per unit mass (J/kg) summed over the spheres, every term exact (ed_energy.cpp):
+  // the plate's work (impulse times plate speed at impacts, the change of a resting sphere's energy as the
+  // plate carries it), the pair and plate losses of the collision rules, what the remedies add, and the
+  // total energy at construction.
+  struct EnergyLedger {
+    double plate_work = 0, pair_loss = 0, plate_loss = 0, remedy_gain = 0, initial = 0;
+    std::vector<double> values() const { return {plate_work, pair_loss, plate_loss, remedy_gain, initial}; }
+  };
+  EnergyLedger energy_;
+  // Sphere i's kinetic (translation and spin) and gravitational energy per unit mass at its t0.
+  double sphere_energy(int i) const;
+  double total_energy_now() const;   // all spheres at now_
+  double pending_rest_work() const;  // the plate's work on the resting spheres since their t0
+  void add_energy_diagnostics(Measures& out) const;
   double initial_max_displacement_ = 0;  // m, by the overlap projection of the initial state
   std::uint64_t rate_events_ = 0;        // events at rate_time_, for the collapse watchdog
   double rate_time_ = 0;

@@ -58,6 +58,7 @@ void EventDrivenBackend::save(ArchiveWriter& a) const {
   for (const auto& [name, field] : EventCounts::fields) counts.push_back(counts_.*field);
   counts.push_back(rate_events_);
   a.put("ed.counters", counts);
+  a.put("ed.energy", energy_.values());
   a.put("ed.rate_time", rate_time_);
   a.put("ed.recent", recent_);
 }
@@ -103,6 +104,10 @@ void EventDrivenBackend::load(ArchiveReader& a) {
   if (c.size() != EventCounts::fields.size() + 1) a.fail("counter field has the wrong length");
   for (size_t k = 0; k < EventCounts::fields.size(); ++k) counts_.*EventCounts::fields[k].second = c[k];
   rate_events_ = c.back();
+  std::vector<double> e;
+  a.get("ed.energy", e);
+  if (e.size() != 5) a.fail("energy ledger has the wrong length");
+  energy_ = {e[0], e[1], e[2], e[3], e[4]};
   a.get("ed.rate_time", rate_time_);
   a.get("ed.recent", recent_);
   check_loaded(a);

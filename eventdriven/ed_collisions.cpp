@@ -20,13 +20,17 @@ void EventDrivenBackend::do_pair(int i, int j) {
   if (within_tc_window(i, j)) e = 1, beta = -1;
   SphereVelocity a{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
   SphereVelocity b{{vx_[j], vy_[j], vz_[j]}, {wx_[j], wy_[j], wz_[j]}};
+  const double before = sphere_energy(i) + sphere_energy(j);
   collide_pair(a, b, n, R_, e, beta, scene_.mu);
+  const double collided = kinetic_energy(a, R_) + kinetic_energy(b, R_) + g_ * (z_[i] + z_[j]);
+  energy_.pair_loss += before - collided;
   rebound_at_least(a.v, b.v, n);
   vx_[i] = a.v.x(), vy_[i] = a.v.y(), vz_[i] = a.v.z(), wx_[i] = a.w.x(), wy_[i] = a.w.y(), wz_[i] = a.w.z();
   vx_[j] = b.v.x(), vy_[j] = b.v.y(), vz_[j] = b.v.z(), wx_[j] = b.w.x(), wy_[j] = b.w.y(), wz_[j] = b.w.z();
   double clearance[2] = {-kInf, -kInf};  // plate_clear_until_ of i and j after the collision
   settle_pair_on_plate(i, j, clearance);
   part_horizontally(i, j, n);
+  energy_.remedy_gain += sphere_energy(i) + sphere_energy(j) - collided;
   last_collision_[i] = last_collision_[j] = now_;
   // The no-contact window after leaving the plate held only for the trajectory it was computed for.
   plate_clear_until_[i] = clearance[0], plate_clear_until_[j] = clearance[1];
@@ -41,9 +45,15 @@ void EventDrivenBackend::do_plate(int i) {
   double zp, vp;
   plate_at(now_, zp, vp);
   SphereVelocity s{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
+  const double before = sphere_energy(i), vz_before = vz_[i];
   collide_plate(s, vp, R_, e_wall_, beta_wall_, scene_.mu);
   vx_[i] = s.v.x(), vy_[i] = s.v.y(), vz_[i] = s.v.z(), wx_[i] = s.w.x(), wy_[i] = s.w.y(), wz_[i] = s.w.z();
+  // The plate moves vertically only: its work is the vertical impulse times its speed.
+  const double work = vp * (vz_[i] - vz_before), collided = sphere_energy(i);
+  energy_.plate_work += work;
+  energy_.plate_loss += work - (collided - before);
   settle_after_plate_impact(i, zp, vp);
+  energy_.remedy_gain += sphere_energy(i) - collided;
   plate_clear_until_[i] = resting_[i] ? -kInf : plate_clearance(i, zp, vp);
   ++collisions_[i];
   ++counts_.plate_collisions;

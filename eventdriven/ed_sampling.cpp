@@ -49,8 +49,11 @@ void EventDrivenBackend::update(int i, double t) {
   x_[i] += vx_[i] * s;
   y_[i] += vy_[i] * s;
   if (resting_[i]) {
+    // The plate carries a resting sphere: the change of its energy is the plate's work.
+    const double before = 0.5 * vz_[i] * vz_[i] + g_ * z_[i];
     plate_at(t, z_[i], vz_[i]);
     z_[i] += R_;
+    energy_.plate_work += 0.5 * vz_[i] * vz_[i] + g_ * z_[i] - before;
   } else {
     double v = vz_[i];
     z_[i] = flight_height(z_[i], v, s, g_);
