@@ -1,12 +1,14 @@
 # Each benchmark with a smoke run (CTest label bench: ctest --preset bench) that shows it still builds, runs
 # and exits 0 on a tiny input; the measurements themselves are docs/BENCHMARKS.md's commands.
-set(shaker_benchmarks throughput collision_accuracy lammps_peer speed_against_error large remedy_sensitivity)
+set(shaker_benchmarks throughput collision_accuracy lammps_peer speed_against_error large remedy_sensitivity
+    energy_balance)
 set(bench_source_throughput throughput.cpp)
 set(bench_source_collision_accuracy collision_accuracy.cpp)
 set(bench_source_lammps_peer lammps_peer.cpp)
 set(bench_source_speed_against_error speed_against_error.cpp)
 set(bench_source_large large_run.cpp)
 set(bench_source_remedy_sensitivity remedy_sensitivity.cpp)
+set(bench_source_energy_balance energy_balance.cpp)
 set(bench_smoke_throughput --repeats 1 --cycles 1 --warmup 1 --N 200 --gammas 2)
 set(bench_smoke_collision_accuracy --phases 1 --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke_collision_accuracy.csv)
 set(bench_smoke_lammps_peer --gammas 2 --repeats 1 --equilibrate 1 --average 1)
@@ -14,6 +16,7 @@ set(bench_smoke_speed_against_error --gammas 2 --stiffness 1 --fractions 25 --cy
     ${CMAKE_CURRENT_BINARY_DIR}/smoke_speed_against_error.csv)
 set(bench_smoke_large --N 1000 --threads 1 --repeats 1 --steps 10 --warmup 1)
 set(bench_smoke_remedy_sensitivity --gammas 2 --seeds 1 --cycles 2)
+set(bench_smoke_energy_balance --gammas 2 --scales 1 --fractions 25 --N 20 --warmup 1 --cycles 1)
 set(bench_targets "")
 foreach(name ${shaker_benchmarks})
   add_executable(shaker_bench_${name} ${bench_source_${name}})

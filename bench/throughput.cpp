@@ -35,8 +35,8 @@ Sample measure(const std::string& backend, const Scene& scene, const State& warm
   b->advance_to(t0 + cycles / scene.nu);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Counters after = b->counters();
-  return {seconds, after[b->work_unit()] - before[b->work_unit()], cycles,
-          after["collisions"] - before["collisions"]};
+  return {seconds, double(after[b->work_unit()] - before[b->work_unit()]), cycles,
+          double(after["collisions"] - before["collisions"])};
 }
 
 }  // namespace

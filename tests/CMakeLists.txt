@@ -16,7 +16,7 @@ set(in_process_tests
   test_spring_dashpot.cpp test_soft_collisions.cpp test_soft_hard_cases.cpp test_ed_rules.cpp
   test_ed_dynamics.cpp test_sweep.cpp test_fuzz.cpp test_soft_threads.cpp test_soft_precision.cpp
   test_contact_force.cpp test_coulomb_friction.cpp test_collapse_remedies.cpp test_warm_start.cpp
-  test_layer_observables.cpp test_contact_order.cpp test_time_averages.cpp test_ed_parameters.cpp test_ed_energy.cpp
+  test_layer_observables.cpp test_contact_order.cpp test_time_averages.cpp test_ed_parameters.cpp test_ed_energy.cpp test_soft_energy.cpp
   test_event_calendar.cpp test_number_format.cpp test_transition_markers.cpp)
 set(process_tests test_cli.cpp test_cli_paths.cpp test_cli_sweep.cpp test_resume.cpp test_resume_sweep.cpp test_golden.cpp test_scale.cpp test_bulk_regression.cpp)
 
