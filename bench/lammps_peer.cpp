@@ -9,10 +9,14 @@
 //   kn = Y m;  pair: gamma_n = 2 gamma_n(paper), gamma_t = 2 gamma_s;  wall: gamma_n = gamma_n(paper),
 //   gamma_t = gamma_s; xmu = mu (--set mu=...: the same cap on |F_t| at xmu times the normal force, dashpot
 //   included), else 1e4 (the paper has no Coulomb limit); dampflag = 1, kt unused by gran/hooke.
-// LAMMPS' wall moves as A sin(omega t) from its start, shaker's plate as A cos(omega t): a phase shift that
-// steady-state averages do not see. The top of the box is shrink-wrapped (boundary p p fm), as a LAMMPS user
-// would set it: a fixed tall box would fill LAMMPS' neighbour bins with empty space. Nothing is installed
-// here: without LAMMPS the program says how and skips.
+// LAMMPS' wall moves as A sin(omega t) from its start, shaker's plate as A cos(omega t). The warm state is
+// therefore taken three quarters into a cycle, where shaker's plate is at 0 rising at A omega as LAMMPS' wall
+// starts, and shaker goes on from there: both plates then move alike for the whole run. (Handed over at a
+// cycle's start, as before, LAMMPS' wall started A below the layer resting on shaker's plate, and moving:
+// below Gamma_c, where a resting sphere stays at rest and a bouncing one keeps bouncing, that history halved
+// LAMMPS' T_V.) --handoff cycle_start restores the old hand-off. The top of the box is shrink-wrapped
+// (boundary p p fm), as a LAMMPS user would set it: a fixed tall box would fill LAMMPS' neighbour bins with
+// empty space. Nothing is installed here: without LAMMPS the program says how and skips.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -106,6 +110,7 @@ int main(int argc, char** argv) {
   double equilibrate = 20, average = 40;
   std::string lmp = "lmp";
   std::vector<std::string> extra;  // --set KEY=VALUE for both codes (e.g. dt_fraction=200)
+  bool matched_phase = true;       // hand over where shaker's plate moves as LAMMPS' wall starts
   for (int k = 1; k < argc; ++k) {
     auto is = [&](const char* name) { return std::strcmp(argv[k], name) == 0 && k + 1 < argc; };
     if (is("--gammas"))
@@ -120,9 +125,12 @@ int main(int argc, char** argv) {
       lmp = argv[++k];
     else if (is("--set"))
       extra.push_back(argv[++k]);
+    else if (is("--handoff"))
+      matched_phase = std::strcmp(argv[++k], "cycle_start") != 0;
     else {
       std::fprintf(stderr,
-                   "usage: %s [--gammas 6,2,1] [--repeats 3] [--equilibrate 20] [--average 40] [--lmp lmp]\n",
+                   "usage: %s [--gammas 6,2,1] [--repeats 3] [--equilibrate 20] [--average 40] [--lmp lmp] "
+                   "[--set KEY=VALUE] [--handoff matched|cycle_start]\n",
                    argv[0]);
       return 2;
     }
@@ -145,9 +153,9 @@ int main(int argc, char** argv) {
     State warm;
     {
       SoftSphereBackend b(s, initial_state(s));
-      b.advance_to(20 / s.nu);
+      b.advance_to((matched_phase ? 20.75 : 20) / s.nu);
       warm = b.state();
-      warm.time = 0;
+      if (!matched_phase) warm.time = 0;
     }
     const double dt = SoftSphereBackend::fitted_time_step(s);
     const int every = static_cast<int>(std::lround(1 / (s.nu * s.samples_per_cycle) / dt));
