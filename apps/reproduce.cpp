@@ -339,7 +339,7 @@ int command_reproduce(const std::vector<std::string>& args) {
         if (w.key == reference_of(v)) row.reference_title = w.title, row.reference = seeds_of(w.key);
       rows.push_back(std::move(row));
     }
-    md << robustness_section(rows);
+    md << robustness_section(rows) << matched_hard_section(soft_sweeps.seeds, seeds_of("ed_matched"));
   }
   md << claims_md;
   md << "## Figures of the paper\n\nFrom the main sweeps (seed 1) of both backends; temperatures in cm²/s², "

@@ -52,6 +52,10 @@ struct RobustnessRow {
 };
 std::string robustness_section(const std::vector<RobustnessRow>& rows);
 
+// "## Soft spheres against hard spheres with their restitutions": the near-and-below quantities of the soft
+// law beside those of the hard spheres matched to it (empty without matched sweeps).
+std::string matched_hard_section(const SeedSweeps& soft, const SeedSweeps& matched);
+
 // What --quick should give at its own lengths, and whether this run's seed 1 does: a section for the quick
 // report. `paper_layer` false (a --set changed the scene) says so instead of comparing.
 std::string quick_expectations_section(const BackendSweeps& soft, const BackendSweeps& ed, bool paper_layer);
