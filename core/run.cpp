@@ -13,6 +13,7 @@
 #include "core/run_fields.hpp"
 #include "core/run_loop.hpp"
 #include "core/sample_watchdog.hpp"
+#include "core/spring_dashpot.hpp"
 #include "core/xyz_io.hpp"
 
 namespace shaker {
@@ -51,6 +52,7 @@ RunLoop::RunLoop(Backend& b, const Scene& s, const RunOptions& o)
       // from here, not from the backend's start.
       integrals_before(b.kinetic_integrals()) {
   rows.reserve(total_cycles);
+  long_slots = s.N * (period / K) / time_step(s) > 1e7;
   const Counters before = b.counters();
   for (const WorkRate& rate : work_rates())
     if (auto it = before.find(rate.counter); it != before.end() && it->second != 0)
@@ -60,9 +62,11 @@ RunLoop::RunLoop(Backend& b, const Scene& s, const RunOptions& o)
 std::string RunLoop::interrupted_message() const {
   if (options.out_dir.empty()) return "interrupted; no run directory, nothing to resume";
   std::string where = "at cycle " + std::to_string(next_cycle) + " of " + std::to_string(total_cycles);
-  if (next_slot > 0)
-    where = "in cycle " + std::to_string(next_cycle + 1) + " of " + std::to_string(total_cycles) + " (slot " +
-            std::to_string(next_slot) + " of " + std::to_string(K) + ")";
+  if (next_slot > 0 || slot_stage > 0)
+    where = "in cycle " + std::to_string(next_cycle + 1) + " of " + std::to_string(total_cycles) +
+            (slot_stage > 0 ? " (inside slot " + std::to_string(next_slot + 1)
+                            : " (slot " + std::to_string(next_slot)) +
+            " of " + std::to_string(K) + ")";
   return "interrupted " + where + "; continue with: shaker resume " + options.out_dir;
 }
 
@@ -99,30 +103,51 @@ void RunLoop::open_files(RunFiles& files) const {
         open_trajectory(options.out_dir + "/trajectory.xyz", next_cycle / files.snapshot_every, scene.N);
 }
 
-void RunLoop::run_slot(long c, int k, KineticIntegrals& cycle, double& zmax, RunFiles& files) {
+bool RunLoop::advance_watching(double slot_start, double target) {
+  if (!long_slots) {
+    backend.advance_to(target);
+    return true;
+  }
+  const double grid = backend.stop_grid(), slot_length = period / K;
+  const double piece =
+      grid > 0 ? std::max(1.0, std::floor(std::round(slot_length / grid) / 16)) * grid : slot_length / 16;
+  for (long j = 1;; ++j) {
+    const double boundary = slot_start + static_cast<double>(j) * piece;
+    if (boundary >= target) break;
+    if (boundary <= backend.time()) continue;
+    backend.advance_to(boundary);
+    if (g_stop_signal.load() != 0) return false;
+  }
+  backend.advance_to(target);
+  return true;
+}
+
+bool RunLoop::run_slot(long c, int k, int stage, KineticIntegrals& cycle, double& zmax, RunFiles& files) {
   const bool averaging = c >= eq_cycles;
   const int n = scene.N;
   const double slot_length = period / K, grid = backend.stop_grid();
   const double slot_start = t0 + (c + static_cast<double>(k) / K) * period;
   const double slot_end = t0 + (c + static_cast<double>(k + 1) / K) * period;
-  if (averaging) phases.add_strobe(k, backend.state());
-  // The state sample at a dithered phase within the slot (on the backend's step grid, so that stopping does
-  // not change the trajectory): fixed phases alias a layer moving in step with the plate.
-  const double u = slot_dither(scene.seed, static_cast<std::uint64_t>(c) * K + k);
-  const double t = grid > 0 ? slot_start + std::floor(u * std::round(slot_length / grid)) * grid
-                            : slot_start + u * slot_length;
-  backend.advance_to(t);
-  const State& s = backend.state();
-  SampleWatchdog{scene, drive, t0, initial_speed_bound}.check(s, t);
-  for (int i = 0; i < s.size(); ++i) zmax = std::max(zmax, s.z[i]);
-  if (averaging) {
-    obs.sample(s, drive.plate_velocity(t));
-    layer.sample(s, drive.plate_height(t), drive.plate_velocity(t), k == 0);
-    if (files.trace.is_open() && k == 0)
-      for (int i = 0; i < s.size(); ++i) files.trace << c << "," << s.x[i] << "," << s.y[i] << "\n";
+  if (stage == 0 && averaging) phases.add_strobe(k, backend.state());
+  if (stage < 2) {
+    // The state sample at a dithered phase within the slot (on the backend's step grid, so that stopping
+    // does not change the trajectory): fixed phases alias a layer moving in step with the plate.
+    const double u = slot_dither(scene.seed, static_cast<std::uint64_t>(c) * K + k);
+    const double t = grid > 0 ? slot_start + std::floor(u * std::round(slot_length / grid)) * grid
+                              : slot_start + u * slot_length;
+    if (!advance_watching(slot_start, t)) return slot_stage = 1, false;
+    const State& s = backend.state();
+    SampleWatchdog{scene, drive, t0, initial_speed_bound}.check(s, t);
+    for (int i = 0; i < s.size(); ++i) zmax = std::max(zmax, s.z[i]);
+    if (averaging) {
+      obs.sample(s, drive.plate_velocity(t));
+      layer.sample(s, drive.plate_height(t), drive.plate_velocity(t), k == 0);
+      if (files.trace.is_open() && k == 0)
+        for (int i = 0; i < s.size(); ++i) files.trace << c << "," << s.x[i] << "," << s.y[i] << "\n";
+    }
   }
   // The time averages: the backend's exact integrals over the slot.
-  backend.advance_to(slot_end);
+  if (!advance_watching(slot_start, slot_end)) return slot_stage = 2, false;
   const KineticIntegrals now = backend.kinetic_integrals(), slot = now - integrals_before;
   integrals_before = now;
   cycle += slot;
@@ -132,6 +157,7 @@ void RunLoop::run_slot(long c, int k, KineticIntegrals& cycle, double& zmax, Run
     layer.add_interval(slot, duration, n);
     phases.add_interval(k, slot, duration, n);
   }
+  return true;
 }
 
 bool RunLoop::end_cycle(long c, const KineticIntegrals& cycle, double zmax, RunFiles& files) {
@@ -174,13 +200,17 @@ RunSummary RunLoop::run() {
   open_files(files);
   ProgressLine progress(!options.quiet, period, options.progress_every_seconds);
   for (long c = next_cycle; c < total_cycles; ++c) {
-    // A cycle a checkpoint stopped inside goes on from its slot with what it had gathered.
-    KineticIntegrals cycle = next_slot > 0 ? partial_cycle : KineticIntegrals{};
-    double zmax = next_slot > 0 ? partial_zmax : -1e300;
-    const int first_slot = next_slot;
-    next_slot = 0, partial_cycle = {}, partial_zmax = -1e300;
+    // A cycle a checkpoint stopped inside goes on from its slot, and within it, with what it had gathered.
+    const bool inside = next_slot > 0 || slot_stage > 0;
+    KineticIntegrals cycle = inside ? partial_cycle : KineticIntegrals{};
+    double zmax = inside ? partial_zmax : -1e300;
+    const int first_slot = next_slot, first_stage = slot_stage;
+    next_slot = 0, slot_stage = 0, partial_cycle = {}, partial_zmax = -1e300;
     for (int k = first_slot; k < K; ++k) {
-      run_slot(c, k, cycle, zmax, files);
+      if (!run_slot(c, k, k == first_slot ? first_stage : 0, cycle, zmax, files)) {
+        next_cycle = c, next_slot = k, partial_cycle = cycle, partial_zmax = zmax;
+        stop_here(progress);
+      }
       if (k + 1 < K && g_stop_signal.load() != 0) {
         next_cycle = c, next_slot = k + 1, partial_cycle = cycle, partial_zmax = zmax;
         stop_here(progress);

@@ -52,6 +52,7 @@ void RunLoop::save(ArchiveWriter& a) const {
   a.put("run.rows", rows);
   a.put("run.integrals_before", integrals_before.values());
   a.put("run.next_slot", next_slot);
+  a.put("run.slot_stage", slot_stage);
   a.put("run.partial_cycle", partial_cycle.values());
   a.put("run.partial_zmax", partial_zmax);
   std::vector<std::uint64_t> before;
@@ -73,7 +74,9 @@ void RunLoop::load(ArchiveReader& a) {
     a.fail("run progress disagrees with the scene's cycles");
   integrals_before = get_integrals(a, "run.integrals_before");
   a.get("run.next_slot", next_slot);
-  if (next_slot < 0 || next_slot >= K || (next_slot > 0 && next_cycle >= total_cycles))
+  a.get("run.slot_stage", slot_stage);
+  if (next_slot < 0 || next_slot >= K || slot_stage < 0 || slot_stage > 2 ||
+      ((next_slot > 0 || slot_stage > 0) && next_cycle >= total_cycles))
     a.fail("run slot disagrees with the scene's samples_per_cycle");
   partial_cycle = get_integrals(a, "run.partial_cycle");
   a.get("run.partial_zmax", partial_zmax);
@@ -89,9 +92,12 @@ void RunLoop::load(ArchiveReader& a) {
   backend.load(a);
   if (!a.at_end()) a.fail("trailing data");
   // The backend must stand where the loop left it: the end of slot next_slot - 1 of cycle next_cycle (the
-  // loop's own expression for it).
-  double expected = t0 + (next_cycle + static_cast<double>(next_slot) / K) * period;
-  if (backend.time() != expected) a.fail("backend time disagrees with the run's progress");
+  // loop's own expression for it), or inside slot next_slot.
+  const double expected = t0 + (next_cycle + static_cast<double>(next_slot) / K) * period;
+  const double slot_end = t0 + (next_cycle + static_cast<double>(next_slot + 1) / K) * period;
+  if (slot_stage == 0 ? backend.time() != expected
+                      : !(backend.time() > expected && backend.time() < slot_end))
+    a.fail("backend time disagrees with the run's progress");
 }
 
 void RunLoop::checkpoint(const std::string& name) const {

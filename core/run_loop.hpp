@@ -50,6 +50,12 @@ struct RunLoop {
   // A stop inside a cycle: the slot to go on from and what the cycle had gathered by then (a long cycle, as
   // at N = 10^6, takes many seconds: a signal is honoured at the next slot, not at the cycle's end).
   int next_slot = 0;
+  // A stop inside slot next_slot (long slots, as at N = 10^7, take minutes): 1 before its state sample, 2
+  // after it; 0 at the slot's start. The backend stands where it stopped, on its step grid.
+  int slot_stage = 0;
+  // Slots of more than 1e7 sphere-steps (about 0.1 s of soft work; N = 2000 holds 1e5) are advanced in
+  // pieces that watch for a stop; shorter ones whole, which keeps their bits what they always were.
+  bool long_slots = false;
   KineticIntegrals partial_cycle;
   double partial_zmax = -1e300;
   double initial_speed_bound = 0;
@@ -68,8 +74,12 @@ struct RunLoop {
 
  private:
   void open_files(RunFiles& files) const;
-  // One slot of cycle c: its state sample, then the backend's exact integrals over it, added to `cycle`.
-  void run_slot(long c, int k, KineticIntegrals& cycle, double& zmax, RunFiles& files);
+  // One slot of cycle c from `stage` (slot_stage): its state sample, then the backend's exact integrals over
+  // it, added to `cycle`. False when a stop came inside it (slot_stage says where).
+  bool run_slot(long c, int k, int stage, KineticIntegrals& cycle, double& zmax, RunFiles& files);
+  // The backend to `target`, for long slots in sixteenths of a slot (on its step grid) with the stop flag
+  // checked between them; false when a stop came first.
+  bool advance_watching(double slot_start, double target);
   // The end of cycle c: its row, its snapshot, a periodic checkpoint; false when a stop was requested.
   bool end_cycle(long c, const KineticIntegrals& cycle, double zmax, RunFiles& files);
   RunSummary summarize(RunFiles& files);

@@ -18,7 +18,7 @@ set(in_process_tests
   test_contact_force.cpp test_coulomb_friction.cpp test_collapse_remedies.cpp test_warm_start.cpp
   test_layer_observables.cpp test_contact_order.cpp test_time_averages.cpp test_ed_parameters.cpp test_ed_energy.cpp test_soft_energy.cpp
   test_event_calendar.cpp test_number_format.cpp test_transition_markers.cpp)
-set(process_tests test_cli.cpp test_cli_paths.cpp test_cli_sweep.cpp test_resume.cpp test_resume_sweep.cpp test_golden.cpp test_scale.cpp test_bulk_regression.cpp)
+set(process_tests test_cli.cpp test_cli_paths.cpp test_cli_sweep.cpp test_resume.cpp test_resume_signals.cpp test_resume_sweep.cpp test_golden.cpp test_scale.cpp test_bulk_regression.cpp)
 
 add_executable(shaker_tests ${in_process_tests} $<TARGET_OBJECTS:shaker_catch_main>)
 target_link_libraries(shaker_tests PRIVATE shaker_commands Catch2::Catch2)

@@ -395,34 +395,6 @@ TEST_CASE("a full disk during snapshots and checkpoints leaves nothing half-writ
   fs::remove_all(reference);
 }
 
-TEST_CASE("a signal inside a long cycle stops the run at the next slot, and resume is exact", "[resume]") {
-  // A signal used to wait for the end of the cycle: at N = 10^6 that is many seconds. N = 5e4 makes a cycle
-  // last about a second in the release build; under the sanitizers N = 1.5e4 lasts several. The signal comes
-  // early in the first one.
-  const std::string dir = temp("slot_stop"), reference = dir + "_ref";
-  const std::vector<std::string> args = {"run",     "default",
-                                         "--set",   shaker::test::kSanitized ? "N=15000" : "N=50000",
-                                         "--set",   "equilibrate_cycles=1",
-                                         "--set",   "average_cycles=2",
-                                         "--quiet", "--out"};
-  REQUIRE(wait_for(spawn(with_arg(args, reference))) == 0);
-  pid_t pid = spawn(with_arg(args, dir));
-  for (int k = 0; k < 60000 && !fs::exists(dir + "/observables.csv.partial"); ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
-  kill(pid, SIGINT);
-  REQUIRE(wait_for(pid) == 128 + SIGINT);
-  REQUIRE(fs::exists(dir + "/checkpoint.bin"));
-  // Stopped inside the first cycle: no cycle's row yet (the table holds its header only).
-  const std::string rows = read_file(dir + "/observables.csv.partial");
-  CHECK(std::count(rows.begin(), rows.end(), '\n') == 1);
-  REQUIRE(wait_for(spawn({"resume", dir, "--quiet"})) == 0);
-  CHECK(read_file(dir + "/final.xyz") == read_file(reference + "/final.xyz"));
-  CHECK(read_file(dir + "/observables.csv") == read_file(reference + "/observables.csv"));
-  CHECK(comparable_summary(dir) == comparable_summary(reference));
-  fs::remove_all(dir), fs::remove_all(reference);
-}
-
 TEST_CASE("an impossible random layer is refused at once, and a slow one stops on a signal", "[resume]") {
   // Above the jamming density random sequential addition can never finish; it used to try for minutes.
   const std::string state = temp("jammed.xyz");
