@@ -104,7 +104,9 @@ void report_interruption(const std::string& command, const std::vector<SweepOutc
   }
   std::cerr << "shaker " << command << ": interrupted: " << finished << " of " << outcomes.size()
             << " sweeps finished, " << stopped << " interrupted, " << queued << " not started; ";
-  if (command == "reproduce")  // its jobs continue themselves (SweepJob::continue_existing)
+  if (command == "resume")  // resume continues the interrupted sweeps and starts those not started
+    std::cerr << "continue with: shaker resume " << out << "\n";
+  else if (command == "reproduce")  // its jobs continue themselves (SweepJob::continue_existing)
     std::cerr
         << "the same command run again reads the finished sweeps back, resumes the interrupted ones and "
            "starts the rest\n";
@@ -327,6 +329,27 @@ bool holds_seed_directories(const std::string& dir) {
   });
 }
 
+// One line a resumed sweep: its Gamma_c, that a signal interrupted it (or stopped it before it started), or
+// why it failed. Returns the failures and interruptions together, as sweep_exit_status counts them.
+int report_resumed(const std::vector<SweepJob>& jobs, const std::vector<ThreadTask>& units,
+                   std::vector<SweepOutcome>& outcomes) {
+  int failures = 0;
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    const std::string& error = units[k].error;
+    outcomes[k].error = error;
+    outcomes[k].interrupted = error == kNotStartedAfterSignal || error.rfind("interrupted", 0) == 0;
+    if (outcomes[k].interrupted && error != kNotStartedAfterSignal) outcomes[k].error = "interrupted";
+    const CriticalFit& f = outcomes[k].result.fit;
+    std::cout << jobs[k].dir << ": "
+              << (outcomes[k].interrupted ? outcomes[k].error
+                  : !error.empty()        ? "FAILED: " + error
+                  : f.ok                  ? "Gamma_c = " + with_error(f.gamma_c, f.gamma_c_err)
+                                          : std::string("no Gamma_c fit"))
+              << "\n";
+    failures += !error.empty();
+  }
+  return failures;
+}
 }  // namespace
 
 int resume_sweep_directory(const std::string& dir, int threads) {
@@ -360,22 +383,15 @@ int resume_sweep_directory(const std::string& dir, int threads) {
   for (size_t k = 0; k < jobs.size(); ++k)
     units.push_back({jobs[k].label,
                      [&, k] {
+                       // After a signal the queued sweeps are not started; one it stops keeps its checkpoint.
+                       if (stop_signal() != 0) throw RunInterrupted(kNotStartedAfterSignal);
                        outcomes[k].result = resume_sweep(backend_factory(jobs[k].backend), jobs[k].dir);
                        write_sweep(jobs[k].dir, jobs[k].backend, jobs[k].scene, outcomes[k].result);
                      },
                      ""});
   run_on_threads(units, threads);
-  int failures = 0;
-  for (size_t k = 0; k < jobs.size(); ++k) {
-    outcomes[k].error = units[k].error;
-    const CriticalFit& f = outcomes[k].result.fit;
-    std::cout << jobs[k].dir << ": "
-              << (!outcomes[k].error.empty() ? "FAILED: " + outcomes[k].error
-                  : f.ok                     ? "Gamma_c = " + with_error(f.gamma_c, f.gamma_c_err)
-                                             : std::string("no Gamma_c fit"))
-              << "\n";
-    failures += !outcomes[k].error.empty();
-  }
+  const int failures = report_resumed(jobs, units, outcomes);
+  if (stop_signal() != 0) report_interruption("resume", outcomes, dir);
   // A sweep's --out: its table again, over every seed.
   if (!one_sweep && holds_seed_directories(dir) && !fs::exists(dir + "/phase_diagram.csv") &&
       !fs::exists(dir + "/docs")) {

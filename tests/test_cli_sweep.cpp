@@ -52,6 +52,14 @@ TEST_CASE("a sweep of two seeds stopped by SIGTERM says so once, with one way to
                       dir) != std::string::npos);
   const std::string table = read_file(dir + "/sweeps.csv");
   CHECK(table.find("soft seed 1,soft,1,interrupted,") != std::string::npos);
+  // A resume stopped the same way says so the same way (it printed "FAILED: interrupted ..." for each).
+  Result stopped =
+      shell_line("timeout --preserve-status -s TERM 0.5 " + std::string(SHAKER_BINARY) + " resume " + dir);
+  INFO(stopped.output);
+  CHECK(stopped.status == 143);
+  CHECK(stopped.output.find("FAILED") == std::string::npos);
+  CHECK(stopped.output.find("shaker resume: interrupted: 0 of 2 sweeps finished") != std::string::npos);
+  CHECK(stopped.output.find("continue with: shaker resume " + dir + "\n") != std::string::npos);
   // Under MPI a killed run leaves no sweeps.csv (rank 0 writes it at the end): resume writes it all the same.
   std::filesystem::remove(dir + "/sweeps.csv");
   Result resumed = shell_line(std::string(SHAKER_BINARY) + " resume " + dir);
