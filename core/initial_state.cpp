@@ -114,7 +114,7 @@ State initial_state(const Scene& scene) {
     place_lattice(s, scene, rng.get());
   double floor = scene.plate ? Drive(scene).plate_height(0) : 0.0;
   for (int i = 0; i < scene.N; ++i) {
-    s.z[i] = floor + scene.R * 1.01;  // just clear of the plate
+    s.z[i] = floor + scene.R * (1 + scene.initial_gap);  // clear of the plate
     s.vx[i] = gsl_ran_gaussian_ziggurat(rng.get(), scene.initial_speed);
     s.vy[i] = gsl_ran_gaussian_ziggurat(rng.get(), scene.initial_speed);
     s.vz[i] = gsl_ran_gaussian_ziggurat(rng.get(), scene.initial_speed);

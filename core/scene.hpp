@@ -57,6 +57,7 @@ struct Scene {
   double rho = 0.463;  // filling fraction N pi R^2 / L^2
   InitialLayout layout = InitialLayout::random;
   double initial_speed = 0.05;  // m/s, standard deviation of each initial velocity component
+  double initial_gap = 0.01;    // R: the spheres start this far above the plate (at its top, t = 0)
   std::uint64_t seed = 1;
 
   // Integration and sampling.

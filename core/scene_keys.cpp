@@ -244,6 +244,10 @@ std::vector<SceneKey> layer_keys() {
       // GSL's mt19937 keeps 32 bits of its seed and takes 0 as 4357: a wider range would give equal runs
       // under different seeds.
       integer("seed", &S::seed, 1, 4294967295LL, "random seed"),
+      range("initial_gap", &S::initial_gap, 0, 1e4,
+            "gap between the spheres and the plate at the start, in units of R (a single ball dropped onto its "
+            "orbit)",
+            ""),
   };
 }
 

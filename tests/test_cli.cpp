@@ -303,6 +303,16 @@ TEST_CASE("event-driven: a slow sphere touching a falling plate leaves it, and a
   CHECK(r.output.find("raise rest_speed (now 1e-12 m/s)") != std::string::npos);
 }
 
+TEST_CASE("the shipped single_ball scene is the paper's E_1 check: the ball is on its period-one orbit",
+          "[cli]") {
+  // It started at rest on the plate below Gamma = 1, where a ball at rest stays: E_1 was never measured.
+  Result r = shell("run single_ball --backend ed --json --quiet");
+  REQUIRE(r.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  CHECK(j["P0_with_plate"].get<double>() == 0);
+  CHECK(j["gas_vertical_energy"].get<double>() == Approx(j["E1"].get<double>()).epsilon(1e-3));
+}
+
 TEST_CASE("without a plate the layer falls freely: T_V is free fall's, not a watchdog's energy gain",
           "[cli]") {
   // The speed watchdog allowed only what the drive explains, and stopped a plate-less run after 0.44 s.
