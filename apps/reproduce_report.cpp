@@ -303,7 +303,11 @@ std::string difference_cell(const OverSeeds& a, const OverSeeds& b, double syst_
   const double sa = std::isfinite(syst_a) ? syst_a : 0, sb = std::isfinite(syst_b) ? syst_b : 0;
   const double sigma = std::sqrt(a.error * a.error + b.error * b.error + sa * sa + sb * sb);
   const double n = std::abs(a.mean - b.mean) / sigma;
-  return plus_minus(a.mean - b.mean, sigma) + " (" + (n >= 10 ? fixed_decimals(n, 0) : digits(n, 2)) + "σ)";
+  return plus_minus(a.mean - b.mean, sigma) + " (" +
+         (n >= 10    ? fixed_decimals(n, 0)
+          : n < 0.01 ? std::string("0.00")
+                     : digits(n, 2)) +
+         "σ)";
 }
 
 }  // namespace
