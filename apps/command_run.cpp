@@ -78,8 +78,8 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   refuse_unless_memory_fits(
       run_memory_estimate(p.vm["backend"].as<std::string>(), scene),
       "run (N = " + std::to_string(scene.N) + ", " + p.vm["backend"].as<std::string>() + ")");
-  State initial = initial_from(p.vm, scene);
-  auto backend = make_backend(p.vm["backend"].as<std::string>(), scene, initial);
+  // The initial state lives only while the backend copies it: at N = 10^6 it is 72 MB the run never reads.
+  auto backend = make_backend(p.vm["backend"].as<std::string>(), scene, initial_from(p.vm, scene));
   backend->set_threads(p.vm["threads"].as<int>());
   RunOptions options;
   options.out_dir = output_path("--out", p.vm["out"].as<std::string>());
