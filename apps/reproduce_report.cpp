@@ -267,34 +267,6 @@ std::string transition_sections(const BackendSweeps& soft, const BackendSweeps& 
 }
 
 namespace {
-std::string difference_cell(const OverSeeds& a, const OverSeeds& b, double syst_a, double syst_b);
-}  // namespace
-
-std::string matched_hard_section(const SeedSweeps& soft, const SeedSweeps& matched) {
-  if (matched.empty()) return "";
-  const BackendTransition ts = backend_transition(soft), tm = backend_transition(matched);
-  std::ostringstream md;
-  md << "## Soft spheres against hard spheres with their restitutions\n\nThe same quantities for the soft "
-        "law "
-        "and for hard spheres given its restitutions and tangential restitutions (`match = soft`, the "
-        "robustness table's row), each quasi-static over its seeds; the matched points are 1.05 × each one's "
-        "own linear Γ_c and collapse point (hard: "
-     << digits(kMatchedDistance * tm.linear.mean) << " and " << digits(kMatchedDistance * tm.collapse.mean)
-     << "). The difference is over the combined error; a difference here is hard spheres as such, not their "
-        "restitution.\n\n| quantity | soft | hard, matched restitutions | difference |\n|---|---|---|---|\n";
-  for (const Quantity& q : quantities()) {
-    std::vector<Estimate> a, b;
-    for (const SweepResult* r : soft) a.push_back(q.measure(*r, ts));
-    for (const SweepResult* r : matched) b.push_back(q.measure(*r, tm));
-    const OverSeeds oa = over_seeds(a), ob = over_seeds(b);
-    md << "| " << q.label << " | " << seeds_cell(oa) << " | " << seeds_cell(ob) << " | "
-       << difference_cell(oa, ob, NAN, NAN) << " |\n";
-  }
-  md << "\n";
-  return md.str();
-}
-
-namespace {
 
 // a − b over the combined error, both statistical errors and both window systematics in quadrature
 // (conservative: a window shifts two sweeps alike).
@@ -340,6 +312,30 @@ std::string robustness_section(const std::vector<RobustnessRow>& rows) {
         th2.push_back(p->run.T_H.value * 1e4);
     const Estimate t2 = th2.empty() ? Estimate{NAN, NAN} : mean_and_standard_error(th2);
     md << plus_minus(t2.value, t2.error) << " |\n";
+  }
+  md << "\n";
+  return md.str();
+}
+
+std::string matched_hard_section(const SeedSweeps& soft, const SeedSweeps& matched) {
+  if (matched.empty()) return "";
+  const BackendTransition ts = backend_transition(soft), tm = backend_transition(matched);
+  std::ostringstream md;
+  md << "## Soft spheres against hard spheres with their restitutions\n\nThe same quantities for the soft "
+        "law "
+        "and for hard spheres given its restitutions and tangential restitutions (`match = soft`, the "
+        "robustness table's row), each quasi-static over its seeds; the matched points are 1.05 × each one's "
+        "own linear Γ_c and collapse point (hard: "
+     << digits(kMatchedDistance * tm.linear.mean) << " and " << digits(kMatchedDistance * tm.collapse.mean)
+     << "). The difference is over the combined error; a difference here is hard spheres as such, not their "
+        "restitution.\n\n| quantity | soft | hard, matched restitutions | difference |\n|---|---|---|---|\n";
+  for (const Quantity& q : quantities()) {
+    std::vector<Estimate> a, b;
+    for (const SweepResult* r : soft) a.push_back(q.measure(*r, ts));
+    for (const SweepResult* r : matched) b.push_back(q.measure(*r, tm));
+    const OverSeeds oa = over_seeds(a), ob = over_seeds(b);
+    md << "| " << q.label << " | " << seeds_cell(oa) << " | " << seeds_cell(ob) << " | "
+       << difference_cell(oa, ob, NAN, NAN) << " |\n";
   }
   md << "\n";
   return md.str();

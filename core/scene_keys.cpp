@@ -86,16 +86,8 @@ SceneKey choice(const char* name, E Scene::*field, std::vector<std::pair<const c
     allowed += (allowed.empty() ? "" : ", ") + std::string(text);
     if (value == defaults().*field) fallback = text;
   }
-  return {name, meaning, "", allowed, fallback, [=](const SceneSetter& set, Scene& s) {
-            auto it = set.raw.find(name);
-            if (it == set.raw.end()) return;
-            for (const auto& [text, value] : options)
-              if (it->second == text) {
-                s.*field = value;
-                return;
-              }
-            set.fail(name, "allowed values: " + allowed);
-          }};
+  return {name,    meaning,  "",
+          allowed, fallback, [=](const SceneSetter& set, Scene& s) { set.choice(name, s.*field, options); }};
 }
 
 std::vector<ScheduleStep> parse_schedule(const SceneSetter& set, const std::string& text) {
@@ -244,10 +236,11 @@ std::vector<SceneKey> layer_keys() {
       // GSL's mt19937 keeps 32 bits of its seed and takes 0 as 4357: a wider range would give equal runs
       // under different seeds.
       integer("seed", &S::seed, 1, 4294967295LL, "random seed"),
-      range("initial_gap", &S::initial_gap, 0, 1e4,
-            "gap between the spheres and the plate at the start, in units of R (a single ball dropped onto its "
-            "orbit)",
-            ""),
+      range(
+          "initial_gap", &S::initial_gap, 0, 1e4,
+          "gap between the spheres and the plate at the start, in units of R (a single ball dropped onto its "
+          "orbit)",
+          ""),
   };
 }
 

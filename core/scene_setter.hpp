@@ -3,11 +3,11 @@
 // allowed range). Internal to core/: the key table (core/scene_keys.cpp) binds each key to one of these.
 #include <charconv>
 #include <cmath>
-#include <initializer_list>
 #include <map>
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/scene.hpp"
@@ -89,8 +89,7 @@ struct SceneSetter {
       fail(key, "allowed values: true, false");
   }
   template <class E>
-  void choice(const std::string& key, E& out,
-              std::initializer_list<std::pair<const char*, E>> options) const {
+  void choice(const std::string& key, E& out, const std::vector<std::pair<const char*, E>>& options) const {
     auto it = raw.find(key);
     if (it == raw.end()) return;
     std::string allowed;

@@ -40,7 +40,6 @@ class EventDrivenBackend final : public Backend {
   const State& state() override;
   Counters counters() const override;
   Measures diagnostics() const override;
-  Measures remedy_diagnostics() const;
   Measures law_parameters() const override;
   std::string work_unit() const override { return "events"; }
   KineticIntegrals kinetic_integrals() const override;
@@ -187,6 +186,7 @@ class EventDrivenBackend final : public Backend {
   double total_energy_now() const;   // all spheres at now_
   double pending_rest_work() const;  // the plate's work on the resting spheres since their t0
   void add_energy_diagnostics(Measures& out) const;
+  Measures remedy_diagnostics() const;   // each remedy's share, the initial displacement
   double initial_max_displacement_ = 0;  // m, by the overlap projection of the initial state
   std::uint64_t rate_events_ = 0;        // events at rate_time_, for the collapse watchdog
   double rate_time_ = 0;

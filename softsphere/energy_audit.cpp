@@ -1,6 +1,7 @@
 #include "softsphere/energy_audit.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "core/cell_grid.hpp"
 #include "core/error.hpp"
@@ -64,13 +65,13 @@ SoftEnergyAudit::SoftEnergyAudit(const Scene& scene, Backend& backend)
   if (backend.name() != "soft" || !(step_ > 0))
     throw InputError("energy audit: a soft-sphere backend is needed (it audits the time-stepped integrator)");
   const long pairs = static_cast<long>(scene.N) * (scene.N - 1) / 2;
-  for (auto* v : {&last_.overlap, &last_.work, &last_.loss}) v->assign(pairs + scene.N, 0.0);
-  last_ = measure(account_.initial);
+  for (Contacts* c : {&last_, &now_})
+    for (auto* v : {&c->overlap, &c->work, &c->loss}) v->assign(pairs + scene.N, 0.0);
+  measure(last_, account_.initial);
   account_.energy = account_.initial;
 }
 
-SoftEnergyAudit::Contacts SoftEnergyAudit::measure(double& energy) {
-  Contacts c = last_;
+void SoftEnergyAudit::measure(Contacts& c, double& energy) {
   const State& s = backend_.state();
   double zp = 0, vp = 0;
   if (scene_.plate) drive_.plate_motion(s.time, zp, vp);
@@ -91,14 +92,14 @@ SoftEnergyAudit::Contacts SoftEnergyAudit::measure(double& energy) {
                     : run.template operator()<false, true, false>())
          : (coulomb ? run.template operator()<false, false, true>()
                     : run.template operator()<false, false, false>());
-  return c;
 }
 
 void SoftEnergyAudit::advance_to(double t) {
   while (backend_.time() + 0.5 * step_ < t) {
     backend_.advance_to(backend_.time() + step_);
     double energy = 0;
-    Contacts now = measure(energy);
+    measure(now_, energy);
+    const Contacts& now = now_;
     for (size_t k = 0; k < now.overlap.size(); ++k) {
       const double a = last_.overlap[k], b = now.overlap[k];
       // In contact for the fraction of the step the overlap, taken linear across it, is positive.
@@ -113,7 +114,7 @@ void SoftEnergyAudit::advance_to(double t) {
       account_.dissipated += share * step_ * sum_loss;
     }
     account_.energy = energy;
-    last_ = std::move(now);
+    std::swap(last_, now_);  // the two steps' buffers trade places: no allocation a step
   }
 }
 

@@ -37,13 +37,13 @@ class SoftEnergyAudit {
     std::vector<double> work;     // the plate's power, W (plate entries only)
     std::vector<double> loss;     // the dissipated power, W
   };
-  Contacts measure(double& energy);
+  void measure(Contacts& into, double& energy);
 
   const Scene& scene_;
   Backend& backend_;
   Drive drive_;
   double step_;
-  Contacts last_;
+  Contacts last_, now_;  // the previous step's contacts and this one's
   EnergyAccount account_;
 };
 
