@@ -207,12 +207,10 @@ RunSummary RunLoop::run() {
     const int first_slot = next_slot, first_stage = slot_stage;
     next_slot = 0, slot_stage = 0, partial_cycle = {}, partial_zmax = -1e300;
     for (int k = first_slot; k < K; ++k) {
-      if (!run_slot(c, k, k == first_slot ? first_stage : 0, cycle, zmax, files)) {
-        next_cycle = c, next_slot = k, partial_cycle = cycle, partial_zmax = zmax;
-        stop_here(progress);
-      }
-      if (k + 1 < K && g_stop_signal.load() != 0) {
-        next_cycle = c, next_slot = k + 1, partial_cycle = cycle, partial_zmax = zmax;
+      // A stop inside the slot goes on from within it (slot_stage set), one between slots from the next.
+      const bool inside_slot = !run_slot(c, k, k == first_slot ? first_stage : 0, cycle, zmax, files);
+      if (inside_slot || (k + 1 < K && g_stop_signal.load() != 0)) {
+        next_cycle = c, next_slot = inside_slot ? k : k + 1, partial_cycle = cycle, partial_zmax = zmax;
         stop_here(progress);
       }
     }
