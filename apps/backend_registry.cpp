@@ -6,6 +6,7 @@
 #include "eventdriven/collapse_remedies.hpp"
 #include "eventdriven/ed_backend.hpp"
 #include "softsphere/soft_backend.hpp"
+#include "softsphere/soft_watchdog.hpp"
 
 namespace shaker {
 
@@ -68,6 +69,15 @@ std::vector<RemedyKey> remedy_keys(const std::string& name, const Scene& scene) 
   if (name == "ed")
     for (const RemedyThreshold& t : remedy_thresholds(scene)) keys.push_back({t.key, t.value});
   return keys;
+}
+
+std::optional<std::string> drive_warning(const std::string& name, const Scene& scene, double gamma_max) {
+  find_entry(name);  // refuses an unknown name
+  return name == "soft" ? fast_plate_warning(scene, gamma_max) : std::nullopt;
+}
+
+double drive_forecast(const std::string& name, const Scene& scene, double gamma_max) {
+  return name == "soft" ? fast_plate_overlap_forecast_R(scene, gamma_max) : 0;
 }
 
 }  // namespace shaker

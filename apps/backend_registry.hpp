@@ -1,6 +1,7 @@
 #pragma once
 // The one place that knows every backend: its name on the command line and how to build it.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,5 +23,9 @@ struct RemedyKey {
   double value;
 };
 std::vector<RemedyKey> remedy_keys(const std::string& name, const Scene& scene);
+// A forecast that the backend's law cannot take the drive up to gamma_max (the soft watchdog's overlap), as
+// a warning's text; the forecast of each grid point too (0 for a backend without one).
+std::optional<std::string> drive_warning(const std::string& name, const Scene& scene, double gamma_max);
+double drive_forecast(const std::string& name, const Scene& scene, double gamma_max);
 
 }  // namespace shaker

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "apps/backend_registry.hpp"
 #include "apps/shipped_scenes.hpp"
 #include "apps/sweep_jobs.hpp"
 #include "apps/world.hpp"
@@ -36,6 +37,17 @@ Scene scene_from_argument(const std::string& path, const std::vector<std::string
     for (const std::string& warning : scene_warnings(scene))
       std::cerr << "shaker: warning: " << warning << "\n";
   return scene;
+}
+
+void warn_if_plate_too_fast(const std::string& backend, const Scene& scene, double gamma_max) {
+  if (world::rank() != 0) return;
+  if (const auto warning = drive_warning(backend, scene, gamma_max))
+    std::cerr << "shaker: warning: " << *warning << "\n";
+}
+
+double sweep_gamma_max(const Scene& scene, const SweepOptions& options) {
+  if (options.mode != SweepMode::quasistatic || options.gammas.empty()) return scene.Gamma;
+  return *std::max_element(options.gammas.begin(), options.gammas.end());
 }
 
 std::string shipped_scene_names() {

@@ -22,6 +22,12 @@ Parsed parse(const std::vector<std::string>& args, boost::program_options::optio
 std::vector<std::string> overrides_of(const boost::program_options::variables_map& vm);
 // A scene file, `default`, or a shipped scene's name (scenes/*.ini, compiled in) when no such file is here.
 Scene scene_from_argument(const std::string& path, const std::vector<std::string>& overrides);
+
+// Warns (rank 0, stderr) when the backend's law is forecast not to take the largest Gamma the command runs
+// (apps/backend_registry's drive_warning).
+void warn_if_plate_too_fast(const std::string& backend, const Scene& scene, double gamma_max);
+// The largest Gamma a sweep runs: its schedule's for a quasi-static sweep, the scene's for ramps.
+double sweep_gamma_max(const Scene& scene, const SweepOptions& options);
 // "default, cluster, paper, ...", for help.
 std::string shipped_scene_names();
 // " except --set K=V, K=V" for a report that names the paper's parameters; "" without --set.

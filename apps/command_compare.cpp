@@ -75,6 +75,7 @@ int command_compare(const std::vector<std::string>& args) {
   // One backend at a time, beside the shared initial state.
   refuse_unless_memory_fits(std::max(run_memory_estimate("soft", scene), run_memory_estimate("ed", scene)),
                             "compare (N = " + std::to_string(scene.N) + ")");
+  warn_if_plate_too_fast("soft", scene, scene.Gamma);
   State initial = initial_from(p.vm, scene);
   std::string out = output_path("--out", p.vm["out"].as<std::string>());
   const char* names[2] = {"soft", "ed"};

@@ -75,6 +75,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   if (p.help) return 0;
   Scene scene = scene_from_argument(p.vm["scene"].as<std::string>(), overrides_of(p.vm));
   check_run_length(scene, p.vm["backend"].as<std::string>(), p.vm.count("long") > 0);
+  warn_if_plate_too_fast(p.vm["backend"].as<std::string>(), scene, scene.Gamma);
   refuse_unless_memory_fits(
       run_memory_estimate(p.vm["backend"].as<std::string>(), scene),
       "run (N = " + std::to_string(scene.N) + ", " + p.vm["backend"].as<std::string>() + ")");

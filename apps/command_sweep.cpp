@@ -93,9 +93,7 @@ int command_sweep(const std::vector<std::string>& args) {
   const std::string backend = p.vm["backend"].as<std::string>(),
                     out = output_path("--out", p.vm["out"].as<std::string>());
   const int at_once = std::min<int>(jobs, static_cast<int>(seeds.size()));
-  refuse_unless_memory_fits(
-      at_once * run_memory_estimate(backend, scene),
-      "sweep (" + std::to_string(at_once) + " at a time, N = " + std::to_string(scene.N) + ")");
+  warn_if_plate_too_fast(backend, scene, sweep_gamma_max(scene, o));
   auto plan = seed_jobs(backend, scene, seeds, o, out);
   if (p.vm.count("initial")) {
     auto initial = std::make_shared<const State>(initial_from(p.vm, scene));
@@ -107,10 +105,15 @@ int command_sweep(const std::vector<std::string>& args) {
     throw InputError("--ramp-low " + exact_value(o.gamma_min) +
                      ": the up_ramp rises to the scene's Gamma = " + exact_value(scene.Gamma) +
                      ", so allowed range [0, " + exact_value(scene.Gamma) + ")");
-  refuse_other_outputs(out, "sweep");
-  refuse_unfinished_sweeps(out, seeds);
   DirectoryLock lock;  // rank 0's: the other ranks write their seeds into it by design
-  if (!out.empty() && world::rank() == 0) lock = DirectoryLock(out, "--out");
+  world::agree([&] {   // what a rank's node or the directory decides: no rank starts unless all passed
+    refuse_unless_memory_fits(
+        at_once * run_memory_estimate(backend, scene),
+        "sweep (" + std::to_string(at_once) + " at a time, N = " + std::to_string(scene.N) + ")");
+    refuse_other_outputs(out, "sweep");
+    refuse_unfinished_sweeps(out, seeds);
+    if (!out.empty() && world::rank() == 0) lock = DirectoryLock(out, "--out");
+  });
   auto outcomes = run_sweep_jobs(plan, jobs, seeds.size() > 1);
   if (world::rank() != 0) return 0;
   if (!out.empty()) write_sweep_table(out + "/sweeps.csv", plan, outcomes, {"seed"});

@@ -120,6 +120,28 @@ bool draw_phase_diagram(const std::string& out, const std::vector<GridPoint>& gr
 
 }  // namespace
 
+namespace {
+// One warning, for the grid point whose drive is forecast the hardest on the law.
+void warn_about_fastest_point(const std::string& backend, const std::vector<SweepJob>& plan,
+                              const SweepOptions& options) {
+  const auto forecast = [&](const SweepJob& j) {
+    return drive_forecast(backend, j.scene, sweep_gamma_max(j.scene, options));
+  };
+  const auto fastest = std::max_element(plan.begin(), plan.end(), [&](const SweepJob& a, const SweepJob& b) {
+    return forecast(a) < forecast(b);
+  });
+  warn_if_plate_too_fast(backend, fastest->scene, sweep_gamma_max(fastest->scene, options));
+}
+}  // namespace
+
+namespace {
+void refuse_unless_grid_fits(const std::string& backend, const Scene& scene, int at_once) {
+  refuse_unless_memory_fits(at_once * run_memory_estimate(backend, scene),
+                            "phase diagram (" + std::to_string(at_once) +
+                                " sweeps at a time, N = " + std::to_string(scene.N) + ")");
+}
+}  // namespace
+
 int command_phase_diagram(const std::vector<std::string>& args) {
   po::options_description desc("shaker phase-diagram options");
   add_scene_options(desc);
@@ -186,14 +208,6 @@ int command_phase_diagram(const std::vector<std::string>& args) {
     throw InputError("--out " + out + ": holds a phase diagram already; choose another directory");
   const Scene base_scene = scene_from_argument(scene_path, common);
   const bool layout_given = base_scene.raw.count("layout") > 0;
-  if (!collect) {
-    size_t points = 1;
-    for (const auto& axis : axes) points *= axis.values.size();
-    const int at_once = std::min<int>(threads, static_cast<int>(points * seeds.size()));
-    refuse_unless_memory_fits(at_once * run_memory_estimate(backend, base_scene),
-                              "phase diagram (" + std::to_string(at_once) +
-                                  " sweeps at a time, N = " + std::to_string(base_scene.N) + ")");
-  }
 
   // Every scene is built (and so checked) before any work starts.
   std::vector<GridPoint> grid;
@@ -234,8 +248,13 @@ int command_phase_diagram(const std::vector<std::string>& args) {
       }
       grid.push_back(g);
     }
+  if (!collect && !plan.empty()) warn_about_fastest_point(backend, plan, options);
   // Rank 0's lock, and none for a job array's part: ranks and parts share the directory by design.
-  const DirectoryLock lock = world::rank() || part.count ? DirectoryLock() : DirectoryLock(out, "--out");
+  DirectoryLock lock;
+  world::agree([&] {  // what a rank's node or the directory decides: no rank starts unless all passed
+    if (!collect) refuse_unless_grid_fits(backend, base_scene, std::min<int>(threads, plan.size()));
+    if (!world::rank() && !part.count) lock = DirectoryLock(out, "--out");
+  });
   std::vector<SweepOutcome> outcomes;
   if (collect) {
     for (const auto& job : plan) outcomes.push_back(read_finished_sweep(job));

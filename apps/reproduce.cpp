@@ -214,14 +214,6 @@ int command_reproduce(const std::vector<std::string>& args) {
                       job.options, job.dir});
   for (const auto& c : claims.sweeps) sweeps.push_back(c.job);
   for (auto& job : sweeps) job.continue_existing = true;  // run again, the command continues itself
-  {
-    // The pool runs up to `jobs` sweeps at once: bound it by that many of the largest.
-    double largest = 0;
-    for (const auto& job : sweeps) largest = std::max(largest, run_memory_estimate(job.backend, job.scene));
-    const int at_once = std::min<int>(jobs, static_cast<int>(sweeps.size()));
-    refuse_unless_memory_fits(at_once * largest,
-                              "reproduce (" + std::to_string(at_once) + " sweeps at a time)");
-  }
   // The dearest first, so the pool does not end waiting on one long sweep; order[k] is the pool's k-th job.
   std::vector<size_t> order(sweeps.size());
   for (size_t k = 0; k < order.size(); ++k) order[k] = k;
@@ -231,7 +223,16 @@ int command_reproduce(const std::vector<std::string>& args) {
   std::vector<SweepJob> pool;
   for (size_t k : order) pool.push_back(sweeps[k]);
   auto start = std::chrono::steady_clock::now();
-  const DirectoryLock lock = world::rank() ? DirectoryLock() : DirectoryLock(out, "--out");  // ranks share it
+  DirectoryLock lock;  // rank 0's: the ranks share the directory
+  world::agree([&] {   // what a rank's node or the directory decides: no rank starts unless all passed
+    // The pool runs up to `jobs` sweeps at once: bound it by that many of the largest.
+    double largest = 0;
+    for (const auto& job : sweeps) largest = std::max(largest, run_memory_estimate(job.backend, job.scene));
+    const int at_once = std::min<int>(jobs, static_cast<int>(sweeps.size()));
+    refuse_unless_memory_fits(at_once * largest,
+                              "reproduce (" + std::to_string(at_once) + " sweeps at a time)");
+    if (world::rank() == 0) lock = DirectoryLock(out, "--out");
+  });
   if (world::rank() == 0)
     std::cerr << "shaker reproduce: " << sweeps.size() << " sweeps on " << world::size() << " rank(s) x "
               << jobs << " thread(s)\n";

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <iostream>
 #include <stdexcept>
+
+#include "core/error.hpp"
 
 #ifdef SHAKER_MPI
 #include <mpi.h>
@@ -100,6 +103,27 @@ std::string receive(int source, int tag) {
 #else
   (void)source, (void)tag;
   throw std::logic_error("world::receive without MPI");
+#endif
+}
+
+void agree(const std::function<void()>& checks) {
+  std::string refusal;
+  try {
+    checks();
+  } catch (const InputError& e) {
+    if (size() == 1) throw;
+    refusal = e.what();
+  }
+#ifdef SHAKER_MPI
+  if (!active) return;
+  // The lowest refusing rank, or size() when none refused.
+  int mine = refusal.empty() ? world_size : world_rank, first = world_size;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  if (first == world_size) return;
+  if (!refusal.empty() && world_rank != 0)
+    std::cerr << "shaker (rank " << world_rank << "): " << refusal << "\n";
+  if (!refusal.empty()) throw InputError(refusal);
+  throw InputError("rank " + std::to_string(first) + " refused the command (its message above)");
 #endif
 }
 

@@ -75,12 +75,12 @@ void RunLoop::add_wall_time() {
   wall_before += elapsed, wall_start = std::chrono::steady_clock::now();
 }
 
-void RunLoop::stop_here(ProgressLine& progress) {
+void RunLoop::stop_here() {
   if (!options.out_dir.empty()) {
     add_wall_time();
     checkpoint();
   }
-  progress.finish();
+  if (progress) progress->finish();
   throw RunInterrupted(interrupted_message());
 }
 
@@ -117,6 +117,7 @@ bool RunLoop::advance_watching(double slot_start, double target) {
     if (boundary <= backend.time()) continue;
     backend.advance_to(boundary);
     if (g_stop_signal.load() != 0) return false;
+    report_progress();
   }
   backend.advance_to(target);
   return true;
@@ -157,7 +158,12 @@ bool RunLoop::run_slot(long c, int k, int stage, KineticIntegrals& cycle, double
     layer.add_interval(slot, duration, n);
     phases.add_interval(k, slot, duration, n);
   }
+  report_progress();
   return true;
+}
+
+void RunLoop::report_progress() const {
+  if (progress) progress->update(backend.time(), t_end, drive.gamma(backend.time()), backend.counters());
 }
 
 bool RunLoop::end_cycle(long c, const KineticIntegrals& cycle, double zmax, RunFiles& files) {
@@ -195,10 +201,16 @@ RunSummary RunLoop::run() {
     const State& s0 = backend.state();
     initial_speed_bound = std::sqrt((s0.vx.square() + s0.vy.square() + s0.vz.square()).maxCoeff());
   }
-  const double t_end = t0 + total_cycles * period;
+  t_end = t0 + total_cycles * period;
   RunFiles files;
   open_files(files);
-  ProgressLine progress(!options.quiet, period, options.progress_every_seconds);
+  ProgressLine line(!options.quiet, period, options.progress_every_seconds);
+  progress = &line;
+  struct Forget {
+    ProgressLine*& line;
+    ~Forget() { line = nullptr; }
+  } forget{progress};
+  report_progress();  // the rates' start: the first line can come within the first slot
   for (long c = next_cycle; c < total_cycles; ++c) {
     // A cycle a checkpoint stopped inside goes on from its slot, and within it, with what it had gathered.
     const bool inside = next_slot > 0 || slot_stage > 0;
@@ -211,17 +223,17 @@ RunSummary RunLoop::run() {
       const bool inside_slot = !run_slot(c, k, k == first_slot ? first_stage : 0, cycle, zmax, files);
       if (inside_slot || (k + 1 < K && g_stop_signal.load() != 0)) {
         next_cycle = c, next_slot = inside_slot ? k : k + 1, partial_cycle = cycle, partial_zmax = zmax;
-        stop_here(progress);
+        stop_here();
       }
     }
     if (!end_cycle(c, cycle, zmax, files)) {
-      progress.finish();
+      line.finish();
       throw RunInterrupted(interrupted_message());
     }
-    progress.update(backend.time(), t_end, drive.gamma(backend.time()), backend.counters());
+    report_progress();
   }
   backend.advance_to(t_end);
-  progress.finish();
+  line.finish();
   files.live_rows.close();  // write_outputs writes observables.csv whole, through the same .partial name
   return summarize(files);
 }

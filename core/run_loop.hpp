@@ -60,6 +60,10 @@ struct RunLoop {
   double partial_zmax = -1e300;
   double initial_speed_bound = 0;
   std::chrono::steady_clock::time_point wall_start;
+  // The run's progress line while run() goes, told after every slot and every long slot's piece (it prints
+  // at its own pace): at N = 10^7 a cycle takes minutes.
+  ProgressLine* progress = nullptr;
+  double t_end = 0;
 
   RunLoop(Backend& b, const Scene& s, const RunOptions& o);
   RunSummary run();
@@ -85,8 +89,9 @@ struct RunLoop {
   RunSummary summarize(RunFiles& files);
   std::string interrupted_message() const;
   // A stop between two slots of a cycle: checkpoint there (next_slot and the partial cycle set) and leave.
-  [[noreturn]] void stop_here(ProgressLine& progress);
+  [[noreturn]] void stop_here();
   void add_wall_time();
+  void report_progress() const;
 };
 
 }  // namespace shaker

@@ -17,9 +17,6 @@
 namespace shaker {
 
 namespace {
-// An overlap deeper than this fraction of R means the time step or the stiffness is wrong for
-// the impact speeds.
-constexpr double kMaxOverlapFraction = 0.5;
 // Share of the skin kept for the contact-onset reach |rate| h/2; a pair approaching faster than that reach
 // allows (2.6 m/s at the paper's step and skin) gets the pointwise force in its first cell.
 constexpr double kReachShareOfSkin = 0.1;

@@ -94,6 +94,16 @@ TEST_CASE("off a terminal a run prints a plain progress line every --progress-ev
   CHECK(bad.output.find("allowed range [0, 1e9] s") != std::string::npos);
 }
 
+TEST_CASE("progress lines come within a long slot before the first cycle ends", "[cli]") {
+  // One slot a cycle of N = 10^5 is 7e7 sphere-steps (about a second): progress used to wait for the cycles'
+  // ends, so this one-cycle run printed none (a run at N = 10^7 printed nothing for its first 10 minutes).
+  Result r = shell(
+      "run default --set N=100000 --set equilibrate_cycles=0 --set average_cycles=1 "
+      "--set samples_per_cycle=1 --progress-every 0.05");
+  REQUIRE(r.status == 0);
+  CHECK(r.output.find("progress: cycle ") != std::string::npos);
+}
+
 TEST_CASE("init writes a state that run accepts as --initial", "[cli]") {
   std::string file = temp("init.xyz"), dir = temp("fromstate");
   Result r = shell("init default --set N=64 -o " + file);

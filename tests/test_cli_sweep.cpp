@@ -240,3 +240,23 @@ TEST_CASE(
   CHECK(refused.output.find("shaker resume " + dir) != std::string::npos);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("a soft run or sweep whose plate is surely too fast for the law is warned about first", "[cli]") {
+  // At 50 Hz, Gamma = 6: A omega = 6 * 9.8 / (2 pi 50) = 0.1872 m/s; six times that over sqrt(Y) R =
+  // 1.8815 m/s is 0.597 R, past the 0.45 R of the warning; below Gamma = 6 * 0.45 / 0.597 = 4.52 it is not
+  // (runs at 65 Hz, 0.459 R, stopped on the 0.5 R watchdog; at 70 Hz, 0.426 R, they did not).
+  const std::string quick = " --set N=64 --set equilibrate_cycles=0 --set average_cycles=1";
+  Result run = shell("run default --set nu=50 --set Gamma=6" + quick);
+  CHECK_THAT(run.output, Catch::Contains("warning: at Gamma = 6 and nu = 50 Hz the plate moves at up to A "
+                                         "omega = 0.187 m/s") &&
+                             Catch::Contains("overlap by about 0.597 R") && Catch::Contains("below 4.52)"));
+  CHECK(shell("run default --set nu=70 --set Gamma=6" + quick).output.find("plate moves") ==
+        std::string::npos);
+  CHECK(shell("run default --backend ed --set nu=50 --set Gamma=6" + quick).output.find("plate moves") ==
+        std::string::npos);
+  // A sweep is warned about at its schedule's top, whatever the scene's Gamma.
+  Result sweep = shell("sweep default --set nu=50 --gammas 6,1" + quick + " --out " + temp("fast_sweep"));
+  CHECK_THAT(sweep.output, Catch::Contains("at Gamma = 6 and nu = 50 Hz"));
+  CHECK(shell("sweep default --set nu=50 --gammas 4.5,1" + quick + " --out " + temp("slow_sweep"))
+            .output.find("plate moves") == std::string::npos);
+}

@@ -123,9 +123,12 @@ TEST_CASE("sweep --jobs 2 writes the serial command's output, seed for seed bit 
 }
 
 #ifdef SHAKER_MPIEXEC
-// As root, Open MPI refuses to start without these two variables.
-const std::string mpirun =
-    std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") + SHAKER_MPIEXEC + " -np 2 ";
+// As root, Open MPI refuses to start without the first two variables. The third makes a waiting rank yield
+// its core: beside another suite on the same two cores (a mutation run) busy-polling ranks took 20 minutes.
+const std::string mpirun = std::string(
+                               "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                               "OMPI_MCA_mpi_yield_when_idle=1 ") +
+                           SHAKER_MPIEXEC + " -np 2 ";
 
 TEST_CASE("mpirun -np 2 sweep: rank 0 writes the serial command's output", "[scale][mpi][two_cores]") {
   std::string serial = temp("mpi_serial"), ranks = temp("mpi_ranks");
@@ -139,6 +142,28 @@ TEST_CASE("mpirun -np 2 sweep: rank 0 writes the serial command's output", "[sca
   CHECK(shell(mpirun + shaker("run default")).status == 2);
   fs::remove_all(serial);
   fs::remove_all(ranks);
+}
+
+TEST_CASE("mpirun -np 2: a refusal on one rank stops every rank before any work", "[scale][mpi][two_cores]") {
+  // Rank 0 alone takes the directory's lock. Held by another process, rank 0 refused and left while rank 1
+  // ran its seeds into the locked directory and then waited for rank 0 forever; the same when rank 1 alone
+  // refused (a seed's checkpoint that rank 0 had already written, on a loaded machine).
+  const std::string dir = temp("mpi_refused");
+  fs::create_directories(dir);
+  for (const std::string& command :
+       {sweep_args, std::string("phase-diagram ") + SHAKER_SOURCE_DIR +
+                        "/scenes/tiny.ini --rho 0.3 --nu 70 --seeds 1,2 --gammas 1"}) {
+    INFO(command);
+    // The lock held for 6 s from outside; the command has 25 s (the old code waited until killed: 124).
+    Result r =
+        shell("exec 2>&1; flock " + dir + "/.shaker.lock sleep 6 >/dev/null 2>&1 & sleep 1; timeout 25 env " +
+              mpirun + shaker(command + " --jobs 1 --out " + dir) + "; exit $?");
+    CHECK(r.status == 2);
+    CHECK(r.out.find("in use by another shaker process") != std::string::npos);
+    for (const auto& entry : fs::directory_iterator(dir))  // nothing but the lock file
+      CHECK(entry.path().filename() == ".shaker.lock");
+  }
+  fs::remove_all(dir);
 }
 
 TEST_CASE("mpirun -np 2 phase-diagram equals the serial one", "[scale][mpi][two_cores]") {

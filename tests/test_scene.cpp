@@ -238,6 +238,13 @@ TEST_CASE("scenes that are surely mistakes are warned about with their numbers",
                           Catch::Contains("before the averaging starts at t = 1.42857 s"));
   // A hold long enough keeps the ramp going past the start of the averaging.
   CHECK(scene_warnings(default_scene({"protocol=ramp", "tau=1", "ramp_hold_cycles=100"})).empty());
+  // The box's side L = sqrt(N pi R^2 / rho): 40 spheres at rho = 0.5 give L/2R = sqrt(40 pi / 0.5) / 2
+  // = 7.92665.
+  const auto small = scene_warnings(default_scene({"N=40", "rho=0.5"}));
+  REQUIRE(small.size() == 1);
+  CHECK_THAT(small[0], Catch::Contains("7.92665") && Catch::Contains("diameters across (N = 40, rho = 0.5)"));
+  CHECK(scene_warnings(default_scene({"N=64", "rho=0.463"})).empty());  // 10.4 diameters: the tiny scene
+  CHECK(scene_warnings(default_scene({"N=1", "rho=0.001"})).empty());   // one ball has no neighbours
 }
 
 TEST_CASE("readable numbers: the shortest form that parses back, the exponent as people write it",
