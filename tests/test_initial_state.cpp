@@ -1,9 +1,11 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
 #include "core/cell_grid.hpp"
+#include "core/drive.hpp"
 #include "core/error.hpp"
 #include "core/initial_state.hpp"
 #include "core/xyz_io.hpp"
@@ -89,6 +91,40 @@ TEST_CASE("validate_state rejects overlaps, spheres under the plate and wrong co
   Scene other = s;
   other.N = 51;
   CHECK_THROWS_WITH(validate_state(st, other, "f.xyz"), Catch::Contains("N = 51"));
+}
+
+TEST_CASE("validate_state accepts each limit at its bound and refuses it just past", "[initial]") {
+  Scene s;
+  s.N = 50;
+  const State st = initial_state(s);
+  const double inf = std::numeric_limits<double>::infinity();
+  auto refused = [&](auto&& edit) {
+    State t = st;
+    edit(t);
+    try {
+      validate_state(t, s, "f.xyz");
+    } catch (const InputError& e) {
+      UNSCOPED_INFO(e.what());
+      return true;
+    }
+    return false;
+  };
+  // Time in [0, 1e7] s.
+  CHECK_FALSE(refused([](State& t) { t.time = 0; }));
+  CHECK_FALSE(refused([](State& t) { t.time = 1e7; }));
+  CHECK(refused([&](State& t) { t.time = std::nextafter(1e7, inf); }));
+  CHECK(refused([&](State& t) { t.time = std::nextafter(0.0, -inf); }));
+  // Speeds and spins times R at most 1e3 m/s, heights at most 1e3 m.
+  CHECK_FALSE(refused([](State& t) { t.vx[7] = kMaxStateSpeed, t.vy[7] = t.vz[7] = 0; }));
+  CHECK(refused([&](State& t) { t.vx[7] = std::nextafter(kMaxStateSpeed, inf); }));
+  CHECK_FALSE(refused([&](State& t) { t.wy[7] = 0.999999 * kMaxStateSpeed / s.R; }));
+  CHECK(refused([&](State& t) { t.wy[7] = 1.000001 * kMaxStateSpeed / s.R; }));
+  CHECK_FALSE(refused([](State& t) { t.z[7] = kMaxStateHeight; }));
+  CHECK(refused([&](State& t) { t.z[7] = std::nextafter(kMaxStateHeight, inf); }));
+  // A sphere up to R/2 into the plate (the soft watchdog's limit) is a state a soft run can hold.
+  const double plate = Drive(s).plate_height(st.time);
+  CHECK_FALSE(refused([&](State& t) { t.z[7] = plate + 0.501 * s.R; }));
+  CHECK(refused([&](State& t) { t.z[7] = plate + 0.499 * s.R; }));
 }
 
 TEST_CASE("cell grid: bins every particle once and finds all close pairs", "[grid]") {

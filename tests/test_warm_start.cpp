@@ -98,3 +98,23 @@ TEST_CASE("overlap projection: no overlap left, nothing below the plate, untouch
   std::vector<double> xb = x0, yb = y0, zb = z0;
   CHECK_FALSE(project_overlaps(xb, yb, zb, box, R, plate, 1).resolved);
 }
+
+TEST_CASE("overlap projection parts one pair along its centre line by half the overlap each",
+          "[warm][ed]") {
+  // Two spheres 1.5 R apart along (3, 2, 1)/|.|: each moves (2R - 1.5R)/2 away from the other along that
+  // line, to a hair beyond contact; their midpoint stays.
+  const double R = 1e-3, box = 20 * R, d = 1.5 * R, norm = std::sqrt(14.0);
+  const double ux = 3 / norm, uy = 2 / norm, uz = 1 / norm;
+  std::vector<double> x{5 * R, 5 * R + d * ux}, y{5 * R, 5 * R + d * uy}, z{3 * R, 3 * R + d * uz};
+  const OverlapProjection p = project_overlaps(x, y, z, box, R, 0);
+  REQUIRE(p.resolved);
+  CHECK(p.pair_pushes == 1);
+  const double half = 0.5 * (2 * R * (1 + 1e-10) - d);
+  CHECK(x[0] == Approx(5 * R - half * ux).epsilon(1e-13));
+  CHECK(y[0] == Approx(5 * R - half * uy).epsilon(1e-13));
+  CHECK(z[0] == Approx(3 * R - half * uz).epsilon(1e-13));
+  CHECK(x[1] == Approx(5 * R + (d + half) * ux).epsilon(1e-13));
+  CHECK(y[1] == Approx(5 * R + (d + half) * uy).epsilon(1e-13));
+  CHECK(z[1] == Approx(3 * R + (d + half) * uz).epsilon(1e-13));
+  CHECK(p.max_displacement == Approx(half).epsilon(1e-12));
+}

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -159,4 +160,20 @@ TEST_CASE("a state file reads as a scene file does: tabs between header pairs, a
   CHECK(back.x[0] == st.x[0]);
   std::istringstream twice(plus_at_row(text));  // "++": not a number
   CHECK_THROWS_WITH(read_xyz(twice, "plus twice"), Catch::Contains("not a finite number"));
+  // A plus before one digit, the shortest such number: "+5" as the first sphere's v_x.
+  std::istringstream lines(text);
+  std::string line, edited;
+  for (int k = 0; std::getline(lines, line); ++k) {
+    if (k == 2) {
+      std::istringstream fields(line);
+      std::vector<std::string> f{std::istream_iterator<std::string>(fields), {}};
+      REQUIRE(f.size() == 12);  // species, id, x y z, radius, v, w
+      f[6] = "+5";
+      line.clear();
+      for (const auto& field : f) line += (line.empty() ? "" : " ") + field;
+    }
+    edited += line + "\n";
+  }
+  std::istringstream short_plus(edited);
+  CHECK(read_xyz(short_plus, "short plus").vx[0] == 5);
 }
