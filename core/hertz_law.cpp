@@ -101,6 +101,15 @@ HertzLaw hertz_law(double stiffness, double damping, bool clipped, ContactGeomet
   return {geometry == ContactGeometry::pair ? 2 * stiffness : stiffness, damping, clipped};
 }
 
+HertzLaw hertz_law(const Scene& s, ContactGeometry geometry) {
+  return hertz_law(s.hertz_K, s.hertz_A, s.clip_normal_force, geometry);
+}
+
+double hertz_stiffest_rate(const Scene& s) {
+  const HertzLaw wall = hertz_law(s, ContactGeometry::wall);
+  return 1.5 * s.hertz_K * std::sqrt(kHertzElasticMaxOverlap * wall.overlap_scale(s.hertz_speed));
+}
+
 HertzConstants hertz_matching(double e, double t_c, double v, bool clipped, ContactGeometry geometry) {
   if (!(e > 0 && e < 1) || !(t_c > 0) || !(v > 0)) {
     std::ostringstream msg;

@@ -45,6 +45,12 @@ struct HertzLaw {
 };
 
 HertzLaw hertz_law(double stiffness, double damping, bool clipped, ContactGeometry geometry);
+// The scene's (hertz_K, hertz_A, clip_normal_force).
+HertzLaw hertz_law(const Scene& scene, ContactGeometry geometry);
+// The law's stiffness per unit mass d(F/m)/d(delta) = (3/2) hertz_K delta^{1/2} at the deepest overlap
+// expected: a sphere meeting the plate at hertz_speed. The step's stability limit takes it for the linear
+// law's Y.
+double hertz_stiffest_rate(const Scene& scene);
 
 // The stiffness K and damping A that give restitution e and contact duration t_c (s) at impact speed v (m/s)
 // in the geometry: a from e by bisection (e falls monotonically with a), then tau = t_c / (t_c / tau)(a).

@@ -13,6 +13,7 @@
 
 #include "core/drive_protocols.hpp"
 #include "core/error.hpp"
+#include "core/hertz_law.hpp"
 #include "core/input_file.hpp"
 #include "core/scene_keys.hpp"
 #include "core/scene_setter.hpp"
@@ -60,7 +61,14 @@ Scene build_scene(std::map<std::string, std::string> raw, std::map<std::string, 
   };
   try {
     if (s.restitution_target > 0) s.gamma_n = gamma_n_for_restitution(s, s.restitution_target);
-    normal_law(s, ContactGeometry::pair).damped_freq();
+    const NormalLaw linear = normal_law(s, ContactGeometry::pair);
+    linear.damped_freq();
+    if (s.law == ContactLawKind::hertz && s.hertz_K == 0) {
+      // The Hertz law with the linear law's pair restitution and contact time at hertz_speed.
+      const HertzConstants k = hertz_matching(linear.restitution(), linear.contact_duration(), s.hertz_speed,
+                                              s.clip_normal_force, ContactGeometry::pair);
+      s.hertz_K = k.stiffness, s.hertz_A = k.damping;
+    }
   } catch (const InputError& err) {
     throw InputError(given({"restitution_target", "gamma_n", "Y"}) + ": " + std::string(err.what()));
   }

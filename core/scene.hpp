@@ -12,6 +12,7 @@ enum class TangentialVelocity { contact_point, translational };
 // Lever arm of the tangential force (slip and torque): to the contact point (d/2 for a pair, z - z_p on the
 // plate; exact angular momentum) or the sphere radius R (LAMMPS gran/hooke and wall/gran).
 enum class LeverArm { contact, radius };
+enum class ContactLawKind { linear, hertz };
 enum class InitialLayout { random, lattice };
 enum class EdMatch { none, soft };
 // Storage of the soft backend's velocities, spins and accelerations: double, or float (mixed: positions and
@@ -42,6 +43,12 @@ struct Scene {
   // Infinite (the default, "none") is the paper's law: no cap.
   double mu = std::numeric_limits<double>::infinity();
   bool plate = true;  // false: no plate (free gas tests)
+  // The soft law: the paper's linear spring-dashpot, or viscoelastic Hertz F/m = hertz_K (delta^{3/2} +
+  // 3/2 hertz_A delta^{1/2} d delta/dt) with the same tangential gamma_s (core/hertz_law.hpp).
+  ContactLawKind law = ContactLawKind::linear;
+  double hertz_K = 0;      // s^-2 m^-1/2; 0: matched to the linear law's pair e and t_c at hertz_speed
+  double hertz_A = 0;      // s
+  double hertz_speed = 1;  // m/s: the impact speed the step is chosen for and the match is made at
 
   // Drive.
   double nu = 70;                     // Hz

@@ -160,6 +160,19 @@ std::vector<SceneKey> particle_and_contact_keys() {
          if (!(s.mu >= 0 && s.mu <= 1e6)) set.fail("mu", allowed);
        }},
       boolean("plate", &S::plate, "true: a vibrated plate at the bottom"),
+      choice("law", &S::law, {{"linear", ContactLawKind::linear}, {"hertz", ContactLawKind::hertz}},
+             "soft contact law: linear spring-dashpot (Y, gamma_n; the paper's) or viscoelastic Hertz "
+             "(hertz_K, hertz_A); gamma_s, mu and clip_normal_force for both"),
+      non_negative("hertz_K", &S::hertz_K, 1e30,
+                   "Hertz stiffness per unit mass, F/m = hertz_K (delta^3/2 + 3/2 hertz_A delta^1/2 "
+                   "d delta/dt); 0: hertz_K and hertz_A matched to the linear law's pair e and t_c at "
+                   "hertz_speed",
+                   "s^-2 m^-1/2"),
+      non_negative("hertz_A", &S::hertz_A, 1, "Hertz damping time (with hertz_K = 0: matched)", "s"),
+      positive("hertz_speed", &S::hertz_speed, 100,
+               "Hertz reference impact speed: dt is the pair contact time there / dt_fraction, and the "
+               "match is made there",
+               "m/s"),
   };
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/hertz_law.hpp"
 
 namespace shaker {
 
@@ -85,11 +86,14 @@ double gamma_n_for_restitution(const Scene& s, double target) {
 }
 
 double stable_time_step_limit(const Scene& s) {
-  return 2.0 / std::sqrt(14.0 * s.Y);
+  return 2.0 / std::sqrt(14.0 * (s.law == ContactLawKind::hertz ? hertz_stiffest_rate(s) : s.Y));
 }
 
 double time_step(const Scene& s) {
-  return s.dt > 0 ? s.dt : contact_duration(s, ContactGeometry::pair) / s.dt_fraction;
+  if (s.dt > 0) return s.dt;
+  if (s.law == ContactLawKind::hertz)
+    return hertz_law(s, ContactGeometry::pair).at(s.hertz_speed).contact_duration / s.dt_fraction;
+  return contact_duration(s, ContactGeometry::pair) / s.dt_fraction;
 }
 
 }  // namespace shaker

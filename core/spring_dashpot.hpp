@@ -41,9 +41,11 @@ double tangential_restitution(const Scene& s, ContactGeometry geometry);
 // gamma_n that gives pair restitution `target` (bisection on the monotone e(gamma_n)), s^-1.
 double gamma_n_for_restitution(const Scene& s, double target);
 // Largest stable velocity-Verlet step: 2 / w_max with w_max^2 = 14 Y, the Gershgorin bound of a sphere with
-// six in-plane neighbours and the plate all in contact (the stiffest state of a monolayer).
+// six in-plane neighbours and the plate all in contact (the stiffest state of a monolayer); for the Hertz law
+// Y is its stiffness at the deepest overlap expected (core/hertz_law.hpp).
 double stable_time_step_limit(const Scene& s);
-// The integration step the scene asks for (dt, or t_c pair / dt_fraction).
+// The integration step the scene asks for (dt, or t_c pair / dt_fraction; for the Hertz law t_c at
+// hertz_speed).
 double time_step(const Scene& s);
 
 }  // namespace shaker

@@ -11,8 +11,19 @@
 
 namespace shaker {
 
+namespace {
+// Its restitutions are constants, matched or given: a speed-dependent one is not built yet.
+const Scene& with_constant_restitution(const Scene& scene) {
+  if (scene.law == ContactLawKind::hertz)
+    throw InputError(
+        "law = hertz: the event-driven backend has no speed-dependent restitution yet; "
+        "run the soft backend, or law = linear");
+  return scene;
+}
+}  // namespace
+
 EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
-    : scene_(scene),
+    : scene_(with_constant_restitution(scene)),
       drive_(scene),
       grid_(initial.box, 2 * scene.R),
       n_(initial.size()),

@@ -6,6 +6,7 @@
 
 #include "core/scene.hpp"
 #include "softsphere/linear_spring_dashpot.hpp"
+#include "softsphere/viscoelastic_hertz.hpp"
 
 namespace shaker {
 
@@ -32,6 +33,6 @@ struct LawList {
   }
 };
 
-using ContactLaws = LawList<LinearSpringDashpot>;
+using ContactLaws = LawList<LinearSpringDashpot, ViscoelasticHertz>;
 
 }  // namespace shaker

@@ -22,6 +22,7 @@
 
 #include "core/scene.hpp"
 #include "softsphere/contact_law.hpp"
+#include "softsphere/viscous_tangential.hpp"
 
 namespace shaker {
 
@@ -96,26 +97,8 @@ struct PairContactLaw {
       // With the lever d/2 to the contact point the torques conserve angular momentum exactly; with R they
       // do not, by overlap x F_t.
       const double lever = p.lever_base + p.lever_scale * (0.5 * d);
-      double sx = ux, sy = uy, sz = uz;
-      if constexpr (kSpinSlip) {
-        // + lever (w_i + w_j) x n: the slip of the contact point
-        sx += lever * (oy * nz - oz * ny);
-        sy += lever * (oz * nx - ox * nz);
-        sz += lever * (ox * ny - oy * nx);
-      }
-      double sn = sx * nx + sy * ny + sz * nz;
-      const double gs = p.gamma_s * share.in_contact;
-      double ftx = -gs * (sx - sn * nx), fty = -gs * (sy - sn * ny), ftz = -gs * (sz - sn * nz);
-      if constexpr (kCoulomb) {
-        const double k = coulomb_scale(ftx * ftx + fty * fty + ftz * ftz, fn, p.mu);
-        ftx *= k, fty *= k, ftz *= k;
-      }
-      f.fx += ftx, f.fy += fty, f.fz += ftz;
-      // Both spheres get the torque (lever n) x F_t(i) / I.
-      const double gain = 2.5 / (p.R * p.R) * lever;
-      f.tx = gain * (ny * ftz - nz * fty);
-      f.ty = gain * (nz * ftx - nx * ftz);
-      f.tz = gain * (nx * fty - ny * ftx);
+      add_pair_tangential<kSpinSlip, kCoulomb>(f, nx, ny, nz, ux, uy, uz, ox, oy, oz, lever,
+                                               p.gamma_s * share.in_contact, fn, p.mu, p.R);
     }
     return f;
   }
@@ -141,17 +124,8 @@ struct PlateContactLaw {
     f.fx = 0, f.fy = 0, f.bx = 0, f.by = 0;
     if constexpr (kRotation) {
       const double lever = p.lever_base + p.lever_scale * height;
-      double ux = vx, uy = vy;
-      if constexpr (kSpinSlip) ux -= lever * wy, uy += lever * wx;
-      const double gs = p.gamma_s * share.in_contact;
-      double ftx = -gs * ux, fty = -gs * uy;
-      if constexpr (kCoulomb) {
-        const double k = coulomb_scale(ftx * ftx + fty * fty, fn, p.mu);
-        ftx *= k, fty *= k;
-      }
-      f.fx = ftx, f.fy = fty;
-      const double gain = 2.5 * lever / (p.R * p.R);  // m lever / I for the torque (-lever z) x F_t
-      f.bx = gain * fty, f.by = -gain * ftx;
+      add_plate_tangential<kSpinSlip, kCoulomb>(f, vx, vy, wx, wy, lever, p.gamma_s * share.in_contact, fn,
+                                                p.mu, p.R);
     }
     return f;
   }
@@ -164,7 +138,7 @@ struct LinearSpringDashpot {
   using Pair = PairContactLaw<Model::rotation, Model::clip, Model::spin_slip, Model::coulomb>;
   template <class Model>
   using Plate = PlateContactLaw<Model::rotation, Model::clip, Model::spin_slip, Model::coulomb>;
-  static bool applies(const Scene&) { return true; }  // the only law so far
+  static bool applies(const Scene& s) { return s.law == ContactLawKind::linear; }
 };
 
 }  // namespace shaker

@@ -230,6 +230,8 @@ Measures SoftSphereEngine<Real>::diagnostics() const {
 }
 template <class Real>
 Measures SoftSphereEngine<Real>::law_parameters() const {
+  if (scene_.law == ContactLawKind::hertz)
+    return {{"dt", dt_}, {"hertz_K", scene_.hertz_K}, {"hertz_A_s", scene_.hertz_A}};
   return {{"dt", dt_}};
 }
 

@@ -16,7 +16,7 @@ std::string overlap_watchdog_message(double overlap_R, int particle, int partner
     msg << " with the plate";
   msg << " at t = " << t << " s exceeds " << limit_R
       << " R: the impact is too fast for Y (raise Y) or the time step too long (lower dt)";
-  if (partner < 0)
+  if (partner < 0 && drive.amplitude(t) * drive.omega() > 0)  // a still plate: no speed to name
     msg << "; here the plate moves at up to A omega = " << drive.amplitude(t) * drive.omega()
         << " m/s (Gamma = " << drive.gamma(t) << " at nu = " << drive.omega() / (2 * M_PI)
         << " Hz): a lower Gamma, as a sweep's --gammas starting lower, keeps the impacts slower";
