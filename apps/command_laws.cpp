@@ -7,6 +7,7 @@
 #include "apps/cli_options.hpp"
 #include "apps/commands.hpp"
 #include "core/error.hpp"
+#include "core/hertz_law.hpp"
 #include "core/scene_keys.hpp"
 #include "core/spring_dashpot.hpp"
 #include "softsphere/collision_probe.hpp"
@@ -15,6 +16,64 @@
 namespace po = boost::program_options;
 
 namespace shaker {
+
+namespace {
+// The Hertz law's e(v), t_c(v) and beta(v), pair and plate, over three decades of impact speed down from the
+// fastest the scene will see: hertz_speed, or the soft watchdog's forecast 6 A omega if faster.
+nlohmann::json hertz_table(const Scene& s) {
+  const double top = std::max(s.hertz_speed, 6 * s.Gamma * s.g / s.omega());
+  nlohmann::json rows = nlohmann::json::array();
+  for (double f : {1.0, 0.3, 0.1, 0.03, 0.01, 0.003, 0.001}) {
+    const double v = top * f;
+    const HertzCollision pair = hertz_law(s, ContactGeometry::pair).at(v);
+    const HertzCollision wall = hertz_law(s, ContactGeometry::wall).at(v);
+    rows.push_back(
+        {{"speed", v},
+         {"restitution_pair", pair.restitution},
+         {"contact_duration_pair", pair.contact_duration},
+         {"tangential_restitution_pair", slip_restitution(s, ContactGeometry::pair, pair.contact_duration)},
+         {"restitution_wall", wall.restitution},
+         {"contact_duration_wall", wall.contact_duration},
+         {"tangential_restitution_wall", slip_restitution(s, ContactGeometry::wall, wall.contact_duration)}});
+  }
+  return rows;
+}
+
+void print_hertz_law(const Scene& s, const nlohmann::json& rows) {
+  std::cout << "viscoelastic Hertz, hertz_K = " << s.hertz_K << " s^-2 m^-1/2, hertz_A = " << s.hertz_A
+            << " s, gamma_s = " << s.gamma_s << " s^-1, "
+            << (s.clip_normal_force ? "normal force clipped at zero" : "normal force as written") << "\n";
+  if (!s.raw.count("hertz_K"))
+    std::cout << "  matched to the linear law's pair restitution and contact time at hertz_speed = "
+              << s.hertz_speed << " m/s\n";
+  std::cout << "  speed m/s   pair e      t_c s        beta        plate e     t_c s        beta\n";
+  for (const auto& r : rows)
+    std::cout << "  " << std::setw(10) << r["speed"].get<double>() << "  " << std::setw(10)
+              << r["restitution_pair"].get<double>() << "  " << std::setw(11)
+              << r["contact_duration_pair"].get<double>() << "  " << std::setw(10)
+              << r["tangential_restitution_pair"].get<double>() << "  " << std::setw(10)
+              << r["restitution_wall"].get<double>() << "  " << std::setw(11)
+              << r["contact_duration_wall"].get<double>() << "  " << std::setw(10)
+              << r["tangential_restitution_wall"].get<double>() << "\n";
+}
+
+void print_linear_law(const Scene& s, const NormalLaw& pair, const NormalLaw& wall, double dt) {
+  std::cout << "linear spring-dashpot, Y = " << s.Y << " s^-2, gamma_n = " << s.gamma_n
+            << " s^-1, gamma_s = " << s.gamma_s << " s^-1, "
+            << (s.clip_normal_force ? "normal force clipped at zero (never attractive)"
+                                    : "normal force as written (turns attractive before separation)")
+            << "\n";
+  std::cout << "  pair (reduced mass m/2):  restitution " << pair.restitution() << ", contact "
+            << pair.contact_duration() << " s, tangential restitution "
+            << tangential_restitution(s, ContactGeometry::pair) << "\n";
+  std::cout << "  sphere on the plate:      restitution " << wall.restitution() << ", contact "
+            << wall.contact_duration() << " s, tangential restitution "
+            << tangential_restitution(s, ContactGeometry::wall) << "\n";
+  std::cout << "  gamma_n giving pair restitution 0.95: " << gamma_n_for_restitution(s, 0.95) << " s^-1\n";
+  std::cout << "  time step " << dt << " s (t_c/" << pair.contact_duration() / dt << "; stable below "
+            << stable_time_step_limit(s) << " s)\n";
+}
+}  // namespace
 
 std::string laws_json(const Scene& s, bool measure) {
   NormalLaw pair = normal_law(s, ContactGeometry::pair), wall = normal_law(s, ContactGeometry::wall);
@@ -36,6 +95,15 @@ std::string laws_json(const Scene& s, bool measure) {
       {"dt_stability_limit", stable_time_step_limit(s)},
       {"max_overlap_per_impact_speed_pair", pair.max_overlap_per_speed()},
   };
+  if (s.law == ContactLawKind::hertz) {
+    // The linear law's numbers above are not this law's: its own at each speed instead.
+    for (const char* key :
+         {"restitution_pair", "restitution_wall", "contact_duration_pair", "contact_duration_wall",
+          "force_zero_time_pair", "force_zero_time_wall", "tangential_restitution_pair",
+          "tangential_restitution_wall", "gamma_n_for_restitution_0.95", "max_overlap_per_impact_speed_pair"})
+      j.erase(key);
+    j["law"] = "hertz", j["hertz_K"] = s.hertz_K, j["hertz_A"] = s.hertz_A, j["by_speed"] = hertz_table(s);
+  }
   if (measure) {
     ProbeResult pair_probe, wall_probe;
     pair_probe = probe_pair(s, 0.1, 0.0, dt, 0.5);
@@ -66,20 +134,13 @@ int command_laws(const std::vector<std::string>& args) {
     return 0;
   }
   std::cout << std::setprecision(6);
-  std::cout << "linear spring-dashpot, Y = " << s.Y << " s^-2, gamma_n = " << s.gamma_n
-            << " s^-1, gamma_s = " << s.gamma_s << " s^-1, "
-            << (s.clip_normal_force ? "normal force clipped at zero (never attractive)"
-                                    : "normal force as written (turns attractive before separation)")
-            << "\n";
-  std::cout << "  pair (reduced mass m/2):  restitution " << pair.restitution() << ", contact "
-            << pair.contact_duration() << " s, tangential restitution "
-            << tangential_restitution(s, ContactGeometry::pair) << "\n";
-  std::cout << "  sphere on the plate:      restitution " << wall.restitution() << ", contact "
-            << wall.contact_duration() << " s, tangential restitution "
-            << tangential_restitution(s, ContactGeometry::wall) << "\n";
-  std::cout << "  gamma_n giving pair restitution 0.95: " << gamma_n_for_restitution(s, 0.95) << " s^-1\n";
-  std::cout << "  time step " << dt << " s (t_c/" << pair.contact_duration() / dt << "; stable below "
-            << stable_time_step_limit(s) << " s)\n";
+  if (s.law == ContactLawKind::hertz) {
+    print_hertz_law(s, j["by_speed"]);
+    std::cout << "  time step " << dt << " s (pair t_c at hertz_speed / " << s.dt_fraction
+              << "; stable below " << stable_time_step_limit(s) << " s)\n";
+  } else {
+    print_linear_law(s, pair, wall, dt);
+  }
   std::cout << "  tangential slip reading: "
             << (s.tangential_velocity == TangentialVelocity::contact_point
                     ? "contact point (v + R w x n)"

@@ -64,9 +64,13 @@ double contact_duration(const Scene& s, ContactGeometry geometry) {
 }
 
 double tangential_restitution(const Scene& s, ContactGeometry geometry) {
+  return slip_restitution(s, geometry, contact_duration(s, geometry));
+}
+
+double slip_restitution(const Scene& s, ContactGeometry geometry, double contact_time) {
   bool spin = s.tangential_velocity == TangentialVelocity::contact_point;
   double rate = geometry == ContactGeometry::pair ? (spin ? 7.0 : 2.0) : (spin ? 3.5 : 1.0);
-  return -std::exp(-rate * s.gamma_s * contact_duration(s, geometry));
+  return -std::exp(-rate * s.gamma_s * contact_time);
 }
 
 double gamma_n_for_restitution(const Scene& s, double target) {

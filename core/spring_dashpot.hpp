@@ -38,6 +38,8 @@ NormalLaw normal_law(const Scene& s, ContactGeometry geometry);
 double restitution(const Scene& s, ContactGeometry geometry);
 double contact_duration(const Scene& s, ContactGeometry geometry);
 double tangential_restitution(const Scene& s, ContactGeometry geometry);
+// The same for a contact of any law lasting contact_time (s): the viscous slip decays for that long.
+double slip_restitution(const Scene& s, ContactGeometry geometry, double contact_time);
 // gamma_n that gives pair restitution `target` (bisection on the monotone e(gamma_n)), s^-1.
 double gamma_n_for_restitution(const Scene& s, double target);
 // Largest stable velocity-Verlet step: 2 / w_max with w_max^2 = 14 Y, the Gershgorin bound of a sphere with

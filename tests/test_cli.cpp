@@ -133,6 +133,21 @@ TEST_CASE("laws --json has the keys scripts rely on", "[cli]") {
        {"restitution_pair", "restitution_wall", "contact_duration_pair", "contact_duration_wall",
         "tangential_restitution_pair", "tangential_restitution_wall", "\"dt\""})
     CHECK(r.output.find(key) != std::string::npos);
+  // The Hertz law: e, t_c and beta by speed, the first row at hertz_speed (1 m/s) equal to the linear law's
+  // pair values (the match), more elastic and longer at every slower row; no linear-law numbers.
+  const auto linear = nlohmann::json::parse(r.output);
+  const auto hertz = nlohmann::json::parse(shell("laws default --set law=hertz --json").output);
+  REQUIRE(hertz["by_speed"].size() == 7);
+  CHECK(hertz["by_speed"][0]["speed"].get<double>() == 1.0);
+  CHECK(hertz["by_speed"][0]["restitution_pair"].get<double>() ==
+        Approx(linear["restitution_pair"].get<double>()).epsilon(1e-9));
+  CHECK(hertz["by_speed"][0]["contact_duration_pair"].get<double>() ==
+        Approx(linear["contact_duration_pair"].get<double>()).epsilon(1e-9));
+  for (size_t k = 1; k < 7; ++k) {
+    CHECK(hertz["by_speed"][k]["restitution_pair"] > hertz["by_speed"][k - 1]["restitution_pair"]);
+    CHECK(hertz["by_speed"][k]["contact_duration_wall"] > hertz["by_speed"][k - 1]["contact_duration_wall"]);
+  }
+  CHECK_FALSE(hertz.contains("restitution_pair"));
 }
 
 namespace {
