@@ -93,11 +93,13 @@ double stable_time_step_limit(const Scene& s) {
   return 2.0 / std::sqrt(14.0 * (s.law == ContactLawKind::hertz ? hertz_stiffest_rate(s) : s.Y));
 }
 
+double law_contact_duration(const Scene& s, ContactGeometry geometry) {
+  if (s.law == ContactLawKind::hertz) return hertz_law(s, geometry).at(s.hertz_speed).contact_duration;
+  return contact_duration(s, geometry);
+}
+
 double time_step(const Scene& s) {
-  if (s.dt > 0) return s.dt;
-  if (s.law == ContactLawKind::hertz)
-    return hertz_law(s, ContactGeometry::pair).at(s.hertz_speed).contact_duration / s.dt_fraction;
-  return contact_duration(s, ContactGeometry::pair) / s.dt_fraction;
+  return s.dt > 0 ? s.dt : law_contact_duration(s, ContactGeometry::pair) / s.dt_fraction;
 }
 
 }  // namespace shaker

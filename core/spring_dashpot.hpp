@@ -46,6 +46,9 @@ double gamma_n_for_restitution(const Scene& s, double target);
 // six in-plane neighbours and the plate all in contact (the stiffest state of a monolayer); for the Hertz law
 // Y is its stiffness at the deepest overlap expected (core/hertz_law.hpp).
 double stable_time_step_limit(const Scene& s);
+// The contact duration of the scene's law: the linear law's, or the Hertz law's at hertz_speed (its
+// shortest in the scene). What the step and the event-driven remedies' thresholds are set from.
+double law_contact_duration(const Scene& s, ContactGeometry geometry);
 // The integration step the scene asks for (dt, or t_c pair / dt_fraction; for the Hertz law t_c at
 // hertz_speed).
 double time_step(const Scene& s);

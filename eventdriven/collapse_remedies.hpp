@@ -26,7 +26,7 @@ constexpr double kPlateTouchFraction = 1e-9;
 constexpr double kTcContactFraction = 1e-3;
 inline double tc_window(const Scene& s) {
   if (s.tc_model > 0) return s.tc_model;
-  const double contact = contact_duration(s, ContactGeometry::pair);
+  const double contact = law_contact_duration(s, ContactGeometry::pair);
   return s.tc_model_contact ? contact : kTcContactFraction * contact;
 }
 inline bool tc_elastic(double now, double last_collision_i, double last_collision_j, double tc) {
@@ -36,7 +36,7 @@ inline bool tc_elastic(double now, double last_collision_i, double last_collisio
 // Rest on the plate: below this rebound speed relative to the plate a sphere moves with it. By default
 // g t_c,wall / 2, the speed whose flight lasts no longer than a soft contact with the plate.
 inline double rest_speed(const Scene& s) {
-  return s.rest_speed > 0 ? s.rest_speed : 0.5 * s.g * contact_duration(s, ContactGeometry::wall);
+  return s.rest_speed > 0 ? s.rest_speed : 0.5 * s.g * law_contact_duration(s, ContactGeometry::wall);
 }
 // A sphere rests when it touches the plate, moves with it to within rest_speed, and the plate does not
 // accelerate downward faster than gravity (it would fall behind at once). One test for the three ways in:

@@ -11,26 +11,14 @@
 
 namespace shaker {
 
-namespace {
-// Its restitutions are constants, matched or given: a speed-dependent one is not built yet.
-const Scene& with_constant_restitution(const Scene& scene) {
-  if (scene.law == ContactLawKind::hertz)
-    throw InputError(
-        "law = hertz: the event-driven backend has no speed-dependent restitution yet; "
-        "run the soft backend, or law = linear");
-  return scene;
-}
-}  // namespace
-
-EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
-    : scene_(with_constant_restitution(scene)),
-      drive_(scene),
-      grid_(initial.box, 2 * scene.R),
-      n_(initial.size()),
-      box_(initial.box),
-      R_(scene.R),
-      g_(scene.g) {
-  if (scene.match == EdMatch::soft) {
+// The restitutions: the soft Hertz law's at every speed (matched by construction), the soft linear law's
+// (match = soft), or the scene's constants.
+void EventDrivenBackend::choose_restitutions(const Scene& scene) {
+  if (scene.law == ContactLawKind::hertz) {  // the soft law's at every speed: matched by construction
+    pair_law_.emplace(scene, ContactGeometry::pair), wall_law_.emplace(scene, ContactGeometry::wall);
+    e_ = pair_law_->normal(scene.hertz_speed), e_wall_ = wall_law_->normal(scene.hertz_speed);
+    beta_ = pair_law_->tangential(scene.hertz_speed), beta_wall_ = wall_law_->tangential(scene.hertz_speed);
+  } else if (scene.match == EdMatch::soft) {
     e_ = restitution(scene, ContactGeometry::pair);
     e_wall_ = restitution(scene, ContactGeometry::wall);
     beta_ = tangential_restitution(scene, ContactGeometry::pair);
@@ -38,6 +26,17 @@ EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
   } else {
     e_ = scene.e, e_wall_ = scene.e_wall, beta_ = scene.beta, beta_wall_ = scene.beta_wall;
   }
+}
+
+EventDrivenBackend::EventDrivenBackend(const Scene& scene, const State& initial)
+    : scene_(scene),
+      drive_(scene),
+      grid_(initial.box, 2 * scene.R),
+      n_(initial.size()),
+      box_(initial.box),
+      R_(scene.R),
+      g_(scene.g) {
+  choose_restitutions(scene);
   spins_change_ = beta_ != -1 || beta_wall_ != -1;
   if (grid_.cells_per_side() < 4) {
     // With fewer cells the 3x3 block wraps onto itself and the nearest image is not the one a collision

@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "core/scene.hpp"
 #include "eventdriven/cell_lists.hpp"
 #include "eventdriven/event_calendar.hpp"
+#include "eventdriven/speed_restitution.hpp"
 
 namespace shaker {
 
@@ -121,6 +123,10 @@ class EventDrivenBackend final : public Backend {
   CellGrid grid_;
   int n_;
   double box_, R_, g_, e_, e_wall_, beta_, beta_wall_, tc_, rest_speed_;
+  // law = hertz: the restitutions at each impact's normal speed (e_ and the others hold those at
+  // hertz_speed).
+  std::optional<SpeedRestitution> pair_law_, wall_law_;
+  void choose_restitutions(const Scene& scene);
   double max_accel_;  // bound of |z''| of the plate-sphere gap: g + max plate acceleration
   double plate_top_;  // the plate's highest reach (its largest amplitude)
   double now_ = 0, start_time_ = 0;

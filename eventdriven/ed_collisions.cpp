@@ -17,6 +17,10 @@ void EventDrivenBackend::do_pair(int i, int j) {
   n.x() = minimum_image(n.x(), box_), n.y() = minimum_image(n.y(), box_);
   n.normalize();
   double e = e_, beta = beta_;
+  if (pair_law_) {
+    const double approach = (vx_[i] - vx_[j]) * n.x() + (vy_[i] - vy_[j]) * n.y() + (vz_[i] - vz_[j]) * n.z();
+    e = pair_law_->normal(approach), beta = pair_law_->tangential(approach);
+  }
   if (within_tc_window(i, j)) e = 1, beta = -1;
   SphereVelocity a{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
   SphereVelocity b{{vx_[j], vy_[j], vz_[j]}, {wx_[j], wy_[j], wz_[j]}};
@@ -46,7 +50,10 @@ void EventDrivenBackend::do_plate(int i) {
   plate_at(now_, zp, vp);
   SphereVelocity s{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
   const double before = sphere_energy(i), vz_before = vz_[i];
-  collide_plate(s, vp, R_, e_wall_, beta_wall_, scene_.mu);
+  const double closing = vp - vz_[i];
+  const double e = wall_law_ ? wall_law_->normal(closing) : e_wall_;
+  const double beta = wall_law_ ? wall_law_->tangential(closing) : beta_wall_;
+  collide_plate(s, vp, R_, e, beta, scene_.mu);
   vx_[i] = s.v.x(), vy_[i] = s.v.y(), vz_[i] = s.v.z(), wx_[i] = s.w.x(), wy_[i] = s.w.y(), wz_[i] = s.w.z();
   // The plate moves vertically only: its work is the vertical impulse times its speed.
   const double work = vp * (vz_[i] - vz_before), collided = sphere_energy(i);

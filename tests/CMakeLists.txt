@@ -13,7 +13,7 @@ target_compile_options(shaker_catch_main PRIVATE -O0 -g0)
 
 set(in_process_tests
   test_scene.cpp test_cluster_observer.cpp test_drive.cpp test_initial_state.cpp test_xyz_io.cpp test_observers.cpp test_run.cpp
-  test_spring_dashpot.cpp test_hertz_law.cpp test_hertz_soft.cpp test_directory_lock.cpp test_soft_collisions.cpp test_soft_hard_cases.cpp test_ed_rules.cpp
+  test_spring_dashpot.cpp test_hertz_law.cpp test_hertz_soft.cpp test_ed_hertz.cpp test_directory_lock.cpp test_soft_collisions.cpp test_soft_hard_cases.cpp test_ed_rules.cpp
   test_ed_dynamics.cpp test_sweep.cpp test_fuzz.cpp test_soft_threads.cpp test_soft_precision.cpp
   test_contact_force.cpp test_coulomb_friction.cpp test_collapse_remedies.cpp test_warm_start.cpp
   test_layer_observables.cpp test_contact_order.cpp test_time_averages.cpp test_ed_parameters.cpp test_ed_energy.cpp test_soft_energy.cpp
