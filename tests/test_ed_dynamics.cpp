@@ -262,3 +262,19 @@ TEST_CASE("small periodic boxes: refused below 8 R, exact from there (brute forc
     }
   CHECK(samples == 3200);
 }
+
+TEST_CASE("a new event-driven backend's counters start at zero and count what happens", "[ed]") {
+  // One ball on a still plate, dropped from 1 cm: no pair, no cell crossing in the middle of a wide box.
+  Scene s = ball_scene(0);
+  State st = empty_state(s);
+  st.x[0] = st.y[0] = 0.5 * st.box;
+  st.z[0] = s.R + 0.01;
+  EventDrivenBackend b(s, st);
+  for (const auto& [name, count] : b.counters()) {
+    INFO(name);
+    CHECK(count == 0);
+  }
+  b.advance_to(std::sqrt(2 * 0.01 / s.g) + 1e-6);  // just past the first impact
+  CHECK(b.counters()["plate_collisions"] == 1);
+  CHECK(b.counters()["pair_collisions"] == 0);
+}

@@ -127,6 +127,16 @@ TEST_CASE("validate_state accepts each limit at its bound and refuses it just pa
   CHECK(refused([&](State& t) { t.z[7] = plate + 0.499 * s.R; }));
 }
 
+TEST_CASE("a cell grid's memory is bounded however dilute the layer", "[grid]") {
+  // The most dilute layer a scene allows (rho = 1e-4) at N = 10^5: L = sqrt(N pi / rho) R = 56050 R, so
+  // 28025 cells of a diameter per side, 7.9e8 cells (3 GB of heads). The grid caps a side at 2^14 cells.
+  Scene s = default_scene({"N=100000", "rho=1e-4"});
+  const CellGrid grid(s.box_side(), 2 * s.R);
+  CHECK(grid.cells_per_side() == 16384);
+  CHECK(grid.cell_size() >= 2 * s.R);
+  CHECK(CellGrid(100 * s.R, 2 * s.R).cells_per_side() == 50);  // below the cap: cells of one diameter
+}
+
 TEST_CASE("cell grid: bins every particle once and finds all close pairs", "[grid]") {
   Scene s;
   s.N = 400;
