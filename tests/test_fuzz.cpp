@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -247,6 +248,51 @@ TEST_CASE("list flags: 10^4 mutated lists give numbers or a one-line InputError"
   CHECK(refused > 3000);
 }
 
+namespace {
+// The sealed checkpoint of a run of the scene stopped by a signal after its first cycle, written in dir.
+std::string stopped_run_checkpoint(const char* backend_name, const Scene& scene, const std::string& dir) {
+  {
+    auto backend = make_backend(backend_name, scene, initial_state(scene));
+    RunOptions o;
+    o.out_dir = dir, o.quiet = true;
+    request_stop(SIGINT);  // checkpoint at the end of the first cycle
+    CHECK_THROWS_AS(run_scene(*backend, scene, o), RunInterrupted);
+    request_stop(0);
+  }
+  std::ifstream in(dir + "/checkpoint.bin", std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+}  // namespace
+
+TEST_CASE("an event-driven checkpoint with a pending cell crossing in no direction is refused", "[fuzz]") {
+  // Behind a valid hash: the archive's field ed.pending (u32 tag length, tag, u64 element size, u64 count,
+  // then 16-byte events: kind, direction, partner, partner count) with sphere 0's direction set to 7.
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("shaker_fuzz_dir_" + std::to_string(getpid()))).string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const Scene scene = default_scene({"N=20", "rho=0.2", "equilibrate_cycles=1", "average_cycles=2"});
+  std::string payload = unseal(stopped_run_checkpoint("ed", scene, dir), "cp");
+  const size_t tag = payload.find("ed.pending");
+  REQUIRE(tag != std::string::npos);
+  const size_t data = tag + std::strlen("ed.pending") + 16;
+  REQUIRE(payload[data + 16] <= 3);  // sphere 1's direction as written: one of the four
+  for (std::int8_t direction : {std::int8_t{-1}, std::int8_t{4}, std::int8_t{7}}) {
+    payload[data + 1] = static_cast<char>(direction);
+    ArchiveReader archive(payload, "cp");
+    const CheckpointHeader header = read_checkpoint_header(archive);
+    const Scene s = default_scene(header.scene_overrides);
+    auto backend = make_backend(header.backend, s, placeholder_state(s, header.start_time));
+    RunOptions o;
+    o.quiet = true;
+    CHECK_THROWS_WITH(resume_scene(*backend, s, o, archive),
+                      Catch::Contains("has a pending event no run writes"));
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("checkpoint reader: 10^4 damaged checkpoints are refused, resealed ones resume or are refused",
           "[fuzz]") {
   // A real checkpoint: a tiny run stopped after its first cycle.
@@ -257,18 +303,8 @@ TEST_CASE("checkpoint reader: 10^4 damaged checkpoints are refused, resealed one
   const Scene scene = default_scene({"N=20", "rho=0.2", "equilibrate_cycles=1", "average_cycles=2"});
   for (const char* backend_name : {"soft", "ed"}) {
     INFO(backend_name);
-    {
-      auto backend = make_backend(backend_name, scene, initial_state(scene));
-      RunOptions o;
-      o.out_dir = dir, o.quiet = true;
-      request_stop(SIGINT);  // checkpoint at the end of the first cycle
-      CHECK_THROWS_AS(run_scene(*backend, scene, o), RunInterrupted);
-      request_stop(0);
-    }
-    std::ifstream in(dir + "/checkpoint.bin", std::ios::binary);
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    const std::string sealed = buffer.str(), payload = unseal(sealed, "cp");
+    const std::string sealed = stopped_run_checkpoint(backend_name, scene, dir),
+                      payload = unseal(sealed, "cp");
     std::mt19937 rng(31);
     int resumed = 0, refused = 0, stopped = 0;
     for (int k = 0; k < kInputs / 2; ++k) {
