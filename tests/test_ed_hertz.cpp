@@ -3,7 +3,9 @@
 // through the exact map v' = e(v) v.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <numbers>
 
+#include "core/drive.hpp"
 #include "core/hertz_law.hpp"
 #include "core/spring_dashpot.hpp"
 #include "eventdriven/ed_backend.hpp"
@@ -68,4 +70,33 @@ TEST_CASE("an event-driven Hertz ball on a still plate bounces by the map v' = e
     t += 2 * after / s.g, v = after;
   }
   CHECK(b.counters()["plate_collisions"] == 4);
+}
+
+TEST_CASE("an event-driven Hertz ball keeps the period-one orbit of its speed-dependent restitution",
+          "[hertz][ed]") {
+  // Take-off at V = g T / 2 (a flight of one period), landing at -V: the plate's velocity at impact is
+  // V (1 - e) / (1 + e) with e = e(w) at the closing speed w = 2 V / (1 + e(w)), a fixed point solved here
+  // with the law's own integration (not the backend's table).
+  Scene s = test::free_scene(1);
+  s.plate = true, s.g = 9.8, s.nu = 70, s.Gamma = 0.9, s.law = ContactLawKind::hertz;
+  s.hertz_K = 7.357e8, s.hertz_A = 1.772e-5, s.rest_speed = 1e-9;
+  const double w = s.omega(), T = 2 * std::numbers::pi / w, A = s.amplitude(), V = s.g * T / 2;
+  const HertzLaw law = hertz_law(s, ContactGeometry::wall);
+  double closing = V;
+  for (int k = 0; k < 60; ++k) closing = 2 * V / (1 + law.at(closing).restitution);
+  const double e = law.at(closing).restitution, vp = V * (1 - e) / (1 + e);
+  // With the law's restitution at 1 m/s held constant the plate would meet the ball twice as fast.
+  const double e_fast = law.at(1.0).restitution;
+  CHECK(V * (1 - e_fast) / (1 + e_fast) > 1.5 * vp);
+  const double t_star = (2 * std::numbers::pi + std::asin(-vp / (A * w))) / w;  // the plate decelerating
+  State st = test::empty_state(s);
+  st.x[0] = st.y[0] = 0.5 * st.box, st.time = t_star;
+  Drive d(s);
+  st.z[0] = d.plate_height(t_star) + s.R, st.vz[0] = V;
+  EventDrivenBackend b(s, st);
+  const double later = t_star + 200 * T;
+  b.advance_to(later + 1e-6);  // just after the 200th impact
+  CHECK(b.counters()["plate_collisions"] == 200);
+  CHECK(b.state().vz[0] + s.g * 1e-6 == Approx(V).epsilon(1e-6));
+  CHECK(b.state().z[0] - s.R - d.plate_height(later) == Approx(V * 1e-6).epsilon(1e-3));
 }
