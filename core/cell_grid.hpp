@@ -39,13 +39,6 @@ class CellGrid {
     count = table_count_[cell];
     return table_[cell];
   }
-  // The four cells east, north-east, north and north-west of `cell`: with the cell itself they visit every
-  // neighbouring pair of cells once (a half stencil). Valid when the grid is at least 3 cells wide.
-  std::array<int, 4> forward_cells(int cell) const {
-    int cx = cell % n_, cy = cell / n_;
-    return {cell_at(cx + 1, cy), cell_at(cx + 1, cy + 1), cell_at(cx, cy + 1), cell_at(cx - 1, cy + 1)};
-  }
-
   // f(j) for every particle j binned (by bin()) in the 3x3 block of cells around `cell`, cell
   // by cell in neighbour_cells' order and within a cell in the grid's order: the one neighbour
   // walk over binned particles.
