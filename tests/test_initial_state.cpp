@@ -127,7 +127,7 @@ TEST_CASE("validate_state accepts each limit at its bound and refuses it just pa
   CHECK(refused([&](State& t) { t.z[7] = plate + 0.499 * s.R; }));
 }
 
-TEST_CASE("a cell grid's memory is bounded however dilute the layer", "[grid]") {
+TEST_CASE("a cell grid has at most 2^14 cells a side however dilute the layer and at least one", "[grid]") {
   // The most dilute layer a scene allows (rho = 1e-4) at N = 10^5: L = sqrt(N pi / rho) R = 56050 R, so
   // 28025 cells of a diameter per side, 7.9e8 cells (3 GB of heads). The grid caps a side at 2^14 cells.
   Scene s = default_scene({"N=100000", "rho=1e-4"});
@@ -135,6 +135,13 @@ TEST_CASE("a cell grid's memory is bounded however dilute the layer", "[grid]") 
   CHECK(grid.cells_per_side() == 16384);
   CHECK(grid.cell_size() >= 2 * s.R);
   CHECK(CellGrid(100 * s.R, 2 * s.R).cells_per_side() == 50);  // below the cap: cells of one diameter
+  // A box narrower than one cell (a single ball's, rho = 0.001: L = 56 R against cells of 100 R) is one cell,
+  // which bins every sphere.
+  CellGrid one(56 * s.R, 100 * s.R);
+  REQUIRE(one.cells_per_side() == 1);
+  const double x[] = {0.1 * s.R, 30 * s.R}, y[] = {50 * s.R, 2 * s.R};
+  one.bin(x, y, 2);
+  CHECK(one.start(1) - one.start(0) == 2);
 }
 
 TEST_CASE("cell grid: bins every particle once and finds all close pairs", "[grid]") {
