@@ -44,6 +44,14 @@ TEST_CASE("extended XYZ header is what OVITO and ASE read", "[xyz]") {
   const double height = std::stod(comment.substr(comment.rfind(' ', comment.find('"', 9) - 1) + 1));
   CHECK(height >= st.z.maxCoeff() + st.radius);
   CHECK(height <= st.z.maxCoeff() + st.radius + 10 * st.radius);
+  // A sphere flying at 9.5 R reaches 10.5 R: the cell is 20 R, not the minimum 10 R that would cut it.
+  State high = st;
+  high.z[1] = 9.5 * st.radius;
+  std::stringstream raised;
+  write_xyz(raised, high);
+  std::getline(raised, first), std::getline(raised, comment);
+  const double framed = std::stod(comment.substr(comment.rfind(' ', comment.find('"', 9) - 1) + 1));
+  CHECK(framed == Approx(20 * st.radius).epsilon(1e-12));
 }
 
 TEST_CASE("extended XYZ rows are placed by their id, and files without ids still read", "[xyz]") {
