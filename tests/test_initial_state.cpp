@@ -142,6 +142,12 @@ TEST_CASE("a cell grid has at most 2^14 cells a side however dilute the layer an
   const double x[] = {0.1 * s.R, 30 * s.R}, y[] = {50 * s.R, 2 * s.R};
   one.bin(x, y, 2);
   CHECK(one.start(1) - one.start(0) == 2);
+  // A position a hair below the box edge: 0.7 (1 - 2^-53) times 1 / (0.7 / 3) rounds to 3, past the last of
+  // the three columns; it belongs to the last.
+  const CellGrid three(0.7, 0.2);
+  REQUIRE(three.cells_per_side() == 3);
+  CHECK(three.column_of(std::nextafter(0.7, 0.0)) == 2);
+  CHECK(three.cell_of(std::nextafter(0.7, 0.0), std::nextafter(0.7, 0.0)) == 8);
 }
 
 TEST_CASE("cell grid: bins every particle once and finds all close pairs", "[grid]") {
