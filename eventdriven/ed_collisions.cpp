@@ -19,7 +19,7 @@ void EventDrivenBackend::do_pair(int i, int j) {
   double e = e_, beta = beta_;
   if (pair_law_) {
     const double approach = (vx_[i] - vx_[j]) * n.x() + (vy_[i] - vy_[j]) * n.y() + (vz_[i] - vz_[j]) * n.z();
-    e = pair_law_->normal(approach), beta = pair_law_->tangential(approach);
+    pair_law_->at(approach, e, beta);
   }
   if (within_tc_window(i, j)) e = 1, beta = -1;
   SphereVelocity a{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
@@ -51,8 +51,8 @@ void EventDrivenBackend::do_plate(int i) {
   SphereVelocity s{{vx_[i], vy_[i], vz_[i]}, {wx_[i], wy_[i], wz_[i]}};
   const double before = sphere_energy(i), vz_before = vz_[i];
   const double closing = vp - vz_[i];
-  const double e = wall_law_ ? wall_law_->normal(closing) : e_wall_;
-  const double beta = wall_law_ ? wall_law_->tangential(closing) : beta_wall_;
+  double e = e_wall_, beta = beta_wall_;
+  if (wall_law_) wall_law_->at(closing, e, beta);
   collide_plate(s, vp, R_, e, beta, scene_.mu);
   vx_[i] = s.v.x(), vy_[i] = s.v.y(), vz_[i] = s.v.z(), wx_[i] = s.w.x(), wy_[i] = s.w.y(), wz_[i] = s.w.z();
   // The plate moves vertically only: its work is the vertical impulse times its speed.

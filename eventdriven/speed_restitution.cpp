@@ -85,6 +85,14 @@ double SpeedRestitution::contact_duration(double v) const {
   return duration * tau;
 }
 
+void SpeedRestitution::at(double v, double& e, double& beta) const {
+  const double speed = std::max(v, 1e-12), tau = std::pow(kappa_, -0.4) * std::pow(speed, -0.2), a = A_ / tau;
+  double loss, duration;
+  table_->at(a, loss, duration);
+  e = v > 0 ? std::max(0.0, 1 - loss * a) : 1.0;
+  beta = scene_.gamma_s > 0 ? slip_restitution(scene_, geometry_, duration * tau) : -1;
+}
+
 double SpeedRestitution::tangential(double v) const {
   return scene_.gamma_s > 0 ? slip_restitution(scene_, geometry_, contact_duration(v)) : -1;
 }

@@ -22,6 +22,8 @@ class SpeedRestitution {
   double normal(double v) const;
   double tangential(double v) const;
   double contact_duration(double v) const;  // s
+  // Both restitutions from one look-up, as a collision takes them.
+  void at(double v, double& normal, double& tangential) const;
 
   struct Table;
 

@@ -30,6 +30,10 @@ TEST_CASE("the event-driven Hertz restitution table equals the law's integration
         CHECK(table.contact_duration(v) == Approx(exact.contact_duration).epsilon(1e-8));
         CHECK(table.tangential(v) ==
               Approx(slip_restitution(s, geometry, exact.contact_duration)).epsilon(1e-8));
+        double e, beta;  // the pair a collision takes from one look-up
+        table.at(v, e, beta);
+        CHECK(e == Approx(exact.restitution).epsilon(1e-8));
+        CHECK(beta == Approx(slip_restitution(s, geometry, exact.contact_duration)).epsilon(1e-8));
       }
       CHECK(table.normal(0) == 1);
     }
